@@ -1,0 +1,119 @@
+// `cranio demo`: the project's main job on generated and bundled data.
+// It grows with every stage; today it generates synthetic infant heads with
+// known shape changes, measures them and writes them out.
+#include <cranio/core.h>
+#include <cranio/fixtures.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+
+#ifndef CRANIO_SHARED_DATA_DIR
+#define CRANIO_SHARED_DATA_DIR ""
+#endif
+
+namespace cranio::app {
+namespace {
+
+struct Variant {
+  const char* name;
+  const char* description;
+};
+
+// Four kinds of head, cycled when more heads are asked for.
+constexpr Variant kVariants[] = {
+    {"normal", "symmetric head"},
+    {"left_anterior_flat", "left frontal flattening"},
+    {"right_posterior_flat", "right posterior flattening, 0.3 mm noise"},
+    {"scan_like", "open base, two holes, 0.2 mm noise, random pose (like a 3dMD capture)"},
+};
+
+HeadOptions variant_options(const Settings& s, int i) {
+  HeadOptions o = s.head;
+  o.vertices = s.demo.vertices;
+  o.seed = s.demo.seed + i;
+  switch (i % 4) {
+    case 1:
+      o.flatten_region = "left_anterior";
+      o.flatten_depth_mm = s.demo.flatten_depth_mm;
+      break;
+    case 2:
+      o.flatten_region = "right_posterior";
+      o.flatten_depth_mm = s.demo.flatten_depth_mm;
+      o.noise_mm = 0.3;
+      break;
+    case 3:
+      o.open_base = true;
+      o.holes = 2;
+      o.noise_mm = 0.2;
+      o.random_pose = true;
+      break;
+    default:
+      break;
+  }
+  return o;
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app, Context& context) {
+  auto* demo = app.add_subcommand("demo", "Run the main job on generated and bundled data");
+  auto out_dir = std::make_shared<std::string>("cranio-demo");
+  demo->add_option("-o,--out", *out_dir, "Output folder (created if missing)")->capture_default_str();
+  demo->callback([&context, out_dir] {
+    namespace fs = std::filesystem;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Settings& s = context.settings();
+    if (s.demo.heads < 1 || s.demo.heads > 100)
+      throw ConfigError("heads must be in [1, 100]", {{}, {}, "[demo] heads"});
+    const fs::path dir = *out_dir;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir)) throw InputError("cannot create output folder", {dir.string()}, "check permissions");
+
+    nlohmann::json summary;
+    summary["output"] = dir.string();
+    std::printf("cranio %s demo: synthetic infant heads -> %s\n\n", version(), dir.string().c_str());
+    std::printf("%-22s %8s %8s %5s %8s %10s %11s %6s\n", "head", "vertices", "faces", "comp", "boundary", "area_cm2",
+                "volume_ml", "CI");
+    for (int i = 0; i < s.demo.heads; ++i) {
+      const Variant& v = kVariants[i % 4];
+      const std::string name = std::string(v.name) + (i >= 4 ? "_" + std::to_string(i / 4) : "");
+      const HeadResult head = infant_head(variant_options(s, i));
+      const MeshInfo mi = mesh_info(head.mesh, s.mesh_info);
+      const MeshInfo clean = mesh_info(head.clean, s.mesh_info);
+      const Eigen::Vector3d ext = clean.bbox_max - clean.bbox_min;
+      const double ci = 100.0 * ext.x() / ext.y();
+      write_mesh(head.mesh, dir / (name + ".ply"));
+      write_mesh(head.clean, dir / (name + "_clean.vtp"));
+      std::printf("%-22s %8lld %8lld %5lld %8lld %10.1f %11s %6.1f\n", name.c_str(),
+                  static_cast<long long>(mi.vertices), static_cast<long long>(mi.faces),
+                  static_cast<long long>(mi.components), static_cast<long long>(mi.boundary_edges), mi.area_mm2 / 100.0,
+                  mi.volume_mm3 ? std::to_string(*mi.volume_mm3 / 1000.0).substr(0, 7).c_str() : "open", ci);
+      nlohmann::json h = mesh_info_json(mi);
+      h["name"] = name;
+      h["description"] = v.description;
+      h["cephalic_index_clean"] = ci;
+      h["file"] = (dir / (name + ".ply")).string();
+      summary["heads"].push_back(h);
+    }
+
+    // Real data: the bundled infant template, when the shared folder is present.
+    const fs::path template_path = fs::path(CRANIO_SHARED_DATA_DIR) / "infant-template" / "CutExternalHeadSurface.vtp";
+    if (fs::exists(template_path, ec)) {
+      const MeshInfo mi = mesh_info(read_mesh(template_path), s.mesh_info);
+      std::printf("\nreal infant template (%s):\n%s", template_path.string().c_str(), mesh_info_text(mi).c_str());
+      summary["infant_template"] = mesh_info_json(mi);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["seconds"] = seconds;
+    std::printf("\nwrote %d heads (PLY as generated, VTP clean) in %.2f s\n", s.demo.heads, seconds);
+    write_text_atomically(dir / "summary.json", summary.dump(2) + "\n");
+    context.record_config(dir);
+    context.write_summary(summary);
+  });
+}
+
+}  // namespace cranio::app

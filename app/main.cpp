@@ -1,0 +1,55 @@
+// cranio: the command-line program. This file is the one error boundary:
+// typed errors become an exit code and one line on stderr.
+//   0 ok, 2 usage, 3 bad input, 4 computation failed (docs/conventions.md)
+#include <cranio/core.h>
+
+#include <cstdio>
+
+#include "cmd/commands.h"
+
+namespace {
+
+int report(const char* kind, const std::string& message, int code) {
+  std::fprintf(stderr, "cranio: %s%s\n", kind, message.c_str());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cranio;
+  CLI::App app{"cranio: head surfaces from CT, normative atlases, and shape comparison for craniofacial teams"};
+  app.set_version_flag("--version", std::string("cranio ") + version());
+  app.require_subcommand(1);
+  app.fallthrough();  // global flags may follow the subcommand
+
+  app::GlobalOptions global;
+  app.add_option("--config", global.config_file, "TOML file whose values override the preset")
+      ->check(CLI::ExistingFile);
+  app.add_option("--preset", global.preset, "Named preset: default or thesis")->capture_default_str();
+  app.add_option("--json", global.json_file, "Write a machine-readable summary of the command to this file");
+  app.add_flag("-v,--verbose", global.verbosity, "Progress and diagnostics on stderr (repeat for more)");
+
+  app::Context context(global);
+  app::add_mesh_commands(app, context);
+  app::add_demo_command(app, context);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own message names the flag; exit 2 for every usage error.
+    app.exit(e);
+    return 2;
+  } catch (const InputError& e) {
+    return report("", e.what(), 3);
+  } catch (const ComputationError& e) {
+    return report("computation failed: ", e.what(), 4);
+  } catch (const std::bad_alloc&) {
+    return report("computation failed: ", "out of memory; try a smaller input or decimate it first", 4);
+  } catch (const std::exception& e) {
+    return report("internal error: ", std::string(e.what()) + " (please report this)", 4);
+  }
+  return 0;
+}

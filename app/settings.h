@@ -1,0 +1,55 @@
+// The resolved configuration of one cranio run: every stage's Options,
+// filled from built-in defaults, then a preset, then an optional file.
+#pragma once
+
+#include <cranio/core/config.h>
+#include <cranio/core/mesh_info.h>
+#include <cranio/fixtures.h>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+namespace cranio::app {
+
+// `cranio demo`: what the main job generates and runs.
+struct DemoOptions {
+  int heads = 4;                  // number of synthetic heads generated
+  int vertices = 20000;           // approximate vertices per head
+  double flatten_depth_mm = 5.0;  // depth of the flattened demo heads
+  int seed = 7;
+
+  template <class V>
+  void visit(V& v) {
+    v("heads", heads);
+    v("vertices", vertices);
+    v("flatten_depth_mm", flatten_depth_mm);
+    v("seed", seed);
+  }
+};
+
+struct Settings {
+  MeshInfoOptions mesh_info;
+  DemoOptions demo;
+  HeadOptions head;  // base head of the generators (demo, phantoms)
+
+  // Calls f(section_name, options) for every section, in file order.
+  template <class F>
+  void for_each_section(F&& f) {
+    f("mesh_info", mesh_info);
+    f("demo", demo);
+    f("fixtures.head", head);
+  }
+};
+
+const std::map<std::string, std::string>& builtin_presets();
+
+// Defaults <- preset (default "default") <- config file. Throws ConfigError
+// for unknown presets, sections, keys and wrong value types.
+Settings resolve_settings(const std::string& preset, const std::optional<std::filesystem::path>& config_file);
+
+// The resolved settings as a config document (every key, every section).
+ConfigDocument to_document(Settings settings, const std::string& source);
+
+}  // namespace cranio::app

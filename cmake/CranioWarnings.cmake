@@ -1,0 +1,19 @@
+# High warnings for the project's own targets; errors when CRANIO_WERROR is on.
+add_library(cranio_warnings INTERFACE)
+target_compile_options(cranio_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough
+  -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
+# GCC 12 reports false -Wrestrict positives inside libstdc++ string code
+# at -O2 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(cranio_warnings INTERFACE -Wno-restrict)
+endif()
+if(CRANIO_WERROR)
+  target_compile_options(cranio_warnings INTERFACE -Werror)
+endif()
+
+# Every project library and executable calls this.
+function(cranio_target name)
+  target_link_libraries(${name} PRIVATE cranio_warnings)
+endfunction()

@@ -1,0 +1,24 @@
+# cranio_core: plain data types, errors, mesh I/O and measures, config.
+configure_file(src/cranio_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cranio_version.h @ONLY)
+
+add_library(cranio_core
+  src/atomic_file.cpp
+  src/config.cpp
+  src/error.cpp
+  src/mesh.cpp
+  src/mesh_info.cpp
+  src/mesh_io.cpp
+  src/obj_io.cpp
+  src/off_io.cpp
+  src/ply_io.cpp
+  src/stl_io.cpp
+  src/vtk_io.cpp)
+add_library(cranio::core ALIAS cranio_core)
+target_include_directories(cranio_core
+  PUBLIC include
+  PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cranio_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE tomlplusplus::tomlplusplus
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+cranio_target(cranio_core)

@@ -1,0 +1,56 @@
+// Typed errors. Libraries throw these; only the CLI's error boundary turns
+// them into exit codes and messages (docs/conventions.md lists the codes).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace cranio {
+
+// Where a problem was found. Empty fields are omitted from the message.
+struct ErrorContext {
+  ErrorContext() = default;
+  ErrorContext(std::string file_, std::string series_ = {}, std::string field_ = {})
+      : file(std::move(file_)), series(std::move(series_)), field(std::move(field_)) {}
+  std::string file;    // path of the offending input
+  std::string series;  // DICOM SeriesInstanceUID, when one is involved
+  std::string field;   // element, key or record, e.g. "face 12" or "[registration] mode"
+};
+
+class Error : public std::runtime_error {
+ public:
+  Error(std::string problem, ErrorContext context = {}, std::string hint = {});
+  [[nodiscard]] const std::string& problem() const { return problem_; }
+  [[nodiscard]] const ErrorContext& context() const { return context_; }
+  [[nodiscard]] const std::string& hint() const { return hint_; }
+
+ private:
+  std::string problem_;
+  ErrorContext context_;
+  std::string hint_;
+};
+
+// The user's input is wrong: unreadable or malformed files, bad values,
+// bad configuration. The CLI exits with 3.
+class InputError : public Error {
+ public:
+  using Error::Error;
+};
+
+// A configuration file or preset is wrong (unknown key, wrong type). Exit 3.
+class ConfigError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Valid input, but a computation could not produce a result. Exit 4.
+class ComputationError : public Error {
+ public:
+  using Error::Error;
+};
+
+// One line: "file: field: problem. hint"
+std::string format_message(const ErrorContext& context, const std::string& problem, const std::string& hint);
+
+}  // namespace cranio

@@ -1,0 +1,40 @@
+// Reading and writing meshes in the formats users bring.
+//
+//   format          read                                write
+//   .ply            ASCII, binary LE/BE; extra vertex    binary LE (double xyz),
+//                   properties -> arrays; RGB -> colors  RGB and arrays
+//   .obj            v / v/vt / v/vt/vn / v//vn faces;    yes
+//                   uv indices may differ (3dMD)
+//   .stl            ASCII and binary; corners merged     binary (float32)
+//   .off            yes                                 -
+//   .vtp / .vtk     point-data arrays kept              with arrays, RGB
+//
+// Polygons are fan-triangulated on the way in. Every reader validates:
+// NaN/Inf coordinates, face indices out of range, truncated data, empty
+// meshes, and unknown extensions all throw InputError naming the file and
+// the offending element. Writers are atomic: the file appears complete or
+// not at all.
+#pragma once
+
+#include <cranio/core/mesh.h>
+
+#include <filesystem>
+
+namespace cranio {
+
+struct MeshReadOptions {
+  // Accept a file that has vertices but no faces (a point cloud).
+  bool allow_point_cloud = false;
+};
+
+struct MeshWriteOptions {
+  bool ascii = false;  // PLY and STL: write text instead of binary
+};
+
+Mesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& options = {});
+void write_mesh(const Mesh& mesh, const std::filesystem::path& path, const MeshWriteOptions& options = {});
+
+// True when the extension (case-insensitive) is one read_mesh understands.
+bool is_mesh_file(const std::filesystem::path& path);
+
+}  // namespace cranio

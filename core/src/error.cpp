@@ -1,0 +1,34 @@
+#include <cranio/core/assert.h>
+#include <cranio/core/error.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace cranio {
+
+std::string format_message(const ErrorContext& context, const std::string& problem, const std::string& hint) {
+  std::string out;
+  if (!context.file.empty()) out += context.file + ": ";
+  if (!context.series.empty()) out += "series " + context.series + ": ";
+  if (!context.field.empty()) out += context.field + ": ";
+  out += problem;
+  if (!hint.empty()) out += ". " + hint;
+  return out;
+}
+
+Error::Error(std::string problem, ErrorContext context, std::string hint)
+    : std::runtime_error(format_message(context, problem, hint)),
+      problem_(std::move(problem)),
+      context_(std::move(context)),
+      hint_(std::move(hint)) {}
+
+namespace detail {
+// A broken invariant is a programming error: report where and stop, so that
+// tests fail loudly instead of continuing with corrupt state.
+void assertion_failed(const char* expr, const char* file, int line, const char* message) {
+  std::fprintf(stderr, "cranio: internal invariant broken at %s:%d: %s (%s)\n", file, line, message, expr);
+  std::abort();
+}
+}  // namespace detail
+
+}  // namespace cranio

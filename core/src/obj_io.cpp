@@ -1,0 +1,93 @@
+// Wavefront OBJ. Geometry keeps one vertex per `v` line; texture and normal
+// indices (v/vt/vn) are ignored, so 3dMD-style textured meshes whose uv
+// indices differ from vertex indices load with their true vertex count.
+#include "io_common.h"
+
+namespace cranio::io {
+namespace fs = std::filesystem;
+
+Mesh read_obj(const fs::path& path) {
+  const std::string bytes = read_bytes(path);
+  LineReader lines(bytes);
+  std::string_view line;
+  std::vector<double> xyz;
+  std::vector<int> faces, poly;
+  std::vector<std::uint8_t> rgb;
+  bool any_color = false;
+  while (lines.next(line)) {
+    Tokens t(line);
+    std::string_view word;
+    if (!t.next(word) || word.front() == '#') continue;
+    const auto where = [&] { return "line " + std::to_string(lines.line_number()); };
+    if (word == "v") {
+      double p[6];
+      int n = 0;
+      std::string_view tok;
+      while (n < 6 && t.next(tok)) {
+        if (!parse_double(tok, p[n])) fail(path, where(), "cannot parse vertex coordinate '" + std::string(tok) + "'");
+        ++n;
+      }
+      if (n < 3) fail(path, where(), "vertex has fewer than 3 coordinates");
+      xyz.insert(xyz.end(), p, p + 3);
+      // Common extension: "v x y z r g b" with colours in [0, 1].
+      if (n == 6) any_color = true;
+      for (int c = 0; c < 3; ++c)
+        rgb.push_back(n == 6 ? static_cast<std::uint8_t>(std::clamp(std::lround(p[3 + c] * 255.0), 0L, 255L)) : 255);
+    } else if (word == "f") {
+      poly.clear();
+      std::string_view tok;
+      const long long nv = static_cast<long long>(xyz.size() / 3);
+      while (t.next(tok)) {
+        const std::string_view vpart = tok.substr(0, tok.find('/'));
+        long long idx = 0;
+        if (!parse_long(vpart, idx) || idx == 0) fail(path, where(), "malformed face index '" + std::string(tok) + "'");
+        // 1-based; negative counts back from the latest vertex.
+        const long long zero_based = idx > 0 ? idx - 1 : nv + idx;
+        if (zero_based < 0 || zero_based > 2147483647LL)
+          fail(path, where(), "face index " + std::to_string(idx) + " is out of range");
+        poly.push_back(static_cast<int>(zero_based));
+      }
+      if (poly.size() < 3) fail(path, where(), "face has fewer than 3 vertices");
+      add_polygon(poly, faces);
+    }
+    // vt, vn, g, o, s, usemtl, mtllib, l: not needed for geometry.
+  }
+  Mesh mesh;
+  mesh.V = to_vertices(xyz);
+  mesh.F = to_faces(faces);
+  if (any_color) {
+    mesh.colors.resize(mesh.V.rows(), 3);
+    std::copy(rgb.begin(), rgb.end(), mesh.colors.data());
+  }
+  return mesh;
+}
+
+void write_obj(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
+  std::string out = "# written by cranio, units mm, frame " + frame_name(mesh.frame) + "\n";
+  out.reserve(static_cast<std::size_t>(mesh.V.rows()) * 60 + static_cast<std::size_t>(mesh.F.rows()) * 24);
+  const bool colors = mesh.has_colors();
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    out += 'v';
+    for (int c = 0; c < 3; ++c) {
+      out += ' ';
+      append_double(out, mesh.V(v, c));
+    }
+    if (colors)
+      for (int c = 0; c < 3; ++c) {
+        out += ' ';
+        append_double(out, mesh.colors(v, c) / 255.0);
+      }
+    out += '\n';
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    out += 'f';
+    for (int c = 0; c < 3; ++c) {
+      out += ' ';
+      append_int(out, mesh.F(f, c) + 1);
+    }
+    out += '\n';
+  }
+  write_bytes(tmp, out, target);
+}
+
+}  // namespace cranio::io

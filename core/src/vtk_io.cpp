@@ -1,0 +1,220 @@
+// VTK PolyData through VTK 9: XML .vtp and legacy .vtk. Point-data arrays
+// are kept so that results open in ParaView and 3D Slicer. VTK stays private
+// to this translation unit.
+#include <vtkCellArray.h>
+#include <vtkCellArrayIterator.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "io_common.h"
+
+namespace cranio::io {
+namespace fs = std::filesystem;
+namespace {
+
+// Collects VTK error/warning events so that nothing is printed and the
+// problem reaches the caller as a typed error.
+class EventCatcher : public vtkCommand {
+ public:
+  static EventCatcher* New() { return new EventCatcher; }
+  void Execute(vtkObject*, unsigned long event, void* data) override {
+    if (event == vtkCommand::ErrorEvent) {
+      failed = true;
+      if (data && message.empty()) message = first_line(static_cast<const char*>(data));
+    }
+  }
+  bool failed = false;
+  std::string message;
+
+ private:
+  static std::string first_line(std::string text) {
+    // VTK messages read "ERROR: In file, line N\nvtkClass (0x..): text".
+    const auto colon = text.find("): ");
+    if (colon != std::string::npos) text = text.substr(colon + 3);
+    text.erase(std::remove(text.begin(), text.end(), '\n'), text.end());
+    return text;
+  }
+};
+
+bool is_vtp(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".vtp";
+}
+
+bool is_color_name(const std::string& name) {
+  return name == "RGB" || name == "RGBA" || name == "Colors" || name == "Color" || name == "colors" || name == "rgb";
+}
+
+Mesh from_polydata(vtkPolyData* pd, const fs::path& path) {
+  Mesh mesh;
+  const vtkIdType nv = pd->GetNumberOfPoints();
+  mesh.V.resize(nv, 3);
+  for (vtkIdType i = 0; i < nv; ++i) {
+    double p[3];
+    pd->GetPoint(i, p);
+    mesh.V.row(i) << p[0], p[1], p[2];
+  }
+  std::vector<int> faces, poly;
+  auto add_cells = [&](vtkCellArray* cells, bool strips) {
+    if (!cells) return;
+    auto it = vtk::TakeSmartPointer(cells->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell()) {
+      vtkIdType n = 0;
+      const vtkIdType* ids = nullptr;
+      it->GetCurrentCell(n, ids);
+      if (strips) {
+        for (vtkIdType k = 2; k < n; ++k) {
+          const bool even = (k % 2) == 0;
+          faces.push_back(static_cast<int>(ids[even ? k - 2 : k - 1]));
+          faces.push_back(static_cast<int>(ids[even ? k - 1 : k - 2]));
+          faces.push_back(static_cast<int>(ids[k]));
+        }
+      } else {
+        if (n < 3) fail(path, "cell " + std::to_string(it->GetCurrentCellId()), "polygon has fewer than 3 points");
+        poly.assign(ids, ids + n);
+        add_polygon(poly, faces);
+      }
+    }
+  };
+  add_cells(pd->GetPolys(), false);
+  add_cells(pd->GetStrips(), true);
+  mesh.F = to_faces(faces);
+
+  vtkPointData* pdata = pd->GetPointData();
+  for (int a = 0; a < pdata->GetNumberOfArrays(); ++a) {
+    vtkDataArray* arr = pdata->GetArray(a);
+    if (!arr || arr->GetNumberOfTuples() != nv) continue;
+    const std::string name = arr->GetName() ? arr->GetName() : "array_" + std::to_string(a);
+    const int nc = arr->GetNumberOfComponents();
+    if (arr->GetDataType() == VTK_UNSIGNED_CHAR && (nc == 3 || nc == 4) && is_color_name(name) &&
+        mesh.colors.rows() == 0) {
+      mesh.colors.resize(nv, 3);
+      for (vtkIdType i = 0; i < nv; ++i)
+        for (int c = 0; c < 3; ++c) mesh.colors(i, c) = static_cast<std::uint8_t>(arr->GetComponent(i, c));
+      continue;
+    }
+    Eigen::MatrixXd values(nv, nc);
+    for (vtkIdType i = 0; i < nv; ++i)
+      for (int c = 0; c < nc; ++c) values(i, c) = arr->GetComponent(i, c);
+    mesh.arrays[name] = std::move(values);
+  }
+  if (auto* fd = pd->GetFieldData())
+    if (auto* frame = vtkStringArray::SafeDownCast(fd->GetAbstractArray("cranio_frame")))
+      if (frame->GetNumberOfValues() > 0) {
+        const std::string f = frame->GetValue(0);
+        mesh.frame = f == "lps" ? Frame::Lps : f == "head" ? Frame::Head : Frame::Unknown;
+      }
+  return mesh;
+}
+
+}  // namespace
+
+Mesh read_vtk(const fs::path& path) {
+  const std::string bytes = read_bytes(path);  // existence, folder and emptiness checks
+  vtkNew<EventCatcher> catcher;
+  vtkSmartPointer<vtkPolyData> pd;
+  if (is_vtp(path)) {
+    if (bytes.find("<VTKFile") == std::string::npos) fail(path, "header", "not a VTK XML file");
+    if (bytes.find("type=\"PolyData\"") == std::string::npos)
+      fail(path, "header", "VTK XML file does not hold PolyData", "convert it to a surface (.vtp) first");
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->AddObserver(vtkCommand::ErrorEvent, catcher);
+    reader->AddObserver(vtkCommand::WarningEvent, catcher);
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    pd = reader->GetOutput();
+  } else {
+    if (bytes.compare(0, 22, "# vtk DataFile Version") != 0) fail(path, "header", "not a legacy VTK file");
+    vtkNew<vtkPolyDataReader> reader;
+    reader->AddObserver(vtkCommand::ErrorEvent, catcher);
+    reader->AddObserver(vtkCommand::WarningEvent, catcher);
+    reader->SetFileName(path.c_str());
+    if (!reader->IsFilePolyData())
+      fail(path, "header", "legacy VTK file does not hold POLYDATA", "convert it to a surface first");
+    reader->Update();
+    pd = reader->GetOutput();
+  }
+  if (catcher->failed)
+    fail(path, {}, "VTK cannot read the file (" + catcher->message + ")", "the file may be truncated or corrupt");
+  if (!pd) fail(path, {}, "VTK produced no surface");
+  return from_polydata(pd, path);
+}
+
+void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
+  vtkNew<vtkPolyData> pd;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(mesh.V.rows());
+  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) points->SetPoint(i, mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
+  pd->SetPoints(points);
+  vtkNew<vtkCellArray> polys;
+  polys->AllocateExact(mesh.F.rows(), 3 * mesh.F.rows());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const vtkIdType ids[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+    polys->InsertNextCell(3, ids);
+  }
+  pd->SetPolys(polys);
+  for (const auto& [name, values] : mesh.arrays) {
+    vtkNew<vtkDoubleArray> arr;
+    arr->SetName(name.c_str());
+    arr->SetNumberOfComponents(static_cast<int>(values.cols()));
+    arr->SetNumberOfTuples(values.rows());
+    for (Eigen::Index i = 0; i < values.rows(); ++i)
+      for (Eigen::Index c = 0; c < values.cols(); ++c) arr->SetComponent(i, static_cast<int>(c), values(i, c));
+    pd->GetPointData()->AddArray(arr);
+  }
+  if (mesh.has_colors()) {
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetName("RGB");
+    rgb->SetNumberOfComponents(3);
+    rgb->SetNumberOfTuples(mesh.V.rows());
+    for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
+      for (int c = 0; c < 3; ++c) rgb->SetComponent(i, c, mesh.colors(i, c));
+    pd->GetPointData()->SetScalars(rgb);
+  }
+  vtkNew<vtkStringArray> frame;
+  frame->SetName("cranio_frame");
+  frame->InsertNextValue(frame_name(mesh.frame));
+  pd->GetFieldData()->AddArray(frame);
+
+  vtkNew<EventCatcher> catcher;
+  int ok = 0;
+  if (is_vtp(target)) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->AddObserver(vtkCommand::ErrorEvent, catcher);
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(pd);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    ok = writer->Write();
+  } else {
+    vtkNew<vtkPolyDataWriter> writer;
+    writer->AddObserver(vtkCommand::ErrorEvent, catcher);
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(pd);
+    writer->SetFileTypeToBinary();
+    ok = writer->Write();
+  }
+  if (!ok || catcher->failed)
+    throw InputError("cannot write file (" + catcher->message + ")", {target.string()},
+                     "check free space and permissions");
+}
+
+}  // namespace cranio::io
