@@ -1,1 +1,4 @@
-
+# Benchmarks report figures; timing targets live here, never in unit tests.
+add_executable(bench_mesh_io bench_mesh_io.cpp)
+target_link_libraries(bench_mesh_io PRIVATE cranio_core cranio_fixtures benchmark::benchmark)
+cranio_target(bench_mesh_io)

@@ -1,1 +1,18 @@
+# Unit and CLI tests. Every TEST is one ctest test (gtest_discover_tests).
+include(GoogleTest)
 
+add_executable(cranio_tests
+  test_main.cpp
+  test_mesh_io.cpp
+  test_mesh_io_errors.cpp
+  test_mesh_info.cpp
+  test_fixtures.cpp
+  test_config.cpp
+  test_cli.cpp)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib GTest::gtest)
+target_compile_definitions(cranio_tests PRIVATE
+  CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
+  CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(cranio_tests cranio)
+cranio_target(cranio_tests)
+gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -12,7 +12,7 @@ std::string format_message(const ErrorContext& context, const std::string& probl
   if (!context.series.empty()) out += "series " + context.series + ": ";
   if (!context.field.empty()) out += context.field + ": ";
   out += problem;
-  if (!hint.empty()) out += ". " + hint;
+  if (!hint.empty()) out += ". Hint: " + hint;
   return out;
 }
 

@@ -64,13 +64,10 @@ MeshInfo mesh_info(const Mesh& mesh, const MeshInfoOptions& options) {
     info.bbox_max = mesh.V.colwise().maxCoeff().transpose();
   }
 
-  // Directed half-edges keyed by (min, max) with orientation bit, sorted so
-  // that equal undirected edges are adjacent. O(F log F), no hash maps.
-  struct HalfEdge {
-    std::uint64_t key;
-    bool forward;  // true when the face traverses min -> max
-  };
-  std::vector<HalfEdge> half;
+  // Half-edges as one sortable 64-bit key: (min << 33) | (max << 1) | forward,
+  // where forward means the face runs min -> max. Sorting brings the copies
+  // of each undirected edge together. O(F log F), no hash maps.
+  std::vector<std::uint64_t> half;
   half.reserve(static_cast<std::size_t>(3 * info.faces));
   std::vector<char> used(static_cast<std::size_t>(info.vertices), 0);
   DisjointSets sets(info.vertices);
@@ -82,19 +79,19 @@ MeshInfo mesh_info(const Mesh& mesh, const MeshInfoOptions& options) {
       sets.unite(a, b);
       if (a == b) continue;
       const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
-      half.push_back({(lo << 32) | hi, a < b});
+      half.push_back((lo << 33) | (hi << 1) | static_cast<std::uint64_t>(a < b));
       edge_sum += (mesh.V.row(a) - mesh.V.row(b)).norm();
     }
   }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  std::sort(half.begin(), half.end());
   for (std::size_t i = 0; i < half.size();) {
     std::size_t j = i;
-    while (j < half.size() && half[j].key == half[i].key) ++j;
+    while (j < half.size() && (half[j] >> 1) == (half[i] >> 1)) ++j;
     const std::size_t n = j - i;
     ++info.edges;
     if (n == 1) ++info.boundary_edges;
     if (n >= 3) ++info.non_manifold_edges;
-    if (n == 2 && half[i].forward == half[i + 1].forward) ++info.inconsistent_edges;
+    if (n == 2 && (half[i] & 1) == (half[i + 1] & 1)) ++info.inconsistent_edges;
     i = j;
   }
   info.mean_edge_length_mm = half.empty() ? 0.0 : edge_sum / static_cast<double>(half.size());

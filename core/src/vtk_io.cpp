@@ -47,7 +47,8 @@ class EventCatcher : public vtkCommand {
     // VTK messages read "ERROR: In file, line N\nvtkClass (0x..): text".
     const auto colon = text.find("): ");
     if (colon != std::string::npos) text = text.substr(colon + 3);
-    text.erase(std::remove(text.begin(), text.end(), '\n'), text.end());
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    while (!text.empty() && (text.back() == ' ' || text.back() == '.')) text.pop_back();
     return text;
   }
 };

@@ -50,7 +50,7 @@ class ComputationError : public Error {
   using Error::Error;
 };
 
-// One line: "file: field: problem. hint"
+// One line: "file: series S: field: problem. Hint: hint"
 std::string format_message(const ErrorContext& context, const std::string& problem, const std::string& hint);
 
 }  // namespace cranio

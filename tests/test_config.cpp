@@ -1,0 +1,126 @@
+// Presets and config files: 1:1 mapping, unknown keys, types, round trips.
+#include <gtest/gtest.h>
+
+#include "settings.h"
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+using app::Settings;
+
+TEST(Config, DefaultPresetEqualsOptionsDefaults) {
+  // configs/default.toml lists every key with the value the structs carry,
+  // so reading the preset onto defaults must change nothing.
+  const ConfigDocument from_structs = app::to_document(Settings{}, "structs");
+  const ConfigDocument preset = parse_config(app::builtin_presets().at("default"), "default");
+  EXPECT_EQ(preset.sections, from_structs.sections);
+}
+
+TEST(Config, ThesisPresetListsEverySection) {
+  const ConfigDocument from_structs = app::to_document(Settings{}, "structs");
+  const ConfigDocument thesis = parse_config(app::builtin_presets().at("thesis"), "thesis");
+  for (const auto& [section, values] : from_structs.sections) {
+    ASSERT_TRUE(thesis.sections.count(section)) << section;
+    for (const auto& [key, value] : values) EXPECT_TRUE(thesis.sections.at(section).count(key)) << section << "." << key;
+  }
+  EXPECT_NO_THROW(app::resolve_settings("thesis", std::nullopt));
+}
+
+TEST(Config, UnknownKeyIsAnErrorNamingFileSectionAndKey) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[demo]\nheads = 2\nhaeds = 3\n");
+  try {
+    app::resolve_settings("default", dir / "c.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("c.toml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("[demo] haeds"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
+  }
+}
+
+TEST(Config, UnknownSectionIsAnError) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[demoo]\nheads = 2\n");
+  EXPECT_THROW(app::resolve_settings("default", dir / "c.toml"), ConfigError);
+  write_file(dir / "top.toml", "heads = 2\n");
+  EXPECT_THROW(app::resolve_settings("default", dir / "top.toml"), ConfigError);
+}
+
+TEST(Config, WrongTypeIsAnError) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[demo]\nheads = \"four\"\n");
+  try {
+    app::resolve_settings("default", dir / "c.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected an integer"), std::string::npos) << e.what();
+  }
+  write_file(dir / "d.toml", "[demo]\nheads = 2.5\n");
+  EXPECT_THROW(app::resolve_settings("default", dir / "d.toml"), ConfigError);
+}
+
+TEST(Config, IntegerIsAcceptedForANumber) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[demo]\nflatten_depth_mm = 3\n");
+  EXPECT_DOUBLE_EQ(app::resolve_settings("default", dir / "c.toml").demo.flatten_depth_mm, 3.0);
+}
+
+TEST(Config, FileOverridesPresetKeyByKey) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[fixtures.head]\nwidth_mm = 100.5\n");
+  const Settings s = app::resolve_settings("default", dir / "c.toml");
+  EXPECT_DOUBLE_EQ(s.head.width_mm, 100.5);
+  EXPECT_DOUBLE_EQ(s.head.length_mm, HeadOptions{}.length_mm);
+}
+
+TEST(Config, SyntaxErrorNamesTheLine) {
+  ScratchDir dir;
+  write_file(dir / "c.toml", "[demo]\nheads = 2\nseed = = 3\n");
+  try {
+    app::resolve_settings("default", dir / "c.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, ResolvedConfigRoundTrips) {
+  ScratchDir dir;
+  Settings s;
+  s.head.width_mm = 99.25;
+  s.head.flatten_region = "left_posterior";
+  s.demo.heads = 9;
+  s.mesh_info.relative_area_eps = 3e-9;
+  write_file(dir / "resolved.toml", to_toml(app::to_document(s, "test")));
+  const Settings r = app::resolve_settings("default", dir / "resolved.toml");
+  EXPECT_EQ(app::to_document(r, "x").sections, app::to_document(s, "x").sections);
+}
+
+TEST(Config, UnknownPresetIsAnError) { EXPECT_THROW(app::resolve_settings("fast", std::nullopt), ConfigError); }
+
+enum class Mode { Rigid, Affine };
+struct ChoiceOptions {
+  Mode mode = Mode::Rigid;
+  std::vector<double> t{0.25, 0.5};
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, {{"rigid", Mode::Rigid}, {"affine", Mode::Affine}});
+    v("t", t);
+  }
+};
+
+TEST(Config, ChoicesAndArrays) {
+  ChoiceOptions o;
+  read_section(parse_config("[r]\nmode = \"affine\"\nt = [0.1, 0.9]\n", "s"), "r", o);
+  EXPECT_EQ(o.mode, Mode::Affine);
+  EXPECT_EQ(o.t, (std::vector<double>{0.1, 0.9}));
+  EXPECT_THROW(read_section(parse_config("[r]\nmode = \"nonrigid2\"\n", "s"), "r", o), ConfigError);
+  ConfigDocument doc;
+  write_section(doc, "r", o);
+  EXPECT_EQ(std::get<std::string>(doc.sections["r"]["mode"]), "affine");
+}
+
+}  // namespace
+}  // namespace cranio::test

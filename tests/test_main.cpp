@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace fs = std::filesystem;
+
+ScratchDir::ScratchDir() {
+  static std::atomic<int> counter{0};
+  std::random_device rd;
+  path_ = fs::temp_directory_path() /
+          ("cranio-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd()));
+  fs::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_file(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+RunResult run_cranio(const std::string& args, const fs::path& cwd) {
+  ScratchDir capture;
+  const fs::path out = capture / "stdout", err = capture / "stderr";
+  std::string cmd;
+  if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && ";
+  cmd += std::string("'") + CRANIO_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
+}
+
+fs::path shared_data() { return CRANIO_SHARED_DATA_DIR; }
+bool has_shared_data() { return fs::exists(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp"); }
+
+Mesh unit_cube() {
+  Mesh m;
+  m.V.resize(8, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1;
+  m.F.resize(12, 3);
+  m.F << 0, 2, 1, 0, 3, 2,  // bottom (z = 0), normal -z
+      4, 5, 6, 4, 6, 7,     // top, +z
+      0, 1, 5, 0, 5, 4,     // front (y = 0), -y
+      2, 3, 7, 2, 7, 6,     // back, +y
+      1, 2, 6, 1, 6, 5,     // right (x = 1), +x
+      3, 0, 4, 3, 4, 7;     // left, -x
+  return m;
+}
+
+}  // namespace cranio::test
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

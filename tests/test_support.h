@@ -1,0 +1,42 @@
+// Helpers shared by the tests: scratch folders, file bytes, running the CLI.
+#pragma once
+
+#include <cranio/core.h>
+
+#include <filesystem>
+#include <string>
+
+namespace cranio::test {
+
+// A fresh folder under the system temp dir, removed when the test ends.
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_file(const std::filesystem::path& path, const std::string& bytes);
+std::string read_file(const std::filesystem::path& path);
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+// Runs the cranio binary with `args` (a shell-quoted argument string).
+RunResult run_cranio(const std::string& args, const std::filesystem::path& cwd = {});
+
+std::filesystem::path shared_data();  // ../shared/data of the checkout
+bool has_shared_data();
+
+// A small closed cube (8 vertices, 12 outward faces, side 1 mm).
+Mesh unit_cube();
+
+}  // namespace cranio::test
