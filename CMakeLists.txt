@@ -14,6 +14,10 @@ endif()
 option(CRANIO_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(CRANIO_BUILD_TESTS "Build the test suite" ON)
 option(CRANIO_BUILD_BENCH "Build the benchmarks" ON)
+# Builds and runs happen on the same machine (CI builds from source), so the
+# hot loops may use every instruction the CPU has. Applied to all project
+# targets alike, so Eigen's alignment assumptions agree across translation units.
+option(CRANIO_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CranioWarnings)
@@ -25,6 +29,7 @@ set(CRANIO_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
 
 add_subdirectory(core)
 add_subdirectory(fixtures)
+add_subdirectory(registration)
 add_subdirectory(app)
 
 if(CRANIO_BUILD_TESTS)

@@ -5,6 +5,7 @@
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/fixtures.h>
+#include <cranio/registration.h>
 
 #include <filesystem>
 #include <map>
@@ -32,6 +33,7 @@ struct DemoOptions {
 struct Settings {
   MeshInfoOptions mesh_info;
   DemoOptions demo;
+  CpdOptions registration;
   HeadOptions head;  // base head of the generators (demo, phantoms)
 
   // Calls f(section_name, options) for every section, in file order.
@@ -39,6 +41,7 @@ struct Settings {
   void for_each_section(F&& f) {
     f("mesh_info", mesh_info);
     f("demo", demo);
+    f("registration", registration);
     f("fixtures.head", head);
   }
 };

@@ -2,3 +2,7 @@
 add_executable(bench_mesh_io bench_mesh_io.cpp)
 target_link_libraries(bench_mesh_io PRIVATE cranio_core cranio_fixtures benchmark::benchmark)
 cranio_target(bench_mesh_io)
+
+add_executable(bench_registration bench_registration.cpp)
+target_link_libraries(bench_registration PRIVATE cranio_registration cranio_fixtures benchmark::benchmark)
+cranio_target(bench_registration)

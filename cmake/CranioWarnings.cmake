@@ -13,6 +13,12 @@ if(CRANIO_WERROR)
   target_compile_options(cranio_warnings INTERFACE -Werror)
 endif()
 
+if(CRANIO_NATIVE)
+  # AVX-512 stays off: GCC 12 warns inside its own AVX-512 headers when Eigen
+  # inlines them (false -Wuninitialized), and AVX2 already vectorises our loops.
+  target_compile_options(cranio_warnings INTERFACE -march=native -mno-avx512f)
+endif()
+
 # Every project library and executable calls this.
 function(cranio_target name)
   target_link_libraries(${name} PRIVATE cranio_warnings)

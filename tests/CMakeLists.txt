@@ -8,8 +8,9 @@ add_executable(cranio_tests
   test_mesh_info.cpp
   test_fixtures.cpp
   test_config.cpp
-  test_cli.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib GTest::gtest)
+  test_cli.cpp
+  test_registration.cpp)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration GTest::gtest)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")

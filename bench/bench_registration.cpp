@@ -1,0 +1,97 @@
+// CPD registration benchmarks on synthetic heads with exact ground truth.
+//   build/bench/bench_registration
+// Cases (issue targets on the 2-core reference machine):
+//   rigid 8k x 8k     to convergence, rotation error <= 0.05 deg, <= 0.5 s
+//   rigid 80k x 88k   rotation error <= 0.1 deg, <= 10 s, peak RSS <= 1 GiB
+//   nonrigid 8k x 8k  <= 1.5 s
+//   nonrigid 80k x 80k full resolution <= 15 s
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cranio/registration.h>
+
+#include "../tests/registration_cases.h"
+
+namespace {
+using namespace cranio;
+
+struct Case {
+  MatrixX3d moving, fixed;
+  Similarity truth;
+  MatrixX3d true_positions;  // where each moving point should land
+};
+
+Case make_case(int n_moving, int n_fixed, bool deform) {
+  HeadOptions o;
+  o.vertices = n_moving;
+  o.seed = 11;
+  Case c;
+  c.moving = infant_head(o).mesh.V;
+  // A different sampling of the same head for the fixed side.
+  o.vertices = n_fixed;
+  MatrixX3d fixed_clean = infant_head(o).mesh.V;
+  c.truth = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
+  c.true_positions = c.truth.apply(c.moving);
+  if (deform) {
+    // Same sampling on both sides so that every point has a true target.
+    fixed_clean = c.moving + test::smooth_displacement(c.moving, 8.0, 5);
+    c.true_positions = c.truth.apply(fixed_clean);
+  }
+  c.fixed = c.truth.apply(fixed_clean);
+  return c;
+}
+
+long peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024;
+}
+
+void run(benchmark::State& state, const Case& c, CpdOptions o) {
+  RegistrationResult r;
+  for (auto _ : state) r = register_cpd(c.moving, c.fixed, o);
+  state.counters["rot_err_deg"] = test::rotation_error_deg(r.similarity.R, c.truth.R);
+  state.counters["iterations"] = r.iterations;
+  state.counters["converged"] = r.converged;
+  state.counters["mean_err_mm"] = (r.moved - c.true_positions).rowwise().norm().mean();
+  state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_mb());
+  state.counters["N"] = static_cast<double>(c.fixed.rows());
+  state.counters["M"] = static_cast<double>(c.moving.rows());
+}
+
+void BM_rigid_8k(benchmark::State& s) {
+  static const Case c = make_case(8000, 8000, false);
+  run(s, c, {});
+}
+void BM_rigid_80k(benchmark::State& s) {
+  static const Case c = make_case(80000, 88000, false);
+  run(s, c, {});
+}
+void BM_nonrigid_8k(benchmark::State& s) {
+  static const Case c = make_case(8000, 8000, true);
+  CpdOptions o;
+  o.mode = CpdMode::Nonrigid;
+  run(s, c, o);
+}
+void BM_nonrigid_80k(benchmark::State& s) {
+  static const Case c = make_case(80000, 80000, true);
+  CpdOptions o;
+  o.mode = CpdMode::Nonrigid;
+  run(s, c, o);
+}
+void BM_rigid_8k_dense(benchmark::State& s) {
+  static const Case c = make_case(8000, 8000, false);
+  CpdOptions o;
+  o.accelerate = false;
+  o.max_iterations = 30;
+  run(s, c, o);
+}
+
+}  // namespace
+
+BENCHMARK(BM_rigid_8k)->Name("cpd_rigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_rigid_80k)->Name("cpd_rigid_80k_88k")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_nonrigid_8k)->Name("cpd_nonrigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_nonrigid_80k)->Name("cpd_nonrigid_80k")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_rigid_8k_dense)->Name("cpd_rigid_8k_dense_30_iterations")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();

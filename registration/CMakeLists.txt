@@ -1,0 +1,12 @@
+# cranio_registration: Coherent Point Drift (rigid with scale, affine, nonrigid).
+add_library(cranio_registration
+  src/cpd.cpp
+  src/estep.cpp
+  src/initial_alignment.cpp
+  src/mstep.cpp)
+add_library(cranio::registration ALIAS cranio_registration)
+target_include_directories(cranio_registration PUBLIC include PRIVATE src)
+target_link_libraries(cranio_registration
+  PUBLIC cranio_core
+  PRIVATE OpenMP::OpenMP_CXX nanoflann::nanoflann)
+cranio_target(cranio_registration)

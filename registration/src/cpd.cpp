@@ -1,0 +1,373 @@
+// Coherent Point Drift driver: validation, normalisation, coarse-to-fine
+// EM with an adaptive (dense or KD-tree truncated) E-step, and the
+// correspondence map.
+#include <cranio/core/error.h>
+#include <cranio/registration.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "estep.h"
+#include "initial_alignment.h"
+#include "kd_tree.h"
+#include "mstep.h"
+
+namespace cranio {
+namespace {
+using namespace cranio::reg;
+
+constexpr double kSigma2Floor = 1e-12;  // normalised units: an exact fit
+
+void validate(const MatrixX3d& P, const char* which) {
+  const std::string field = std::string(which) + " point set";
+  if (P.rows() == 0) throw InputError("point set is empty", {{}, {}, field}, "give a mesh with vertices");
+  if (P.rows() < 4)
+    throw InputError("needs at least 4 points, got " + std::to_string(P.rows()), {{}, {}, field},
+                     "registration needs a surface, not a handful of points");
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    if (!P.row(i).allFinite())
+      throw InputError("point " + std::to_string(i) + " has a NaN or infinite coordinate", {{}, {}, field},
+                       "repair the mesh");
+  const Eigen::RowVector3d mean = P.colwise().mean();
+  const double spread = std::sqrt((P.rowwise() - mean).rowwise().squaredNorm().mean());
+  if (!(spread > 1e-9 * (1.0 + mean.norm())))
+    throw InputError("all points coincide (zero spread)", {{}, {}, field}, "give a real surface");
+}
+
+void validate(const CpdOptions& o) {
+  auto bad = [](const std::string& key, const std::string& why) {
+    throw InputError(why, {{}, {}, "[registration] " + key});
+  };
+  if (!(o.outlier_weight >= 0 && o.outlier_weight < 1)) bad("outlier_weight", "must be in [0, 1)");
+  if (o.max_iterations < 1) bad("max_iterations", "must be at least 1");
+  if (!(o.tolerance > 0)) bad("tolerance", "must be positive");
+  if (!(o.parameter_tolerance >= 0)) bad("parameter_tolerance", "must be non-negative");
+  if (!(o.beta > 0)) bad("beta", "must be positive");
+  if (!(o.lambda > 0)) bad("lambda", "must be positive");
+  if (o.control_points < 1) bad("control_points", "must be at least 1");
+  if (o.coarse_points < 4) bad("coarse_points", "must be at least 4");
+  if (!(o.level_factor > 1)) bad("level_factor", "must be greater than 1");
+  if (!(o.truncation > 0 && o.truncation < 1)) bad("truncation", "must be in (0, 1)");
+  if (!(o.coarse_tolerance > 0)) bad("coarse_tolerance", "must be positive");
+}
+
+// Scoped OpenMP thread count (restored on exit).
+class ThreadScope {
+ public:
+  explicit ThreadScope(int threads) : previous_(omp_get_max_threads()) {
+    if (threads > 0) omp_set_num_threads(threads);
+  }
+  ~ThreadScope() { omp_set_num_threads(previous_); }
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int previous_;
+};
+
+struct Normalisation {
+  Eigen::Vector3d mean;
+  double scale = 1.0;  // RMS distance to the mean
+};
+
+Normalisation normalisation_of(const MatrixX3d& P) {
+  Normalisation n;
+  n.mean = P.colwise().mean().transpose();
+  n.scale = std::sqrt((P.rowwise() - n.mean.transpose()).rowwise().squaredNorm().mean());
+  return n;
+}
+
+MatrixX3d normalised(const MatrixX3d& P, const Normalisation& n) {
+  return (P.rowwise() - n.mean.transpose()) / n.scale;
+}
+
+// Prefix subsets of a fixed seeded permutation: each level contains the
+// previous one, and the finest level is the whole set in original order.
+std::vector<Eigen::Index> permutation(Eigen::Index n, std::uint64_t seed) {
+  std::vector<Eigen::Index> p(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) p[static_cast<std::size_t>(i)] = i;
+  std::mt19937_64 rng(seed);
+  for (Eigen::Index i = n - 1; i > 0; --i)
+    std::swap(p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(rng() % static_cast<std::uint64_t>(i + 1))]);
+  return p;
+}
+
+MatrixX3d rows(const MatrixX3d& P, const std::vector<Eigen::Index>& perm, Eigen::Index n) {
+  if (n >= P.rows()) return P;
+  MatrixX3d out(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) out.row(i) = P.row(perm[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+std::vector<std::pair<Eigen::Index, Eigen::Index>> level_sizes(Eigen::Index N, Eigen::Index M, const CpdOptions& o) {
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> levels;
+  if (!o.accelerate) return {{N, M}};
+  double n = o.coarse_points;
+  while (true) {
+    const auto ln = std::min<Eigen::Index>(N, static_cast<Eigen::Index>(n));
+    const auto lm = std::min<Eigen::Index>(M, static_cast<Eigen::Index>(n));
+    levels.emplace_back(ln, lm);
+    if (ln == N && lm == M) break;
+    n *= o.level_factor;
+  }
+  return levels;
+}
+
+double initial_sigma2(const MatrixX3d& X, const MatrixX3d& TY) {
+  const double N = static_cast<double>(X.rows()), M = static_cast<double>(TY.rows());
+  const double sx = X.rowwise().squaredNorm().sum(), sy = TY.rowwise().squaredNorm().sum();
+  const Eigen::Vector3d mx = X.colwise().sum(), my = TY.colwise().sum();
+  return (M * sx + N * sy - 2.0 * mx.dot(my)) / (3.0 * N * M);
+}
+
+// Dense when the Gaussian reaches a large share of the points anyway.
+EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double sigma2, const CpdOptions& o) {
+  if (!o.accelerate || !tree) return estep_dense(X, TY, sigma2, o.outlier_weight);
+  const double r2 = 2.0 * sigma2 * std::log(1.0 / o.truncation);
+  const Eigen::Index stride = std::max<Eigen::Index>(1, TY.rows() / 48);
+  std::vector<std::pair<unsigned, double>> found;
+  double count = 0, samples = 0;
+  for (Eigen::Index m = 0; m < TY.rows(); m += stride, ++samples) {
+    const double q[3] = {TY(m, 0), TY(m, 1), TY(m, 2)};
+    tree->radius(q, r2, found);
+    count += static_cast<double>(found.size());
+  }
+  if (count / samples > 0.2 * static_cast<double>(X.rows())) return estep_dense(X, TY, sigma2, o.outlier_weight);
+  return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.truncation);
+}
+
+struct EmOutcome {
+  int iterations = 0;
+  bool converged = false;
+  std::string reason = "max_iterations reached";
+  double sigma2 = 0.0;
+};
+
+// One EM run at one resolution. `Model` provides apply(Y), mstep(e, X, Y, s2)
+// and penalty() (regulariser added to the negative log-likelihood).
+template <class Model>
+EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, const CpdOptions& o,
+                 Model& model) {
+  std::unique_ptr<KdTree> tree;
+  if (o.accelerate) tree = std::make_unique<KdTree>(X);
+  EmOutcome out;
+  MatrixX3d TY = model.apply(Y);
+  double nll_old = std::numeric_limits<double>::quiet_NaN();
+  for (int it = 0; it < o.max_iterations; ++it) {
+    const EStep e = estep(X, tree.get(), TY, sigma2, o);
+    const double nll = e.nll + model.penalty();
+    if (it > 0 && std::abs(nll - nll_old) <= tolerance * std::abs(nll)) {
+      out.converged = true;
+      out.reason = "likelihood change below tolerance";
+      break;
+    }
+    nll_old = nll;
+    const double s2 = model.mstep(e, X, Y, sigma2);
+    ++out.iterations;
+    const MatrixX3d TYn = model.apply(Y);
+    const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
+    TY = TYn;
+    if (!(s2 > kSigma2Floor)) {
+      sigma2 = kSigma2Floor;
+      out.converged = true;
+      out.reason = "exact fit (sigma^2 at its floor)";
+      break;
+    }
+    sigma2 = s2;
+    if (change < o.parameter_tolerance) {
+      out.converged = true;
+      out.reason = "transform change below tolerance";
+      break;
+    }
+  }
+  out.sigma2 = sigma2;
+  return out;
+}
+
+struct RigidModel {
+  RigidParams p;
+  bool scale = true;
+  MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) {
+    return mstep_rigid(e, X, Y, scale, p);
+  }
+  double penalty() const { return 0.0; }
+};
+
+struct AffineModel {
+  AffineParams p;
+  MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) { return mstep_affine(e, X, Y, p); }
+  double penalty() const { return 0.0; }
+};
+
+struct NonrigidStep {
+  NonrigidModel kernel;  // for the current level's Y
+  Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
+  double lambda = 3.0;
+  MatrixX3d apply(const MatrixX3d& Y) const { return Y + kernel.G * C; }
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
+    return mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C);
+  }
+  double penalty() const { return 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace(); }
+};
+
+// Runs `model` through the resolution levels; returns the last level's outcome
+// with iterations summed.
+template <class Model, class PrepareLevel>
+EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, const CpdOptions& o, Model& model,
+                     PrepareLevel&& prepare) {
+  const auto levels = level_sizes(X.rows(), Y.rows(), o);
+  const auto px = permutation(X.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 1);
+  const auto py = permutation(Y.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 2);
+  EmOutcome total;
+  bool have_sigma = sigma2 > 0;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const MatrixX3d Xl = rows(X, px, levels[l].first);
+    const MatrixX3d Yl = rows(Y, py, levels[l].second);
+    prepare(model, Yl);
+    if (!have_sigma) {
+      sigma2 = initial_sigma2(Xl, model.apply(Yl));
+      have_sigma = true;
+    }
+    const bool finest = l + 1 == levels.size();
+    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, o, model);
+    total.iterations += r.iterations;
+    total.converged = r.converged;
+    total.reason = r.reason;
+    sigma2 = r.sigma2;
+  }
+  total.sigma2 = sigma2;
+  return total;
+}
+
+// Farthest-point sample of K rows: even coverage for the control points.
+MatrixX3d farthest_points(const MatrixX3d& P, int K) {
+  const Eigen::Index n = std::min<Eigen::Index>(K, P.rows());
+  MatrixX3d out(n, 3);
+  Eigen::VectorXd d = Eigen::VectorXd::Constant(P.rows(), std::numeric_limits<double>::infinity());
+  Eigen::Index next = 0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out.row(k) = P.row(next);
+    d = d.cwiseMin((P.rowwise() - P.row(next)).rowwise().squaredNorm());
+    d.maxCoeff(&next);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string mode_name(CpdMode mode) {
+  switch (mode) {
+    case CpdMode::Affine:
+      return "affine";
+    case CpdMode::Nonrigid:
+      return "nonrigid";
+    case CpdMode::Rigid:
+      break;
+  }
+  return "rigid";
+}
+
+RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed, const CpdOptions& o) {
+  validate(moving, "moving");
+  validate(fixed, "fixed");
+  validate(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  ThreadScope threads(o.threads);
+
+  RegistrationResult result;
+  result.mode = o.mode;
+  const Normalisation nx = normalisation_of(fixed);
+  const MatrixX3d X = normalised(fixed, nx);
+  Eigen::Matrix4d linear = Eigen::Matrix4d::Identity();  // moving -> fixed, original units
+  double sigma2 = 0.0;                                    // normalised by nx.scale^2
+  EmOutcome outcome;
+
+  // Stage 1: rigid or affine (also the nonrigid pre-alignment).
+  if (o.mode != CpdMode::Nonrigid || o.rigid_prealign) {
+    const Normalisation ny = normalisation_of(moving);
+    const MatrixX3d Y = normalised(moving, ny);
+    const RigidParams start = initial_alignment(Y, X, o.initial_alignment);
+    Eigen::Matrix3d B;
+    Eigen::Vector3d t;
+    if (o.mode == CpdMode::Affine) {
+      AffineModel m;
+      m.p.B = start.R;
+      outcome = run_levels(X, Y, 0.0, o, m, [](AffineModel&, const MatrixX3d&) {});
+      B = m.p.B;
+      t = m.p.t;
+    } else {
+      RigidModel m;
+      m.p = start;
+      m.scale = o.estimate_scale;
+      outcome = run_levels(X, Y, 0.0, o, m, [](RigidModel&, const MatrixX3d&) {});
+      B = m.p.s * m.p.R;
+      t = m.p.t;
+      result.similarity.scale = m.p.s * nx.scale / ny.scale;
+      result.similarity.R = m.p.R;
+    }
+    // x = nx.scale * (B (y - ny.mean) / ny.scale + t) + nx.mean
+    const Eigen::Matrix3d L = B * (nx.scale / ny.scale);
+    linear.topLeftCorner<3, 3>() = L;
+    linear.topRightCorner<3, 1>() = nx.scale * t + nx.mean - L * ny.mean;
+    result.similarity.t = linear.topRightCorner<3, 1>();
+    sigma2 = outcome.sigma2;
+    result.iterations += outcome.iterations;
+  }
+  MatrixX3d moved = (moving * linear.topLeftCorner<3, 3>().transpose()).rowwise() +
+                    linear.topRightCorner<3, 1>().transpose();
+
+  // Stage 2: nonrigid, in fixed's normalisation.
+  if (o.mode == CpdMode::Nonrigid) {
+    const MatrixX3d Y = normalised(moved, nx);
+    NonrigidStep step;
+    step.lambda = o.lambda;
+    const MatrixX3d ctrl = farthest_points(Y, o.control_points);
+    step.C = Eigen::MatrixX3d::Zero(ctrl.rows(), 3);
+    const Eigen::MatrixXd Gkk = gaussian_kernel(ctrl, ctrl, o.beta);
+    auto prepare = [&](NonrigidStep& s, const MatrixX3d& Yl) {
+      s.kernel.G = gaussian_kernel(Yl, ctrl, o.beta);
+      s.kernel.Gkk = Gkk;
+    };
+    outcome = run_levels(X, Y, sigma2, o, step, prepare);
+    result.iterations += outcome.iterations;
+    sigma2 = outcome.sigma2;
+    prepare(step, Y);
+    moved = step.apply(Y) * nx.scale;
+    moved.rowwise() += nx.mean.transpose();
+  }
+
+  result.transform = linear;
+  result.moved = moved;
+  result.sigma2 = sigma2 * nx.scale * nx.scale;
+  result.converged = outcome.converged;
+  result.stop_reason = outcome.reason;
+
+  // Correspondence map (thesis 3.2): with equal isotropic Gaussians the
+  // largest posterior for x_n belongs to the nearest moved centroid.
+  const KdTree tree(result.moved);
+  result.correspondence.resize(fixed.rows());
+  result.match_distance.resize(fixed.rows());
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index n = 0; n < fixed.rows(); ++n) {
+    const double q[3] = {fixed(n, 0), fixed(n, 1), fixed(n, 2)};
+    const auto [m, d2] = tree.nearest(q);
+    result.correspondence(n) = static_cast<int>(m);
+    result.match_distance(n) = std::sqrt(d2);
+  }
+  result.rms = std::sqrt(result.match_distance.squaredNorm() / static_cast<double>(fixed.rows()));
+  if (o.posterior_points) {
+    const KdTree tree_fixed(fixed);
+    result.posterior_points =
+        posterior_means(fixed, tree_fixed, result.moved, std::max(result.sigma2, 1e-12), o.outlier_weight, o.truncation);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace cranio

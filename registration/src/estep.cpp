@@ -1,0 +1,192 @@
+// The CPD E-step (Myronenko & Song 2010, eq. 7): posteriors
+//   P_mn = exp(-|x_n - T(y_m)|^2 / 2s2) / (sum_k exp(-|x_n - T(y_k)|^2 / 2s2) + c)
+// reduced to the sufficient statistics the M-step needs.
+#include "estep.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+
+
+namespace cranio::reg {
+
+double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N) {
+  return std::pow(2.0 * std::numbers::pi * sigma2, 1.5) * w / (1.0 - w) * static_cast<double>(M) /
+         static_cast<double>(N);
+}
+
+namespace {
+double finish_nll(double sum_log_den, double sigma2, Eigen::Index N) {
+  return -sum_log_den + 1.5 * static_cast<double>(N) * std::log(sigma2);
+}
+}  // namespace
+
+EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double w) {
+  const Eigen::Index M = TY.rows(), N = X.rows();
+  const double c = outlier_constant(sigma2, w, M, N);
+  const double k = -0.5 / sigma2;
+  // Structure of arrays so that the inner loop vectorises.
+  const Eigen::VectorXd yx = TY.col(0), yy = TY.col(1), yz = TY.col(2);
+  const int threads = omp_get_max_threads();
+  std::vector<Eigen::MatrixXd> acc(static_cast<std::size_t>(threads));  // per thread: 4 x M (P1, PX)
+  EStep out;
+  out.Pt1.resize(N);
+  double sum_log = 0.0;
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    Eigen::MatrixXd& a = acc[static_cast<std::size_t>(tid)];
+    a.setZero(4, M);
+    std::vector<double> e(static_cast<std::size_t>(M));
+    const double* px = yx.data();
+    const double* py = yy.data();
+    const double* pz = yz.data();
+    double* pe = e.data();
+#pragma omp for schedule(static) reduction(+ : sum_log)
+    for (Eigen::Index n = 0; n < N; ++n) {
+      const double x0 = X(n, 0), x1 = X(n, 1), x2 = X(n, 2);
+      // Two plain loops vectorise where one fused loop did not.
+#pragma omp simd
+      for (Eigen::Index m = 0; m < M; ++m) {
+        const double d0 = x0 - px[m], d1 = x1 - py[m], d2 = x2 - pz[m];
+        pe[m] = k * (d0 * d0 + d1 * d1 + d2 * d2);
+      }
+      // Eigen's packet exp (AVX2) keeps this the only costly line.
+      Eigen::Map<Eigen::ArrayXd> ea(pe, M);
+      ea = ea.exp();
+      const double s = ea.sum();
+      const double den = s + c;
+      out.Pt1(n) = s / den;
+      sum_log += std::log(den);
+      const double inv = 1.0 / den;
+      double* pa = a.data();
+      for (Eigen::Index m = 0; m < M; ++m) {
+        const double p = pe[m] * inv;
+        pa[4 * m] += p;
+        pa[4 * m + 1] += p * x0;
+        pa[4 * m + 2] += p * x1;
+        pa[4 * m + 3] += p * x2;
+      }
+    }
+  }
+  Eigen::MatrixXd total = acc[0];
+  for (std::size_t t = 1; t < acc.size(); ++t) total += acc[t];
+  out.P1 = total.row(0).transpose();
+  out.PX = total.bottomRows(3).transpose();
+  out.Np = out.P1.sum();
+  out.nll = finish_nll(sum_log, sigma2, N);
+  out.pairs = static_cast<long long>(N) * M;
+  return out;
+}
+
+namespace {
+
+// Gaussian terms of one thread, grouped by moving point m.
+struct PairList {
+  std::vector<unsigned> m, start;  // start[i] .. start[i+1] are the pairs of m[i]
+  std::vector<unsigned> n;
+  std::vector<double> g;
+};
+
+// Finds all (m, n) with exp(-d^2/2s2) >= truncation; den_n accumulates in
+// per-thread arrays. Returns the denominators including c.
+Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double c,
+                             double truncation, std::vector<PairList>& lists) {
+  const Eigen::Index M = TY.rows(), N = X.rows();
+  const double k = -0.5 / sigma2;
+  const double r2 = 2.0 * sigma2 * std::log(1.0 / truncation);
+  const int threads = omp_get_max_threads();
+  lists.assign(static_cast<std::size_t>(threads), {});
+  std::vector<Eigen::VectorXd> den_t(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    PairList& L = lists[static_cast<std::size_t>(tid)];
+    Eigen::VectorXd& den = den_t[static_cast<std::size_t>(tid)];
+    den.setZero(N);
+    std::vector<std::pair<unsigned, double>> found;
+#pragma omp for schedule(dynamic, 256)
+    for (Eigen::Index m = 0; m < M; ++m) {
+      const double q[3] = {TY(m, 0), TY(m, 1), TY(m, 2)};
+      tree_x.radius(q, r2, found);
+      L.m.push_back(static_cast<unsigned>(m));
+      L.start.push_back(static_cast<unsigned>(L.n.size()));
+      for (const auto& [n, d2] : found) {
+        const double g = std::exp(k * d2);
+        L.n.push_back(n);
+        L.g.push_back(g);
+        den(n) += g;
+      }
+    }
+    L.start.push_back(static_cast<unsigned>(L.n.size()));
+  }
+  Eigen::VectorXd den = Eigen::VectorXd::Constant(N, c);
+  for (const auto& d : den_t) den += d;
+  return den;
+}
+
+}  // namespace
+
+EStep estep_truncated(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double w,
+                      double truncation) {
+  const Eigen::Index M = TY.rows(), N = X.rows();
+  const double c = outlier_constant(sigma2, w, M, N);
+  std::vector<PairList> lists;
+  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, lists);
+  EStep out;
+  out.Pt1 = (den.array() - c) / den.array();
+  out.nll = finish_nll(den.array().log().sum(), sigma2, N);
+  out.P1.setZero(M);
+  out.PX.setZero(M, 3);
+  const Eigen::VectorXd inv_den = den.cwiseInverse();
+  long long pairs = 0;
+  for (const auto& L : lists) pairs += static_cast<long long>(L.n.size());
+  // Each m belongs to exactly one thread's list, so rows of P1/PX are
+  // written without races.
+#pragma omp parallel for schedule(static) num_threads(static_cast<int>(lists.size()))
+  for (std::size_t t = 0; t < lists.size(); ++t) {
+    const PairList& L = lists[t];
+    for (std::size_t i = 0; i < L.m.size(); ++i) {
+      const unsigned m = L.m[i];
+      double p1 = 0, s0 = 0, s1 = 0, s2 = 0;
+      for (unsigned j = L.start[i]; j < L.start[i + 1]; ++j) {
+        const unsigned n = L.n[j];
+        const double p = L.g[j] * inv_den(n);
+        p1 += p;
+        s0 += p * X(n, 0);
+        s1 += p * X(n, 1);
+        s2 += p * X(n, 2);
+      }
+      out.P1(m) = p1;
+      out.PX.row(m) << s0, s1, s2;
+    }
+  }
+  out.Np = out.P1.sum();
+  out.pairs = pairs;
+  return out;
+}
+
+MatrixX3d posterior_means(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double w,
+                          double truncation) {
+  const Eigen::Index M = TY.rows(), N = X.rows();
+  const double c = outlier_constant(sigma2, w, M, N);
+  std::vector<PairList> lists;
+  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, lists);
+  // Normalising by sum_m P_mn cancels den_n: the mean is sum g TY / sum g.
+  MatrixX3d num = MatrixX3d::Zero(N, 3);
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(N);
+  for (const auto& L : lists)
+    for (std::size_t i = 0; i < L.m.size(); ++i)
+      for (unsigned j = L.start[i]; j < L.start[i + 1]; ++j) {
+        num.row(L.n[j]) += L.g[j] * TY.row(L.m[i]);
+        mass(L.n[j]) += L.g[j];
+      }
+  (void)den;
+  MatrixX3d out = X;
+  for (Eigen::Index n = 0; n < N; ++n)
+    if (mass(n) > 0) out.row(n) = num.row(n) / mass(n);
+  return out;
+}
+
+}  // namespace cranio::reg

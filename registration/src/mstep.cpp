@@ -1,0 +1,92 @@
+// CPD M-steps: closed-form updates of the transform and sigma^2 from the
+// E-step's sufficient statistics.
+#include "mstep.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+namespace cranio::reg {
+
+MatrixX3d RigidParams::apply(const MatrixX3d& Y) const {
+  MatrixX3d out = s * (Y * R.transpose());
+  out.rowwise() += t.transpose();
+  return out;
+}
+
+MatrixX3d AffineParams::apply(const MatrixX3d& Y) const {
+  MatrixX3d out = Y * B.transpose();
+  out.rowwise() += t.transpose();
+  return out;
+}
+
+namespace {
+// Weighted means and centred sets shared by rigid and affine updates.
+struct Centred {
+  Eigen::Vector3d mu_x, mu_y;
+  MatrixX3d Yc;         // Y - mu_y
+  Eigen::Matrix3d A;    // (PX)^T Yc = Xc^T P^T Yc
+  double x_term = 0.0;  // sum_n Pt1_n |x_n - mu_x|^2
+};
+
+Centred centre(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y) {
+  Centred c;
+  c.mu_x = X.transpose() * e.Pt1 / e.Np;
+  c.mu_y = Y.transpose() * e.P1 / e.Np;
+  c.Yc = Y.rowwise() - c.mu_y.transpose();
+  c.A = e.PX.transpose() * c.Yc;
+  c.x_term = (e.Pt1.array() * (X.rowwise() - c.mu_x.transpose()).rowwise().squaredNorm().array()).sum();
+  return c;
+}
+}  // namespace
+
+double mstep_rigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, bool estimate_scale, RigidParams& p) {
+  const Centred c = centre(e, X, Y);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(c.A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  p.R = svd.matrixU() * D * svd.matrixV().transpose();
+  const double trAR = (c.A.transpose() * p.R).trace();
+  const double y_term = (e.P1.array() * c.Yc.rowwise().squaredNorm().array()).sum();
+  p.s = estimate_scale ? trAR / y_term : 1.0;
+  p.t = c.mu_x - p.s * (p.R * c.mu_y);
+  const double sigma2 = (c.x_term - 2.0 * p.s * trAR + p.s * p.s * y_term) / (3.0 * e.Np);
+  return sigma2;
+}
+
+double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, AffineParams& p) {
+  const Centred c = centre(e, X, Y);
+  const Eigen::Matrix3d YPY = c.Yc.transpose() * (c.Yc.array().colwise() * e.P1.array()).matrix();
+  p.B = c.A * YPY.inverse();
+  p.t = c.mu_x - p.B * c.mu_y;
+  return (c.x_term - (c.A * p.B.transpose()).trace()) / (3.0 * e.Np);
+}
+
+double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model,
+                      double lambda, double sigma2, Eigen::MatrixX3d& C) {
+  // Minimise sum_mn P_mn |x_n - y_m - G_m C|^2 / 2s2 + lambda/2 tr(C^T Gkk C):
+  //   (G^T dP1 G + lambda s2 Gkk) C = G^T (PX - dP1 Y).
+  const Eigen::MatrixXd sqrtPG = model.G.array().colwise() * e.P1.array().sqrt();
+  Eigen::MatrixXd lhs = sqrtPG.transpose() * sqrtPG;
+  lhs.noalias() += lambda * sigma2 * model.Gkk;
+  // A little diagonal loading: smooth kernels make Gkk nearly singular.
+  lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
+  const Eigen::MatrixXd rhs = model.G.transpose() * (e.PX - (Y.array().colwise() * e.P1.array()).matrix());
+  C = lhs.ldlt().solve(rhs);
+  const MatrixX3d TY = Y + model.G * C;
+  const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
+  const double cross = (e.PX.array() * TY.array()).sum();
+  const double y_term = (e.P1.array() * TY.rowwise().squaredNorm().array()).sum();
+  return (x_term - 2.0 * cross + y_term) / (3.0 * e.Np);
+}
+
+Eigen::MatrixXd gaussian_kernel(const MatrixX3d& A, const MatrixX3d& B, double beta) {
+  Eigen::MatrixXd G(A.rows(), B.rows());
+  const double k = -0.5 / (beta * beta);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < B.rows(); ++j) G(i, j) = std::exp(k * (A.row(i) - B.row(j)).squaredNorm());
+  return G;
+}
+
+}  // namespace cranio::reg

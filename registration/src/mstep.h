@@ -1,0 +1,40 @@
+// Private: CPD M-steps (Myronenko & Song 2010, Figs. 2, 3 and 4), all in
+// normalised coordinates. Each returns the new sigma^2.
+#pragma once
+
+#include <cranio/core/mesh.h>
+
+#include "estep.h"
+
+namespace cranio::reg {
+
+struct RigidParams {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double s = 1.0;
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
+};
+
+struct AffineParams {
+  Eigen::Matrix3d B = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
+};
+
+// Low-rank nonrigid model: T(Y) = Y + G C with G (M x K) the Gaussian kernel
+// between the points and K control points, C (K x 3) the coefficients.
+struct NonrigidModel {
+  Eigen::MatrixXd G;    // M x K
+  Eigen::MatrixXd Gkk;  // K x K, kernel among control points (the RKHS norm)
+};
+
+double mstep_rigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, bool estimate_scale, RigidParams& p);
+double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, AffineParams& p);
+// `sigma2` is the current variance (it weights the regulariser).
+double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model,
+                      double lambda, double sigma2, Eigen::MatrixX3d& C);
+
+// Gaussian kernel matrix exp(-|a_i - b_j|^2 / 2 beta^2), rows of A x rows of B.
+Eigen::MatrixXd gaussian_kernel(const MatrixX3d& A, const MatrixX3d& B, double beta);
+
+}  // namespace cranio::reg
