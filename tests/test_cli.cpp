@@ -11,7 +11,9 @@ namespace cranio::test {
 namespace {
 namespace fs = std::filesystem;
 
-int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int count_lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 TEST(Cli, VersionAndHelp) {
   const RunResult v = run_cranio("--version");
@@ -152,6 +154,71 @@ TEST(Cli, ThesisPresetRuns) {
   ScratchDir dir;
   write_mesh(unit_cube(), dir / "cube.ply");
   EXPECT_EQ(run_cranio("--preset thesis mesh info cube.ply", dir.path()).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(CliRegister, JsonKeysAndCorrespondenceCsv) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 2000;
+  const HeadResult h = infant_head(o);
+  const Similarity T = random_similarity({25.0, 15.0, 0.9, 1.1}, 3);
+  write_mesh(h.mesh, dir / "moving.ply");
+  write_mesh(transformed(h.mesh, T), dir / "fixed.ply");
+  const RunResult r =
+      run_cranio("register moving.ply fixed.ply -o moved.ply --correspondence corr.csv --json reg.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "reg.json"));
+  for (const char* key :
+       {"transform", "rotation", "translation", "scale", "sigma2", "iterations", "converged", "seconds", "rms"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_EQ(j["transform"].size(), 4u);
+  EXPECT_NEAR(j["scale"].get<double>(), T.scale, 1e-6);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(j["transform"][i][k].get<double>(), T.scale * T.R(i, k), 1e-6);
+  const Mesh moved = read_mesh(dir / "moved.ply");
+  EXPECT_LT((moved.V - transformed(h.mesh, T).V).cwiseAbs().maxCoeff(), 1e-4);
+  const std::string csv = read_file(dir / "corr.csv");
+  EXPECT_EQ(csv.rfind("fixed_index,moving_index,distance_mm\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), h.mesh.V.rows() + 1);
+  EXPECT_TRUE(fs::exists(dir / "moved.ply.config.toml"));
+}
+
+TEST(CliRegister, BadInputExitsThree) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 2000;
+  write_mesh(infant_head(o).mesh, dir / "good.ply");
+  write_file(dir / "empty.obj", "");
+  write_file(dir / "three.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  write_file(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nv 1 1 1\n");
+  write_file(dir / "same.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nv 1 1 1\nv 1 1 1\n");
+  for (const char* bad : {"empty.obj", "three.obj", "nan.obj", "same.obj"}) {
+    const RunResult r = run_cranio(std::string("register ") + bad + " good.ply -o out.ply", dir.path());
+    EXPECT_EQ(r.exit_code, 3) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.ply"));
+  }
+}
+
+TEST(CliRegister, NonConvergenceIsReportedNotFatal) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 2000;
+  const HeadResult h = infant_head(o);
+  write_mesh(h.mesh, dir / "a.ply");
+  write_mesh(transformed(h.mesh, random_similarity({30.0, 10.0, 1.0, 1.0}, 2)), dir / "b.ply");
+  write_file(dir / "few.toml", "[registration]\nmax_iterations = 2\n");
+  const RunResult r = run_cranio("--config few.toml register a.ply b.ply -o m.ply --json r.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir / "r.json"))["converged"].get<bool>());
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ TEST(Config, ThesisPresetListsEverySection) {
   const ConfigDocument thesis = parse_config(app::builtin_presets().at("thesis"), "thesis");
   for (const auto& [section, values] : from_structs.sections) {
     ASSERT_TRUE(thesis.sections.count(section)) << section;
-    for (const auto& [key, value] : values) EXPECT_TRUE(thesis.sections.at(section).count(key)) << section << "." << key;
+    for (const auto& [key, value] : values)
+      EXPECT_TRUE(thesis.sections.at(section).count(key)) << section << "." << key;
   }
   EXPECT_NO_THROW(app::resolve_settings("thesis", std::nullopt));
 }
@@ -98,7 +99,9 @@ TEST(Config, ResolvedConfigRoundTrips) {
   EXPECT_EQ(app::to_document(r, "x").sections, app::to_document(s, "x").sections);
 }
 
-TEST(Config, UnknownPresetIsAnError) { EXPECT_THROW(app::resolve_settings("fast", std::nullopt), ConfigError); }
+TEST(Config, UnknownPresetIsAnError) {
+  EXPECT_THROW(app::resolve_settings("fast", std::nullopt), ConfigError);
+}
 
 enum class Mode { Rigid, Affine };
 struct ChoiceOptions {

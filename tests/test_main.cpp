@@ -52,8 +52,12 @@ RunResult run_cranio(const std::string& args, const fs::path& cwd) {
   return r;
 }
 
-fs::path shared_data() { return CRANIO_SHARED_DATA_DIR; }
-bool has_shared_data() { return fs::exists(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp"); }
+fs::path shared_data() {
+  return CRANIO_SHARED_DATA_DIR;
+}
+bool has_shared_data() {
+  return fs::exists(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+}
 
 Mesh unit_cube() {
   Mesh m;

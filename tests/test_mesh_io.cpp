@@ -160,8 +160,9 @@ TEST(MeshIo, PlyPolygonsAreTriangulatedAndExtraPropertiesKept) {
 
 TEST(MeshIo, BigEndianPlyIsRead) {
   ScratchDir dir;
-  std::string bytes = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string bytes =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   auto put_be = [&](auto v) {
     char b[sizeof v];
     std::memcpy(b, &v, sizeof v);
@@ -180,8 +181,9 @@ TEST(MeshIo, BigEndianPlyIsRead) {
 
 TEST(MeshIo, OffIsReadWithFaceColours) {
   ScratchDir dir;
-  write_file(dir / "t.off", "OFF\n# tetrahedron\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                            "3 0 2 1 255 0 0\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  write_file(dir / "t.off",
+             "OFF\n# tetrahedron\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+             "3 0 2 1 255 0 0\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   const Mesh m = read_mesh(dir / "t.off");
   EXPECT_EQ(m.V.rows(), 4);
   EXPECT_EQ(m.F.rows(), 4);

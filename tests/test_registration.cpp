@@ -74,8 +74,12 @@ MatrixX3d head_points(int n) {
   return infant_head(o).mesh.V;
 }
 
-TEST(Registration, RigidCleanHeadTenPoses) { check_poses(head_points(4000), Condition::Clean, 0.05); }
-TEST(Registration, RigidNoisyHeadTenPoses) { check_poses(head_points(4000), Condition::Noise, 0.5); }
+TEST(Registration, RigidCleanHeadTenPoses) {
+  check_poses(head_points(4000), Condition::Clean, 0.05);
+}
+TEST(Registration, RigidNoisyHeadTenPoses) {
+  check_poses(head_points(4000), Condition::Noise, 0.5);
+}
 // Known gaps (issue 4, open): 20 % outliers, 30 % cropping and the real
 // template stop 1.5-4 degrees short because EM creeps along the nearly flat
 // sliding direction of a smooth vault; see docs/registration.md.

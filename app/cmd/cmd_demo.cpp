@@ -3,10 +3,12 @@
 // known shape changes, measures them and writes them out.
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
+#include <cranio/registration.h>
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 
@@ -78,6 +80,7 @@ void add_demo_command(CLI::App& app, Context& context) {
     std::printf("cranio %s demo: synthetic infant heads -> %s\n\n", version(), dir.string().c_str());
     std::printf("%-22s %8s %8s %5s %8s %10s %11s %6s\n", "head", "vertices", "faces", "comp", "boundary", "area_cm2",
                 "volume_ml", "CI");
+    std::optional<HeadResult> normal, scan;
     for (int i = 0; i < s.demo.heads; ++i) {
       const Variant& v = kVariants[i % 4];
       const std::string name = std::string(v.name) + (i >= 4 ? "_" + std::to_string(i / 4) : "");
@@ -98,6 +101,23 @@ void add_demo_command(CLI::App& app, Context& context) {
       h["cephalic_index_clean"] = ci;
       h["file"] = (dir / (name + ".ply")).string();
       summary["heads"].push_back(h);
+      if (i == 0) normal = head;
+      if (i == 3) scan = head;
+    }
+
+    // Registration: the scan-like capture (random pose, open base, holes,
+    // noise) back onto the normal head; the pose is known exactly.
+    if (normal && scan) {
+      const RegistrationResult r = register_cpd(scan->mesh.V, normal->clean.V, s.registration);
+      const Similarity truth = scan->pose.inverse();
+      const double rot = Eigen::AngleAxisd(r.similarity.R.transpose() * truth.R).angle() * 180.0 / 3.141592653589793;
+      std::printf("\nregistration (%s CPD) of scan_like onto normal: %d iterations, %s, %.2f s\n",
+                  mode_name(r.mode).c_str(), r.iterations, r.converged ? "converged" : "not converged", r.seconds);
+      std::printf("  rotation error %.3f deg, scale %.4f (true %.4f), rms %.3f mm\n", rot, r.similarity.scale,
+                  truth.scale, r.rms);
+      nlohmann::json reg = registration_json(r);
+      reg["rotation_error_deg"] = rot;
+      summary["registration"] = reg;
     }
 
     // Real data: the bundled infant template, when the shared folder is present.

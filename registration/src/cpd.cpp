@@ -285,7 +285,7 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
   const Normalisation nx = normalisation_of(fixed);
   const MatrixX3d X = normalised(fixed, nx);
   Eigen::Matrix4d linear = Eigen::Matrix4d::Identity();  // moving -> fixed, original units
-  double sigma2 = 0.0;                                    // normalised by nx.scale^2
+  double sigma2 = 0.0;                                   // normalised by nx.scale^2
   EmOutcome outcome;
 
   // Stage 1: rigid or affine (also the nonrigid pre-alignment).
@@ -319,8 +319,8 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
     sigma2 = outcome.sigma2;
     result.iterations += outcome.iterations;
   }
-  MatrixX3d moved = (moving * linear.topLeftCorner<3, 3>().transpose()).rowwise() +
-                    linear.topRightCorner<3, 1>().transpose();
+  MatrixX3d moved =
+      (moving * linear.topLeftCorner<3, 3>().transpose()).rowwise() + linear.topRightCorner<3, 1>().transpose();
 
   // Stage 2: nonrigid, in fixed's normalisation.
   if (o.mode == CpdMode::Nonrigid) {
@@ -363,8 +363,8 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
   result.rms = std::sqrt(result.match_distance.squaredNorm() / static_cast<double>(fixed.rows()));
   if (o.posterior_points) {
     const KdTree tree_fixed(fixed);
-    result.posterior_points =
-        posterior_means(fixed, tree_fixed, result.moved, std::max(result.sigma2, 1e-12), o.outlier_weight, o.truncation);
+    result.posterior_points = posterior_means(fixed, tree_fixed, result.moved, std::max(result.sigma2, 1e-12),
+                                              o.outlier_weight, o.truncation);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

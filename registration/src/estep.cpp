@@ -8,7 +8,6 @@
 #include <cmath>
 #include <numbers>
 
-
 namespace cranio::reg {
 
 double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N) {
@@ -142,9 +141,9 @@ EStep estep_truncated(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d&
   const Eigen::VectorXd inv_den = den.cwiseInverse();
   long long pairs = 0;
   for (const auto& L : lists) pairs += static_cast<long long>(L.n.size());
-  // Each m belongs to exactly one thread's list, so rows of P1/PX are
-  // written without races.
-#pragma omp parallel for schedule(static) num_threads(static_cast<int>(lists.size()))
+    // Each m belongs to exactly one thread's list, so rows of P1/PX are
+    // written without races.
+#pragma omp parallel for schedule(static) num_threads(static_cast <int>(lists.size()))
   for (std::size_t t = 0; t < lists.size(); ++t) {
     const PairList& L = lists[t];
     for (std::size_t i = 0; i < L.m.size(); ++i) {

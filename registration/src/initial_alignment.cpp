@@ -37,8 +37,8 @@ RigidParams initial_alignment(const MatrixX3d& Y, const MatrixX3d& X, InitialAli
   const KdTree tree(X);
   const Eigen::Index stride = std::max<Eigen::Index>(1, Y.rows() / 2000);
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& signs : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, -1, 1), Eigen::Vector3d(-1, 1, -1),
-                            Eigen::Vector3d(1, -1, -1)}) {
+  for (const auto& signs :
+       {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(-1, -1, 1), Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(1, -1, -1)}) {
     RigidParams cand;
     cand.R = ax * signs.asDiagonal() * ay.transpose();
     const double d = mean_nn_distance(tree, cand.apply(Y), stride);

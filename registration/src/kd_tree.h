@@ -47,9 +47,8 @@ class KdTree {
   }
 
  private:
-  using Index =
-      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloudAdaptor>, PointCloudAdaptor, 3,
-                                          unsigned>;
+  using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloudAdaptor>,
+                                                    PointCloudAdaptor, 3, unsigned>;
   PointCloudAdaptor adaptor_;
   Index index_;
 };

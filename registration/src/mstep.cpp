@@ -62,8 +62,8 @@ double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, Affi
   return (c.x_term - (c.A * p.B.transpose()).trace()) / (3.0 * e.Np);
 }
 
-double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model,
-                      double lambda, double sigma2, Eigen::MatrixX3d& C) {
+double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model, double lambda,
+                      double sigma2, Eigen::MatrixX3d& C) {
   // Minimise sum_mn P_mn |x_n - y_m - G_m C|^2 / 2s2 + lambda/2 tr(C^T Gkk C):
   //   (G^T dP1 G + lambda s2 Gkk) C = G^T (PX - dP1 Y).
   const Eigen::MatrixXd sqrtPG = model.G.array().colwise() * e.P1.array().sqrt();

@@ -23,30 +23,30 @@ enum class InitialAlignment {
 
 struct CpdOptions {
   CpdMode mode = CpdMode::Rigid;
-  bool estimate_scale = true;     // rigid: estimate s in s R y + t (thesis: yes)
-  double outlier_weight = 0.1;    // w in [0, 1): weight of the uniform outlier component
-  int max_iterations = 200;       // EM iterations per resolution level (thesis: 200)
-  double tolerance = 1e-8;        // stop when the negative log-likelihood changes less than this, relative (thesis: 1e-8)
+  bool estimate_scale = true;   // rigid: estimate s in s R y + t (thesis: yes)
+  double outlier_weight = 0.1;  // w in [0, 1): weight of the uniform outlier component
+  int max_iterations = 200;     // EM iterations per resolution level (thesis: 200)
+  double tolerance = 1e-8;      // stop when the negative log-likelihood changes less than this, relative (thesis: 1e-8)
   double parameter_tolerance = 1e-10;  // ... or when the transform changes less than this (normalised units)
   InitialAlignment initial_alignment = InitialAlignment::None;
 
   // Nonrigid: displacement v(y) = sum_k G(y, c_k) w_k over control points c_k,
   // G Gaussian of width beta, penalised by lambda (motion coherence).
-  double beta = 2.0;              // kernel width, in units of the data's RMS radius after normalisation
-  double lambda = 3.0;            // regularisation weight (Myronenko's lambda)
-  int control_points = 200;       // rank of the kernel approximation
-  bool rigid_prealign = true;     // run rigid CPD first, so that rotation is not absorbed into the deformation
+  double beta = 2.0;           // kernel width, in units of the data's RMS radius after normalisation
+  double lambda = 3.0;         // regularisation weight (Myronenko's lambda)
+  int control_points = 200;    // rank of the kernel approximation
+  bool rigid_prealign = true;  // run rigid CPD first, so that rotation is not absorbed into the deformation
 
   // Acceleration. With accelerate = false the E-step is exact and dense,
   // O(N M) per iteration, on the full sets.
   bool accelerate = true;
-  int coarse_points = 1500;       // points per set at the coarsest resolution level
-  double level_factor = 8.0;      // growth of the point count from one level to the next
-  double coarse_tolerance = 1e-6; // likelihood tolerance that ends a coarse level
-  double truncation = 1e-10;      // Gaussian terms below this factor are dropped (KD-tree radius search)
-  int threads = 0;                // 0: all cores
-  int seed = 1;                   // subsampling for the coarse levels
-  bool posterior_points = false;  // also return the posterior-weighted point for each fixed point
+  int coarse_points = 1500;        // points per set at the coarsest resolution level
+  double level_factor = 8.0;       // growth of the point count from one level to the next
+  double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
+  double truncation = 1e-10;       // Gaussian terms below this factor are dropped (KD-tree radius search)
+  int threads = 0;                 // 0: all cores
+  int seed = 1;                    // subsampling for the coarse levels
+  bool posterior_points = false;   // also return the posterior-weighted point for each fixed point
 
   template <class V>
   void visit(V& v) {
@@ -79,18 +79,19 @@ struct CpdOptions {
 // error: `converged` is false and `stop_reason` says why.
 struct RegistrationResult {
   CpdMode mode = CpdMode::Rigid;
-  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  // linear part moving -> fixed (for nonrigid: the prealignment)
-  Similarity similarity;          // rigid: s, R, t of transform
-  MatrixX3d moved;                // #moving x 3: moving points in fixed's frame, deformation included
-  double sigma2 = 0.0;            // final GMM variance, mm^2
-  int iterations = 0;             // EM iterations, all levels and stages
+  Eigen::Matrix4d transform =
+      Eigen::Matrix4d::Identity();  // linear part moving -> fixed (for nonrigid: the prealignment)
+  Similarity similarity;            // rigid: s, R, t of transform
+  MatrixX3d moved;                  // #moving x 3: moving points in fixed's frame, deformation included
+  double sigma2 = 0.0;              // final GMM variance, mm^2
+  int iterations = 0;               // EM iterations, all levels and stages
   bool converged = false;
   std::string stop_reason;
   double seconds = 0.0;
-  double rms = 0.0;               // RMS of match_distance, mm
-  Eigen::VectorXi correspondence; // #fixed: index of the moving point matched to each fixed point
-  Eigen::VectorXd match_distance; // #fixed: distance from each fixed point to its matched moved point, mm
-  MatrixX3d posterior_points;     // #fixed x 3 when requested: sum_m P(m|x_n) T(y_m) / sum_m P(m|x_n)
+  double rms = 0.0;                // RMS of match_distance, mm
+  Eigen::VectorXi correspondence;  // #fixed: index of the moving point matched to each fixed point
+  Eigen::VectorXd match_distance;  // #fixed: distance from each fixed point to its matched moved point, mm
+  MatrixX3d posterior_points;      // #fixed x 3 when requested: sum_m P(m|x_n) T(y_m) / sum_m P(m|x_n)
 };
 
 // Registers `moving` onto `fixed` (both #points x 3, mm). Throws InputError
