@@ -57,6 +57,11 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_mb());
   state.counters["N"] = static_cast<double>(c.fixed.rows());
   state.counters["M"] = static_cast<double>(c.moving.rows());
+  std::string levels;
+  for (const auto& l : r.levels)
+    levels += l.stage + " " + std::to_string(l.fixed_points) + ":" + std::to_string(l.iterations) + "it/" +
+              std::to_string(l.seconds).substr(0, 5) + "s ";
+  state.SetLabel(levels);
 }
 
 void BM_rigid_8k(benchmark::State& s) {

@@ -80,9 +80,36 @@ TEST(Registration, RigidCleanHeadTenPoses) {
 TEST(Registration, RigidNoisyHeadTenPoses) {
   check_poses(head_points(4000), Condition::Noise, 0.5);
 }
-// Known gaps (issue 4, open): 20 % outliers, 30 % cropping and the real
-// template stop 1.5-4 degrees short because EM creeps along the nearly flat
-// sliding direction of a smooth vault; see docs/registration.md.
+TEST(Registration, RigidOutliersHeadTenPoses) {
+  check_poses(head_points(4000), Condition::Outliers, 0.5);
+}
+// DISABLED (issue 4 open): with 30 % of the featureless synthetic egg cropped
+// away, CPD's equal-weight mixture is biased by the unsupported moving
+// points: 3.7 degrees for most poses, wrong basins (20-74 degrees) for two.
+// The real template passes the same condition (RigidCroppedTemplateTenPoses).
+TEST(Registration, DISABLED_RigidCroppedHeadTenPoses) {
+  check_poses(head_points(4000), Condition::Cropped, 0.5);
+}
+
+MatrixX3d template_points() {
+  return read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp").V;
+}
+TEST(Registration, RigidCleanTemplateTenPoses) {
+  if (!has_shared_data()) GTEST_SKIP();
+  check_poses(template_points(), Condition::Clean, 0.05);
+}
+TEST(Registration, RigidNoisyTemplateTenPoses) {
+  if (!has_shared_data()) GTEST_SKIP();
+  check_poses(template_points(), Condition::Noise, 0.5);
+}
+TEST(Registration, RigidOutliersTemplateTenPoses) {
+  if (!has_shared_data()) GTEST_SKIP();
+  check_poses(template_points(), Condition::Outliers, 0.5);
+}
+TEST(Registration, RigidCroppedTemplateTenPoses) {
+  if (!has_shared_data()) GTEST_SKIP();
+  check_poses(template_points(), Condition::Cropped, 0.5);
+}
 
 TEST(Registration, CorrespondenceOnRigidCopy) {
   HeadOptions o;
@@ -105,11 +132,7 @@ TEST(Registration, CorrespondenceOnRigidCopy) {
   EXPECT_TRUE(r.converged);
 }
 
-// DISABLED (issue 4 open): both the exact dense run and the accelerated one
-// stop about 6 degrees short on this noisy 1.4k case ("likelihood change
-// below tolerance" after ~50 iterations), so the comparison is not yet
-// meaningful. See docs/registration.md.
-TEST(Registration, DISABLED_AcceleratedMatchesExactDenseEStep) {
+TEST(Registration, AcceleratedMatchesExactDenseEStep) {
   // 1.5k x 1.5k: the coarse-to-fine, KD-tree-truncated run against the exact
   // dense E-step on the full sets, noisy so that sigma stays finite.
   HeadOptions o;
@@ -131,9 +154,7 @@ TEST(Registration, DISABLED_AcceleratedMatchesExactDenseEStep) {
   EXPECT_LE(rotation_error_deg(b.similarity.R, T.R), 0.5) << b.iterations << " " << b.stop_reason;
 }
 
-// DISABLED (issue 4 open): affine EM stops early (rms 1.3 mm) on the smooth
-// synthetic head.
-TEST(Registration, DISABLED_AffineRecoversKnownAffineMap) {
+TEST(Registration, AffineRecoversKnownAffineMap) {
   const MatrixX3d moving = head_points(3000);
   Eigen::Matrix3d B;
   B << 1.1, 0.05, 0.0, -0.04, 0.92, 0.03, 0.02, 0.0, 1.05;
@@ -147,11 +168,10 @@ TEST(Registration, DISABLED_AffineRecoversKnownAffineMap) {
   EXPECT_LT(r.rms, 1e-3);
 }
 
-// DISABLED (issue 4 open): the nonrigid stage does not yet improve on rigid.
-TEST(Registration, DISABLED_NonrigidImprovesOnRigidForSmoothDeformation) {
-  // Nonrigid runs and beats rigid on a known smooth deformation. The issue's
-  // 1 mm target is not met yet (see docs/registration.md); this guards the
-  // direction of the effect only.
+TEST(Registration, NonrigidImprovesOnRigidForSmoothDeformation) {
+  // Nonrigid beats rigid on a known smooth deformation (surface distance).
+  // The issue's 1 mm target on true point positions is not met yet (see
+  // docs/registration.md); this guards the direction of the effect only.
   const MatrixX3d moving = head_points(3000);
   const MatrixX3d target = moving + smooth_displacement(moving, 6.0, 3);
   CpdOptions rigid, nonrigid;

@@ -5,6 +5,7 @@
 #include <cranio/registration.h>
 #include <omp.h>
 
+#include <Eigen/SVD>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -103,17 +104,19 @@ MatrixX3d rows(const MatrixX3d& P, const std::vector<Eigen::Index>& perm, Eigen:
   return out;
 }
 
+// Point counts per level, coarse to fine: the full sets, then successive
+// divisions by level_factor while at least coarse_points remain, then
+// coarse_points itself when the smallest level is still large.
 std::vector<std::pair<Eigen::Index, Eigen::Index>> level_sizes(Eigen::Index N, Eigen::Index M, const CpdOptions& o) {
-  std::vector<std::pair<Eigen::Index, Eigen::Index>> levels;
   if (!o.accelerate) return {{N, M}};
-  double n = o.coarse_points;
-  while (true) {
-    const auto ln = std::min<Eigen::Index>(N, static_cast<Eigen::Index>(n));
-    const auto lm = std::min<Eigen::Index>(M, static_cast<Eigen::Index>(n));
-    levels.emplace_back(ln, lm);
-    if (ln == N && lm == M) break;
-    n *= o.level_factor;
-  }
+  std::vector<double> n{static_cast<double>(std::max(N, M))};
+  while (n.front() / o.level_factor >= o.coarse_points) n.insert(n.begin(), n.front() / o.level_factor);
+  if (n.front() > 2.0 * o.coarse_points) n.insert(n.begin(), o.coarse_points);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> levels;
+  for (double k : n)
+    levels.emplace_back(std::min<Eigen::Index>(N, static_cast<Eigen::Index>(k)),
+                        std::min<Eigen::Index>(M, static_cast<Eigen::Index>(k)));
+  levels.back() = {N, M};
   return levels;
 }
 
@@ -137,7 +140,8 @@ EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double 
     count += static_cast<double>(found.size());
   }
   if (count / samples > 0.2 * static_cast<double>(X.rows())) return estep_dense(X, TY, sigma2, o.outlier_weight);
-  return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.truncation);
+  return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.truncation,
+                         count / samples * static_cast<double>(TY.rows()));
 }
 
 struct EmOutcome {
@@ -147,40 +151,88 @@ struct EmOutcome {
   double sigma2 = 0.0;
 };
 
-// One EM run at one resolution. `Model` provides apply(Y), mstep(e, X, Y, s2)
-// and penalty() (regulariser added to the negative log-likelihood).
+// One EM run at one resolution. `Model` provides apply(Y), mstep(e, X, Y, s2),
+// penalty() (regulariser added to the negative log-likelihood), and its
+// parameters as a vector (params / set_params, which projects back onto
+// the model's family).
+//
+// Annealing floor: while sigma^2 would fall below `sigma2_floor`, it is held
+// there. Below the data's own point spacing the mixture stops being a smooth
+// density and EM locks each point onto whichever neighbour is closest,
+// freezing a wrong pose (observed: 5.9 degrees on a clean ellipsoid copy
+// rotated 30 degrees, 1.7 degrees on the infant template). The floor is
+// released once EM has converged above it, and EM then finishes freely.
+//
+// Adaptive over-relaxation (Salakhutdinov & Roweis, ICML 2003): each EM step
+// is stretched by eta > 1 along its own direction; eta grows while the
+// likelihood keeps improving and falls back to a plain EM step when it does
+// not, so the likelihood never gets worse. EM alone crawls along the nearly
+// flat directions of smooth head shapes.
+//
+// Coarse levels keep their floor (release_floor = false): they hand sigma at
+// their own spacing to the next level, which anneals from there.
 template <class Model>
-EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, const CpdOptions& o,
-                 Model& model) {
+EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, double sigma2_floor,
+                 bool release_floor, const CpdOptions& o, Model& model) {
   std::unique_ptr<KdTree> tree;
   if (o.accelerate) tree = std::make_unique<KdTree>(X);
   EmOutcome out;
   MatrixX3d TY = model.apply(Y);
-  double nll_old = std::numeric_limits<double>::quiet_NaN();
+  EStep e = estep(X, tree.get(), TY, sigma2, o);
+  double nll = e.nll + model.penalty();
+  bool floor_active = sigma2_floor > 0;
+  double eta = 1.0;
   for (int it = 0; it < o.max_iterations; ++it) {
-    const EStep e = estep(X, tree.get(), TY, sigma2, o);
-    const double nll = e.nll + model.penalty();
-    if (it > 0 && std::abs(nll - nll_old) <= tolerance * std::abs(nll)) {
-      out.converged = true;
-      out.reason = "likelihood change below tolerance";
-      break;
-    }
-    nll_old = nll;
-    const double s2 = model.mstep(e, X, Y, sigma2);
+    const Eigen::VectorXd theta0 = model.params();
+    double s2 = model.mstep(e, X, Y, sigma2);
     ++out.iterations;
-    const MatrixX3d TYn = model.apply(Y);
-    const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
-    TY = TYn;
+    if (floor_active) s2 = std::max(s2, sigma2_floor);
     if (!(s2 > kSigma2Floor)) {
       sigma2 = kSigma2Floor;
       out.converged = true;
       out.reason = "exact fit (sigma^2 at its floor)";
       break;
     }
+    const Eigen::VectorXd theta_em = model.params();
+    double nll_new = 0.0;
+    MatrixX3d TYn;
+    bool accepted = false;
+    if (eta > 1.0) {
+      model.set_params(theta0 + eta * (theta_em - theta0));
+      TYn = model.apply(Y);
+      EStep et = estep(X, tree.get(), TYn, s2, o);
+      nll_new = et.nll + model.penalty();
+      if (nll_new < nll) {
+        e = std::move(et);
+        accepted = true;
+        eta = std::min(eta * o.overrelax_growth, o.overrelax_max);
+      } else {
+        model.set_params(theta_em);
+        eta = 1.0;
+      }
+    }
+    if (!accepted) {
+      TYn = model.apply(Y);
+      e = estep(X, tree.get(), TYn, s2, o);
+      nll_new = e.nll + model.penalty();
+      if (o.overrelax_max > 1.0) eta = o.overrelax_growth;
+    }
+    const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
+    TY = std::move(TYn);
     sigma2 = s2;
-    if (change < o.parameter_tolerance) {
+    // The floored phase only has to find the basin: the coarse tolerance
+    // suffices there; the full tolerance applies once sigma is free.
+    const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
+    const bool small_change = std::abs(nll_new - nll) <= tol * std::abs(nll_new);
+    nll = nll_new;
+    if (small_change || change < o.parameter_tolerance) {
+      if (floor_active && release_floor) {
+        floor_active = false;  // converged on the smooth mixture: now refine freely
+        eta = 1.0;
+        continue;
+      }
       out.converged = true;
-      out.reason = "transform change below tolerance";
+      out.reason = small_change ? "likelihood change below tolerance" : "transform change below tolerance";
       break;
     }
   }
@@ -192,6 +244,23 @@ struct RigidModel {
   RigidParams p;
   bool scale = true;
   MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  // (s R, t) as 12 numbers; set_params projects s R back onto a similarity
+  // (polar decomposition: nearest rotation, mean singular value as scale).
+  Eigen::VectorXd params() const {
+    Eigen::VectorXd v(12);
+    Eigen::Map<Eigen::Matrix3d>(v.data()) = p.s * p.R;
+    v.tail<3>() = p.t;
+    return v;
+  }
+  void set_params(const Eigen::VectorXd& v) {
+    const Eigen::Matrix3d A = Eigen::Map<const Eigen::Matrix3d>(v.data());
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    p.R = svd.matrixU() * D * svd.matrixV().transpose();
+    p.s = scale ? (svd.singularValues().array() * D.diagonal().array()).sum() / 3.0 : 1.0;
+    p.t = v.tail<3>();
+  }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) {
     return mstep_rigid(e, X, Y, scale, p);
   }
@@ -201,6 +270,16 @@ struct RigidModel {
 struct AffineModel {
   AffineParams p;
   MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  Eigen::VectorXd params() const {
+    Eigen::VectorXd v(12);
+    Eigen::Map<Eigen::Matrix3d>(v.data()) = p.B;
+    v.tail<3>() = p.t;
+    return v;
+  }
+  void set_params(const Eigen::VectorXd& v) {
+    p.B = Eigen::Map<const Eigen::Matrix3d>(v.data());
+    p.t = v.tail<3>();
+  }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) { return mstep_affine(e, X, Y, p); }
   double penalty() const { return 0.0; }
 };
@@ -210,23 +289,37 @@ struct NonrigidStep {
   Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
   double lambda = 3.0;
   MatrixX3d apply(const MatrixX3d& Y) const { return Y + kernel.G * C; }
+  Eigen::VectorXd params() const { return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size()); }
+  void set_params(const Eigen::VectorXd& v) { C = Eigen::Map<const Eigen::MatrixX3d>(v.data(), C.rows(), 3); }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
     return mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C);
   }
   double penalty() const { return 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace(); }
 };
 
+// Mean distance from a point to its nearest neighbour (sampled).
+double mean_spacing(const MatrixX3d& P) {
+  const KdTree tree(P);
+  const Eigen::Index stride = std::max<Eigen::Index>(1, P.rows() / 512);
+  double sum = 0.0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < P.rows(); i += stride, ++n) sum += std::sqrt(tree.nearest_other(P.row(i).data()));
+  return sum / n;
+}
+
 // Runs `model` through the resolution levels; returns the last level's outcome
 // with iterations summed.
 template <class Model, class PrepareLevel>
 EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, const CpdOptions& o, Model& model,
-                     PrepareLevel&& prepare) {
+                     PrepareLevel&& prepare, const std::string& stage, double sigma2_unit,
+                     std::vector<CpdLevel>& report) {
   const auto levels = level_sizes(X.rows(), Y.rows(), o);
   const auto px = permutation(X.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 1);
   const auto py = permutation(Y.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 2);
   EmOutcome total;
   bool have_sigma = sigma2 > 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
+    const auto t_level = std::chrono::steady_clock::now();
     const MatrixX3d Xl = rows(X, px, levels[l].first);
     const MatrixX3d Yl = rows(Y, py, levels[l].second);
     prepare(model, Yl);
@@ -235,7 +328,10 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
       have_sigma = true;
     }
     const bool finest = l + 1 == levels.size();
-    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, o, model);
+    const double h = o.anneal ? mean_spacing(Xl) : 0.0;
+    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, h * h, finest, o, model);
+    report.push_back({stage, Xl.rows(), Yl.rows(), r.iterations, r.sigma2 * sigma2_unit,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_level).count(), r.reason});
     total.iterations += r.iterations;
     total.converged = r.converged;
     total.reason = r.reason;
@@ -298,14 +394,16 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
     if (o.mode == CpdMode::Affine) {
       AffineModel m;
       m.p.B = start.R;
-      outcome = run_levels(X, Y, 0.0, o, m, [](AffineModel&, const MatrixX3d&) {});
+      outcome = run_levels(
+          X, Y, 0.0, o, m, [](AffineModel&, const MatrixX3d&) {}, "affine", nx.scale * nx.scale, result.levels);
       B = m.p.B;
       t = m.p.t;
     } else {
       RigidModel m;
       m.p = start;
       m.scale = o.estimate_scale;
-      outcome = run_levels(X, Y, 0.0, o, m, [](RigidModel&, const MatrixX3d&) {});
+      outcome = run_levels(
+          X, Y, 0.0, o, m, [](RigidModel&, const MatrixX3d&) {}, "rigid", nx.scale * nx.scale, result.levels);
       B = m.p.s * m.p.R;
       t = m.p.t;
       result.similarity.scale = m.p.s * nx.scale / ny.scale;
@@ -334,7 +432,7 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
       s.kernel.G = gaussian_kernel(Yl, ctrl, o.beta);
       s.kernel.Gkk = Gkk;
     };
-    outcome = run_levels(X, Y, sigma2, o, step, prepare);
+    outcome = run_levels(X, Y, sigma2, o, step, prepare, "nonrigid", nx.scale * nx.scale, result.levels);
     result.iterations += outcome.iterations;
     sigma2 = outcome.sigma2;
     prepare(step, Y);

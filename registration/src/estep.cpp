@@ -91,7 +91,7 @@ struct PairList {
 // Finds all (m, n) with exp(-d^2/2s2) >= truncation; den_n accumulates in
 // per-thread arrays. Returns the denominators including c.
 Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double c,
-                             double truncation, std::vector<PairList>& lists) {
+                             double truncation, double expected_pairs, std::vector<PairList>& lists) {
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double k = -0.5 / sigma2;
   const double r2 = 2.0 * sigma2 * std::log(1.0 / truncation);
@@ -102,6 +102,13 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
   {
     const int tid = omp_get_thread_num();
     PairList& L = lists[static_cast<std::size_t>(tid)];
+    // Growing these vectors dominated the profile; size them from the
+    // expected neighbour count (plus slack) instead.
+    const auto expected = static_cast<std::size_t>(1.25 * expected_pairs / threads) + 1024;
+    L.n.reserve(expected);
+    L.g.reserve(expected);
+    L.m.reserve(static_cast<std::size_t>(M / threads + 16));
+    L.start.reserve(static_cast<std::size_t>(M / threads + 17));
     Eigen::VectorXd& den = den_t[static_cast<std::size_t>(tid)];
     den.setZero(N);
     std::vector<std::pair<unsigned, double>> found;
@@ -110,13 +117,16 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
       const double q[3] = {TY(m, 0), TY(m, 1), TY(m, 2)};
       tree_x.radius(q, r2, found);
       L.m.push_back(static_cast<unsigned>(m));
-      L.start.push_back(static_cast<unsigned>(L.n.size()));
+      const std::size_t first = L.n.size();
+      L.start.push_back(static_cast<unsigned>(first));
       for (const auto& [n, d2] : found) {
-        const double g = std::exp(k * d2);
         L.n.push_back(n);
-        L.g.push_back(g);
-        den(n) += g;
+        L.g.push_back(k * d2);
       }
+      // Batch exponential (vectorised), then scatter into the denominators.
+      Eigen::Map<Eigen::ArrayXd> g(L.g.data() + first, static_cast<Eigen::Index>(found.size()));
+      g = g.exp();
+      for (std::size_t j = first; j < L.n.size(); ++j) den(L.n[j]) += L.g[j];
     }
     L.start.push_back(static_cast<unsigned>(L.n.size()));
   }
@@ -128,11 +138,11 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
 }  // namespace
 
 EStep estep_truncated(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double w,
-                      double truncation) {
+                      double truncation, double expected_pairs) {
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double c = outlier_constant(sigma2, w, M, N);
   std::vector<PairList> lists;
-  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, lists);
+  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, expected_pairs, lists);
   EStep out;
   out.Pt1 = (den.array() - c) / den.array();
   out.nll = finish_nll(den.array().log().sum(), sigma2, N);
@@ -171,7 +181,7 @@ MatrixX3d posterior_means(const MatrixX3d& X, const KdTree& tree_x, const Matrix
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double c = outlier_constant(sigma2, w, M, N);
   std::vector<PairList> lists;
-  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, lists);
+  gather_pairs(X, tree_x, TY, sigma2, c, truncation, 64.0 * static_cast<double>(M), lists);
   // Normalising by sum_m P_mn cancels den_n: the mean is sum g TY / sum g.
   MatrixX3d num = MatrixX3d::Zero(N, 3);
   Eigen::VectorXd mass = Eigen::VectorXd::Zero(N);
@@ -181,7 +191,6 @@ MatrixX3d posterior_means(const MatrixX3d& X, const KdTree& tree_x, const Matrix
         num.row(L.n[j]) += L.g[j] * TY.row(L.m[i]);
         mass(L.n[j]) += L.g[j];
       }
-  (void)den;
   MatrixX3d out = X;
   for (Eigen::Index n = 0; n < N; ++n)
     if (mass(n) > 0) out.row(n) = num.row(n) / mass(n);

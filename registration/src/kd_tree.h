@@ -38,6 +38,13 @@ class KdTree {
     nanoflann::SearchParams params(32, 0.0f, false);
     index_.radiusSearch(q, radius2, out, params);
   }
+  // Squared distance from a point of the tree to its nearest other point.
+  [[nodiscard]] double nearest_other(const double* q) const {
+    unsigned idx[2];
+    double d2[2];
+    index_.knnSearch(q, 2, idx, d2);
+    return d2[1];
+  }
   // Nearest point: index and squared distance.
   std::pair<unsigned, double> nearest(const double* q) const {
     unsigned idx = 0;

@@ -11,6 +11,7 @@
 #include <cranio/core/mesh.h>
 
 #include <string>
+#include <vector>
 
 namespace cranio {
 
@@ -29,6 +30,13 @@ struct CpdOptions {
   double tolerance = 1e-8;      // stop when the negative log-likelihood changes less than this, relative (thesis: 1e-8)
   double parameter_tolerance = 1e-10;  // ... or when the transform changes less than this (normalised units)
   InitialAlignment initial_alignment = InitialAlignment::None;
+  // Hold sigma at or above the fixed set's point spacing until EM converges
+  // there, then release it (docs/registration.md). Off reproduces plain CPD.
+  bool anneal = true;
+  // Adaptive over-relaxed EM: steps stretched by up to overrelax_max while the
+  // likelihood improves (1 = plain EM, as in the thesis's CPD).
+  double overrelax_max = 8.0;
+  double overrelax_growth = 1.5;
 
   // Nonrigid: displacement v(y) = sum_k G(y, c_k) w_k over control points c_k,
   // G Gaussian of width beta, penalised by lambda (motion coherence).
@@ -40,10 +48,10 @@ struct CpdOptions {
   // Acceleration. With accelerate = false the E-step is exact and dense,
   // O(N M) per iteration, on the full sets.
   bool accelerate = true;
-  int coarse_points = 1500;        // points per set at the coarsest resolution level
+  int coarse_points = 1000;        // points per set at the coarsest resolution level
   double level_factor = 8.0;       // growth of the point count from one level to the next
   double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
-  double truncation = 1e-10;       // Gaussian terms below this factor are dropped (KD-tree radius search)
+  double truncation = 1e-8;        // Gaussian terms below this factor are dropped (KD-tree radius search)
   int threads = 0;                 // 0: all cores
   int seed = 1;                    // subsampling for the coarse levels
   bool posterior_points = false;   // also return the posterior-weighted point for each fixed point
@@ -60,6 +68,9 @@ struct CpdOptions {
              {{"none", InitialAlignment::None},
               {"centroid", InitialAlignment::Centroid},
               {"principal_axes", InitialAlignment::PrincipalAxes}});
+    v("anneal", anneal);
+    v("overrelax_max", overrelax_max);
+    v("overrelax_growth", overrelax_growth);
     v("beta", beta);
     v("lambda", lambda);
     v("control_points", control_points);
@@ -73,6 +84,16 @@ struct CpdOptions {
     v("seed", seed);
     v("posterior_points", posterior_points);
   }
+};
+
+// Diagnostics of one EM run at one resolution level.
+struct CpdLevel {
+  std::string stage;  // "rigid", "affine" or "nonrigid"
+  Eigen::Index fixed_points = 0, moving_points = 0;
+  int iterations = 0;
+  double sigma2 = 0.0;  // at the end of the level, mm^2
+  double seconds = 0.0;
+  std::string stop_reason;
 };
 
 // The outcome of one registration. A run that hits max_iterations is not an
@@ -92,6 +113,7 @@ struct RegistrationResult {
   Eigen::VectorXi correspondence;  // #fixed: index of the moving point matched to each fixed point
   Eigen::VectorXd match_distance;  // #fixed: distance from each fixed point to its matched moved point, mm
   MatrixX3d posterior_points;      // #fixed x 3 when requested: sum_m P(m|x_n) T(y_m) / sum_m P(m|x_n)
+  std::vector<CpdLevel> levels;    // coarse to fine, per stage
 };
 
 // Registers `moving` onto `fixed` (both #points x 3, mm). Throws InputError
