@@ -5,6 +5,7 @@ add_library(cranio_core
   src/atomic_file.cpp
   src/config.cpp
   src/error.cpp
+  src/kd_tree.cpp
   src/mesh.cpp
   src/mesh_info.cpp
   src/mesh_io.cpp
@@ -19,6 +20,6 @@ target_include_directories(cranio_core
   PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus
+  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 cranio_target(cranio_core)

@@ -8,5 +8,5 @@ add_library(cranio::registration ALIAS cranio_registration)
 target_include_directories(cranio_registration PUBLIC include PRIVATE src)
 target_link_libraries(cranio_registration
   PUBLIC cranio_core
-  PRIVATE OpenMP::OpenMP_CXX nanoflann::nanoflann)
+  PRIVATE OpenMP::OpenMP_CXX)
 cranio_target(cranio_registration)

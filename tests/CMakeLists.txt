@@ -9,8 +9,9 @@ add_executable(cranio_tests
   test_fixtures.cpp
   test_config.cpp
   test_cli.cpp
-  test_registration.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration GTest::gtest)
+  test_registration.cpp
+  test_features.cpp)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration cranio_surface GTest::gtest)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")

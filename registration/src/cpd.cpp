@@ -14,7 +14,7 @@
 
 #include "estep.h"
 #include "initial_alignment.h"
-#include "kd_tree.h"
+#include <cranio/core/kd_tree.h>
 #include "mstep.h"
 
 namespace cranio {

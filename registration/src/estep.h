@@ -3,7 +3,7 @@
 
 #include <cranio/core/mesh.h>
 
-#include "kd_tree.h"
+#include <cranio/core/kd_tree.h>
 
 namespace cranio::reg {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "kd_tree.h"
+#include <cranio/core/kd_tree.h>
 
 namespace cranio::reg {
 namespace {

@@ -1,0 +1,115 @@
+// Curvature by jet fitting (after Cazals & Pouget 2005): in a local frame
+// whose z axis is the vertex normal, fit a height field
+//   z = sum_{i+j<=d} c_ij x^i y^j
+// to the neighbouring vertices by weighted least squares, then take the
+// curvatures of the fitted graph at the vertex. Averaging over ~100
+// neighbours makes it robust to the vertex noise that ruins one-ring
+// estimates on scan meshes.
+#include <cranio/core/error.h>
+#include <cranio/core/kd_tree.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "surface_internal.h"
+
+namespace cranio::surface_detail {
+namespace {
+
+// Monomials x^i y^j with i + j <= degree, in a fixed order; index 0 is 1,
+// 1 is x, 2 is y, 3 is x^2, 4 is xy, 5 is y^2.
+int monomial_count(int degree) {
+  return (degree + 1) * (degree + 2) / 2;
+}
+
+void monomials(double x, double y, int degree, double* out) {
+  int k = 0;
+  for (int d = 0; d <= degree; ++d)
+    for (int j = 0; j <= d; ++j) out[k++] = std::pow(x, d - j) * std::pow(y, j);
+}
+
+}  // namespace
+
+void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
+  const Eigen::Index nv = m.V.rows();
+  if (o.jet_degree < 2 || o.jet_degree > 4)
+    throw InputError("jet degree must be 2, 3 or 4", {{}, {}, "[features] jet_degree"});
+  const int nc = monomial_count(o.jet_degree);
+  const auto k = static_cast<std::size_t>(std::max(o.jet_neighbours, nc + 4));
+  if (o.jet_radius_mm <= 0 && static_cast<Eigen::Index>(k) > nv)
+    throw InputError("mesh has " + std::to_string(nv) + " vertices, fewer than the " + std::to_string(k) +
+                         " neighbours a jet fit needs",
+                     {{}, {}, "[features] jet_neighbours"}, "use a denser mesh or fewer neighbours");
+  const KdTree tree(m.V);
+  out.k1.setZero(nv);
+  out.k2.setZero(nv);
+  out.H.setZero(nv);
+  out.K.setZero(nv);
+#pragma omp parallel
+  {
+    std::vector<unsigned> idx(k);
+    std::vector<double> d2(k);
+    std::vector<std::pair<unsigned, double>> ball;
+    std::vector<unsigned> nb;
+    std::vector<double> nb_d2;
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    std::vector<double> row(static_cast<std::size_t>(nc));
+#pragma omp for schedule(dynamic, 256)
+    for (Eigen::Index v = 0; v < nv; ++v) {
+      const Eigen::Vector3d p = m.V.row(v), n = out.vertex_normals.row(v);
+      if (n.squaredNorm() == 0) continue;  // isolated vertex
+      nb.clear();
+      nb_d2.clear();
+      if (o.jet_radius_mm > 0) {
+        tree.radius(p.data(), o.jet_radius_mm * o.jet_radius_mm, ball);
+        for (const auto& [i, dd] : ball) {
+          nb.push_back(i);
+          nb_d2.push_back(dd);
+        }
+      } else {
+        const std::size_t found = tree.knn(p.data(), k, idx.data(), d2.data());
+        nb.assign(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(found));
+        nb_d2.assign(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(found));
+      }
+      // Local frame: z = normal, x/y any orthonormal pair.
+      const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+      // Gaussian weights over the neighbourhood reduce the bias of distant
+      // points; points on a facing sheet (normal opposed) are dropped.
+      const double h2 = *std::max_element(nb_d2.begin(), nb_d2.end()) / 4.0 + 1e-300;
+      A.resize(static_cast<Eigen::Index>(nb.size()), nc);
+      b.resize(static_cast<Eigen::Index>(nb.size()));
+      Eigen::Index rows = 0;
+      for (std::size_t j = 0; j < nb.size(); ++j) {
+        const Eigen::Vector3d q = Eigen::Vector3d(m.V.row(nb[j])) - p;
+        if (out.vertex_normals.row(nb[j]).dot(n) < o.jet_normal_cos) continue;
+        const double w = std::sqrt(std::exp(-nb_d2[j] / (2.0 * h2)));
+        monomials(q.dot(t1), q.dot(t2), o.jet_degree, row.data());
+        for (int c = 0; c < nc; ++c) A(rows, c) = w * row[static_cast<std::size_t>(c)];
+        b(rows) = w * q.dot(n);
+        ++rows;
+      }
+      if (rows < nc + 2) continue;
+      const Eigen::VectorXd c = A.topRows(rows).colPivHouseholderQr().solve(b.head(rows));
+      // Graph z = h(x, y) at the origin: h_x = c1, h_y = c2, h_xx = 2 c3,
+      // h_xy = c4, h_yy = 2 c5.
+      const double hx = c(1), hy = c(2), hxx = 2 * c(3), hxy = c(4), hyy = 2 * c(5);
+      const double g = 1.0 + hx * hx + hy * hy, sq = std::sqrt(g);
+      Eigen::Matrix2d I, II;
+      I << 1 + hx * hx, hx * hy, hx * hy, 1 + hy * hy;
+      II << hxx / sq, hxy / sq, hxy / sq, hyy / sq;
+      // Shape operator I^-1 II; with z along the outward normal a convex
+      // surface curves towards -z, so the convention flips the sign.
+      const Eigen::Matrix2d S = -(I.inverse() * II);
+      const double H = 0.5 * S.trace(), K = S.determinant();
+      const double disc = std::sqrt(std::max(0.0, H * H - K));
+      out.H(v) = H;
+      out.K(v) = K;
+      out.k1(v) = H + disc;
+      out.k2(v) = H - disc;
+    }
+  }
+}
+
+}  // namespace cranio::surface_detail
