@@ -31,6 +31,7 @@ add_subdirectory(core)
 add_subdirectory(fixtures)
 add_subdirectory(surface)
 add_subdirectory(registration)
+add_subdirectory(compare)
 add_subdirectory(app)
 
 if(CRANIO_BUILD_TESTS)

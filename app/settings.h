@@ -5,7 +5,9 @@
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/fixtures.h>
+#include <cranio/compare.h>
 #include <cranio/registration.h>
+#include <cranio/surface.h>
 
 #include <filesystem>
 #include <map>
@@ -34,6 +36,8 @@ struct Settings {
   MeshInfoOptions mesh_info;
   DemoOptions demo;
   CpdOptions registration;
+  FeatureOptions features;
+  CompareOptions compare;
   HeadOptions head;  // base head of the generators (demo, phantoms)
 
   // Calls f(section_name, options) for every section, in file order.
@@ -42,6 +46,8 @@ struct Settings {
     f("mesh_info", mesh_info);
     f("demo", demo);
     f("registration", registration);
+    f("features", features);
+    f("compare", compare);
     f("fixtures.head", head);
   }
 };

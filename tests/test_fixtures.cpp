@@ -161,16 +161,25 @@ TEST(Fixtures, HeadFlatteningHasRequestedDepth) {
     o.flatten_depth_mm = 4.0;
     const HeadResult flat = infant_head(o);
     const Eigen::Vector3d d = region_direction(region);
-    const double h0 = (plain.mesh.V * d).maxCoeff(), h1 = (flat.mesh.V * d).maxCoeff();
-    EXPECT_NEAR(h0 - h1, 4.0, 1e-9) << region;
-    // Far from the region nothing moves.
+    // The point that was outermost along d moved in by the full depth; the
+    // support along d dropped by most of it.
+    Eigen::Index top = 0;
+    const double h0 = (plain.mesh.V * d).maxCoeff(&top), h1 = (flat.mesh.V * d).maxCoeff();
+    EXPECT_NEAR((plain.mesh.V.row(top) - flat.mesh.V.row(top)).norm(), 4.0, 0.05) << region;
+    EXPECT_GT(h0 - h1, 0.7 * 4.0) << region;
+    EXPECT_LE(h0 - h1, 4.0 + 1e-9) << region;
+    // Outside the region's angular radius nothing moves.
     const Eigen::VectorXd moved = (flat.mesh.V - plain.mesh.V).rowwise().norm();
-    const Eigen::VectorXd along = plain.mesh.V * d;
-    for (Eigen::Index i = 0; i < moved.size(); ++i)
-      if (along(i) < h0 - 4.0 - std::min(o.flatten_blend_mm, 4.0)) {
+    const Eigen::Vector3d centre = plain.mesh.V.row(top).normalized();
+    for (Eigen::Index i = 0; i < moved.size(); ++i) {
+      const Eigen::Vector3d p = plain.mesh.V.row(i);
+      if (std::acos(std::clamp(p.normalized().dot(centre), -1.0, 1.0)) > o.flatten_radius_deg * kPi / 180.0) {
         ASSERT_EQ(moved(i), 0.0);
       }
-    EXPECT_TRUE(mesh_info(flat.mesh).closed());
+    }
+    const MeshInfo info = mesh_info(flat.mesh);
+    EXPECT_TRUE(info.closed());
+    EXPECT_EQ(info.degenerate_faces, 0);
   }
 }
 

@@ -1,0 +1,136 @@
+// The comparison framework of thesis chapter 3: false colour (3.10),
+// curvature normalisation (3.11), curvature difference (3.12), the weighted
+// normal histogram with flatness and asymmetry scores (3.13, 3.14) and the
+// relative changed surface area (3.15, 3.16). Choices where the thesis is
+// vague or numerically unsafe are documented in docs/comparison.md.
+//
+// Head frame (docs/conventions.md): +x patient left, +y superior,
+// +z anterior, right-handed, origin at the head centre. Normals passed to
+// flatness_scores() are in this frame; the histogram itself is taken in the
+// thesis's frame (+x patient right, +y inferior, +z anterior: the head frame
+// turned 180 degrees about z), the only frame in which the thesis's bands
+// and its sign convention agree with each other (docs/comparison.md).
+#pragma once
+
+#include <cranio/core/mesh.h>
+#include <cranio/surface.h>
+
+#include <array>
+#include <vector>
+
+namespace cranio {
+
+// Negative curvature in c(K) = 1 - exp(-alpha K), which the thesis leaves
+// undefined (it goes below 0, and to -inf for very concave points).
+enum class NegativeCurvature {
+  Clamp,   // c = max(0, 1 - exp(-alpha K)): concave reads as flat (blue)
+  Signed,  // c = 0.5 + 0.5 sign(K) (1 - exp(-alpha |K|)): flat is green, concave blue, convex red
+};
+
+// The denominator of formula 3.12, which vanishes when K(x) + K(y) ~ 0.
+enum class DifferenceDenominator {
+  GuardedSum,  // thesis: |K(x) + K(y)|, floored at epsilon * mean(|K(x)| + |K(y)|) over the mesh
+  AbsSum,      // |K(x)| + |K(y)|: the ratio stays in [0, 1], zero only when both are zero
+};
+
+struct CompareOptions {
+  double alpha_principal = 40.0;   // mm; c(K) for k1, k2 and H (thesis: 40)
+  double alpha_gaussian = 2000.0;  // mm^2; c(K) for K (thesis: 2000)
+  double beta = 2.5;               // curvature difference 3.12 (thesis: 2.5)
+  std::vector<double> thresholds{0.25, 0.5, 0.75};  // t of 3.15 (thesis)
+  NegativeCurvature negative_curvature = NegativeCurvature::Signed;
+  DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
+  double dc_epsilon = 0.01;        // GuardedSum floor, relative to the mean |K(x)| + |K(y)|
+  int azimuth_bins = 12;           // thesis: 12 x 12
+  int elevation_bins = 12;
+  // Elevation bands of the flatness scores, degrees, in the thesis frame
+  // (y inferior, so negative elevation points up): the forehead band is the
+  // thesis's -45..-15; the posterior band covers the parieto-occipital flat
+  // of positional plagiocephaly (Atmosukarto et al.), 0..30 degrees up.
+  double anterior_elevation_min_deg = -45.0;
+  double anterior_elevation_max_deg = -15.0;
+  double posterior_elevation_min_deg = -30.0;
+  double posterior_elevation_max_deg = 0.0;
+  bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
+
+  template <class V>
+  void visit(V& v) {
+    v("alpha_principal", alpha_principal);
+    v("alpha_gaussian", alpha_gaussian);
+    v("beta", beta);
+    v("thresholds", thresholds);
+    v.choice("negative_curvature", negative_curvature,
+             {{"clamp", NegativeCurvature::Clamp}, {"signed", NegativeCurvature::Signed}});
+    v.choice("dc_denominator", dc_denominator,
+             {{"guarded_sum", DifferenceDenominator::GuardedSum}, {"abs_sum", DifferenceDenominator::AbsSum}});
+    v("dc_epsilon", dc_epsilon);
+    v("azimuth_bins", azimuth_bins);
+    v("elevation_bins", elevation_bins);
+    v("anterior_elevation_min_deg", anterior_elevation_min_deg);
+    v("anterior_elevation_max_deg", anterior_elevation_max_deg);
+    v("posterior_elevation_min_deg", posterior_elevation_min_deg);
+    v("posterior_elevation_max_deg", posterior_elevation_max_deg);
+    v("area_weighted_histogram", area_weighted_histogram);
+  }
+};
+
+// LPS (+x left, +y posterior, +z superior) to the head frame, for a head
+// whose centre is `origin_lps`.
+Similarity lps_to_head(const Eigen::Vector3d& origin_lps);
+
+// Formula 3.10: c in [0, 1] -> RGB in [0, 1]; blue (0), green (0.5), red (1).
+Eigen::Vector3d false_color(double c);
+// Formula 3.11 with the chosen handling of negative curvature; in [0, 1].
+double normalised_curvature(double k, double alpha, NegativeCurvature mode);
+// Formula 3.12 for one vertex pair; `floor` is the GuardedSum floor.
+double curvature_difference(double kx, double ky, double beta, DifferenceDenominator mode, double floor);
+
+// Azimuth and elevation (radians) of a unit normal, formula 3.13 as written.
+std::pair<double, double> azimuth_elevation(const Eigen::Vector3d& n);
+
+// Weighted histogram of normal directions (3.13): bins[e][a], azimuth
+// -180..180 degrees, elevation -90..90 degrees, equal-width bins.
+struct NormalHistogram {
+  int azimuth_bins = 12, elevation_bins = 12;
+  Eigen::MatrixXd weight;  // elevation_bins x azimuth_bins
+  // Sum over bins whose centres lie in the azimuth/elevation ranges (degrees).
+  [[nodiscard]] double sum(double az_min, double az_max, double el_min, double el_max) const;
+};
+
+// Flatness and asymmetry scores of one surface, named and banded as in the
+// thesis (histogram in the thesis frame):
+//   LAFS azimuth 30..90, RAFS 90..150; LPFS -90..-30, RPFS -150..-90.
+// A flatter region concentrates its normals, so its band collects more
+// weight; AS = (LAFS - RAFS) / (LAFS + RAFS) (3.14) is negative when the
+// patient's left is flatter, as the thesis states; PAS likewise behind.
+struct FlatnessScores {
+  NormalHistogram histogram;  // in the thesis frame
+  double LAFS = 0, RAFS = 0, AS = 0;
+  double LPFS = 0, RPFS = 0, PAS = 0;
+};
+
+// Head frame -> thesis histogram frame (x -> -x, y -> -y, z -> z).
+Eigen::Vector3d head_to_thesis_frame(const Eigen::Vector3d& v);
+
+// `normals_head`: #V x 3 unit vertex normals in the head frame; H: mean
+// curvature per vertex; `area`: vertex areas (used when area-weighted).
+FlatnessScores flatness_scores(const MatrixX3d& normals_head, const Eigen::VectorXd& H, const Eigen::VectorXd& area,
+                               const CompareOptions& options = {});
+
+// Relative changed surface area (3.15, 3.16) for the four curvatures.
+struct ChangedArea {
+  std::vector<double> thresholds;
+  // ds[t] = {max (k1), min (k2), mean (H), gaussian (K)}
+  std::vector<std::array<double, 4>> ds;
+};
+
+// Per-vertex curvature differences DC (3.12) of `a` against its partners in
+// `b`: partner(i) is the vertex of b corresponding to vertex i of a.
+struct CurvatureDifferences {
+  Eigen::VectorXd k1, k2, H, K;  // #a.V each, in [0, 1]
+};
+CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b,
+                                           const Eigen::VectorXi& partner, const CompareOptions& options = {});
+ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CompareOptions& options = {});
+
+}  // namespace cranio

@@ -1,0 +1,163 @@
+// The comparison framework's formulas and scores against known answers.
+#include <gtest/gtest.h>
+
+#include <cranio/compare.h>
+#include <cranio/fixtures.h>
+
+#include <numbers>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(Compare, FalseColourEndpoints) {
+  EXPECT_EQ(false_color(0.0), Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(false_color(0.5), Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(false_color(1.0), Eigen::Vector3d(1, 0, 0));
+  EXPECT_TRUE(false_color(0.25).isApprox(Eigen::Vector3d(0, 0.5, 0.5)));
+  EXPECT_TRUE(false_color(0.75).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));
+  EXPECT_EQ(false_color(-3.0), false_color(0.0));  // clamped
+}
+
+TEST(Compare, NormalisedCurvature) {
+  // Positive curvature follows 3.11 exactly in both modes... for Clamp.
+  EXPECT_DOUBLE_EQ(normalised_curvature(1.0 / 60, 40, NegativeCurvature::Clamp), 1 - std::exp(-40.0 / 60));
+  EXPECT_EQ(normalised_curvature(-0.05, 40, NegativeCurvature::Clamp), 0.0);
+  // Signed: flat is 0.5, symmetric, monotone, inside [0, 1] even for huge |K|.
+  EXPECT_DOUBLE_EQ(normalised_curvature(0.0, 40, NegativeCurvature::Signed), 0.5);
+  EXPECT_NEAR(normalised_curvature(0.02, 40, NegativeCurvature::Signed) - 0.5,
+              0.5 - normalised_curvature(-0.02, 40, NegativeCurvature::Signed), 1e-15);
+  double prev = -1;
+  for (double k = -1.0; k <= 1.0; k += 0.01) {
+    const double c = normalised_curvature(k, 40, NegativeCurvature::Signed);
+    EXPECT_GE(c, 0.0);
+    EXPECT_LE(c, 1.0);
+    EXPECT_GE(c, prev);
+    prev = c;
+  }
+}
+
+TEST(Compare, CurvatureDifferenceGuards) {
+  for (auto mode : {DifferenceDenominator::AbsSum, DifferenceDenominator::GuardedSum}) {
+    EXPECT_EQ(curvature_difference(0.02, 0.02, 2.5, mode, 1e-4), 0.0);
+    EXPECT_EQ(curvature_difference(0.0, 0.0, 2.5, mode, 1e-4), 0.0);
+    // K(x) + K(y) = 0: finite, in [0, 1].
+    const double d = curvature_difference(0.01, -0.01, 2.5, mode, 1e-4);
+    EXPECT_TRUE(std::isfinite(d));
+    EXPECT_GE(d, 0.0);
+    EXPECT_LE(d, 1.0);
+  }
+  // Thesis formula where it is safe.
+  EXPECT_DOUBLE_EQ(curvature_difference(0.03, 0.01, 2.5, DifferenceDenominator::GuardedSum, 1e-6),
+                   1 - std::exp(-2.5 * 0.5));
+  EXPECT_LE(curvature_difference(1.0, -1e-9, 2.5, DifferenceDenominator::AbsSum, 0), 1 - std::exp(-2.5) + 1e-12);
+}
+
+TEST(Compare, AzimuthElevationInHeadFrame) {
+  auto ae = [](double x, double y, double z) {
+    const auto [a, e] = azimuth_elevation(Eigen::Vector3d(x, y, z).normalized());
+    return std::pair{a / kDeg, e / kDeg};
+  };
+  EXPECT_NEAR(ae(0, 0, 1).first, 90, 1e-12);    // anterior
+  EXPECT_NEAR(ae(1, 0, 0).first, 0, 1e-12);     // left
+  EXPECT_NEAR(ae(-1, 0, 0).first, 180, 1e-12);  // right
+  EXPECT_NEAR(ae(0, 0, -1).first, -90, 1e-12);  // posterior
+  EXPECT_NEAR(ae(0, 1, 1).second, 45, 1e-12);   // +y and forward
+  // Head frame -> thesis frame: patient left becomes -x, superior becomes -y.
+  EXPECT_EQ(head_to_thesis_frame(Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d(-1, -2, 3));
+  // LPS -> head: LPS anterior (-y) is head +z; LPS superior (+z) is head +y.
+  const Similarity T = lps_to_head(Eigen::Vector3d(10, 20, 30));
+  EXPECT_TRUE((T.R * Eigen::Vector3d(0, -1, 0)).isApprox(Eigen::Vector3d(0, 0, 1)));
+  EXPECT_TRUE((T.R * Eigen::Vector3d(0, 0, 1)).isApprox(Eigen::Vector3d(0, 1, 0)));
+  EXPECT_NEAR(T.R.determinant(), 1.0, 1e-15);
+  EXPECT_TRUE(T.apply(Eigen::Vector3d(10, 20, 30)).isZero());
+}
+
+FlatnessScores scores_of(const HeadOptions& o) {
+  const HeadResult h = infant_head(o);
+  const Mesh head = transformed(h.mesh, lps_to_head(Eigen::Vector3d::Zero()));
+  const MeshFeatures f = compute_features(head);
+  return flatness_scores(f.vertex_normals, f.H, f.vertex_area);
+}
+
+HeadOptions flattened(const char* region, double depth) {
+  HeadOptions o;
+  o.vertices = 20000;
+  o.flatten_region = region;
+  o.flatten_depth_mm = depth;
+  return o;
+}
+
+TEST(Compare, SymmetricHeadHasNoAsymmetry) {
+  const FlatnessScores s = scores_of(flattened("none", 0));
+  EXPECT_LE(std::abs(s.AS), 0.01);
+  EXPECT_LE(std::abs(s.PAS), 0.01);
+  EXPECT_GT(s.LAFS, 0);
+}
+
+TEST(Compare, LeftAnteriorFlatteningGivesNegativeGrowingAs) {
+  double prev = 0.0;
+  for (double d : {2.0, 4.0, 6.0}) {
+    const FlatnessScores l = scores_of(flattened("left_anterior", d));
+    EXPECT_LT(l.AS, 0.0) << d;
+    EXPECT_GT(std::abs(l.AS), prev) << d;
+    prev = std::abs(l.AS);
+    const FlatnessScores r = scores_of(flattened("right_anterior", d));
+    EXPECT_GT(r.AS, 0.0) << d;
+    EXPECT_NEAR(std::abs(r.AS), std::abs(l.AS), 0.1 * std::abs(l.AS)) << d;
+  }
+}
+
+TEST(Compare, PosteriorFlatteningGivesPosteriorAsymmetry) {
+  double prev = 0.0;
+  for (double d : {2.0, 4.0, 6.0}) {
+    const FlatnessScores l = scores_of(flattened("left_posterior", d));
+    EXPECT_LT(l.PAS, 0.0) << d;
+    EXPECT_GT(std::abs(l.PAS), prev) << d;
+    prev = std::abs(l.PAS);
+    const FlatnessScores r = scores_of(flattened("right_posterior", d));
+    EXPECT_GT(r.PAS, 0.0) << d;
+    EXPECT_NEAR(std::abs(r.PAS), std::abs(l.PAS), 0.1 * std::abs(l.PAS)) << d;
+  }
+}
+
+TEST(Compare, IdenticalMeshesHaveNoChange) {
+  HeadOptions o;
+  const Mesh head = infant_head(o).mesh;
+  const MeshFeatures f = compute_features(head);
+  const Eigen::VectorXi same = Eigen::VectorXi::LinSpaced(head.V.rows(), 0, static_cast<int>(head.V.rows()) - 1);
+  const CurvatureDifferences dc = curvature_differences(f, f, same);
+  EXPECT_EQ(dc.H.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(dc.K.cwiseAbs().maxCoeff(), 0.0);
+  const ChangedArea ds = changed_area(dc, f);
+  ASSERT_EQ(ds.ds.size(), 3u);
+  for (const auto& row : ds.ds)
+    for (double v : row) EXPECT_EQ(v, 0.0);
+}
+
+TEST(Compare, ChangedAreaLiesInUnitInterval) {
+  HeadOptions o;
+  const Mesh a = infant_head(o).mesh;
+  o.flatten_region = "left_anterior";
+  o.flatten_depth_mm = 6;
+  const Mesh b = infant_head(o).mesh;
+  const MeshFeatures fa = compute_features(a), fb = compute_features(b);
+  const Eigen::VectorXi same = Eigen::VectorXi::LinSpaced(a.V.rows(), 0, static_cast<int>(a.V.rows()) - 1);
+  for (auto mode : {DifferenceDenominator::AbsSum, DifferenceDenominator::GuardedSum}) {
+    CompareOptions co;
+    co.dc_denominator = mode;
+    const ChangedArea ds = changed_area(curvature_differences(fa, fb, same, co), fa, co);
+    for (const auto& row : ds.ds)
+      for (double v : row) {
+        EXPECT_GE(v, 0.0);
+        EXPECT_LE(v, 1.0);
+      }
+    EXPECT_GT(ds.ds[0][2], 0.0);                 // the flattening changed some area
+    EXPECT_GE(ds.ds[0][2], ds.ds[2][2]);         // higher thresholds select less
+  }
+}
+
+}  // namespace
+}  // namespace cranio::test
