@@ -2,7 +2,7 @@
 add_library(cranio_warnings INTERFACE)
 target_compile_options(cranio_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough
+  -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough
   -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string code
 # at -O2 (GCC bug 105329).

@@ -3,6 +3,7 @@ add_library(cranio_compare
   src/curvature_difference.cpp
   src/false_color.cpp
   src/head_frame.cpp
+  src/head_indices.cpp
   src/normal_histogram.cpp)
 add_library(cranio::compare ALIAS cranio_compare)
 target_include_directories(cranio_compare PUBLIC include PRIVATE src)

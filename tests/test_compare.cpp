@@ -154,9 +154,53 @@ TEST(Compare, ChangedAreaLiesInUnitInterval) {
         EXPECT_GE(v, 0.0);
         EXPECT_LE(v, 1.0);
       }
-    EXPECT_GT(ds.ds[0][2], 0.0);                 // the flattening changed some area
-    EXPECT_GE(ds.ds[0][2], ds.ds[2][2]);         // higher thresholds select less
+    EXPECT_GT(ds.ds[0][2], 0.0);          // the flattening changed some area
+    EXPECT_GE(ds.ds[0][2], ds.ds[2][2]);  // higher thresholds select less
   }
+}
+
+}  // namespace
+}  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+// An ellipsoid in the head frame: semi-axes a (x, width), b (y, up), c (z, length).
+Mesh head_frame_ellipsoid(double a, double b, double c) {
+  return ellipsoid(Eigen::Vector3d(a, b, c), 48).mesh;
+}
+
+TEST(Indices, EllipsoidCephalicIndexCircumferenceVolume) {
+  for (const auto& [w, l] : {std::pair{56.0, 67.5}, {60.0, 60.0}, {50.0, 72.0}}) {
+    const HeadIndices ix = head_indices(head_frame_ellipsoid(w, 60.0, l));
+    EXPECT_NEAR(ix.cephalic_index, 100.0 * w / l, 0.5);
+    EXPECT_NEAR(ix.plane_height_mm, 0.0, 1.01);  // widest section: the equator
+    // Ramanujan's ellipse perimeter.
+    const double h = std::pow(w - l, 2) / std::pow(w + l, 2);
+    const double ramanujan = std::numbers::pi * (w + l) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+    EXPECT_NEAR(ix.head_circumference_mm, ramanujan, 0.005 * ramanujan);
+    const double half_volume_ml = 2.0 / 3.0 * std::numbers::pi * w * 60.0 * l / 1000.0;
+    EXPECT_NEAR(ix.volume_ml, half_volume_ml, 0.01 * half_volume_ml);
+    EXPECT_LT(ix.cvai, 0.2);
+  }
+}
+
+TEST(Indices, CvaiGrowsWithAsymmetry) {
+  double prev = -1.0;
+  for (double shear : {0.0, 0.05, 0.1, 0.15}) {
+    HeadOptions o;
+    o.vertices = 20000;
+    o.asymmetry = shear;
+    const Mesh head = transformed(infant_head(o).mesh, lps_to_head(Eigen::Vector3d::Zero()));
+    const HeadIndices ix = head_indices(head);
+    if (shear == 0.0) {
+      EXPECT_NEAR(ix.cvai, 0.0, 0.2);
+      EXPECT_NEAR(ix.cephalic_index, 100.0 * o.width_mm / o.length_mm, 0.5);
+    }
+    EXPECT_GT(ix.cvai, prev);
+    prev = ix.cvai;
+  }
+  EXPECT_GT(prev, 3.0);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // Formulas 3.12 (curvature difference), 3.15 and 3.16 (changed area).
-#include <cranio/core/error.h>
 #include <cranio/compare.h>
+#include <cranio/core/error.h>
 
 #include <cmath>
 
@@ -9,8 +9,8 @@ namespace cranio {
 double curvature_difference(double kx, double ky, double beta, DifferenceDenominator mode, double floor) {
   const double num = std::abs(kx - ky);
   if (num == 0.0) return 0.0;
-  const double den = mode == DifferenceDenominator::AbsSum ? std::abs(kx) + std::abs(ky)
-                                                           : std::max(std::abs(kx + ky), floor);
+  const double den =
+      mode == DifferenceDenominator::AbsSum ? std::abs(kx) + std::abs(ky) : std::max(std::abs(kx + ky), floor);
   if (!(den > 0.0)) return 1.0 - std::exp(-beta);  // only reachable with floor 0: treat as ratio 1
   return 1.0 - std::exp(-beta * num / den);
 }
@@ -29,8 +29,8 @@ Eigen::VectorXd differences(const Eigen::VectorXd& a, const Eigen::VectorXd& b, 
 }
 }  // namespace
 
-CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b,
-                                           const Eigen::VectorXi& partner, const CompareOptions& o) {
+CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b, const Eigen::VectorXi& partner,
+                                           const CompareOptions& o) {
   if (partner.size() != a.H.size())
     throw InputError("correspondence has " + std::to_string(partner.size()) + " entries for " +
                      std::to_string(a.H.size()) + " vertices");

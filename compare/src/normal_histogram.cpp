@@ -1,14 +1,16 @@
 // Formula 3.13 (azimuth/elevation histogram weighted by c(H)) and 3.14
 // (asymmetry), with the posterior counterparts.
-#include <cranio/core/error.h>
 #include <cranio/compare.h>
+#include <cranio/core/error.h>
 
 #include <cmath>
 #include <numbers>
 
 namespace cranio {
 
-Eigen::Vector3d head_to_thesis_frame(const Eigen::Vector3d& v) { return {-v.x(), -v.y(), v.z()}; }
+Eigen::Vector3d head_to_thesis_frame(const Eigen::Vector3d& v) {
+  return {-v.x(), -v.y(), v.z()};
+}
 
 std::pair<double, double> azimuth_elevation(const Eigen::Vector3d& n) {
   const double r = std::hypot(n.x(), n.z());

@@ -34,14 +34,14 @@ enum class DifferenceDenominator {
 };
 
 struct CompareOptions {
-  double alpha_principal = 40.0;   // mm; c(K) for k1, k2 and H (thesis: 40)
-  double alpha_gaussian = 2000.0;  // mm^2; c(K) for K (thesis: 2000)
-  double beta = 2.5;               // curvature difference 3.12 (thesis: 2.5)
+  double alpha_principal = 40.0;                    // mm; c(K) for k1, k2 and H (thesis: 40)
+  double alpha_gaussian = 2000.0;                   // mm^2; c(K) for K (thesis: 2000)
+  double beta = 2.5;                                // curvature difference 3.12 (thesis: 2.5)
   std::vector<double> thresholds{0.25, 0.5, 0.75};  // t of 3.15 (thesis)
   NegativeCurvature negative_curvature = NegativeCurvature::Signed;
   DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
-  double dc_epsilon = 0.01;        // GuardedSum floor, relative to the mean |K(x)| + |K(y)|
-  int azimuth_bins = 12;           // thesis: 12 x 12
+  double dc_epsilon = 0.01;  // GuardedSum floor, relative to the mean |K(x)| + |K(y)|
+  int azimuth_bins = 12;     // thesis: 12 x 12
   int elevation_bins = 12;
   // Elevation bands of the flatness scores, degrees, in the thesis frame
   // (y inferior, so negative elevation points up): the forehead band is the
@@ -129,8 +129,30 @@ struct ChangedArea {
 struct CurvatureDifferences {
   Eigen::VectorXd k1, k2, H, K;  // #a.V each, in [0, 1]
 };
-CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b,
-                                           const Eigen::VectorXi& partner, const CompareOptions& options = {});
+CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b, const Eigen::VectorXi& partner,
+                                           const CompareOptions& options = {});
 ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CompareOptions& options = {});
+
+// Clinical head indices, measured in the head frame (docs/indices.md).
+struct HeadIndices {
+  double plane_height_mm = 0.0;    // head-frame y of the measurement plane
+  double cephalic_index = 0.0;     // 100 * max width / max length, above the plane
+  double cvai = 0.0;               // 100 * |d1 - d2| / max(d1, d2), diagonals at +-30 degrees
+  double diagonal_left_mm = 0.0;   // chord from right-posterior to left-anterior
+  double diagonal_right_mm = 0.0;  // chord from left-posterior to right-anterior
+  double head_circumference_mm = 0.0;
+  double volume_ml = 0.0;  // enclosed above the plane
+  double width_mm = 0.0, length_mm = 0.0;
+};
+
+struct IndexOptions {
+  double diagonal_angle_deg = 30.0;  // CVAI diagonals, from the antero-posterior axis
+  double plane_step_mm = 1.0;        // search step for the maximum-circumference plane
+};
+
+// `head`: a mesh in the head frame. The measurement plane is the axial
+// plane (normal +y) of maximum circumference. Throws InputError when no
+// closed cross-section is found.
+HeadIndices head_indices(const Mesh& head, const IndexOptions& options = {});
 
 }  // namespace cranio
