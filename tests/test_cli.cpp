@@ -223,3 +223,24 @@ TEST(CliRegister, NonConvergenceIsReportedNotFatal) {
 
 }  // namespace
 }  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+TEST(CliFeatures, WritesArraysCsvAndColours) {
+  ScratchDir dir;
+  write_mesh(icosphere(60.0, 16).mesh, dir / "s.ply");
+  const RunResult r = run_cranio("features s.ply -o f.vtp --csv f.csv --json f.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Mesh m = read_mesh(dir / "f.vtp");
+  for (const char* a : {"Normals", "area", "k1", "k2", "H", "K"}) EXPECT_TRUE(m.arrays.count(a)) << a;
+  EXPECT_NEAR(m.arrays.at("H").mean(), 1.0 / 60.0, 5e-4);  // accuracy itself: test_features.cpp
+  EXPECT_TRUE(m.has_colors());
+  const std::string csv = read_file(dir / "f.csv");
+  EXPECT_EQ(csv.rfind("x,y,z,nx,ny,nz,area,k1,k2,H,K\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), m.V.rows() + 1);
+  EXPECT_EQ(run_cranio("features missing.ply -o f2.vtp", dir.path()).exit_code, 3);
+}
+
+}  // namespace
+}  // namespace cranio::test
