@@ -19,6 +19,7 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_demo.cpp
   cmd/cmd_register.cpp
   cmd/cmd_features.cpp
+  cmd/cmd_compare.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
 target_include_directories(cranio_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cranio_app_lib

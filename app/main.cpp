@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app::Context context(global);
   app::add_mesh_commands(app, context);
   app::add_features_command(app, context);
+  app::add_compare_command(app, context);
   app::add_register_command(app, context);
   app::add_demo_command(app, context);
 

@@ -244,3 +244,80 @@ TEST(CliFeatures, WritesArraysCsvAndColours) {
 
 }  // namespace
 }  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+namespace fs = std::filesystem;
+
+nlohmann::json compare_metrics(const ScratchDir& dir, const std::string& a, const std::string& b,
+                               const std::string& out) {
+  const RunResult r = run_cranio("compare " + a + " " + b + " -o " + out, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(read_file(dir / out / "metrics.json"));
+}
+
+TEST(CliCompare, IdenticalHeadsGiveZeroChangeAndFixedKeys) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 6000;
+  write_mesh(infant_head(o).mesh, dir / "a.ply");
+  const auto m = compare_metrics(dir, "a.ply", "a.ply", "out");
+  for (const char* side : {"a", "b"}) {
+    for (const char* k : {"LAFS", "RAFS", "AS", "LPFS", "RPFS"}) EXPECT_TRUE(m[side].contains(k)) << k;
+    for (const char* k : {"cephalic_index", "cvai", "head_circumference_mm", "volume_ml"})
+      EXPECT_TRUE(m[side]["indices"].contains(k)) << k;
+  }
+  for (const char* t : {"0.25", "0.5", "0.75"})
+    for (const char* k : {"max", "min", "mean", "gaussian"}) EXPECT_EQ(m["DS"][t][k].get<double>(), 0.0) << t << k;
+  EXPECT_TRUE(m.contains("registration"));
+  EXPECT_TRUE(m.contains("parameters"));
+  EXPECT_NEAR(m["a"]["indices"]["cephalic_index"].get<double>(), 100.0 * o.width_mm / o.length_mm, 0.5);
+  for (const char* f :
+       {"a_features.vtp", "b_features.vtp", "a_H.ply", "dc_H.ply", "dc_K.ply", "per_vertex.csv", "config.toml"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const Mesh va = read_mesh(dir / "out" / "a_features.vtp");
+  EXPECT_LT(va.arrays.at("DC_H").cwiseAbs().maxCoeff(), 1e-9);  // rounding of the 1e-14 mm registration residual
+}
+
+TEST(CliCompare, FlatteningShowsAndSurvivesASimilarityMove) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 6000;
+  write_mesh(infant_head(o).mesh, dir / "a.ply");
+  o.flatten_region = "left_anterior";
+  o.flatten_depth_mm = 6.0;
+  const Mesh flat = infant_head(o).mesh;
+  write_mesh(flat, dir / "b.ply");
+  write_mesh(transformed(flat, random_similarity({25.0, 20.0, 0.9, 1.1}, 4)), dir / "b_moved.ply");
+  const auto m = compare_metrics(dir, "a.ply", "b.ply", "out");
+  EXPECT_LT(m["b"]["AS"].get<double>(), -0.05);           // the left is flatter
+  EXPECT_LT(std::abs(m["a"]["AS"].get<double>()), 0.03);  // 6k-vertex sampling; 0.01 at 20k in test_compare
+  EXPECT_GT(m["DS"]["0.25"]["mean"].get<double>(), 0.0);
+  const auto moved = compare_metrics(dir, "a.ply", "b_moved.ply", "out2");
+  for (const char* k : {"AS", "LAFS", "RAFS"})
+    EXPECT_NEAR(moved["b"][k].get<double>(), m["b"][k].get<double>(), 1e-3 * std::abs(m["b"][k].get<double>())) << k;
+  EXPECT_NEAR(moved["DS"]["0.25"]["mean"].get<double>(), m["DS"]["0.25"]["mean"].get<double>(),
+              1e-3 * m["DS"]["0.25"]["mean"].get<double>());
+}
+
+TEST(CliCompare, BadInputExitsThree) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 3000;
+  const Mesh head = infant_head(o).mesh;
+  write_mesh(head, dir / "a.ply");
+  Similarity to_metres;
+  to_metres.scale = 0.001;
+  write_mesh(transformed(head, to_metres), dir / "metres.ply");
+  write_file(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  write_file(dir / "empty.ply", "");
+  for (const char* bad : {"metres.ply", "nan.obj", "empty.ply"}) {
+    const RunResult r = run_cranio(std::string("compare a.ply ") + bad + " -o out", dir.path());
+    EXPECT_EQ(r.exit_code, 3) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
+  }
+}
+
+}  // namespace
+}  // namespace cranio::test

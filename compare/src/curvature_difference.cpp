@@ -9,8 +9,10 @@ namespace cranio {
 double curvature_difference(double kx, double ky, double beta, DifferenceDenominator mode, double floor) {
   const double num = std::abs(kx - ky);
   if (num == 0.0) return 0.0;
+  // Both denominators are floored: on flat regions (a cut base, a cheek)
+  // both curvatures are ~0 and their ratio would be pure rounding noise.
   const double den =
-      mode == DifferenceDenominator::AbsSum ? std::abs(kx) + std::abs(ky) : std::max(std::abs(kx + ky), floor);
+      std::max(mode == DifferenceDenominator::AbsSum ? std::abs(kx) + std::abs(ky) : std::abs(kx + ky), floor);
   if (!(den > 0.0)) return 1.0 - std::exp(-beta);  // only reachable with floor 0: treat as ratio 1
   return 1.0 - std::exp(-beta * num / den);
 }

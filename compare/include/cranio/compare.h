@@ -29,8 +29,9 @@ enum class NegativeCurvature {
 
 // The denominator of formula 3.12, which vanishes when K(x) + K(y) ~ 0.
 enum class DifferenceDenominator {
-  GuardedSum,  // thesis: |K(x) + K(y)|, floored at epsilon * mean(|K(x)| + |K(y)|) over the mesh
-  AbsSum,      // |K(x)| + |K(y)|: the ratio stays in [0, 1], zero only when both are zero
+  GuardedSum,  // thesis: |K(x) + K(y)|
+  AbsSum,      // |K(x)| + |K(y)|: the ratio stays in [0, 1]
+  // Both are floored at dc_epsilon * mean(|K(x)| + |K(y)|) over the mesh.
 };
 
 struct CompareOptions {
@@ -40,7 +41,7 @@ struct CompareOptions {
   std::vector<double> thresholds{0.25, 0.5, 0.75};  // t of 3.15 (thesis)
   NegativeCurvature negative_curvature = NegativeCurvature::Signed;
   DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
-  double dc_epsilon = 0.01;  // GuardedSum floor, relative to the mean |K(x)| + |K(y)|
+  double dc_epsilon = 0.01;  // denominator floor, relative to the mesh mean of |K(x)| + |K(y)|
   int azimuth_bins = 12;     // thesis: 12 x 12
   int elevation_bins = 12;
   // Elevation bands of the flatness scores, degrees, in the thesis frame
@@ -82,7 +83,7 @@ Similarity lps_to_head(const Eigen::Vector3d& origin_lps);
 Eigen::Vector3d false_color(double c);
 // Formula 3.11 with the chosen handling of negative curvature; in [0, 1].
 double normalised_curvature(double k, double alpha, NegativeCurvature mode);
-// Formula 3.12 for one vertex pair; `floor` is the GuardedSum floor.
+// Formula 3.12 for one vertex pair; `floor` bounds the denominator below.
 double curvature_difference(double kx, double ky, double beta, DifferenceDenominator mode, double floor);
 
 // Azimuth and elevation (radians) of a unit normal, formula 3.13 as written.

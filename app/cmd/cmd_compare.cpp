@@ -1,0 +1,189 @@
+// `cranio compare <a> <b> -o OUTDIR`: thesis chapter 3 between two surfaces
+// (a: pre-surgery or subject; b: post-surgery or reference).
+#include <cranio/compare.h>
+#include <cranio/core.h>
+#include <cranio/registration.h>
+#include <cranio/surface.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+
+namespace cranio::app {
+namespace {
+
+// Heads are 100-300 mm across; anything far outside is another unit.
+void check_units(const Mesh& m, const std::string& file) {
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  if (diag < 50.0 || diag > 1000.0)
+    throw InputError("surface is " + std::to_string(diag) + " across; a head in mm is 100-400 mm", {file},
+                     diag < 50.0 ? "it is probably in metres or cm: convert it to mm" : "check its units");
+}
+
+Mesh to_lps(Mesh m, const std::string& frame) {
+  if (frame == "ras") {
+    m.V.col(0) *= -1.0;
+    m.V.col(1) *= -1.0;
+  }
+  m.frame = Frame::Lps;
+  return m;
+}
+
+nlohmann::json side_json(const FlatnessScores& f, const HeadIndices& ix) {
+  return {{"LAFS", f.LAFS},
+          {"RAFS", f.RAFS},
+          {"AS", f.AS},
+          {"LPFS", f.LPFS},
+          {"RPFS", f.RPFS},
+          {"PAS", f.PAS},
+          {"indices",
+           {{"cephalic_index", ix.cephalic_index},
+            {"cvai", ix.cvai},
+            {"head_circumference_mm", ix.head_circumference_mm},
+            {"volume_ml", ix.volume_ml},
+            {"width_mm", ix.width_mm},
+            {"length_mm", ix.length_mm}}}};
+}
+
+void colour_by(Mesh& m, const Eigen::VectorXd& c) {
+  m.colors.resize(m.V.rows(), 3);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    m.colors.row(v) = (false_color(c(v)) * 255.0).array().round().cast<std::uint8_t>().transpose();
+}
+
+nlohmann::json config_json(const ConfigDocument& doc) {
+  nlohmann::json j;
+  for (const auto& [section, values] : doc.sections)
+    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
+  return j;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, Context& context) {
+  auto* cmd =
+      app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
+  struct Args {
+    std::string a, b, out, frame = "lps";
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("a", args->a, "Pre-surgery (or subject) surface")->required();
+  cmd->add_option("b", args->b, "Post-surgery (or reference) surface")->required();
+  cmd->add_option("-o,--out", args->out, "Output folder (created if missing)")->required();
+  cmd->add_option("--input-frame", args->frame, "Frame of both inputs: lps (DICOM patient) or ras")
+      ->check(CLI::IsMember({"lps", "ras"}))
+      ->capture_default_str();
+  cmd->callback([&context, args] {
+    namespace fs = std::filesystem;
+    const Settings& s = context.settings();
+    Mesh a = to_lps(read_mesh(args->a), args->frame), b = to_lps(read_mesh(args->b), args->frame);
+    check_units(a, args->a);
+    check_units(b, args->b);
+    const fs::path dir = args->out;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir)) throw InputError("cannot create output folder", {dir.string()});
+
+    // b moves onto a: the correspondence then gives a partner in b for every
+    // vertex of a, which is what formula 3.12 needs.
+    context.info("registering " + args->b + " onto " + args->a);
+    const RegistrationResult reg = register_cpd(b.V, a.V, s.registration);
+    Mesh b_moved = b;
+    b_moved.V = reg.moved;
+
+    // Both in a's head frame (origin: a's centroid).
+    const Similarity to_head = lps_to_head(a.V.colwise().mean());
+    Mesh ha = transformed(a, to_head), hb = transformed(b_moved, to_head);
+    ha.frame = hb.frame = Frame::Head;
+    const MeshFeatures fa = compute_features(ha, s.features), fb = compute_features(hb, s.features);
+    const CurvatureDifferences dc = curvature_differences(fa, fb, reg.correspondence, s.compare);
+    const ChangedArea ds = changed_area(dc, fa, s.compare);
+    const FlatnessScores sa = flatness_scores(fa.vertex_normals, fa.H, fa.vertex_area, s.compare);
+    const FlatnessScores sb = flatness_scores(fb.vertex_normals, fb.H, fb.vertex_area, s.compare);
+    const HeadIndices ia = head_indices(ha), ib = head_indices(hb);
+
+    // Per-vertex outputs.
+    auto with_features = [](Mesh m, const MeshFeatures& f) {
+      m.arrays["Normals"] = f.vertex_normals;
+      m.arrays["area"] = f.vertex_area;
+      m.arrays["k1"] = f.k1;
+      m.arrays["k2"] = f.k2;
+      m.arrays["H"] = f.H;
+      m.arrays["K"] = f.K;
+      return m;
+    };
+    Mesh va = with_features(ha, fa);
+    va.arrays["DC_k1"] = dc.k1;
+    va.arrays["DC_k2"] = dc.k2;
+    va.arrays["DC_H"] = dc.H;
+    va.arrays["DC_K"] = dc.K;
+    va.arrays["partner_distance_mm"] = reg.match_distance;
+    write_mesh(va, dir / "a_features.vtp");
+    write_mesh(with_features(hb, fb), dir / "b_features.vtp");
+    const struct {
+      const char* name;
+      const Eigen::VectorXd *ka, *kb, *d;
+      double alpha;
+    } maps[] = {{"k1", &fa.k1, &fb.k1, &dc.k1, s.compare.alpha_principal},
+                {"k2", &fa.k2, &fb.k2, &dc.k2, s.compare.alpha_principal},
+                {"H", &fa.H, &fb.H, &dc.H, s.compare.alpha_principal},
+                {"K", &fa.K, &fb.K, &dc.K, s.compare.alpha_gaussian}};
+    for (const auto& mp : maps) {
+      auto colour_curvature = [&](Mesh m, const Eigen::VectorXd& k) {
+        Eigen::VectorXd c(k.size());
+        for (Eigen::Index v = 0; v < k.size(); ++v)
+          c(v) = normalised_curvature(k(v), mp.alpha, s.compare.negative_curvature);
+        colour_by(m, c);
+        return m;
+      };
+      write_mesh(colour_curvature(ha, *mp.ka), dir / ("a_" + std::string(mp.name) + ".ply"));
+      write_mesh(colour_curvature(hb, *mp.kb), dir / ("b_" + std::string(mp.name) + ".ply"));
+      Mesh d = ha;
+      colour_by(d, *mp.d);
+      write_mesh(d, dir / ("dc_" + std::string(mp.name) + ".ply"));
+    }
+    std::string csv = "index,x,y,z,nx,ny,nz,area,k1,k2,H,K,partner,DC_k1,DC_k2,DC_H,DC_K\n";
+    char line[640];
+    for (Eigen::Index v = 0; v < ha.V.rows(); ++v) {
+      std::snprintf(line, sizeof line,
+                    "%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.6g,%.6g,%.6g,%.6g\n",
+                    static_cast<long long>(v), ha.V(v, 0), ha.V(v, 1), ha.V(v, 2), fa.vertex_normals(v, 0),
+                    fa.vertex_normals(v, 1), fa.vertex_normals(v, 2), fa.vertex_area(v), fa.k1(v), fa.k2(v), fa.H(v),
+                    fa.K(v), reg.correspondence(v), dc.k1(v), dc.k2(v), dc.H(v), dc.K(v));
+      csv += line;
+    }
+    write_text_atomically(dir / "per_vertex.csv", csv);
+
+    nlohmann::json metrics;
+    metrics["a"] = side_json(sa, ia);
+    metrics["b"] = side_json(sb, ib);
+    for (std::size_t t = 0; t < ds.thresholds.size(); ++t) {
+      char key[32];
+      std::snprintf(key, sizeof key, "%g", ds.thresholds[t]);
+      metrics["DS"][key] = {
+          {"max", ds.ds[t][0]}, {"min", ds.ds[t][1]}, {"mean", ds.ds[t][2]}, {"gaussian", ds.ds[t][3]}};
+    }
+    metrics["registration"] = registration_json(reg);
+    metrics["parameters"] = config_json(to_document(s, "resolved"));
+    metrics["inputs"] = {{"a", args->a}, {"b", args->b}, {"input_frame", args->frame}};
+    write_text_atomically(dir / "metrics.json", metrics.dump(2) + "\n");
+    context.record_config(dir);
+
+    std::printf("compare %s vs %s -> %s\n", args->a.c_str(), args->b.c_str(), dir.string().c_str());
+    std::printf("  registration: %s, rms %.3f mm, %s\n", mode_name(reg.mode).c_str(), reg.rms,
+                reg.converged ? "converged" : "NOT converged");
+    std::printf(
+        "  %-4s LAFS %8.3f RAFS %8.3f AS %+.4f  LPFS %8.3f RPFS %8.3f PAS %+.4f  CI %.1f CVAI %.2f HC %.1f mm\n", "a",
+        sa.LAFS, sa.RAFS, sa.AS, sa.LPFS, sa.RPFS, sa.PAS, ia.cephalic_index, ia.cvai, ia.head_circumference_mm);
+    std::printf(
+        "  %-4s LAFS %8.3f RAFS %8.3f AS %+.4f  LPFS %8.3f RPFS %8.3f PAS %+.4f  CI %.1f CVAI %.2f HC %.1f mm\n", "b",
+        sb.LAFS, sb.RAFS, sb.AS, sb.LPFS, sb.RPFS, sb.PAS, ib.cephalic_index, ib.cvai, ib.head_circumference_mm);
+    for (std::size_t t = 0; t < ds.thresholds.size(); ++t)
+      std::printf("  DS(t=%.2f): max %.4f  min %.4f  mean %.4f  gaussian %.4f\n", ds.thresholds[t], ds.ds[t][0],
+                  ds.ds[t][1], ds.ds[t][2], ds.ds[t][3]);
+    context.write_summary(metrics);
+  });
+}
+
+}  // namespace cranio::app
