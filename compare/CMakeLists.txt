@@ -1,5 +1,6 @@
 # cranio_compare: the comparison framework of thesis chapter 3.
 add_library(cranio_compare
+  src/compare_surfaces.cpp
   src/curvature_difference.cpp
   src/false_color.cpp
   src/head_frame.cpp
@@ -7,5 +8,5 @@ add_library(cranio_compare
   src/normal_histogram.cpp)
 add_library(cranio::compare ALIAS cranio_compare)
 target_include_directories(cranio_compare PUBLIC include PRIVATE src)
-target_link_libraries(cranio_compare PUBLIC cranio_core cranio_surface)
+target_link_libraries(cranio_compare PUBLIC cranio_core cranio_surface cranio_registration)
 cranio_target(cranio_compare)

@@ -13,14 +13,6 @@
 namespace cranio::app {
 namespace {
 
-// Heads are 100-300 mm across; anything far outside is another unit.
-void check_units(const Mesh& m, const std::string& file) {
-  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
-  if (diag < 50.0 || diag > 1000.0)
-    throw InputError("surface is " + std::to_string(diag) + " across; a head in mm is 100-400 mm", {file},
-                     diag < 50.0 ? "it is probably in metres or cm: convert it to mm" : "check its units");
-}
-
 Mesh to_lps(Mesh m, const std::string& frame) {
   if (frame == "ras") {
     m.V.col(0) *= -1.0;
@@ -77,31 +69,31 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->callback([&context, args] {
     namespace fs = std::filesystem;
     const Settings& s = context.settings();
-    Mesh a = to_lps(read_mesh(args->a), args->frame), b = to_lps(read_mesh(args->b), args->frame);
-    check_units(a, args->a);
-    check_units(b, args->b);
+    const Mesh a = to_lps(read_mesh(args->a), args->frame), b = to_lps(read_mesh(args->b), args->frame);
     const fs::path dir = args->out;
+    context.info("comparing " + args->b + " with " + args->a);
+    Comparison cmp;
+    try {
+      cmp = compare_surfaces(a, b, s.compare, s.registration, s.features);
+    } catch (const InputError& e) {
+      // Name the file the bad surface came from.
+      const std::string& field = e.context().field;
+      // Registration moves b onto a: its "moving" set is b, "fixed" is a.
+      const bool is_a = field == "surface a" || field.rfind("fixed", 0) == 0;
+      const bool is_b = field == "surface b" || field.rfind("moving", 0) == 0;
+      const std::string file = is_a ? args->a : is_b ? args->b : std::string();
+      throw InputError(e.problem(), {file, {}, field}, e.hint());
+    }
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (!fs::is_directory(dir)) throw InputError("cannot create output folder", {dir.string()});
-
-    // b moves onto a: the correspondence then gives a partner in b for every
-    // vertex of a, which is what formula 3.12 needs.
-    context.info("registering " + args->b + " onto " + args->a);
-    const RegistrationResult reg = register_cpd(b.V, a.V, s.registration);
-    Mesh b_moved = b;
-    b_moved.V = reg.moved;
-
-    // Both in a's head frame (origin: a's centroid).
-    const Similarity to_head = lps_to_head(a.V.colwise().mean());
-    Mesh ha = transformed(a, to_head), hb = transformed(b_moved, to_head);
-    ha.frame = hb.frame = Frame::Head;
-    const MeshFeatures fa = compute_features(ha, s.features), fb = compute_features(hb, s.features);
-    const CurvatureDifferences dc = curvature_differences(fa, fb, reg.correspondence, s.compare);
-    const ChangedArea ds = changed_area(dc, fa, s.compare);
-    const FlatnessScores sa = flatness_scores(fa.vertex_normals, fa.H, fa.vertex_area, s.compare);
-    const FlatnessScores sb = flatness_scores(fb.vertex_normals, fb.H, fb.vertex_area, s.compare);
-    const HeadIndices ia = head_indices(ha), ib = head_indices(hb);
+    const RegistrationResult& reg = cmp.registration;
+    const Mesh &ha = cmp.a_head, &hb = cmp.b_head;
+    const MeshFeatures &fa = cmp.a_features, &fb = cmp.b_features;
+    const CurvatureDifferences& dc = cmp.dc;
+    const ChangedArea& ds = cmp.changed;
+    const FlatnessScores &sa = cmp.a_scores, &sb = cmp.b_scores;
+    const HeadIndices &ia = cmp.a_indices, &ib = cmp.b_indices;
 
     // Per-vertex outputs.
     auto with_features = [](Mesh m, const MeshFeatures& f) {

@@ -1,6 +1,7 @@
 // `cranio demo`: the project's main job on generated and bundled data.
 // It grows with every stage; today it generates synthetic infant heads with
 // known shape changes, measures them and writes them out.
+#include <cranio/compare.h>
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
 #include <cranio/registration.h>
@@ -80,7 +81,7 @@ void add_demo_command(CLI::App& app, Context& context) {
     std::printf("cranio %s demo: synthetic infant heads -> %s\n\n", version(), dir.string().c_str());
     std::printf("%-22s %8s %8s %5s %8s %10s %11s %6s\n", "head", "vertices", "faces", "comp", "boundary", "area_cm2",
                 "volume_ml", "CI");
-    std::optional<HeadResult> normal, scan;
+    std::optional<HeadResult> normal, flat, scan;
     for (int i = 0; i < s.demo.heads; ++i) {
       const Variant& v = kVariants[i % 4];
       const std::string name = std::string(v.name) + (i >= 4 ? "_" + std::to_string(i / 4) : "");
@@ -102,6 +103,7 @@ void add_demo_command(CLI::App& app, Context& context) {
       h["file"] = (dir / (name + ".ply")).string();
       summary["heads"].push_back(h);
       if (i == 0) normal = head;
+      if (i == 1) flat = head;
       if (i == 3) scan = head;
     }
 
@@ -118,6 +120,21 @@ void add_demo_command(CLI::App& app, Context& context) {
       nlohmann::json reg = registration_json(r);
       reg["rotation_error_deg"] = rot;
       summary["registration"] = reg;
+    }
+
+    // Comparison (thesis chapter 3): the normal head against the one with
+    // left frontal flattening.
+    if (normal && flat) {
+      const Comparison c = compare_surfaces(normal->clean, flat->clean, s.compare, s.registration, s.features);
+      std::printf("\ncomparison normal vs left_anterior_flat (%s registration, rms %.3f mm):\n",
+                  mode_name(c.registration.mode).c_str(), c.registration.rms);
+      std::printf("  AS %+.4f -> %+.4f (negative: left flatter), CI %.1f -> %.1f, CVAI %.2f -> %.2f\n", c.a_scores.AS,
+                  c.b_scores.AS, c.a_indices.cephalic_index, c.b_indices.cephalic_index, c.a_indices.cvai,
+                  c.b_indices.cvai);
+      for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
+        std::printf("  DS(t=%.2f): max %.4f min %.4f mean %.4f gaussian %.4f\n", c.changed.thresholds[t],
+                    c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
+      summary["comparison"] = {{"AS_a", c.a_scores.AS}, {"AS_b", c.b_scores.AS}, {"DS_mean_0.25", c.changed.ds[0][2]}};
     }
 
     // Real data: the bundled infant template, when the shared folder is present.

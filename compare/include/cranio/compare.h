@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cranio/core/mesh.h>
+#include <cranio/registration.h>
 #include <cranio/surface.h>
 
 #include <array>
@@ -155,5 +156,24 @@ struct IndexOptions {
 // plane (normal +y) of maximum circumference. Throws InputError when no
 // closed cross-section is found.
 HeadIndices head_indices(const Mesh& head, const IndexOptions& options = {});
+
+// The whole comparison of two surfaces in LPS (a: pre-surgery or subject,
+// b: post-surgery or reference): b is registered onto a, both go to a's head
+// frame (origin a's centroid), features, curvature differences, changed area,
+// flatness scores and indices are computed.
+struct Comparison {
+  RegistrationResult registration;  // b (moving) onto a (fixed)
+  Mesh a_head, b_head;              // both surfaces in a's head frame, b after registration
+  MeshFeatures a_features, b_features;
+  CurvatureDifferences dc;  // per vertex of a
+  ChangedArea changed;
+  FlatnessScores a_scores, b_scores;
+  HeadIndices a_indices, b_indices;
+};
+
+// Throws InputError for meshes that are not heads in mm (size outside
+// 50-1000 mm) or otherwise unusable.
+Comparison compare_surfaces(const Mesh& a_lps, const Mesh& b_lps, const CompareOptions& options = {},
+                            const CpdOptions& registration = {}, const FeatureOptions& features = {});
 
 }  // namespace cranio

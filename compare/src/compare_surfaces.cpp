@@ -1,0 +1,42 @@
+// The comparison pipeline of thesis chapter 3 (Figure 3.1): registration,
+// local features, their comparison.
+#include <cranio/compare.h>
+#include <cranio/core/error.h>
+
+namespace cranio {
+namespace {
+// Heads are 100-400 mm across; anything far outside is another unit.
+void check_units(const Mesh& m, const char* which) {
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  if (diag < 50.0 || diag > 1000.0)
+    throw InputError("surface is " + std::to_string(diag) + " across; a head in mm is 100-400 mm", {{}, {}, which},
+                     diag < 50.0 ? "it is probably in metres or cm: convert it to mm" : "check its units");
+}
+}  // namespace
+
+Comparison compare_surfaces(const Mesh& a, const Mesh& b, const CompareOptions& o, const CpdOptions& reg,
+                            const FeatureOptions& features) {
+  check_units(a, "surface a");
+  check_units(b, "surface b");
+  Comparison c;
+  // b moves onto a: the correspondence then gives a partner in b for every
+  // vertex of a, which is what formula 3.12 needs.
+  c.registration = register_cpd(b.V, a.V, reg);
+  Mesh b_moved = b;
+  b_moved.V = c.registration.moved;
+  const Similarity to_head = lps_to_head(a.V.colwise().mean());
+  c.a_head = transformed(a, to_head);
+  c.b_head = transformed(b_moved, to_head);
+  c.a_head.frame = c.b_head.frame = Frame::Head;
+  c.a_features = compute_features(c.a_head, features);
+  c.b_features = compute_features(c.b_head, features);
+  c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o);
+  c.changed = changed_area(c.dc, c.a_features, o);
+  c.a_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
+  c.b_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
+  c.a_indices = head_indices(c.a_head);
+  c.b_indices = head_indices(c.b_head);
+  return c;
+}
+
+}  // namespace cranio
