@@ -97,12 +97,7 @@ void add_compare_command(CLI::App& app, Context& context) {
 
     // Per-vertex outputs.
     auto with_features = [](Mesh m, const MeshFeatures& f) {
-      m.arrays["Normals"] = f.vertex_normals;
-      m.arrays["area"] = f.vertex_area;
-      m.arrays["k1"] = f.k1;
-      m.arrays["k2"] = f.k2;
-      m.arrays["H"] = f.H;
-      m.arrays["K"] = f.K;
+      attach_features(m, f);
       return m;
     };
     Mesh va = with_features(ha, fa);

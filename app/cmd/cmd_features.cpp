@@ -27,12 +27,7 @@ void add_features_command(CLI::App& app, Context& context) {
     Mesh m = read_mesh(a->input);
     context.info("computing features of " + std::to_string(m.num_vertices()) + " vertices");
     const MeshFeatures f = compute_features(m, s.features);
-    m.arrays["Normals"] = f.vertex_normals;
-    m.arrays["area"] = f.vertex_area;
-    m.arrays["k1"] = f.k1;
-    m.arrays["k2"] = f.k2;
-    m.arrays["H"] = f.H;
-    m.arrays["K"] = f.K;
+    attach_features(m, f);
     m.colors.resize(m.V.rows(), 3);
     for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
       const Eigen::Vector3d rgb =

@@ -15,4 +15,13 @@ MeshFeatures compute_features(const Mesh& mesh, const FeatureOptions& options) {
   return out;
 }
 
+void attach_features(Mesh& m, const MeshFeatures& f) {
+  m.arrays["Normals"] = f.vertex_normals;
+  m.arrays["area"] = f.vertex_area;
+  m.arrays["k1"] = f.k1;
+  m.arrays["k2"] = f.k2;
+  m.arrays["H"] = f.H;
+  m.arrays["K"] = f.K;
+}
+
 }  // namespace cranio

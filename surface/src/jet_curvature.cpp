@@ -103,11 +103,7 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
       // surface curves towards -z, so the convention flips the sign.
       const Eigen::Matrix2d S = -(I.inverse() * II);
       const double H = 0.5 * S.trace(), K = S.determinant();
-      const double disc = std::sqrt(std::max(0.0, H * H - K));
-      out.H(v) = H;
-      out.K(v) = K;
-      out.k1(v) = H + disc;
-      out.k2(v) = H - disc;
+      set_curvature(out, v, H, K);
     }
   }
 }

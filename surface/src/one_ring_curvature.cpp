@@ -46,11 +46,7 @@ void one_ring_curvature(const Mesh& m, MeshFeatures& out) {
     // convex parts.
     const double H = 0.25 * Hn.row(v).dot(out.vertex_normals.row(v)) / area(v);
     const double K = (2.0 * std::numbers::pi - angle_sum(v)) / area(v);
-    const double disc = std::sqrt(std::max(0.0, H * H - K));
-    out.H(v) = H;
-    out.K(v) = K;
-    out.k1(v) = H + disc;
-    out.k2(v) = H - disc;
+    set_curvature(out, v, H, K);
   }
 }
 

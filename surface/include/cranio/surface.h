@@ -56,4 +56,8 @@ struct MeshFeatures {
 // jet_neighbours vertices (jet method).
 MeshFeatures compute_features(const Mesh& mesh, const FeatureOptions& options = {});
 
+// Stores the features as per-vertex arrays "Normals", "area", "k1", "k2",
+// "H", "K" (the names of VTP outputs and `cranio features`).
+void attach_features(Mesh& mesh, const MeshFeatures& features);
+
 }  // namespace cranio
