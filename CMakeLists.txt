@@ -32,6 +32,7 @@ add_subdirectory(fixtures)
 add_subdirectory(surface)
 add_subdirectory(registration)
 add_subdirectory(compare)
+add_subdirectory(report)
 add_subdirectory(app)
 
 if(CRANIO_BUILD_TESTS)

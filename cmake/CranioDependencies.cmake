@@ -14,7 +14,7 @@ find_package(nanoflann 1.4 REQUIRED)
 # FiltersSources must be named explicitly or the link misses a DSO.
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel
-  IOXML IOLegacy IOGeometry FiltersCore FiltersGeneral FiltersSources)
+  IOXML IOLegacy IOGeometry IOImage FiltersCore FiltersGeneral FiltersSources)
 
 if(CRANIO_BUILD_TESTS)
   find_package(GTest REQUIRED)

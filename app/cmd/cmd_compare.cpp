@@ -3,6 +3,7 @@
 #include <cranio/compare.h>
 #include <cranio/core.h>
 #include <cranio/registration.h>
+#include <cranio/report.h>
 #include <cranio/surface.h>
 
 #include <cstdio>
@@ -141,6 +142,8 @@ void add_compare_command(CLI::App& app, Context& context) {
       csv += line;
     }
     write_text_atomically(dir / "per_vertex.csv", csv);
+    write_histogram_png(sa.histogram, dir / "a_normal_histogram.png");
+    write_histogram_png(sb.histogram, dir / "b_normal_histogram.png");
 
     nlohmann::json metrics;
     metrics["a"] = side_json(sa, ia);
