@@ -2,10 +2,10 @@
 // filled from built-in defaults, then a preset, then an optional file.
 #pragma once
 
+#include <cranio/compare.h>
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/fixtures.h>
-#include <cranio/compare.h>
 #include <cranio/registration.h>
 #include <cranio/surface.h>
 

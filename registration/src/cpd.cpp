@@ -12,9 +12,9 @@
 #include <memory>
 #include <random>
 
+#include <cranio/core/kd_tree.h>
 #include "estep.h"
 #include "initial_alignment.h"
-#include <cranio/core/kd_tree.h>
 #include "mstep.h"
 
 namespace cranio {
