@@ -311,7 +311,12 @@ TEST(CliCompare, BadInputExitsThree) {
   write_mesh(transformed(head, to_metres), dir / "metres.ply");
   write_file(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
   write_file(dir / "empty.ply", "");
-  for (const char* bad : {"metres.ply", "nan.obj", "empty.ply"}) {
+  // A non-manifold copy: one extra face on an existing edge.
+  Mesh nm = head;
+  nm.F.conservativeResize(nm.F.rows() + 1, 3);
+  nm.F.row(nm.F.rows() - 1) << head.F(0, 0), head.F(0, 1), head.F(100, 2);
+  write_mesh(nm, dir / "nonmanifold.ply");
+  for (const char* bad : {"metres.ply", "nan.obj", "empty.ply", "nonmanifold.ply"}) {
     const RunResult r = run_cranio(std::string("compare a.ply ") + bad + " -o out", dir.path());
     EXPECT_EQ(r.exit_code, 3) << bad << ": " << r.err;
     EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;

@@ -205,3 +205,31 @@ TEST(Indices, CvaiGrowsWithAsymmetry) {
 
 }  // namespace
 }  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+TEST(Compare, ChangedAreaOfAKnownBump) {
+  // A smooth bump (height 3 mm, cos^2 profile) over a geodesic disk of
+  // radius 25 mm on a sphere of radius 60 mm: the changed area for H at
+  // t = 0.25 matches the disk's share of the surface within 25 %.
+  const double R = 60.0, rho = 25.0, h = 3.0;
+  const AnalyticMesh s = icosphere(R, 40);
+  Mesh b = s.mesh;
+  for (Eigen::Index i = 0; i < b.V.rows(); ++i) {
+    const Eigen::Vector3d u = b.V.row(i).normalized();
+    const double d = R * std::acos(std::clamp(u.z(), -1.0, 1.0));
+    if (d < rho) {
+      const double w = std::cos(0.5 * std::numbers::pi * d / rho);
+      b.V.row(i) += h * w * w * u.transpose();
+    }
+  }
+  const MeshFeatures fa = compute_features(s.mesh), fb = compute_features(b);
+  const Eigen::VectorXi same = Eigen::VectorXi::LinSpaced(b.V.rows(), 0, static_cast<int>(b.V.rows()) - 1);
+  const ChangedArea ds = changed_area(curvature_differences(fa, fb, same), fa);
+  const double share = 2 * std::numbers::pi * R * R * (1 - std::cos(rho / R)) / fa.total_area_mm2;
+  EXPECT_NEAR(ds.ds[0][2], share, 0.25 * share);
+}
+
+}  // namespace
+}  // namespace cranio::test

@@ -2,6 +2,7 @@
 // local features, their comparison.
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
+#include <cranio/core/mesh_info.h>
 
 namespace cranio {
 namespace {
@@ -11,6 +12,11 @@ void check_units(const Mesh& m, const char* which) {
   if (diag < 50.0 || diag > 1000.0)
     throw InputError("surface is " + std::to_string(diag) + " across; a head in mm is 100-400 mm", {{}, {}, which},
                      diag < 50.0 ? "it is probably in metres or cm: convert it to mm" : "check its units");
+  // Curvature, normals and the correspondence need a 2-manifold surface.
+  const MeshInfo info = mesh_info(m);
+  if (info.non_manifold_edges > 0)
+    throw InputError("surface has " + std::to_string(info.non_manifold_edges) + " non-manifold edges", {{}, {}, which},
+                     "repair the mesh (edges shared by three or more faces) before comparing");
 }
 }  // namespace
 
