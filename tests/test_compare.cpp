@@ -97,30 +97,26 @@ TEST(Compare, SymmetricHeadHasNoAsymmetry) {
   EXPECT_GT(s.LAFS, 0);
 }
 
-TEST(Compare, LeftAnteriorFlatteningGivesNegativeGrowingAs) {
+// Flattening the left side gives a negative score that grows with depth;
+// the mirrored flattening gives the same magnitude, positive (within 10 %).
+void check_flattening(const char* left, const char* right, double FlatnessScores::*score) {
   double prev = 0.0;
   for (double d : {2.0, 4.0, 6.0}) {
-    const FlatnessScores l = scores_of(flattened("left_anterior", d));
-    EXPECT_LT(l.AS, 0.0) << d;
-    EXPECT_GT(std::abs(l.AS), prev) << d;
-    prev = std::abs(l.AS);
-    const FlatnessScores r = scores_of(flattened("right_anterior", d));
-    EXPECT_GT(r.AS, 0.0) << d;
-    EXPECT_NEAR(std::abs(r.AS), std::abs(l.AS), 0.1 * std::abs(l.AS)) << d;
+    const double l = scores_of(flattened(left, d)).*score, r = scores_of(flattened(right, d)).*score;
+    EXPECT_LT(l, 0.0) << left << " " << d;
+    EXPECT_GT(std::abs(l), prev) << left << " " << d;
+    prev = std::abs(l);
+    EXPECT_GT(r, 0.0) << right << " " << d;
+    EXPECT_NEAR(std::abs(r), std::abs(l), 0.1 * std::abs(l)) << right << " " << d;
   }
 }
 
+TEST(Compare, LeftAnteriorFlatteningGivesNegativeGrowingAs) {
+  check_flattening("left_anterior", "right_anterior", &FlatnessScores::AS);
+}
+
 TEST(Compare, PosteriorFlatteningGivesPosteriorAsymmetry) {
-  double prev = 0.0;
-  for (double d : {2.0, 4.0, 6.0}) {
-    const FlatnessScores l = scores_of(flattened("left_posterior", d));
-    EXPECT_LT(l.PAS, 0.0) << d;
-    EXPECT_GT(std::abs(l.PAS), prev) << d;
-    prev = std::abs(l.PAS);
-    const FlatnessScores r = scores_of(flattened("right_posterior", d));
-    EXPECT_GT(r.PAS, 0.0) << d;
-    EXPECT_NEAR(std::abs(r.PAS), std::abs(l.PAS), 0.1 * std::abs(l.PAS)) << d;
-  }
+  check_flattening("left_posterior", "right_posterior", &FlatnessScores::PAS);
 }
 
 TEST(Compare, IdenticalMeshesHaveNoChange) {

@@ -182,6 +182,19 @@ TEST(Registration, NonrigidImprovesOnRigidForSmoothDeformation) {
   EXPECT_LT(surface_n, 0.6 * surface_r);
 }
 
+TEST(Registration, PosteriorPointsLieOnTheMovedSurface) {
+  // Clean rigid copy: the posterior-weighted partner of each fixed point is
+  // the fixed point itself (to well below the point spacing).
+  const MatrixX3d moving = head_points(3000);
+  const Similarity T = random_similarity({20.0, 10.0, 1.0, 1.0}, 5);
+  CpdOptions o;
+  o.posterior_points = true;
+  const MatrixX3d fixed = T.apply(moving);
+  const RegistrationResult r = register_cpd(moving, fixed, o);
+  ASSERT_EQ(r.posterior_points.rows(), fixed.rows());
+  EXPECT_LT((r.posterior_points - fixed).rowwise().norm().maxCoeff(), 1e-3);
+}
+
 TEST(Registration, NonConvergenceIsAResultNotAnError) {
   const MatrixX3d moving = head_points(2000);
   const Similarity T = random_similarity({30.0, 20.0, 1.0, 1.0}, 9);
