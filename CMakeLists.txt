@@ -29,6 +29,7 @@ set(CRANIO_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
 
 add_subdirectory(core)
 add_subdirectory(fixtures)
+add_subdirectory(segmentation)
 add_subdirectory(surface)
 add_subdirectory(registration)
 add_subdirectory(compare)

@@ -3,8 +3,16 @@
 #include <cranio/core.h>
 
 #include <cstdio>
+#include <variant>
 
 namespace cranio::app {
+
+nlohmann::json config_json(const ConfigDocument& doc) {
+  nlohmann::json j;
+  for (const auto& [section, values] : doc.sections)
+    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
+  return j;
+}
 
 const Settings& Context::settings() {
   if (!settings_) {

@@ -18,6 +18,17 @@ struct GlobalOptions {
   int verbosity = 0;        // -v: 1, -vv: 2
 };
 
+// A config document as JSON: {section: {key: value}}.
+nlohmann::json config_json(const ConfigDocument& doc);
+
+// One Options struct as a JSON object of its config keys.
+template <class Options>
+nlohmann::json options_json(Options options) {
+  ConfigDocument doc;
+  write_section(doc, "options", options);
+  return config_json(doc)["options"];
+}
+
 class Context {
  public:
   // `options` is filled by the argument parser after construction; it must

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   app::add_features_command(app, context);
   app::add_compare_command(app, context);
   app::add_register_command(app, context);
+  app::add_surface_command(app, context);
+  app::add_phantom_command(app, context);
   app::add_demo_command(app, context);
 
   try {

@@ -7,6 +7,7 @@
 #include <cranio/core/mesh_info.h>
 #include <cranio/fixtures.h>
 #include <cranio/registration.h>
+#include <cranio/segmentation.h>
 #include <cranio/surface.h>
 
 #include <filesystem>
@@ -39,6 +40,10 @@ struct Settings {
   FeatureOptions features;
   CompareOptions compare;
   HeadOptions head;  // base head of the generators (demo, phantoms)
+  ReadOptions dicom;
+  HeadMaskOptions segmentation;
+  HeadSurfaceOptions surface;
+  CtPhantomOptions ct_phantom;
 
   // Calls f(section_name, options) for every section, in file order.
   template <class F>
@@ -49,6 +54,14 @@ struct Settings {
     f("features", features);
     f("compare", compare);
     f("fixtures.head", head);
+    f("dicom", dicom);
+    f("segmentation", segmentation);
+    f("iso_surface", surface.iso);
+    f("cleanup", surface.cleanup);
+    f("outer_shell", surface.outer_shell);
+    f("smoothing", surface.smoothing);
+    f("decimation", surface.decimation);
+    f("fixtures.ct", ct_phantom);
   }
 };
 

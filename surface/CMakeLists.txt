@@ -1,10 +1,23 @@
-# cranio_surface: per-vertex features now; CT surface extraction with issue 3.
+# cranio_surface: mask -> outer skin surface (VTK flying edges and windowed
+# sinc, CGAL cleanup, Embree outer shell, meshoptimizer decimation) and
+# per-vertex features. CGAL templates live in mesh_cleanup.cpp only.
 add_library(cranio_surface
   src/compute_features.cpp
+  src/extract_head_surface.cpp
+  src/iso_surface.cpp
   src/jet_curvature.cpp
+  src/laplacian_smoothing.cpp
+  src/mesh_cleanup.cpp
+  src/mesh_topology.cpp
   src/normals_and_areas.cpp
-  src/one_ring_curvature.cpp)
+  src/one_ring_curvature.cpp
+  src/orient_outward.cpp
+  src/outer_shell.cpp
+  src/quadric_decimation.cpp
+  src/windowed_sinc_smoothing.cpp)
 add_library(cranio::surface ALIAS cranio_surface)
 target_include_directories(cranio_surface PUBLIC include PRIVATE src)
-target_link_libraries(cranio_surface PUBLIC cranio_core PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(cranio_surface PUBLIC cranio_core
+  PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL embree meshoptimizer::meshoptimizer
+          VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
 cranio_target(cranio_surface)

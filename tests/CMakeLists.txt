@@ -12,8 +12,11 @@ add_executable(cranio_tests
   test_registration.cpp
   test_features.cpp
   test_compare.cpp
-  test_report.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration cranio_surface cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
+  test_report.cpp
+  test_ct_surface.cpp
+  test_segmentation.cpp
+  ct_cases.cpp)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")

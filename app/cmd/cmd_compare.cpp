@@ -45,13 +45,6 @@ void colour_by(Mesh& m, const Eigen::VectorXd& c) {
     m.colors.row(v) = (false_color(c(v)) * 255.0).array().round().cast<std::uint8_t>().transpose();
 }
 
-nlohmann::json config_json(const ConfigDocument& doc) {
-  nlohmann::json j;
-  for (const auto& [section, values] : doc.sections)
-    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
-  return j;
-}
-
 }  // namespace
 
 void add_compare_command(CLI::App& app, Context& context) {

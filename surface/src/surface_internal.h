@@ -1,4 +1,4 @@
-// Private: the pieces compute_features() assembles.
+// Private: the pieces compute_features() and smooth_mesh() assemble.
 #pragma once
 
 #include <cranio/surface.h>
@@ -12,6 +12,9 @@ void normals_and_areas(const Mesh& mesh, bool area_weighted, MeshFeatures& out);
 // Both fill k1, k2, H, K; they need vertex_normals (outward) and vertex_area.
 void jet_curvature(const Mesh& mesh, const FeatureOptions& options, MeshFeatures& out);
 void one_ring_curvature(const Mesh& mesh, MeshFeatures& out);
+
+// Umbrella Laplacian or Taubin lambda/mu smoothing (options.method selects).
+Mesh laplacian_smoothing(const Mesh& mesh, const SmoothingOptions& options);
 
 // Stores H and K at vertex v with k1, k2 = H +- sqrt(max(0, H^2 - K)).
 inline void set_curvature(MeshFeatures& out, Eigen::Index v, double H, double K) {

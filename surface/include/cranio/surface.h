@@ -1,6 +1,6 @@
-// The surface stage: per-vertex differential features of a head surface
-// (thesis section 3.4). Iso-surface extraction, cleanup, outer-shell
-// selection, smoothing and decimation join this header with issue 3.
+// The surface stage: from a head mask to the outer skin surface (thesis
+// section 4.2: iso-surface, cleanup, outer shell, smoothing, decimation),
+// and per-vertex differential features of a surface (section 3.4).
 //
 // All quantities are in mm (areas mm^2, curvatures 1/mm and 1/mm^2) in the
 // mesh's own frame. Curvature sign: convex with outward normals is
@@ -8,6 +8,11 @@
 #pragma once
 
 #include <cranio/core/mesh.h>
+#include <cranio/core/volume.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace cranio {
 
@@ -59,5 +64,168 @@ MeshFeatures compute_features(const Mesh& mesh, const FeatureOptions& options = 
 // Stores the features as per-vertex arrays "Normals", "area", "k1", "k2",
 // "H", "K" (the names of VTP outputs and `cranio features`).
 void attach_features(Mesh& mesh, const MeshFeatures& features);
+
+// ---------------------------------------------------------------------------
+// CT -> outer skin surface. Meshes are in patient LPS mm (Frame::Lps) with
+// outward normals (counter-clockwise faces seen from outside).
+
+enum class IsoSource {
+  Greyscale,  // iso-surface of the values inside the (dilated) mask: sub-voxel accurate (default)
+  Mask,       // iso-surface 0.5 of the binary mask, as the thesis's DeVIDE pipeline did
+};
+
+struct IsoSurfaceOptions {
+  IsoSource source = IsoSource::Greyscale;
+  // Greyscale iso-value = the mask's lower threshold + this offset (volume
+  // units). Non-integer, so that it never equals an integer HU voxel.
+  double iso_offset = 0.5;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("source", source, {{"greyscale", IsoSource::Greyscale}, {"mask", IsoSource::Mask}});
+    v("iso_offset", iso_offset);
+  }
+};
+
+struct CleanupOptions {
+  bool keep_largest_component = true;   // else: drop components below min_component_fraction of the faces
+  double min_component_fraction = 0.01;
+  bool remove_degenerate_faces = true;  // zero-area and repeated-vertex faces
+  bool repair_non_manifold = true;      // split non-manifold vertices, drop faces on non-manifold edges
+
+  template <class V>
+  void visit(V& v) {
+    v("keep_largest_component", keep_largest_component);
+    v("min_component_fraction", min_component_fraction);
+    v("remove_degenerate_faces", remove_degenerate_faces);
+    v("repair_non_manifold", repair_non_manifold);
+  }
+};
+
+// Thesis: MeshLab's ambient occlusion, then keeping the bright faces.
+struct OuterShellOptions {
+  bool enabled = true;
+  int directions = 32;        // well-distributed (spherical Fibonacci) ray directions
+  double min_visibility = 0.5;  // tau: kept faces see the outside along at least this share of their front directions
+  // Rejected regions no deeper than this (mm from the kept surface) are put
+  // back: creases and shallow dimples are real skin, not inner layers.
+  double readmit_depth_mm = 3.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("directions", directions);
+    v("min_visibility", min_visibility);
+    v("readmit_depth_mm", readmit_depth_mm);
+  }
+};
+
+enum class SmoothingMethod {
+  None,
+  WindowedSinc,  // VTK's windowed-sinc filter: the thesis's WsMeshSmooth; little shrinkage (default)
+  Laplacian,     // umbrella operator; shrinks
+  Taubin,        // lambda/mu Laplacian pairs: no shrinkage
+};
+
+struct SmoothingOptions {
+  SmoothingMethod method = SmoothingMethod::WindowedSinc;
+  int iterations = 20;
+  double pass_band = 0.1;   // windowed sinc, 0..2: lower smooths more
+  double lambda = 0.5;      // Laplacian / Taubin step
+  double mu = -0.53;        // Taubin inflation step (|mu| > lambda)
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("method", method,
+             {{"none", SmoothingMethod::None},
+              {"windowed_sinc", SmoothingMethod::WindowedSinc},
+              {"laplacian", SmoothingMethod::Laplacian},
+              {"taubin", SmoothingMethod::Taubin}});
+    v("iterations", iterations);
+    v("pass_band", pass_band);
+    v("lambda", lambda);
+    v("mu", mu);
+  }
+};
+
+struct DecimationOptions {
+  int target_vertices = 0;  // 0: keep full resolution. The thesis used about 8000.
+  double max_error = 0.05;  // bound on the collapse error relative to the mesh extent
+
+  template <class V>
+  void visit(V& v) {
+    v("target_vertices", target_vertices);
+    v("max_error", max_error);
+  }
+};
+
+// One row of the per-stage report.
+struct StageReport {
+  std::string stage;
+  long long faces_after = 0;
+  long long faces_removed = 0;
+  double seconds = 0.0;
+};
+
+struct CleanupReport {
+  long long degenerate_faces_removed = 0;
+  long long non_manifold_vertices_split = 0;
+  long long non_manifold_faces_removed = 0;
+  long long components_removed = 0;
+  long long component_faces_removed = 0;
+  long long isolated_vertices_removed = 0;
+};
+
+struct OuterShellReport {
+  long long faces_rejected = 0;      // below min_visibility
+  long long faces_readmitted = 0;    // shallow rejected regions put back
+  long long faces_disconnected = 0;  // kept by visibility but not in the largest component
+  long long rays = 0;
+};
+
+// Iso-surface by flying edges (VTK) in the volume's index space, mapped to
+// LPS through origin, direction and spacing (exact for oblique and sheared
+// grids). `mask` (#voxels of `volume`, 0/1) gates the greyscale source:
+// values outside the mask dilated by two voxels are set to the volume
+// minimum, so the table and noise yield no faces.
+Mesh iso_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, double iso_value,
+                 const IsoSurfaceOptions& options = {});
+
+Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options = {}, CleanupReport* report = nullptr);
+
+// Outer shell by per-face visibility (Embree 3 ray casting). The mesh must be
+// consistently oriented; faces are then kept by visibility and the largest
+// component of them returned.
+Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options = {}, OuterShellReport* report = nullptr);
+
+Mesh smooth_mesh(const Mesh& mesh, const SmoothingOptions& options = {});
+
+// Quadric-error edge collapse (meshoptimizer) to a target vertex count.
+Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options = {});
+
+// Flips every face when the mesh's normals point inward, judged at the
+// vertex farthest from the centroid (a point of the outer hull).
+void orient_outward(Mesh& mesh);
+
+struct HeadSurfaceOptions {
+  IsoSurfaceOptions iso;
+  CleanupOptions cleanup;
+  OuterShellOptions outer_shell;
+  SmoothingOptions smoothing;
+  DecimationOptions decimation;
+};
+
+struct HeadSurface {
+  Mesh mesh;  // Frame::Lps, mm
+  double iso_value = 0.0;
+  std::vector<StageReport> stages;  // iso_surface, cleanup, outer_shell, smoothing, decimation, final_cleanup
+  CleanupReport cleanup;
+  OuterShellReport outer_shell;
+};
+
+// The whole chain on a cropped volume and its head mask (see
+// cranio/segmentation.h). `lower_threshold` is the mask's, in volume units.
+HeadSurface extract_head_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, double lower_threshold,
+                                 const HeadSurfaceOptions& options = {});
 
 }  // namespace cranio

@@ -1,0 +1,94 @@
+#include "ct_to_surface.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <sstream>
+
+namespace cranio::app {
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
+}
+
+CtSurface ct_to_surface(const std::string& input, const Settings& s,
+                        const std::function<void(const std::string&)>& progress) {
+  CtSurface out;
+  const auto t0 = std::chrono::steady_clock::now();
+  progress("reading " + input);
+  out.read = read_volume(input, s.dicom);
+  const Volume& v = out.read.volume;
+  {
+    std::ostringstream m;
+    m << "read " << v.size[0] << "x" << v.size[1] << "x" << v.size[2] << " voxels in " << out.read.seconds << " s";
+    progress(m.str());
+  }
+  HeadMask mask = head_mask(out.read, s.segmentation);
+  progress("head mask: " + std::to_string(mask.voxels_in_mask) + " voxels, " +
+           std::to_string(mask.components_removed) + " components removed");
+  nlohmann::json vol = {{"dimensions", {v.size[0], v.size[1], v.size[2]}},
+                        {"spacing_mm", {v.spacing[0], v.spacing[1], v.spacing[2]}},
+                        {"origin_mm", {v.origin[0], v.origin[1], v.origin[2]}},
+                        {"value_range", {out.read.value_min, out.read.value_max}},
+                        {"values_are_hu", out.read.values_are_hu},
+                        {"gantry_tilt_deg", out.read.gantry_tilt_deg},
+                        {"seconds_read", out.read.seconds}};
+  // The full volume is no longer needed; the cropped copy lives in `mask`.
+  out.read.volume.voxels.clear();
+  out.read.volume.voxels.shrink_to_fit();
+  out.surface = extract_head_surface(mask.volume, mask.mask, mask.lower, s.surface);
+  for (const StageReport& r : out.surface.stages)
+    progress(r.stage + ": " + std::to_string(r.faces_after) + " faces (" + std::to_string(r.seconds) + " s)");
+
+  nlohmann::json stages = nlohmann::json::array();
+  stages.push_back({{"stage", "read"}, {"seconds", out.read.seconds}});
+  stages.push_back({{"stage", "threshold"}, {"seconds", mask.seconds_threshold}});
+  stages.push_back({{"stage", "components"}, {"seconds", mask.seconds_components}});
+  stages.push_back({{"stage", "closing"}, {"seconds", mask.seconds_closing}});
+  if (s.segmentation.fill_cavities) stages.push_back({{"stage", "fill_cavities"}, {"seconds", mask.seconds_fill}});
+  for (const StageReport& r : out.surface.stages)
+    stages.push_back({{"stage", r.stage}, {"faces", r.faces_after}, {"faces_removed", r.faces_removed}, {"seconds", r.seconds}});
+  const CleanupReport& c = out.surface.cleanup;
+  const OuterShellReport& o = out.surface.outer_shell;
+  out.summary = {
+      {"input", input},
+      {"source", out.read.source},
+      {"series_uid", out.read.series.uid},
+      {"modality", out.read.modality},
+      {"slices", out.read.series.slices},
+      {"volume", vol},
+      {"thresholds", {{"lower", mask.lower}, {"upper", mask.upper}, {"method", mask.threshold_method}, {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
+      {"iso_value", out.surface.iso_value},
+      {"structuring_element",
+       {{"shape", "ellipsoid"}, {"radii_mm", s.segmentation.closing_radii_mm}, {"radii_voxels", mask.closing_radii_voxels}}},
+      {"mask",
+       {{"voxels_thresholded", mask.voxels_thresholded},
+        {"voxels", mask.voxels_in_mask},
+        {"components_found", mask.components_found},
+        {"components_removed", mask.components_removed},
+        {"voxels_removed", mask.voxels_removed},
+        {"voxels_filled", mask.voxels_filled}}},
+      {"cleanup",
+       {{"degenerate_faces_removed", c.degenerate_faces_removed},
+        {"non_manifold_vertices_split", c.non_manifold_vertices_split},
+        {"non_manifold_faces_removed", c.non_manifold_faces_removed},
+        {"components_removed", c.components_removed},
+        {"component_faces_removed", c.component_faces_removed},
+        {"isolated_vertices_removed", c.isolated_vertices_removed}}},
+      {"outer_shell",
+       {{"faces_rejected", o.faces_rejected},
+        {"faces_readmitted", o.faces_readmitted},
+        {"faces_disconnected", o.faces_disconnected},
+        {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
+        {"rays", o.rays}}},
+      {"stages", stages},
+      {"vertices", out.surface.mesh.V.rows()},
+      {"faces", out.surface.mesh.F.rows()},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+      {"peak_rss_mib", peak_rss_mib()}};
+  return out;
+}
+
+}  // namespace cranio::app

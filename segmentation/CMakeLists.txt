@@ -1,0 +1,19 @@
+# cranio_segmentation: DICOM series / volume files -> HU volume -> head mask.
+# DCMTK and ITK are private; ITK templates are confined to
+# connected_components.cpp and volume_file.cpp.
+add_library(cranio_segmentation
+  src/connected_components.cpp
+  src/dcmtk_setup.cpp
+  src/dicom_series.cpp
+  src/dicom_writer.cpp
+  src/distance_transform.cpp
+  src/head_mask.cpp
+  src/otsu_threshold.cpp
+  src/read_volume.cpp
+  src/volume_file.cpp)
+add_library(cranio::segmentation ALIAS cranio_segmentation)
+target_include_directories(cranio_segmentation PUBLIC include PRIVATE src)
+target_link_libraries(cranio_segmentation PUBLIC cranio_core
+  PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
+cranio_target(cranio_segmentation)
+target_include_directories(cranio_segmentation SYSTEM PRIVATE ${CRANIO_ITK_INCLUDE_DIRS})

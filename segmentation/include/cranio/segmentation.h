@@ -1,0 +1,197 @@
+// The segmentation stage: DICOM series or volume file -> HU volume -> head
+// mask (thesis section 4.2, DeVIDE's DoubleThreshold and Closing modules).
+//
+// Volumes are in DICOM patient coordinates (LPS, mm) with the exact geometry
+// of the input. DICOM is read through DCMTK, volume files (NIfTI, NRRD,
+// MetaImage) through ITK; both stay private to this stage.
+//
+// Patient-identifying DICOM fields (names, IDs, birth dates) are never put
+// into any result here: `Demographics` carries only sex and age in months.
+#pragma once
+
+#include <cranio/core/volume.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace cranio {
+
+// ---------------------------------------------------------------------------
+// Reading
+
+// One DICOM series found in a folder.
+struct DicomSeries {
+  std::string uid;          // SeriesInstanceUID
+  std::string modality;     // e.g. "CT", "MR"
+  std::string description;  // SeriesDescription
+  int slices = 0;           // image files in the series
+  double slice_thickness_mm = std::numeric_limits<double>::quiet_NaN();  // as recorded, informative only
+  std::vector<std::string> files;  // in discovery order (not sorted)
+};
+
+struct SeriesDiscovery {
+  std::vector<DicomSeries> series;  // image series, sorted by UID
+  int files_scanned = 0;
+  int non_dicom_files = 0;     // skipped: not DICOM at all
+  int non_image_objects = 0;   // skipped: DICOM without an image (SR, presentation states, ...)
+};
+
+// Searches `folder` recursively. Files that are not DICOM are skipped;
+// files that claim to be DICOM but cannot be parsed throw InputError.
+SeriesDiscovery discover_series(const std::string& folder);
+
+// Age and sex for atlas bins; nothing that identifies the patient.
+struct Demographics {
+  std::string sex;  // "F", "M", "O" or empty
+  double age_months = std::numeric_limits<double>::quiet_NaN();  // PatientAge, else StudyDate - BirthDate
+};
+
+struct ReadOptions {
+  std::string series_uid;              // empty: the single qualifying series
+  std::string allowed_modalities = "CT";  // comma-separated; the CLI's --allow-modality adds to it
+  // Largest allowed deviation of a slice from the uniform grid through the
+  // first and last slice, as a fraction of the slice spacing: beyond it the
+  // series has a missing or unevenly spaced slice.
+  double slice_position_tolerance = 0.1;
+  double orientation_tolerance = 1e-3;  // max |difference| of direction cosines within a series
+
+  template <class V>
+  void visit(V& v) {
+    v("allowed_modalities", allowed_modalities);
+    v("slice_position_tolerance", slice_position_tolerance);
+    v("orientation_tolerance", orientation_tolerance);
+  }
+};
+
+struct VolumeRead {
+  Volume volume;              // HU for CT (RescaleSlope/Intercept applied); file values otherwise
+  std::string source;         // "dicom" or "file"
+  DicomSeries series;         // DICOM only: the series read, files sorted along the slice normal
+  std::string modality;       // DICOM modality, empty for files
+  bool values_are_hu = false; // CT DICOM after rescale
+  double rescale_slope = 1.0; // of the first slice; thresholds in stored units use it
+  double rescale_intercept = 0.0;
+  double gantry_tilt_deg = 0.0;  // angle between the slice step and the slice normal
+  double value_min = 0.0, value_max = 0.0;
+  Demographics demographics;
+  double seconds = 0.0;
+};
+
+// `path` is a folder (DICOM, searched recursively), a single DICOM file, or
+// a NIfTI / NRRD / MetaImage file. Throws InputError with the file and series
+// for: no DICOM, several qualifying series without series_uid (the message
+// lists them), a refused modality, missing or duplicated slices, mixed
+// orientations or sizes, truncated pixel data, non-image objects.
+VolumeRead read_volume(const std::string& path, const ReadOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Writing (phantoms, tests, exports)
+
+enum class PixelEncoding {
+  Uncompressed,  // explicit VR little endian
+  JpegLossless,  // JPEG process 14, selection value 1
+  JpegLsLossless,
+  Rle,
+};
+
+struct DicomWriteOptions {
+  std::string modality = "CT";
+  std::string series_description = "cranio phantom";
+  // Identifying fields are written because real archives have them: tests
+  // check that they never reach outputs.
+  std::string patient_name = "PHANTOM^CRANIO";
+  std::string patient_id = "CRANIO-PHANTOM-0001";
+  std::string patient_birth_date = "20260101";
+  std::string patient_sex = "F";
+  std::string patient_age = "003M";  // DICOM AS
+  std::string study_date = "20260401";
+  double rescale_intercept = -1024.0;  // stored = (HU - intercept) / slope, clamped to the stored range
+  double rescale_slope = 1.0;
+  PixelEncoding encoding = PixelEncoding::Uncompressed;
+  bool random_file_names = true;         // names carry no order
+  bool reverse_instance_numbers = false; // InstanceNumber runs against the slice order
+  int seed = 1;                          // UIDs and file names derive from it
+};
+
+struct DicomWriteResult {
+  std::vector<std::string> files;  // in slice order
+  std::string series_uid;
+  std::string study_uid;
+};
+
+// Writes one file per slice into `folder` (created if needed). Slices are
+// planes of constant k: ImagePositionPatient = origin + k * spacing_k *
+// direction.col(2).
+DicomWriteResult write_dicom_series(const Volume& volume, const std::string& folder,
+                                    const DicomWriteOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Head mask
+
+enum class ThresholdUnits {
+  Hu,      // thresholds are Hounsfield units (default)
+  Stored,  // thresholds are stored pixel values, mapped through the rescale: as DeVIDE read them
+};
+
+struct HeadMaskOptions {
+  // The double threshold. Default: from half-way between air (-1000 HU) and
+  // soft tissue (about 0 HU) up to dense bone, so skin, fat and bone are in.
+  // The thesis preset keeps its 1.0 and 2500 in stored units (docs/segmentation.md).
+  double lower = -500.0;
+  double upper = 3071.0;
+  ThresholdUnits units = ThresholdUnits::Hu;
+  // Closing by an ellipsoid with these semi-axes in mm along the volume's i,
+  // j, k axes (an ellipsoid in voxel units when voxels are anisotropic).
+  // All zero: no closing.
+  std::vector<double> closing_radii_mm{2.0, 2.0, 2.0};
+  bool keep_largest_component = true;  // drops the CT table, head holders and noise
+  double min_component_fraction = 0.0; // with keep_largest_component off: drop components below this share
+  bool fill_cavities = false;          // fill closed internal air (sinuses) in the mask
+  double crop_margin_mm = 10.0;        // the result is cropped to the head's box plus this margin
+  // Volumes not in HU (MR, raw CT files such as headsq) whose values all lie
+  // above an HU lower threshold: use Otsu's threshold instead of failing.
+  bool otsu_when_not_hu = true;
+
+  template <class V>
+  void visit(V& v) {
+    v("lower", lower);
+    v("upper", upper);
+    v.choice("units", units, {{"hu", ThresholdUnits::Hu}, {"stored", ThresholdUnits::Stored}});
+    v("closing_radii_mm", closing_radii_mm);
+    v("keep_largest_component", keep_largest_component);
+    v("min_component_fraction", min_component_fraction);
+    v("fill_cavities", fill_cavities);
+    v("crop_margin_mm", crop_margin_mm);
+    v("otsu_when_not_hu", otsu_when_not_hu);
+  }
+};
+
+// mask: 1 = head, on `volume`'s grid cropped to `crop` (same spacing and
+// direction; origin moved). volume: the input cropped to the same box.
+struct HeadMask {
+  Volume volume;                    // cropped input values
+  std::vector<std::uint8_t> mask;   // volume.num_voxels(), 0 or 1
+  std::array<int, 3> crop_offset{0, 0, 0};  // first voxel of the crop in the input grid
+  double lower = 0.0, upper = 0.0;  // thresholds applied, in the volume's units
+  std::string threshold_method;     // "fixed" or "otsu"
+  long long voxels_thresholded = 0;
+  long long voxels_in_mask = 0;
+  int components_found = 0;
+  int components_removed = 0;
+  long long voxels_removed = 0;     // by component selection
+  long long voxels_filled = 0;      // by closing and cavity filling
+  std::vector<double> closing_radii_voxels;  // the structuring element in voxel units (i, j, k)
+  double seconds_threshold = 0.0, seconds_components = 0.0, seconds_closing = 0.0, seconds_fill = 0.0;
+};
+
+// Otsu's threshold of the values (256-bin histogram between min and max).
+double otsu_threshold(const std::vector<float>& values);
+
+// `read` supplies the rescale for ThresholdUnits::Stored. Throws InputError
+// when the thresholds are inconsistent or catch nothing, with a hint for
+// volumes that are not in HU.
+HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& options = {});
+
+}  // namespace cranio

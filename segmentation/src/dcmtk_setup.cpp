@@ -1,0 +1,31 @@
+#include "dcmtk_setup.h"
+
+#include <dcmtk/config/osconfig.h>
+// osconfig.h first
+#include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcrleerg.h>
+#include <dcmtk/dcmjpeg/djdecode.h>
+#include <dcmtk/dcmjpeg/djencode.h>
+#include <dcmtk/dcmjpls/djdecode.h>
+#include <dcmtk/dcmjpls/djencode.h>
+#include <dcmtk/oflog/oflog.h>
+#include <mutex>
+
+namespace cranio::segmentation_detail {
+
+void ensure_dcmtk_ready() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // DCMTK logs parser warnings (the GE quirks of mr-dicom-series, for one)
+    // to stderr by default; cranio reports problems through its errors only.
+    OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+    DJDecoderRegistration::registerCodecs();
+    DJLSDecoderRegistration::registerCodecs();
+    DcmRLEDecoderRegistration::registerCodecs();
+    DJEncoderRegistration::registerCodecs();
+    DJLSEncoderRegistration::registerCodecs();
+    DcmRLEEncoderRegistration::registerCodecs();
+  });
+}
+
+}  // namespace cranio::segmentation_detail

@@ -1,0 +1,445 @@
+// DICOM series discovery and reading through DCMTK.
+//
+// Geometry comes from ImageOrientationPatient and ImagePositionPatient only:
+// slices are sorted by their position along the slice normal (never by file
+// name or InstanceNumber) and the slice step is taken from the positions,
+// not from SliceThickness or SpacingBetweenSlices (which mr-dicom-series
+// records as 5 and 2 mm while its slices are 7 mm apart). The k axis of the
+// volume is the actual step direction, so a gantry-tilted series is
+// represented exactly as a sheared grid instead of being resampled.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <Eigen/Geometry>
+#include <cranio/core/error.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "dcmtk_setup.h"
+#include "segmentation_internal.h"
+// DCMTK: osconfig.h first.
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
+
+namespace cranio::segmentation_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Everything cranio reads from one image file's header. No identifying fields.
+struct SliceHeader {
+  std::string path;
+  std::string series_uid, modality, description, sop_class;
+  bool is_image = false;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d row_dir = Eigen::Vector3d::Zero(), col_dir = Eigen::Vector3d::Zero();
+  bool has_geometry = false;
+  int rows = 0, columns = 0, frames = 1;
+  double row_spacing = 0.0, column_spacing = 0.0;  // PixelSpacing[0] (between rows), [1] (between columns)
+  double thickness = std::numeric_limits<double>::quiet_NaN();
+  double slope = 1.0, intercept = 0.0;
+  Demographics demographics;
+};
+
+std::string get_string(DcmItem& ds, const DcmTagKey& tag) {
+  OFString s;
+  if (ds.findAndGetOFStringArray(tag, s).good()) {
+    std::string out = s.c_str();
+    while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
+    return out;
+  }
+  return {};
+}
+
+bool get_doubles(DcmItem& ds, const DcmTagKey& tag, double* out, int n) {
+  for (int i = 0; i < n; ++i) {
+    Float64 v = 0.0;
+    if (ds.findAndGetFloat64(tag, v, static_cast<unsigned long>(i)).bad()) return false;
+    out[i] = v;
+  }
+  return true;
+}
+
+// DICOM dates YYYYMMDD -> days since an epoch (civil calendar).
+bool date_days(const std::string& d, long& days) {
+  if (d.size() < 8) return false;
+  int y = 0, m = 0, dd = 0;
+  if (std::sscanf(d.c_str(), "%4d%2d%2d", &y, &m, &dd) != 3 || m < 1 || m > 12 || dd < 1 || dd > 31) return false;
+  y -= m <= 2;
+  const long era = (y >= 0 ? y : y - 399) / 400;
+  const long yoe = y - era * 400;
+  const long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + dd - 1;
+  const long doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  days = era * 146097 + doe - 719468;
+  return true;
+}
+
+Demographics read_demographics(DcmItem& ds) {
+  Demographics d;
+  const std::string sex = get_string(ds, DCM_PatientSex);
+  if (sex == "F" || sex == "M" || sex == "O") d.sex = sex;
+  const std::string age = get_string(ds, DCM_PatientAge);  // nnnD|W|M|Y
+  if (age.size() == 4 && std::isdigit(static_cast<unsigned char>(age[0]))) {
+    const double n = std::atof(age.substr(0, 3).c_str());
+    switch (age[3]) {
+      case 'D': d.age_months = n / 30.4375; break;
+      case 'W': d.age_months = n * 7.0 / 30.4375; break;
+      case 'M': d.age_months = n; break;
+      case 'Y': d.age_months = n * 12.0; break;
+      default: break;
+    }
+  }
+  if (std::isnan(d.age_months)) {
+    // The birth date is used here and dropped: only the age leaves this function.
+    long birth = 0, study = 0;
+    if (date_days(get_string(ds, DCM_PatientBirthDate), birth) && date_days(get_string(ds, DCM_StudyDate), study) &&
+        study >= birth)
+      d.age_months = static_cast<double>(study - birth) / 30.4375;
+  }
+  return d;
+}
+
+SliceHeader parse_header(DcmDataset& ds, const std::string& path) {
+  SliceHeader h;
+  h.path = path;
+  h.series_uid = get_string(ds, DCM_SeriesInstanceUID);
+  h.modality = get_string(ds, DCM_Modality);
+  h.description = get_string(ds, DCM_SeriesDescription);
+  h.sop_class = get_string(ds, DCM_SOPClassUID);
+  h.is_image = ds.tagExists(DCM_PixelData) && ds.tagExists(DCM_Rows) && ds.tagExists(DCM_Columns);
+  Uint16 r = 0, c = 0;
+  ds.findAndGetUint16(DCM_Rows, r);
+  ds.findAndGetUint16(DCM_Columns, c);
+  h.rows = r;
+  h.columns = c;
+  Sint32 frames = 1;
+  if (ds.findAndGetSint32(DCM_NumberOfFrames, frames).good()) h.frames = std::max<Sint32>(frames, 1);
+  double iop[6], ipp[3], ps[2];
+  h.has_geometry = get_doubles(ds, DCM_ImageOrientationPatient, iop, 6) &&
+                   get_doubles(ds, DCM_ImagePositionPatient, ipp, 3) && get_doubles(ds, DCM_PixelSpacing, ps, 2);
+  if (h.has_geometry) {
+    h.row_dir = Eigen::Vector3d(iop[0], iop[1], iop[2]);
+    h.col_dir = Eigen::Vector3d(iop[3], iop[4], iop[5]);
+    h.position = Eigen::Vector3d(ipp[0], ipp[1], ipp[2]);
+    h.row_spacing = ps[0];
+    h.column_spacing = ps[1];
+  }
+  double v = 0.0;
+  if (get_doubles(ds, DCM_SliceThickness, &v, 1)) h.thickness = v;
+  if (get_doubles(ds, DCM_RescaleSlope, &v, 1) && v != 0.0) h.slope = v;
+  if (get_doubles(ds, DCM_RescaleIntercept, &v, 1)) h.intercept = v;
+  h.demographics = read_demographics(ds);
+  return h;
+}
+
+enum class Probe { NotDicom, NonImage, Image };
+
+// Reads the header only: values longer than 4 kB (pixel data) stay on disk.
+Probe probe_file(const std::string& path, SliceHeader& out) {
+  DcmFileFormat ff;
+  const bool preamble = has_dicom_preamble(path);
+  const OFCondition st = ff.loadFile(OFFilename(path.c_str()), EXS_Unknown, EGL_noChange, 4096,
+                                     preamble ? ERM_fileOnly : ERM_dataset);
+  if (st.bad()) {
+    if (!preamble) return Probe::NotDicom;
+    throw InputError(std::string("damaged or truncated DICOM file (") + st.text() + ")", ErrorContext(path),
+                     "re-export or remove the file");
+  }
+  DcmDataset& ds = *ff.getDataset();
+  if (!preamble && !ds.tagExists(DCM_SOPClassUID) && !ds.tagExists(DCM_SeriesInstanceUID)) return Probe::NotDicom;
+  out = parse_header(ds, path);
+  if (!out.is_image || out.series_uid.empty()) return Probe::NonImage;
+  return Probe::Image;
+}
+
+struct Discovered {
+  SeriesDiscovery summary;
+  std::map<std::string, std::vector<SliceHeader>> headers;  // by series UID
+};
+
+Discovered discover(const std::string& path, bool is_folder) {
+  ensure_dcmtk_ready();
+  Discovered d;
+  std::vector<std::string> files;
+  if (is_folder) {
+    std::error_code ec;
+    for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end;
+         it != end; it.increment(ec)) {
+      if (ec) break;
+      if (it->is_regular_file(ec)) files.push_back(it->path().string());
+    }
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(path);
+  }
+  for (const std::string& f : files) {
+    ++d.summary.files_scanned;
+    SliceHeader h;
+    switch (probe_file(f, h)) {
+      case Probe::NotDicom: ++d.summary.non_dicom_files; break;
+      case Probe::NonImage: ++d.summary.non_image_objects; break;
+      case Probe::Image: d.headers[h.series_uid].push_back(std::move(h)); break;
+    }
+  }
+  for (auto& [uid, hs] : d.headers) {
+    DicomSeries s;
+    s.uid = uid;
+    s.modality = hs.front().modality;
+    s.description = hs.front().description;
+    s.slices = static_cast<int>(hs.size());
+    s.slice_thickness_mm = hs.front().thickness;
+    for (const SliceHeader& h : hs) s.files.push_back(h.path);
+    d.summary.series.push_back(std::move(s));
+  }
+  return d;
+}
+
+std::vector<std::string> split_modalities(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    for (char& ch : item) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::string describe(const DicomSeries& s) {
+  std::ostringstream o;
+  o << s.uid << " (" << s.modality << ", \"" << s.description << "\", " << s.slices << " slices";
+  if (!std::isnan(s.slice_thickness_mm)) o << ", " << s.slice_thickness_mm << " mm";
+  o << ")";
+  return o.str();
+}
+
+std::string short_name(const std::string& p) { return fs::path(p).filename().string(); }
+
+// Reads and rescales one slice into `dst` (#rows*#columns floats).
+void read_pixels(const SliceHeader& h, const std::string& series, float* dst) {
+  DcmFileFormat ff;
+  const OFCondition st = ff.loadFile(OFFilename(h.path.c_str()));
+  const ErrorContext ctx(h.path, series, "PixelData");
+  if (st.bad()) throw InputError(std::string("cannot read the slice (") + st.text() + ")", ctx);
+  DcmDataset& ds = *ff.getDataset();
+  if (DcmXfer(ds.getOriginalXfer()).isEncapsulated()) {
+    if (ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() ||
+        !ds.canWriteXfer(EXS_LittleEndianExplicit))
+      throw InputError(std::string("cannot decompress transfer syntax ") + DcmXfer(ds.getOriginalXfer()).getXferName(),
+                       ctx, "convert the series with dcmdjpeg or dcmdrle, or use an uncompressed export");
+  }
+  Uint16 bits_allocated = 16, bits_stored = 16, representation = 0, samples = 1;
+  ds.findAndGetUint16(DCM_BitsAllocated, bits_allocated);
+  ds.findAndGetUint16(DCM_BitsStored, bits_stored);
+  ds.findAndGetUint16(DCM_PixelRepresentation, representation);
+  ds.findAndGetUint16(DCM_SamplesPerPixel, samples);
+  if (samples != 1) throw InputError("colour images are not CT slices", ctx);
+  const std::size_t n = static_cast<std::size_t>(h.rows) * static_cast<std::size_t>(h.columns);
+  const bool is_signed = representation == 1;
+  if (bits_allocated == 16) {
+    const Uint16* px = nullptr;
+    unsigned long count = 0;
+    if (ds.findAndGetUint16Array(DCM_PixelData, px, &count).bad() || px == nullptr || count < n)
+      throw InputError("pixel data is truncated: " + std::to_string(count) + " of " + std::to_string(n) + " values",
+                       ctx, "the file was cut short; re-export the series");
+    const int shift = 16 - std::clamp<int>(bits_stored, 1, 16);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Uint16 raw = static_cast<Uint16>(px[i] << shift);
+      const double stored = is_signed ? static_cast<double>(static_cast<Sint16>(raw) >> shift)
+                                      : static_cast<double>(raw >> shift);
+      dst[i] = static_cast<float>(stored * h.slope + h.intercept);
+    }
+  } else if (bits_allocated == 8) {
+    const Uint8* px = nullptr;
+    unsigned long count = 0;
+    if (ds.findAndGetUint8Array(DCM_PixelData, px, &count).bad() || px == nullptr || count < n)
+      throw InputError("pixel data is truncated", ctx, "the file was cut short; re-export the series");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double stored = is_signed ? static_cast<double>(static_cast<Sint8>(px[i])) : static_cast<double>(px[i]);
+      dst[i] = static_cast<float>(stored * h.slope + h.intercept);
+    }
+  } else {
+    throw InputError("BitsAllocated " + std::to_string(bits_allocated) + " is not supported", ctx);
+  }
+}
+
+}  // namespace
+
+bool has_dicom_preamble(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char buf[132];
+  if (!in.read(buf, 132)) return false;
+  return buf[128] == 'D' && buf[129] == 'I' && buf[130] == 'C' && buf[131] == 'M';
+}
+
+VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Discovered d = discover(path, path_is_folder);
+  const ErrorContext where(path);
+  if (d.headers.empty()) {
+    if (d.summary.non_image_objects > 0)
+      throw InputError("no image series: " + std::to_string(d.summary.non_image_objects) +
+                           " DICOM object(s) without pixel data (structured reports, presentation states, ...)",
+                       where, "point cranio at the folder of the CT series");
+    throw InputError("no DICOM files found (" + std::to_string(d.summary.files_scanned) + " files searched)", where,
+                     "give the folder holding the CT series, or a .nii/.nrrd/.nhdr/.mha volume");
+  }
+  const std::vector<std::string> allowed = split_modalities(options.allowed_modalities);
+  auto is_allowed = [&](const std::string& m) { return std::find(allowed.begin(), allowed.end(), m) != allowed.end(); };
+
+  const DicomSeries* chosen = nullptr;
+  if (!options.series_uid.empty()) {
+    for (const DicomSeries& s : d.summary.series)
+      if (s.uid == options.series_uid) chosen = &s;
+    if (chosen == nullptr) {
+      std::string list;
+      for (const DicomSeries& s : d.summary.series) list += (list.empty() ? "" : "; ") + describe(s);
+      throw InputError("series not found; the folder holds: " + list, ErrorContext(path, options.series_uid),
+                       "pass one of the listed UIDs to --series");
+    }
+  } else {
+    std::vector<const DicomSeries*> qualifying;
+    for (const DicomSeries& s : d.summary.series)
+      if (is_allowed(s.modality)) qualifying.push_back(&s);
+    if (qualifying.empty()) {
+      const DicomSeries& s = d.summary.series.front();
+      throw InputError("modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities +
+                           ")",
+                       ErrorContext(path, s.uid, "Modality"),
+                       "pass --allow-modality " + s.modality + " to read it anyway");
+    }
+    if (qualifying.size() > 1) {
+      std::string list;
+      for (const DicomSeries* s : qualifying) list += (list.empty() ? "" : "; ") + describe(*s);
+      throw InputError(std::to_string(qualifying.size()) + " series qualify: " + list, where,
+                       "pick one with --series UID");
+    }
+    chosen = qualifying.front();
+  }
+  if (!is_allowed(chosen->modality))
+    throw InputError("modality " + chosen->modality + " is not read by default (allowed: " +
+                         options.allowed_modalities + ")",
+                     ErrorContext(path, chosen->uid, "Modality"),
+                     "pass --allow-modality " + chosen->modality + " to read it anyway");
+
+  std::vector<SliceHeader> hs = d.headers.at(chosen->uid);
+  const std::string& uid = chosen->uid;
+  const SliceHeader& first = hs.front();
+  for (const SliceHeader& h : hs) {
+    if (!h.has_geometry)
+      throw InputError("slice has no ImagePositionPatient, ImageOrientationPatient or PixelSpacing",
+                       ErrorContext(h.path, uid, "ImagePositionPatient"),
+                       "cranio needs the patient geometry; re-export the series with it");
+    if (h.frames > 1)
+      throw InputError("multi-frame images are not supported", ErrorContext(h.path, uid, "NumberOfFrames"),
+                       "export the series as single-frame slices");
+    if (h.rows != first.rows || h.columns != first.columns)
+      throw InputError("slice size " + std::to_string(h.columns) + "x" + std::to_string(h.rows) + " differs from " +
+                           std::to_string(first.columns) + "x" + std::to_string(first.rows) + " in " +
+                           short_name(first.path),
+                       ErrorContext(h.path, uid, "Rows/Columns"), "the series mixes image sizes; pick another series");
+    if ((h.row_dir - first.row_dir).cwiseAbs().maxCoeff() > options.orientation_tolerance ||
+        (h.col_dir - first.col_dir).cwiseAbs().maxCoeff() > options.orientation_tolerance)
+      throw InputError("slice orientation differs from " + short_name(first.path),
+                       ErrorContext(h.path, uid, "ImageOrientationPatient"),
+                       "the series mixes orientations (a scout or reformat?); pick another series");
+    if (std::abs(h.row_spacing - first.row_spacing) > 1e-4 || std::abs(h.column_spacing - first.column_spacing) > 1e-4)
+      throw InputError("pixel spacing differs from " + short_name(first.path), ErrorContext(h.path, uid, "PixelSpacing"));
+  }
+  if (hs.size() < 2) throw InputError("the series has a single slice", ErrorContext(first.path, uid), "a volume needs slices");
+  const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
+  std::sort(hs.begin(), hs.end(), [&](const SliceHeader& a, const SliceHeader& b) {
+    return normal.dot(a.position) < normal.dot(b.position);
+  });
+  std::vector<double> gaps;
+  for (std::size_t k = 0; k + 1 < hs.size(); ++k) gaps.push_back(normal.dot(hs[k + 1].position - hs[k].position));
+  std::vector<double> sorted_gaps = gaps;
+  std::nth_element(sorted_gaps.begin(), sorted_gaps.begin() + static_cast<long>(sorted_gaps.size() / 2),
+                   sorted_gaps.end());
+  const double median_gap = sorted_gaps[sorted_gaps.size() / 2];
+  for (std::size_t k = 0; k < gaps.size(); ++k)
+    if (gaps[k] < 1e-3 * std::max(median_gap, 1e-3) || (hs[k + 1].position - hs[k].position).norm() < 1e-4)
+      throw InputError("two slices at the same position (" + short_name(hs[k].path) + " and " +
+                           short_name(hs[k + 1].path) + ")",
+                       ErrorContext(hs[k + 1].path, uid, "ImagePositionPatient"),
+                       "the series holds a duplicated slice; remove one copy");
+  const std::size_t n = hs.size();
+  const Eigen::Vector3d step = (hs.back().position - hs.front().position) / static_cast<double>(n - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d expected = hs.front().position + static_cast<double>(k) * step;
+    const double dev = (hs[k].position - expected).norm();
+    if (dev > options.slice_position_tolerance * step.norm()) {
+      std::size_t worst = 0;
+      for (std::size_t g = 0; g < gaps.size(); ++g)
+        if (std::abs(gaps[g] - median_gap) > std::abs(gaps[worst] - median_gap)) worst = g;
+      std::ostringstream o;
+      o << "slices are not evenly spaced: gap of " << gaps[worst] << " mm between " << short_name(hs[worst].path)
+        << " and " << short_name(hs[worst + 1].path) << " where the series steps " << median_gap << " mm";
+      throw InputError(o.str(), ErrorContext(hs[worst + 1].path, uid, "ImagePositionPatient"),
+                       gaps[worst] > 1.5 * median_gap ? "a slice is missing; re-export the complete series"
+                                                      : "the spacing is not uniform; resample the series first");
+    }
+  }
+
+  VolumeRead out;
+  out.source = "dicom";
+  out.modality = chosen->modality;
+  out.values_are_hu = chosen->modality == "CT";
+  out.rescale_slope = first.slope;
+  out.rescale_intercept = first.intercept;
+  out.demographics = first.demographics;
+  out.series = *chosen;
+  out.series.files.clear();
+  for (const SliceHeader& h : hs) out.series.files.push_back(h.path);
+  out.gantry_tilt_deg = std::acos(std::clamp(std::abs(normal.dot(step.normalized())), 0.0, 1.0)) * 180.0 / M_PI;
+
+  Volume& v = out.volume;
+  v.size = {first.columns, first.rows, static_cast<int>(n)};
+  v.spacing = Eigen::Vector3d(first.column_spacing, first.row_spacing, step.norm());
+  v.origin = first.position;
+  v.direction.col(0) = first.row_dir.normalized();
+  v.direction.col(1) = first.col_dir.normalized();
+  v.direction.col(2) = step.normalized();
+  v.voxels.assign(v.num_voxels(), 0.0f);
+  const std::size_t per_slice = static_cast<std::size_t>(first.rows) * static_cast<std::size_t>(first.columns);
+  std::vector<std::string> errors(n);
+  std::vector<int> failed(n, 0);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (long k = 0; k < static_cast<long>(n); ++k) {
+    try {
+      read_pixels(hs[static_cast<std::size_t>(k)], uid, v.voxels.data() + static_cast<std::size_t>(k) * per_slice);
+    } catch (const InputError& e) {
+      // Exceptions cannot leave an OpenMP region; the first is rethrown below.
+      errors[static_cast<std::size_t>(k)] = e.problem() + "|" + e.hint();
+      failed[static_cast<std::size_t>(k)] = 1;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (failed[k]) {
+      const std::string& e = errors[k];
+      const auto bar = e.find('|');
+      throw InputError(e.substr(0, bar), ErrorContext(hs[k].path, uid, "PixelData"), e.substr(bar + 1));
+    }
+  const auto [lo, hi] = std::minmax_element(v.voxels.begin(), v.voxels.end());
+  out.value_min = *lo;
+  out.value_max = *hi;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace cranio::segmentation_detail
+
+namespace cranio {
+
+SeriesDiscovery discover_series(const std::string& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw InputError("not a folder", ErrorContext(folder), "give the folder that holds the DICOM files");
+  return segmentation_detail::discover(folder, true).summary;
+}
+
+}  // namespace cranio

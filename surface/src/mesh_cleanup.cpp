@@ -1,0 +1,96 @@
+// Mesh cleanup through CGAL's polygon mesh processing (the only CGAL
+// translation unit of the surface stage): soup repair, orientation with
+// non-manifold vertices split, degenerate faces, small components and
+// isolated vertices.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Surface_mesh.h>
+#include <array>
+#include <cranio/core/error.h>
+#include <cranio/surface.h>
+#include <vector>
+
+namespace cranio {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+}  // namespace
+
+Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport* report) {
+  CleanupReport r;
+  std::vector<Point> points(static_cast<std::size_t>(mesh.V.rows()));
+  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) points[static_cast<std::size_t>(i)] = Point(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
+  std::vector<std::array<std::size_t, 3>> polygons;
+  polygons.reserve(static_cast<std::size_t>(mesh.F.rows()));
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
+      throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
+    polygons.push_back({static_cast<std::size_t>(a), static_cast<std::size_t>(b), static_cast<std::size_t>(c)});
+  }
+  const std::size_t faces_in = polygons.size();
+  if (options.remove_degenerate_faces) {
+    // Merges duplicate points and drops polygons with repeated vertices or duplicates.
+    PMP::repair_polygon_soup(points, polygons);
+  }
+  std::size_t points_before = points.size();
+  if (options.repair_non_manifold) {
+    PMP::orient_polygon_soup(points, polygons);
+    r.non_manifold_vertices_split = static_cast<long long>(points.size() - points_before);
+  }
+  SurfaceMesh sm;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
+  r.non_manifold_faces_removed = static_cast<long long>(polygons.size()) - static_cast<long long>(sm.number_of_faces());
+  if (options.remove_degenerate_faces) {
+    const std::size_t before = sm.number_of_faces();
+    PMP::remove_degenerate_faces(sm);
+    sm.collect_garbage();
+    r.degenerate_faces_removed = static_cast<long long>(faces_in - polygons.size() + before - sm.number_of_faces());
+  }
+  {
+    const std::size_t before = sm.number_of_faces();
+    std::size_t removed = 0;
+    if (options.keep_largest_component) {
+      removed = PMP::keep_largest_connected_components(sm, 1);
+    } else if (options.min_component_fraction > 0.0) {
+      const auto threshold = static_cast<std::size_t>(options.min_component_fraction * static_cast<double>(before));
+      removed = PMP::keep_large_connected_components(sm, threshold);
+    }
+    sm.collect_garbage();
+    r.components_removed = static_cast<long long>(removed);
+    r.component_faces_removed = static_cast<long long>(before - sm.number_of_faces());
+  }
+  {
+    const std::size_t before = sm.number_of_vertices();
+    PMP::remove_isolated_vertices(sm);
+    sm.collect_garbage();
+    r.isolated_vertices_removed = static_cast<long long>(before - sm.number_of_vertices());
+  }
+  Mesh out;
+  out.frame = mesh.frame;
+  out.V.resize(static_cast<Eigen::Index>(sm.number_of_vertices()), 3);
+  for (auto v : sm.vertices()) {
+    const Point& p = sm.point(v);
+    out.V.row(static_cast<Eigen::Index>(v.idx())) = Eigen::RowVector3d(p.x(), p.y(), p.z());
+  }
+  out.F.resize(static_cast<Eigen::Index>(sm.number_of_faces()), 3);
+  for (auto f : sm.faces()) {
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      if (k < 3) out.F(static_cast<Eigen::Index>(f.idx()), k) = static_cast<int>(v.idx());
+      ++k;
+    }
+  }
+  if (report != nullptr) *report = r;
+  return out;
+}
+
+}  // namespace cranio

@@ -1,0 +1,79 @@
+#include "mesh_topology.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace cranio::surface_detail {
+namespace {
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+std::vector<int> face_components(const MatrixX3i& F, const std::vector<char>& keep, int& count) {
+  const auto nf = static_cast<std::size_t>(F.rows());
+  // (edge key, face) pairs sorted so that faces sharing an edge are adjacent.
+  std::vector<std::pair<long long, int>> edges;
+  edges.reserve(3 * nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!keep[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const long long a = F(static_cast<Eigen::Index>(f), k), b = F(static_cast<Eigen::Index>(f), (k + 1) % 3);
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(f));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  UnionFind uf(nf);
+  for (std::size_t i = 1; i < edges.size(); ++i)
+    if (edges[i].first == edges[i - 1].first) uf.unite(edges[i].second, edges[i - 1].second);
+  std::vector<int> label(nf, -1), root_label(nf, -1);
+  count = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!keep[f]) continue;
+    const auto root = static_cast<std::size_t>(uf.find(static_cast<int>(f)));
+    if (root_label[root] < 0) root_label[root] = count++;
+    label[f] = root_label[root];
+  }
+  return label;
+}
+
+Mesh submesh(const Mesh& mesh, const std::vector<char>& keep) {
+  std::vector<int> remap(static_cast<std::size_t>(mesh.V.rows()), -1);
+  Eigen::Index nf = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) nf += keep[static_cast<std::size_t>(f)] ? 1 : 0;
+  Mesh out;
+  out.frame = mesh.frame;
+  out.F.resize(nf, 3);
+  int nv = 0;
+  Eigen::Index row = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    if (!keep[static_cast<std::size_t>(f)]) continue;
+    for (int k = 0; k < 3; ++k) {
+      int& m = remap[static_cast<std::size_t>(mesh.F(f, k))];
+      if (m < 0) m = nv++;
+      out.F(row, k) = m;
+    }
+    ++row;
+  }
+  out.V.resize(nv, 3);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (remap[static_cast<std::size_t>(v)] >= 0) out.V.row(remap[static_cast<std::size_t>(v)]) = mesh.V.row(v);
+  return out;
+}
+
+}  // namespace cranio::surface_detail

@@ -1,0 +1,176 @@
+// Outer-shell selection by ambient occlusion (thesis 4.2.2, MeshLab's step):
+// each face looks along K well-distributed directions of its front
+// hemisphere; its visibility is the share of rays that escape the mesh.
+// Inner layers (closed sinuses, the depths of airways and ear canals,
+// doubled shells) see almost nothing. Ray casting is Embree 3's.
+#include <algorithm>
+#include <cmath>
+#include <cranio/core/error.h>
+#include <cranio/core/kd_tree.h>
+#include <cranio/surface.h>
+#include <embree3/rtcore.h>
+#include <limits>
+#include <numbers>
+
+#include "mesh_topology.h"
+
+namespace cranio {
+namespace {
+
+// Spherical Fibonacci points: near-uniform directions for any K.
+std::vector<Eigen::Vector3f> fibonacci_directions(int k) {
+  std::vector<Eigen::Vector3f> dirs;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < k; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / k;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden * i;
+    dirs.emplace_back(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                      static_cast<float>(z));
+  }
+  return dirs;
+}
+
+// RAII for the Embree handles.
+struct Embree {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Embree() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+}  // namespace
+
+Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellReport* report) {
+  OuterShellReport rep;
+  const auto nf = static_cast<std::size_t>(mesh.F.rows());
+  if (nf == 0) throw InputError("the mesh has no faces");
+  if (options.directions < 4 || options.directions > 4096)
+    throw InputError("directions must be 4..4096", ErrorContext("", "", "[outer_shell] directions"));
+  if (!options.enabled) {
+    if (report) *report = rep;
+    return mesh;
+  }
+  Embree e;
+  e.device = rtcNewDevice(nullptr);
+  if (!e.device) throw ComputationError("cannot start Embree");
+  e.scene = rtcNewScene(e.device);
+  rtcSetSceneFlags(e.scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geom = rtcNewGeometry(e.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                         3 * sizeof(float), static_cast<std::size_t>(mesh.V.rows())));
+  auto* ib = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nf));
+  // Coordinates relative to the centroid keep float precision near 1e-5 mm.
+  const Eigen::RowVector3d centre = mesh.V.colwise().mean();
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    for (int k = 0; k < 3; ++k) vb[3 * v + k] = static_cast<float>(mesh.V(v, k) - centre[k]);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) ib[3 * f + static_cast<std::size_t>(k)] = static_cast<unsigned>(mesh.F(static_cast<Eigen::Index>(f), k));
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(e.scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(e.scene);
+
+  const std::vector<Eigen::Vector3f> dirs = fibonacci_directions(options.directions);
+  std::vector<float> visibility(nf, 0.0f);
+  long long rays = 0;
+#pragma omp parallel for schedule(dynamic, 1024) reduction(+ : rays)
+  for (long fi = 0; fi < static_cast<long>(nf); ++fi) {
+    const auto f = static_cast<Eigen::Index>(fi);
+    const Eigen::Vector3f a(vb + 3 * mesh.F(f, 0)), b(vb + 3 * mesh.F(f, 1)), c(vb + 3 * mesh.F(f, 2));
+    Eigen::Vector3f n = (b - a).cross(c - a);
+    const float len = n.norm();
+    if (len <= 0.0f) continue;
+    n /= len;
+    const Eigen::Vector3f o = (a + b + c) / 3.0f;
+    const float scale = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    int front = 0, open = 0;
+    for (const Eigen::Vector3f& d : dirs) {
+      const float cosine = d.dot(n);
+      if (cosine <= 0.0f) continue;
+      ++front;
+      RTCRay ray{};
+      const Eigen::Vector3f start = o + 1e-3f * scale * n;
+      ray.org_x = start.x();
+      ray.org_y = start.y();
+      ray.org_z = start.z();
+      ray.dir_x = d.x();
+      ray.dir_y = d.y();
+      ray.dir_z = d.z();
+      ray.tnear = 1e-3f * scale;
+      ray.tfar = std::numeric_limits<float>::infinity();
+      ray.mask = 0xFFFFFFFFu;
+      rtcOccluded1(e.scene, &ctx, &ray);
+      if (ray.tfar >= 0.0f) ++open;  // tfar = -inf marks an occluded ray
+    }
+    rays += front;
+    visibility[static_cast<std::size_t>(fi)] = front > 0 ? static_cast<float>(open) / static_cast<float>(front) : 0.0f;
+  }
+  rep.rays = rays;
+
+  // Faces bright enough, then their largest component.
+  std::vector<char> keep(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) keep[f] = visibility[f] >= options.min_visibility ? 1 : 0;
+  rep.faces_rejected = static_cast<long long>(std::count(keep.begin(), keep.end(), 0));
+  auto largest_only = [&](std::vector<char>& k) {
+    int count = 0;
+    const std::vector<int> label = surface_detail::face_components(mesh.F, k, count);
+    std::vector<long long> size(static_cast<std::size_t>(count), 0);
+    for (std::size_t f = 0; f < nf; ++f)
+      if (label[f] >= 0) ++size[static_cast<std::size_t>(label[f])];
+    const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    long long dropped = 0;
+    for (std::size_t f = 0; f < nf; ++f)
+      if (k[f] && label[f] != best) {
+        k[f] = 0;
+        ++dropped;
+      }
+    return dropped;
+  };
+  if (rep.faces_rejected == static_cast<long long>(nf))
+    throw ComputationError("no face is visible from outside", ErrorContext("", "", "[outer_shell] min_visibility"),
+                           "check that the mesh is oriented outward, or lower min_visibility");
+  rep.faces_disconnected = largest_only(keep);
+
+  // Put back shallow rejected regions: every vertex within readmit_depth_mm of the kept surface.
+  if (options.readmit_depth_mm > 0.0) {
+    std::vector<char> rejected(nf, 0);
+    for (std::size_t f = 0; f < nf; ++f) rejected[f] = keep[f] ? 0 : 1;
+    int count = 0;
+    const std::vector<int> label = surface_detail::face_components(mesh.F, rejected, count);
+    std::vector<char> kept_vertex(static_cast<std::size_t>(mesh.V.rows()), 0);
+    for (std::size_t f = 0; f < nf; ++f)
+      if (keep[f])
+        for (int k = 0; k < 3; ++k) kept_vertex[static_cast<std::size_t>(mesh.F(static_cast<Eigen::Index>(f), k))] = 1;
+    MatrixX3d kept_points(std::count(kept_vertex.begin(), kept_vertex.end(), 1), 3);
+    Eigen::Index row = 0;
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+      if (kept_vertex[static_cast<std::size_t>(v)]) kept_points.row(row++) = mesh.V.row(v);
+    const KdTree tree(kept_points);
+    std::vector<double> depth(static_cast<std::size_t>(count), 0.0);
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (label[f] < 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = mesh.V.row(mesh.F(static_cast<Eigen::Index>(f), k));
+        const double d = std::sqrt(tree.nearest(p.data()).second);
+        depth[static_cast<std::size_t>(label[f])] = std::max(depth[static_cast<std::size_t>(label[f])], d);
+      }
+    }
+    for (std::size_t f = 0; f < nf; ++f)
+      if (label[f] >= 0 && depth[static_cast<std::size_t>(label[f])] <= options.readmit_depth_mm) {
+        keep[f] = 1;
+        ++rep.faces_readmitted;
+      }
+  }
+  rep.faces_disconnected += largest_only(keep);
+  Mesh out = surface_detail::submesh(mesh, keep);
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace cranio

@@ -1,0 +1,54 @@
+// decimate_mesh: quadric-error edge collapse (Garland & Heckbert 1997) by
+// meshoptimizer's simplifier, which is topology-aware (it never collapses
+// across borders or seams in ways that tear the surface) and fast: measured
+// in bench/bench_surface against the thesis's case (165k -> 16k faces).
+#include <algorithm>
+#include <cranio/core/error.h>
+#include <cranio/surface.h>
+#include <meshoptimizer.h>
+#include <vector>
+
+namespace cranio {
+
+Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
+  if (options.target_vertices < 0)
+    throw InputError("target_vertices must be >= 0", ErrorContext("", "", "[decimation] target_vertices"));
+  if (options.target_vertices == 0 || options.target_vertices >= mesh.V.rows() || mesh.F.rows() == 0) return mesh;
+  if (options.target_vertices < 100)
+    throw InputError("target_vertices must be 0 (off) or at least 100",
+                     ErrorContext("", "", "[decimation] target_vertices"));
+  const auto nv = static_cast<std::size_t>(mesh.V.rows());
+  const Eigen::RowVector3d centre = mesh.V.colwise().mean();
+  std::vector<float> pos(3 * nv);
+  for (std::size_t v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k)
+      pos[3 * v + static_cast<std::size_t>(k)] = static_cast<float>(mesh.V(static_cast<Eigen::Index>(v), k) - centre[k]);
+  std::vector<unsigned> idx(static_cast<std::size_t>(3 * mesh.F.rows()));
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(3 * f + k)] = static_cast<unsigned>(mesh.F(f, k));
+  // Faces per vertex of the input carries over (about 2 for a closed surface).
+  const double ratio = static_cast<double>(mesh.F.rows()) / static_cast<double>(mesh.V.rows());
+  const auto target_faces = static_cast<std::size_t>(ratio * options.target_vertices);
+  std::vector<unsigned> out_idx(idx.size());
+  float error = 0.0f;
+  const std::size_t n = meshopt_simplify(out_idx.data(), idx.data(), idx.size(), pos.data(), nv, 3 * sizeof(float),
+                                         3 * target_faces, static_cast<float>(options.max_error),
+                                         meshopt_SimplifyLockBorder, &error);
+  out_idx.resize(n);
+  std::vector<int> remap(nv, -1);
+  Mesh out;
+  out.frame = mesh.frame;
+  out.F.resize(static_cast<Eigen::Index>(n / 3), 3);
+  int count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    int& m = remap[out_idx[i]];
+    if (m < 0) m = count++;
+    out.F(static_cast<Eigen::Index>(i / 3), static_cast<int>(i % 3)) = m;
+  }
+  out.V.resize(count, 3);
+  for (std::size_t v = 0; v < nv; ++v)
+    if (remap[v] >= 0) out.V.row(remap[v]) = mesh.V.row(static_cast<Eigen::Index>(v));
+  return out;
+}
+
+}  // namespace cranio
