@@ -19,6 +19,7 @@ namespace cranio::app {
 
 // `cranio demo`: what the main job generates and runs.
 struct DemoOptions {
+  int ct_phantoms = 2;            // CT phantom series written and turned into surfaces
   int heads = 4;                  // number of synthetic heads generated
   int vertices = 20000;           // approximate vertices per head
   double flatten_depth_mm = 5.0;  // depth of the flattened demo heads
@@ -26,6 +27,7 @@ struct DemoOptions {
 
   template <class V>
   void visit(V& v) {
+    v("ct_phantoms", ct_phantoms);
     v("heads", heads);
     v("vertices", vertices);
     v("flatten_depth_mm", flatten_depth_mm);

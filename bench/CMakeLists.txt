@@ -6,3 +6,10 @@ cranio_target(bench_mesh_io)
 add_executable(bench_registration bench_registration.cpp)
 target_link_libraries(bench_registration PRIVATE cranio_registration cranio_fixtures benchmark::benchmark)
 cranio_target(bench_registration)
+
+add_executable(bench_surface bench_surface.cpp)
+target_link_libraries(bench_surface PRIVATE cranio_segmentation cranio_surface cranio_fixtures
+  nlohmann_json::nlohmann_json benchmark::benchmark)
+target_compile_definitions(bench_surface PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_surface cranio)
+cranio_target(bench_surface)

@@ -1,16 +1,20 @@
 // `cranio demo`: the project's main job on generated and bundled data.
-// It grows with every stage; today it generates synthetic infant heads with
-// known shape changes, measures them and writes them out.
+// It grows with every stage: CT phantoms written as DICOM and turned into
+// skin surfaces, synthetic infant heads with known shape changes, their
+// registration and comparison, and the bundled real template.
 #include <cranio/compare.h>
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
 #include <cranio/registration.h>
+#include <cranio/segmentation.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
+#include "../ct_to_surface.h"
 #include "commands.h"
 
 #ifndef CRANIO_SHARED_DATA_DIR
@@ -135,6 +139,43 @@ void add_demo_command(CLI::App& app, Context& context) {
         std::printf("  DS(t=%.2f): max %.4f min %.4f mean %.4f gaussian %.4f\n", c.changed.thresholds[t],
                     c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
       summary["comparison"] = {{"AS_a", c.a_scores.AS}, {"AS_b", c.b_scores.AS}, {"DS_mean_0.25", c.changed.ds[0][2]}};
+    }
+
+    // CT: phantom series written through DCMTK, then the surface pipeline;
+    // each surface is checked against the phantom's analytic skin.
+    std::printf("\nCT phantoms -> outer skin surface (DICOM series written, read back, segmented):\n");
+    std::printf("%-14s %6s %9s %9s %12s %12s %8s\n", "phantom", "tilt", "vertices", "faces", "mean|d|_mm", "p99|d|_mm",
+                "seconds");
+    for (int i = 0; i < s.demo.ct_phantoms; ++i) {
+      CtPhantomOptions po = s.ct_phantom;
+      po.columns = po.rows = 160;
+      po.slices = 100;
+      po.spacing_mm = {1.1, 1.1, 1.6};
+      po.tilt_deg = i == 1 ? 15.0 : 0.0;
+      po.seed = s.demo.seed + i;
+      po.head_length_mm *= 1.0 + 0.04 * i;  // a few sizes
+      const CtPhantom p = ct_phantom(po);
+      const std::string name = "ct_phantom_" + std::to_string(i + 1);
+      DicomWriteOptions w;
+      w.seed = po.seed;
+      w.reverse_instance_numbers = i == 1;
+      fs::remove_all(dir / name, ec);
+      write_dicom_series(p.hu, (dir / name).string(), w);
+      CtSurface cs = ct_to_surface((dir / name).string(), s, [&](const std::string& line) { context.info(line); });
+      const Mesh& m = cs.surface.mesh;
+      std::vector<double> d(static_cast<std::size_t>(m.V.rows()));
+      for (Eigen::Index v = 0; v < m.V.rows(); ++v) d[static_cast<std::size_t>(v)] = p.truth.skin_distance(m.V.row(v));
+      std::sort(d.begin(), d.end());
+      double mean = 0.0;
+      for (double x : d) mean += x / static_cast<double>(d.size());
+      const double p99 = d[static_cast<std::size_t>(0.99 * static_cast<double>(d.size()))];
+      write_mesh(m, dir / (name + "_surface.ply"));
+      std::printf("%-14s %6.1f %9lld %9lld %12.3f %12.3f %8.2f\n", name.c_str(), po.tilt_deg,
+                  static_cast<long long>(m.V.rows()), static_cast<long long>(m.F.rows()), mean, p99,
+                  cs.summary["seconds"].get<double>());
+      cs.summary["mean_abs_distance_to_truth_mm"] = mean;
+      cs.summary["p99_abs_distance_to_truth_mm"] = p99;
+      summary["ct_phantoms"].push_back(cs.summary);
     }
 
     // Real data: the bundled infant template, when the shared folder is present.

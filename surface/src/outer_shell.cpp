@@ -3,12 +3,12 @@
 // hemisphere; its visibility is the share of rays that escape the mesh.
 // Inner layers (closed sinuses, the depths of airways and ear canals,
 // doubled shells) see almost nothing. Ray casting is Embree 3's.
-#include <algorithm>
-#include <cmath>
 #include <cranio/core/error.h>
 #include <cranio/core/kd_tree.h>
 #include <cranio/surface.h>
 #include <embree3/rtcore.h>
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
 
@@ -68,7 +68,8 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     for (int k = 0; k < 3; ++k) vb[3 * v + k] = static_cast<float>(mesh.V(v, k) - centre[k]);
   for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) ib[3 * f + static_cast<std::size_t>(k)] = static_cast<unsigned>(mesh.F(static_cast<Eigen::Index>(f), k));
+    for (int k = 0; k < 3; ++k)
+      ib[3 * f + static_cast<std::size_t>(k)] = static_cast<unsigned>(mesh.F(static_cast<Eigen::Index>(f), k));
   rtcCommitGeometry(geom);
   rtcAttachGeometry(e.scene, geom);
   rtcReleaseGeometry(geom);
@@ -152,13 +153,20 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
     for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
       if (kept_vertex[static_cast<std::size_t>(v)]) kept_points.row(row++) = mesh.V.row(v);
     const KdTree tree(kept_points);
+    // Depth of a region = its vertex farthest from the kept surface; a region
+    // is abandoned as soon as one vertex is too deep (the inner shells).
     std::vector<double> depth(static_cast<std::size_t>(count), 0.0);
+    std::vector<char> seen(static_cast<std::size_t>(mesh.V.rows()), 0);
     for (std::size_t f = 0; f < nf; ++f) {
       if (label[f] < 0) continue;
+      double& d = depth[static_cast<std::size_t>(label[f])];
+      if (d > options.readmit_depth_mm) continue;
       for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = mesh.V.row(mesh.F(static_cast<Eigen::Index>(f), k));
-        const double d = std::sqrt(tree.nearest(p.data()).second);
-        depth[static_cast<std::size_t>(label[f])] = std::max(depth[static_cast<std::size_t>(label[f])], d);
+        const int v = mesh.F(static_cast<Eigen::Index>(f), k);
+        if (seen[static_cast<std::size_t>(v)]) continue;
+        seen[static_cast<std::size_t>(v)] = 1;
+        const Eigen::Vector3d p = mesh.V.row(v);
+        d = std::max(d, std::sqrt(tree.nearest(p.data()).second));
       }
     }
     for (std::size_t f = 0; f < nf; ++f)

@@ -1,11 +1,12 @@
 // decimate_mesh: quadric-error edge collapse (Garland & Heckbert 1997) by
-// meshoptimizer's simplifier, which is topology-aware (it never collapses
-// across borders or seams in ways that tear the surface) and fast: measured
-// in bench/bench_surface against the thesis's case (165k -> 16k faces).
-#include <algorithm>
+// meshoptimizer's simplifier (fast: bench/bench_surface measures the
+// thesis's case, 165k -> 16k faces), followed by a repair of the folds it can
+// leave, so that the output is manifold.
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
 #include <meshoptimizer.h>
+#include <algorithm>
+#include <array>
 #include <vector>
 
 namespace cranio {
@@ -22,7 +23,8 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   std::vector<float> pos(3 * nv);
   for (std::size_t v = 0; v < nv; ++v)
     for (int k = 0; k < 3; ++k)
-      pos[3 * v + static_cast<std::size_t>(k)] = static_cast<float>(mesh.V(static_cast<Eigen::Index>(v), k) - centre[k]);
+      pos[3 * v + static_cast<std::size_t>(k)] =
+          static_cast<float>(mesh.V(static_cast<Eigen::Index>(v), k) - centre[k]);
   std::vector<unsigned> idx(static_cast<std::size_t>(3 * mesh.F.rows()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(3 * f + k)] = static_cast<unsigned>(mesh.F(f, k));
@@ -31,16 +33,46 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   const auto target_faces = static_cast<std::size_t>(ratio * options.target_vertices);
   std::vector<unsigned> out_idx(idx.size());
   float error = 0.0f;
-  const std::size_t n = meshopt_simplify(out_idx.data(), idx.data(), idx.size(), pos.data(), nv, 3 * sizeof(float),
-                                         3 * target_faces, static_cast<float>(options.max_error),
-                                         meshopt_SimplifyLockBorder, &error);
+  const std::size_t n =
+      meshopt_simplify(out_idx.data(), idx.data(), idx.size(), pos.data(), nv, 3 * sizeof(float), 3 * target_faces,
+                       static_cast<float>(options.max_error), meshopt_SimplifyLockBorder, &error);
   out_idx.resize(n);
+  // The simplifier can fold a thin region into two coincident faces of
+  // opposite winding (a zero-volume fin), which makes their edges
+  // non-manifold. Both faces of such a pair are dropped; the sheets on
+  // either side then meet along manifold edges again.
+  {
+    std::vector<std::pair<std::array<unsigned, 3>, std::size_t>> key(n / 3);
+    for (std::size_t f = 0; f < n / 3; ++f) {
+      std::array<unsigned, 3> t{out_idx[3 * f], out_idx[3 * f + 1], out_idx[3 * f + 2]};
+      std::sort(t.begin(), t.end());
+      key[f] = {t, f};
+    }
+    std::sort(key.begin(), key.end());
+    std::vector<char> drop(n / 3, 0);
+    for (std::size_t i = 0; i + 1 < key.size();) {
+      std::size_t j = i;
+      while (j < key.size() && key[j].first == key[i].first) ++j;
+      if (j - i >= 2)
+        for (std::size_t k = i; k < j; ++k) drop[key[k].second] = 1;
+      i = j;
+    }
+    std::size_t w = 0;
+    for (std::size_t f = 0; f < n / 3; ++f) {
+      if (drop[f]) continue;
+      for (int k = 0; k < 3; ++k)
+        out_idx[3 * w + static_cast<std::size_t>(k)] = out_idx[3 * f + static_cast<std::size_t>(k)];
+      ++w;
+    }
+    out_idx.resize(3 * w);
+  }
+  const std::size_t kept = out_idx.size();
   std::vector<int> remap(nv, -1);
   Mesh out;
   out.frame = mesh.frame;
-  out.F.resize(static_cast<Eigen::Index>(n / 3), 3);
+  out.F.resize(static_cast<Eigen::Index>(kept / 3), 3);
   int count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < kept; ++i) {
     int& m = remap[out_idx[i]];
     if (m < 0) m = count++;
     out.F(static_cast<Eigen::Index>(i / 3), static_cast<int>(i % 3)) = m;
@@ -48,7 +80,12 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   out.V.resize(count, 3);
   for (std::size_t v = 0; v < nv; ++v)
     if (remap[v] >= 0) out.V.row(remap[v]) = mesh.V.row(static_cast<Eigen::Index>(v));
-  return out;
+  // The few remaining pinched edges and vertices are split by the CGAL
+  // repair, so that the result is always manifold.
+  CleanupOptions repair;
+  repair.keep_largest_component = false;
+  repair.min_component_fraction = 0.001;  // fragments the split leaves behind
+  return cleanup_mesh(out, repair);
 }
 
 }  // namespace cranio

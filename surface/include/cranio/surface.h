@@ -88,7 +88,7 @@ struct IsoSurfaceOptions {
 };
 
 struct CleanupOptions {
-  bool keep_largest_component = true;   // else: drop components below min_component_fraction of the faces
+  bool keep_largest_component = true;  // else: drop components below min_component_fraction of the faces
   double min_component_fraction = 0.01;
   bool remove_degenerate_faces = true;  // zero-area and repeated-vertex faces
   bool repair_non_manifold = true;      // split non-manifold vertices, drop faces on non-manifold edges
@@ -105,7 +105,7 @@ struct CleanupOptions {
 // Thesis: MeshLab's ambient occlusion, then keeping the bright faces.
 struct OuterShellOptions {
   bool enabled = true;
-  int directions = 32;        // well-distributed (spherical Fibonacci) ray directions
+  int directions = 16;          // well-distributed (spherical Fibonacci) ray directions
   double min_visibility = 0.5;  // tau: kept faces see the outside along at least this share of their front directions
   // Rejected regions no deeper than this (mm from the kept surface) are put
   // back: creases and shallow dimples are real skin, not inner layers.
@@ -130,9 +130,9 @@ enum class SmoothingMethod {
 struct SmoothingOptions {
   SmoothingMethod method = SmoothingMethod::WindowedSinc;
   int iterations = 20;
-  double pass_band = 0.1;   // windowed sinc, 0..2: lower smooths more
-  double lambda = 0.5;      // Laplacian / Taubin step
-  double mu = -0.53;        // Taubin inflation step (|mu| > lambda)
+  double pass_band = 0.1;  // windowed sinc, 0..2: lower smooths more
+  double lambda = 0.5;     // Laplacian / Taubin step
+  double mu = -0.53;       // Taubin inflation step (|mu| > lambda)
 
   template <class V>
   void visit(V& v) {
