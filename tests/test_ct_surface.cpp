@@ -45,6 +45,8 @@ TEST(CtSurface, PhantomMatchesAnalyticSkin) {
   EXPECT_EQ(info.inconsistent_edges, 0);
   EXPECT_EQ(non_manifold_vertices(m), 0);
   EXPECT_EQ(info.degenerate_faces, 0);
+  // The non-integer iso-value: flying edges itself produced no degenerate triangle.
+  EXPECT_EQ(r.surface.cleanup.degenerate_faces_removed, 0);
 
   const Eigen::VectorXd area = face_areas(m);
   std::vector<double> d(static_cast<std::size_t>(m.V.rows()));

@@ -34,6 +34,11 @@ Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport
     const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
     if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
       throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
+    // Repeated vertices: counted and dropped here, before the soup repair.
+    if (options.remove_degenerate_faces && (a == b || b == c || a == c)) {
+      ++r.degenerate_faces_removed;
+      continue;
+    }
     polygons.push_back({static_cast<std::size_t>(a), static_cast<std::size_t>(b), static_cast<std::size_t>(c)});
   }
   const std::size_t faces_in = polygons.size();
@@ -53,7 +58,7 @@ Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport
     const std::size_t before = sm.number_of_faces();
     PMP::remove_degenerate_faces(sm);
     sm.collect_garbage();
-    r.degenerate_faces_removed = static_cast<long long>(faces_in - polygons.size() + before - sm.number_of_faces());
+    r.degenerate_faces_removed += static_cast<long long>(faces_in - polygons.size() + before - sm.number_of_faces());
   }
   {
     const std::size_t before = sm.number_of_faces();
