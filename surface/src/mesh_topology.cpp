@@ -25,22 +25,39 @@ struct UnionFind {
 
 }  // namespace
 
-std::vector<int> face_components(const MatrixX3i& F, const std::vector<char>& keep, int& count) {
+std::vector<std::array<int, 3>> face_neighbours(const MatrixX3i& F) {
   const auto nf = static_cast<std::size_t>(F.rows());
-  // (edge key, face) pairs sorted so that faces sharing an edge are adjacent.
-  std::vector<std::pair<long long, int>> edges;
+  std::vector<std::pair<long long, int>> edges;  // (edge key, 3 * face + k)
   edges.reserve(3 * nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    if (!keep[f]) continue;
+  for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       const long long a = F(static_cast<Eigen::Index>(f), k), b = F(static_cast<Eigen::Index>(f), (k + 1) % 3);
-      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(f));
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(3 * f) + k);
     }
-  }
   std::sort(edges.begin(), edges.end());
+  std::vector<std::array<int, 3>> nb(nf, {-1, -1, -1});
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    // Link consecutive faces of the run (a ring on non-manifold edges).
+    if (j - i >= 2)
+      for (std::size_t k = i; k < j; ++k) {
+        const int here = edges[k].second, there = edges[k + 1 < j ? k + 1 : i].second;
+        nb[static_cast<std::size_t>(here / 3)][static_cast<std::size_t>(here % 3)] = there / 3;
+      }
+    i = j;
+  }
+  return nb;
+}
+
+std::vector<int> face_components(const std::vector<std::array<int, 3>>& nb, const std::vector<char>& keep, int& count) {
+  const std::size_t nf = nb.size();
   UnionFind uf(nf);
-  for (std::size_t i = 1; i < edges.size(); ++i)
-    if (edges[i].first == edges[i - 1].first) uf.unite(edges[i].second, edges[i - 1].second);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!keep[f]) continue;
+    for (int g : nb[f])
+      if (g >= 0 && keep[static_cast<std::size_t>(g)]) uf.unite(static_cast<int>(f), g);
+  }
   std::vector<int> label(nf, -1), root_label(nf, -1);
   count = 0;
   for (std::size_t f = 0; f < nf; ++f) {

@@ -118,9 +118,10 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
   std::vector<char> keep(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) keep[f] = visibility[f] >= options.min_visibility ? 1 : 0;
   rep.faces_rejected = static_cast<long long>(std::count(keep.begin(), keep.end(), 0));
+  const std::vector<std::array<int, 3>> neighbours = surface_detail::face_neighbours(mesh.F);
   auto largest_only = [&](std::vector<char>& k) {
     int count = 0;
-    const std::vector<int> label = surface_detail::face_components(mesh.F, k, count);
+    const std::vector<int> label = surface_detail::face_components(neighbours, k, count);
     std::vector<long long> size(static_cast<std::size_t>(count), 0);
     for (std::size_t f = 0; f < nf; ++f)
       if (label[f] >= 0) ++size[static_cast<std::size_t>(label[f])];
@@ -143,7 +144,7 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
     std::vector<char> rejected(nf, 0);
     for (std::size_t f = 0; f < nf; ++f) rejected[f] = keep[f] ? 0 : 1;
     int count = 0;
-    const std::vector<int> label = surface_detail::face_components(mesh.F, rejected, count);
+    const std::vector<int> label = surface_detail::face_components(neighbours, rejected, count);
     std::vector<char> kept_vertex(static_cast<std::size_t>(mesh.V.rows()), 0);
     for (std::size_t f = 0; f < nf; ++f)
       if (keep[f])
