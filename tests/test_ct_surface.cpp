@@ -57,8 +57,7 @@ TEST(CtSurface, PhantomMatchesAnalyticSkin) {
   const double p99 = sorted[static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size()))];
   double inside_area = 0.0, table_faces = 0.0;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d c =
-        (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3.0;
+    const Eigen::Vector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3.0;
     if (p.truth.skin_signed_distance(c) < -2.0) inside_area += area(f);
     if (p.truth.in_table(c)) table_faces += 1;
   }
@@ -185,9 +184,10 @@ TEST(CtSurface, RealHeadCtGivesOneOuterSurface) {
   }
   (void)lo;
   (void)hi;
-  std::printf("headsq: %lld faces; %d of %d horizontal rays cross the surface exactly once (0..5+: %d %d %d %d %d %d)\n",
-              static_cast<long long>(m.F.rows()), once, total, histogram[0], histogram[1], histogram[2], histogram[3],
-              histogram[4], histogram[5]);
+  std::printf(
+      "headsq: %lld faces; %d of %d horizontal rays cross the surface exactly once (0..5+: %d %d %d %d %d %d)\n",
+      static_cast<long long>(m.F.rows()), once, total, histogram[0], histogram[1], histogram[2], histogram[3],
+      histogram[4], histogram[5]);
   std::printf("headsq extent: %.1f %.1f %.1f .. %.1f %.1f %.1f\n", lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
   EXPECT_GE(once, 0.95 * total);
 }
@@ -288,6 +288,14 @@ TEST(CtSurfaceBadInput, NonImageObject) {
       << "dcmodify (Debian package dcmtk) is needed";
   expect_refused(dir / "sr", "no image series");
   expect_refused(obj, "no image series");
+}
+
+// The thesis's 1.0 is a stored value for scanners that store air as 0; on a
+// series that stores air at 1024 - 1000 = 24 it selects the air: explained.
+TEST(CtSurfaceBadInput, ThesisThresholdOnAirAboveOneIsExplained) {
+  ScratchDir dir;
+  write_dicom_series(ct_phantom(small_phantom_options()).hu, (dir / "ct").string());
+  expect_refused(dir / "ct", "fills", " --preset thesis");
 }
 
 TEST(CtSurfaceBadInput, RawVolumeWithoutOtsuNeedsAThreshold) {

@@ -6,10 +6,10 @@
 // distance 1 of the mask, erosion keeps voxels farther than 1 from what the
 // dilation left out. On a binary mask this equals greyscale closing with the
 // ellipsoid (DeVIDE's module) and costs O(voxels) whatever the radius.
+#include <cranio/core/error.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cranio/core/error.h>
 #include <sstream>
 
 #include "segmentation_internal.h"
@@ -52,9 +52,9 @@ HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& o) {
     out.upper = o.upper;
   }
   if (!(out.lower < out.upper)) throw InputError("lower threshold must be below the upper one", ctx);
-  if (o.closing_radii_mm.size() != 3 ||
-      *std::min_element(o.closing_radii_mm.begin(), o.closing_radii_mm.end()) < 0.0)
-    throw InputError("closing_radii_mm must be three numbers >= 0", ErrorContext("", "", "[segmentation] closing_radii_mm"));
+  if (o.closing_radii_mm.size() != 3 || *std::min_element(o.closing_radii_mm.begin(), o.closing_radii_mm.end()) < 0.0)
+    throw InputError("closing_radii_mm must be three numbers >= 0",
+                     ErrorContext("", "", "[segmentation] closing_radii_mm"));
   std::ostringstream range;
   range << "values range " << read.value_min << " .. " << read.value_max;
   out.threshold_method = "fixed";
@@ -85,17 +85,27 @@ HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& o) {
                          std::to_string(out.upper) + "]",
                      ctx, "check the thresholds and their units ([segmentation] units)");
   if (static_cast<double>(n_in) > 0.98 * static_cast<double>(mask.size()))
-    throw InputError(range.str() + ": the thresholds select " +
-                         std::to_string(static_cast<int>(100.0 * static_cast<double>(n_in) / static_cast<double>(mask.size()))) +
-                         "% of the volume, so no head boundary is left",
-                     ctx, "raise the lower threshold to between air and skin in the volume's units");
+    throw InputError(
+        range.str() + ": the thresholds select " +
+            std::to_string(static_cast<int>(100.0 * static_cast<double>(n_in) / static_cast<double>(mask.size()))) +
+            "% of the volume, so no head boundary is left",
+        ctx, "raise the lower threshold to between air and skin in the volume's units");
 
   t0 = std::chrono::steady_clock::now();
-  const auto cs = segmentation_detail::keep_components(mask, v.size, o.keep_largest_component, o.min_component_fraction);
+  const auto cs =
+      segmentation_detail::keep_components(mask, v.size, o.keep_largest_component, o.min_component_fraction);
   out.components_found = cs.components;
   out.components_removed = cs.removed;
   out.voxels_removed = cs.removed_voxels;
   out.seconds_components = since(t0);
+  const double kept_share = static_cast<double>(n_in - cs.removed_voxels) / static_cast<double>(mask.size());
+  if (kept_share > 0.9)
+    throw InputError(range.str() + ": the head mask fills " + std::to_string(static_cast<int>(100.0 * kept_share)) +
+                         "% of the field of view, so the lower threshold " + std::to_string(out.lower) +
+                         " is at or below this volume's air",
+                     ctx,
+                     "raise the lower threshold between air and skin (the thesis preset's 1.0 is a stored value for "
+                     "scanners that store air as 0)");
 
   // Crop to the kept voxels plus a margin that holds the dilation.
   std::array<int, 3> lo{v.size[0], v.size[1], v.size[2]}, hi{0, 0, 0};
@@ -110,7 +120,8 @@ HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& o) {
     const double margin_mm = std::max(o.crop_margin_mm, o.closing_radii_mm[static_cast<std::size_t>(d)] * 1.5 + 1.0);
     const int m = static_cast<int>(std::ceil(margin_mm / v.spacing[d])) + 1;
     lo[static_cast<std::size_t>(d)] = std::max(0, lo[static_cast<std::size_t>(d)] - m);
-    hi[static_cast<std::size_t>(d)] = std::min(v.size[static_cast<std::size_t>(d)], hi[static_cast<std::size_t>(d)] + m);
+    hi[static_cast<std::size_t>(d)] =
+        std::min(v.size[static_cast<std::size_t>(d)], hi[static_cast<std::size_t>(d)] + m);
   }
   out.crop_offset = lo;
   out.volume = crop(v, lo, hi);
@@ -124,12 +135,15 @@ HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& o) {
 
   t0 = std::chrono::steady_clock::now();
   out.closing_radii_voxels.resize(3);
-  for (int d = 0; d < 3; ++d) out.closing_radii_voxels[static_cast<std::size_t>(d)] = o.closing_radii_mm[static_cast<std::size_t>(d)] / c.spacing[d];
+  for (int d = 0; d < 3; ++d)
+    out.closing_radii_voxels[static_cast<std::size_t>(d)] =
+        o.closing_radii_mm[static_cast<std::size_t>(d)] / c.spacing[d];
   long long before = 0;
   for (auto b : out.mask) before += b;
   if (*std::min_element(o.closing_radii_mm.begin(), o.closing_radii_mm.end()) > 0.0) {
     std::array<double, 3> w{};
-    for (int d = 0; d < 3; ++d) w[static_cast<std::size_t>(d)] = std::pow(c.spacing[d] / o.closing_radii_mm[static_cast<std::size_t>(d)], 2);
+    for (int d = 0; d < 3; ++d)
+      w[static_cast<std::size_t>(d)] = std::pow(c.spacing[d] / o.closing_radii_mm[static_cast<std::size_t>(d)], 2);
     const std::vector<float> to_mask = squared_distance_transform(out.mask, c.size, w);
     std::vector<std::uint8_t> outside(out.mask.size());
     for (std::size_t i = 0; i < outside.size(); ++i) outside[i] = to_mask[i] <= 1.0f ? 0 : 1;  // not dilated
