@@ -22,11 +22,12 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_compare.cpp
   cmd/cmd_surface.cpp
   cmd/cmd_phantom.cpp
+  cmd/cmd_atlas.cpp
   ct_to_surface.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
 target_include_directories(cranio_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cranio_app_lib
-  PUBLIC cranio_core cranio_fixtures cranio_registration cranio_segmentation cranio_surface cranio_compare cranio_report CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PUBLIC cranio_core cranio_fixtures cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report CLI11::CLI11 nlohmann_json::nlohmann_json)
 cranio_target(cranio_app_lib)
 
 add_executable(cranio main.cpp)

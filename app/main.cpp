@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app::add_register_command(app, context);
   app::add_surface_command(app, context);
   app::add_phantom_command(app, context);
+  app::add_atlas_commands(app, context);
   app::add_demo_command(app, context);
 
   try {

@@ -2,6 +2,7 @@
 // filled from built-in defaults, then a preset, then an optional file.
 #pragma once
 
+#include <cranio/atlas.h>
 #include <cranio/compare.h>
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
@@ -46,6 +47,7 @@ struct Settings {
   HeadMaskOptions segmentation;
   HeadSurfaceOptions surface;
   CtPhantomOptions ct_phantom;
+  AtlasOptions atlas;
 
   // Calls f(section_name, options) for every section, in file order.
   template <class F>
@@ -63,6 +65,7 @@ struct Settings {
     f("outer_shell", surface.outer_shell);
     f("smoothing", surface.smoothing);
     f("decimation", surface.decimation);
+    f("atlas", atlas);
     f("fixtures.ct", ct_phantom);
   }
 };

@@ -35,6 +35,9 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(embree 3.13 REQUIRED)
 
+# Atlas store catalog.
+find_package(SQLite3 REQUIRED)
+
 if(CRANIO_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -16,8 +16,9 @@ add_executable(cranio_tests
   test_ct_surface.cpp
   test_segmentation.cpp
   test_surface_ops.cpp
+  test_atlas.cpp
   ct_cases.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")

@@ -1,5 +1,6 @@
 // `cranio compare <a> <b> -o OUTDIR`: thesis chapter 3 between two surfaces
 // (a: pre-surgery or subject; b: post-surgery or reference).
+#include <cranio/atlas.h>
 #include <cranio/compare.h>
 #include <cranio/core.h>
 #include <cranio/registration.h>
@@ -8,6 +9,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 
@@ -52,10 +54,17 @@ void add_compare_command(CLI::App& app, Context& context) {
       app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
   struct Args {
     std::string a, b, out, frame = "lps";
+    std::string atlas, bin, sex;
+    double age = std::numeric_limits<double>::quiet_NaN();
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("a", args->a, "Pre-surgery (or subject) surface")->required();
-  cmd->add_option("b", args->b, "Post-surgery (or reference) surface")->required();
+  cmd->add_option("b", args->b, "Post-surgery (or reference) surface; omit with --atlas");
+  cmd->add_option("--atlas", args->atlas, "Compare against the mean of this atlas store's bin instead of b");
+  cmd->add_option("--bin", args->bin, "Atlas bin, e.g. F_3-6m");
+  cmd->add_option("--age-months", args->age, "Pick the atlas bin by age (with --sex)");
+  cmd->add_option("--sex", args->sex, "Pick the atlas bin by sex (with --age-months)")
+      ->check(CLI::IsMember({"F", "M"}));
   cmd->add_option("-o,--out", args->out, "Output folder (created if missing)")->required();
   cmd->add_option("--input-frame", args->frame, "Frame of both inputs: lps (DICOM patient) or ras")
       ->check(CLI::IsMember({"lps", "ras"}))
@@ -63,7 +72,25 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->callback([&context, args] {
     namespace fs = std::filesystem;
     const Settings& s = context.settings();
-    const Mesh a = to_lps(read_mesh(args->a), args->frame), b = to_lps(read_mesh(args->b), args->frame);
+    if (args->atlas.empty() == args->b.empty())
+      throw InputError("give either a second surface b or --atlas STORE", {"", "", "compare"},
+                       "cranio compare a.ply b.ply -o OUT, or cranio compare a.ply --atlas STORE --bin B -o OUT");
+    std::optional<Atlas> atlas;
+    std::string bin = args->bin;
+    if (!args->atlas.empty()) {
+      if (bin.empty()) {
+        if (std::isnan(args->age) || args->sex.empty())
+          throw InputError("which atlas bin?", {args->atlas, "", "--bin"},
+                           "pass --bin B, or --age-months N with --sex F|M");
+        bin = bin_for(args->age, args->sex, s.atlas).name();
+      } else {
+        (void)parse_bin(bin, s.atlas);
+      }
+      atlas = load_atlas(args->atlas, bin);
+      atlas->mesh.frame = Frame::Lps;
+    }
+    const Mesh a = to_lps(read_mesh(args->a), args->frame);
+    const Mesh b = atlas ? atlas->mesh : to_lps(read_mesh(args->b), args->frame);
     const fs::path dir = args->out;
     context.info("comparing " + args->b + " with " + args->a);
     Comparison cmp;
@@ -135,6 +162,37 @@ void add_compare_command(CLI::App& app, Context& context) {
       csv += line;
     }
     write_text_atomically(dir / "per_vertex.csv", csv);
+    nlohmann::json atlas_json;
+    if (atlas) {
+      // Deviation from the norm: the atlas mean moved onto the scan (b_head
+      // keeps the atlas's vertex order), signed distance along its normals.
+      Atlas moved = *atlas;
+      moved.mesh.V = hb.V;
+      const AtlasDeviation dev = atlas_deviation(moved, ha, s.atlas);
+      Mesh m = atlas_to_mesh(moved);
+      m.arrays["signed_distance_mm"] = dev.signed_distance_mm;
+      m.arrays["z"] = dev.z;
+      write_mesh(m, dir / "atlas_deviation.vtp");
+      Eigen::VectorXd colour(dev.z.size());
+      for (Eigen::Index v = 0; v < colour.size(); ++v) colour(v) = 0.5 + std::clamp(dev.z(v), -3.0, 3.0) / 6.0;
+      Mesh zc = moved.mesh;
+      colour_by(zc, colour);
+      write_mesh(zc, dir / "atlas_z.ply");
+      Eigen::Index worst = 0;
+      dev.signed_distance_mm.minCoeff(&worst);
+      Eigen::Index zmin = 0;
+      dev.z.minCoeff(&zmin);
+      atlas_json = {{"store", args->atlas},
+                    {"bin", bin},
+                    {"members", atlas->members},
+                    {"signed_distance_mm",
+                     {{"min", dev.signed_distance_mm.minCoeff()},
+                      {"max", dev.signed_distance_mm.maxCoeff()},
+                      {"mean", dev.signed_distance_mm.mean()}}},
+                    {"z", {{"min", dev.z.minCoeff()}, {"max", dev.z.maxCoeff()}}},
+                    {"most_inside_head_frame_mm", {hb.V(worst, 0), hb.V(worst, 1), hb.V(worst, 2)}},
+                    {"lowest_z_head_frame_mm", {hb.V(zmin, 0), hb.V(zmin, 1), hb.V(zmin, 2)}}};
+    }
     write_histogram_png(sa.histogram, dir / "a_normal_histogram.png");
     write_histogram_png(sb.histogram, dir / "b_normal_histogram.png");
 
@@ -147,13 +205,16 @@ void add_compare_command(CLI::App& app, Context& context) {
       metrics["DS"][key] = {
           {"max", ds.ds[t][0]}, {"min", ds.ds[t][1]}, {"mean", ds.ds[t][2]}, {"gaussian", ds.ds[t][3]}};
     }
+    if (atlas) metrics["atlas"] = atlas_json;
     metrics["registration"] = registration_json(reg);
     metrics["parameters"] = config_json(to_document(s, "resolved"));
-    metrics["inputs"] = {{"a", args->a}, {"b", args->b}, {"input_frame", args->frame}};
+    metrics["inputs"] = {
+        {"a", args->a}, {"b", atlas ? args->atlas + " (" + bin + ")" : args->b}, {"input_frame", args->frame}};
     write_text_atomically(dir / "metrics.json", metrics.dump(2) + "\n");
     context.record_config(dir);
 
-    std::printf("compare %s vs %s -> %s\n", args->a.c_str(), args->b.c_str(), dir.string().c_str());
+    std::printf("compare %s vs %s -> %s\n", args->a.c_str(),
+                atlas ? (args->atlas + " " + bin).c_str() : args->b.c_str(), dir.string().c_str());
     std::printf("  registration: %s, rms %.3f mm, %s\n", mode_name(reg.mode).c_str(), reg.rms,
                 reg.converged ? "converged" : "NOT converged");
     std::printf(

@@ -16,6 +16,7 @@ void add_features_command(CLI::App& app, Context& context);
 void add_compare_command(CLI::App& app, Context& context);
 void add_surface_command(CLI::App& app, Context& context);
 void add_phantom_command(CLI::App& app, Context& context);
+void add_atlas_commands(CLI::App& app, Context& context);
 
 // JSON and text renderings of a MeshInfo, shared by `mesh info` and `demo`.
 nlohmann::json mesh_info_json(const MeshInfo& info);

@@ -1,0 +1,13 @@
+# cranio_atlas: streaming normative atlas (thesis chapter 4) and its store.
+# SQLite is private to this stage.
+add_library(cranio_atlas
+  src/bins.cpp
+  src/closest_point.cpp
+  src/sha256.cpp
+  src/store.cpp
+  src/streaming_average.cpp)
+add_library(cranio::atlas ALIAS cranio_atlas)
+target_include_directories(cranio_atlas PUBLIC include PRIVATE src)
+target_link_libraries(cranio_atlas PUBLIC cranio_core cranio_registration cranio_surface
+  PRIVATE OpenMP::OpenMP_CXX SQLite::SQLite3)
+cranio_target(cranio_atlas)

@@ -1,0 +1,193 @@
+// The atlas stage: normative head models per age/sex bin, built by the
+// thesis's streaming average (chapter 4, Algorithm 1) and kept in a store
+// on disk (an SQLite catalog plus VTP meshes).
+//
+// Frames and units: every mesh is in mm. An atlas lives in the frame of its
+// first member; later members are registered onto it (rigid CPD by default,
+// with scale as in the thesis). SQLite is private to this stage.
+#pragma once
+
+#include <cranio/core/mesh.h>
+#include <cranio/registration.h>
+#include <cranio/surface.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace cranio {
+
+// ---------------------------------------------------------------------------
+// Merging (pure computation)
+
+enum class AtlasCorrespondence {
+  Argmax,        // the member vertex with the largest CPD posterior (thesis: "the vertex mapped to")
+  Posterior,     // the posterior-weighted member point
+  ClosestPoint,  // the closest point on the registered member surface (default)
+};
+
+struct AtlasOptions {
+  // theta = exp(-alpha * d) / n, d in mm between the atlas vertex and its
+  // match, n the member count including the new one (docs/atlas.md).
+  double alpha = 0.1;  // 1/mm
+  AtlasCorrespondence correspondence = AtlasCorrespondence::ClosestPoint;
+  int template_vertices = 10000;  // the first member is decimated to this (0: keep)
+  int member_vertices = 20000;    // later members are decimated to this for registration (0: keep)
+  // Smoothing after each merge (thesis 4.5: plain Laplacian). Taubin keeps
+  // the size: plain Laplacian shrinks the model a little with every merge.
+  SmoothingMethod smoothing = SmoothingMethod::Taubin;
+  int smoothing_iterations = 2;
+  double smoothing_lambda = 0.5;
+  double smoothing_mu = -0.53;
+  double std_floor_mm = 0.5;  // z-scores divide by max(std, this)
+  // Registration with scale fits every member to the atlas's size, so the
+  // atlas would keep its template's size for ever. With this on, the atlas
+  // is rescaled after each merge to the running mean size of its members
+  // (1 / registration scale, equal weights). The thesis preset keeps it off.
+  bool average_size = true;
+  // Age bins in months (edges, ascending) crossed with sex F and M.
+  std::vector<double> age_edges_months{0, 3, 6, 9, 12, 18, 24, 36};
+
+  template <class V>
+  void visit(V& v) {
+    v("alpha", alpha);
+    v.choice("correspondence", correspondence,
+             {{"argmax", AtlasCorrespondence::Argmax},
+              {"posterior", AtlasCorrespondence::Posterior},
+              {"closest_point", AtlasCorrespondence::ClosestPoint}});
+    v("template_vertices", template_vertices);
+    v("member_vertices", member_vertices);
+    v.choice("smoothing", smoothing,
+             {{"none", SmoothingMethod::None},
+              {"laplacian", SmoothingMethod::Laplacian},
+              {"taubin", SmoothingMethod::Taubin}});
+    v("smoothing_iterations", smoothing_iterations);
+    v("smoothing_lambda", smoothing_lambda);
+    v("smoothing_mu", smoothing_mu);
+    v("std_floor_mm", std_floor_mm);
+    v("average_size", average_size);
+    v("age_edges_months", age_edges_months);
+  }
+};
+
+// The atlas of one bin.
+//   mesh.V        #V x 3 mean positions, mm (the atlas frame)
+//   weight        #V  sum of merge weights per vertex (Welford W)
+//   offset_mean   #V  weighted mean of the members' signed normal offsets, mm
+//   offset_m2     #V  Welford M2 of those offsets, mm^2
+// std = sqrt(M2 / W). Stored in the VTP as arrays "mean", "std", "count", ...
+struct Atlas {
+  Mesh mesh;
+  int members = 0;
+  Eigen::VectorXd weight, offset_mean, offset_m2;
+  [[nodiscard]] Eigen::VectorXd std_mm() const;
+};
+
+// Thesis Table 4.1: the change of the atlas made by one merge (4.6-4.9).
+struct MergeMeasures {
+  int members = 0;            // after the merge
+  double d_coordinate = 0.0;  // mm
+  double d_normal = 0.0;      // rad
+  double d_mean = 0.0;        // 1/mm
+  double d_gaussian = 0.0;    // 1/mm^2
+  double registration_rms = 0.0;
+  bool registration_converged = false;
+  int registration_iterations = 0;
+  double seconds = 0.0;
+};
+
+// The first member: decimated to template_vertices, statistics zeroed.
+Atlas start_atlas(const Mesh& first, const AtlasOptions& options = {});
+
+// Registers `member` onto the atlas, updates every atlas vertex by thesis
+// 4.3-4.4, smooths, updates the statistics. Costs one registration plus
+// O(atlas vertices); earlier members are never touched.
+MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member, const AtlasOptions& options = {},
+                               const CpdOptions& registration = {}, const FeatureOptions& features = {});
+
+// Per-vertex deviation of a surface from an atlas, both in the same frame:
+// for each atlas vertex, the signed distance along its outward normal to
+// the closest point of `surface` (negative: the surface lies inside the
+// norm, e.g. flattened) and its z-score.
+struct AtlasDeviation {
+  Eigen::VectorXd signed_distance_mm;  // #atlas V
+  Eigen::VectorXd z;                   // #atlas V
+};
+AtlasDeviation atlas_deviation(const Atlas& atlas, const Mesh& surface, const AtlasOptions& options = {});
+
+// Atlas <-> VTP-ready mesh with arrays "std", "count", "weight",
+// "offset_mean", "offset_m2" (and the mean as the points).
+Mesh atlas_to_mesh(const Atlas& atlas);
+Atlas atlas_from_mesh(const Mesh& mesh, int members);
+
+// ---------------------------------------------------------------------------
+// Bins
+
+struct BinKey {
+  std::string sex;                         // "F" or "M"
+  double age_lo = 0.0, age_hi = 0.0;       // months, [lo, hi)
+  [[nodiscard]] std::string name() const;  // e.g. "F_3-6m"
+};
+// Throws InputError for ages outside the edges or unknown sex.
+BinKey bin_for(double age_months, const std::string& sex, const AtlasOptions& options = {});
+// Parses a bin name ("F_3-6m"); throws InputError listing valid names.
+BinKey parse_bin(const std::string& name, const AtlasOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// The store: a folder with catalog.sqlite, bins/, surfaces/.
+
+struct BinSummary {
+  std::string name;
+  int members = 0;
+  int revision = 0;
+  std::string updated;                     // UTC ISO 8601
+  std::vector<MergeMeasures> convergence;  // one row per merge, in merge order
+};
+
+struct AddRequest {
+  std::string source;        // the input path, for messages
+  std::string content_hash;  // SHA-256 of the input (scan identity)
+  std::string subject;       // pseudonymous key; empty: derived from the hash
+  double age_months = std::numeric_limits<double>::quiet_NaN();
+  std::string sex;
+  std::string software_version;
+};
+
+struct AddResult {
+  std::string bin;
+  int members = 0;
+  MergeMeasures measures;  // members == 1: the template, measures zero
+};
+
+struct CheckReport {
+  bool consistent = true;
+  std::vector<std::string> problems;  // one line each
+  int orphan_files = 0;               // files no catalog row references (an interrupted update)
+};
+
+// Creates an empty store. Throws InputError if the folder holds a store or
+// other files already.
+void init_store(const std::string& folder, const AtlasOptions& options = {});
+
+// Adds one surface to its bin. Serialised across processes (SQLite write
+// lock); atomic (new files, then one transaction). Throws InputError for a
+// scan already in the store (nothing changes), a wrong store, a bad bin.
+AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& request,
+                       const AtlasOptions& options = {}, const CpdOptions& registration = {},
+                       const FeatureOptions& features = {});
+
+std::vector<BinSummary> list_store(const std::string& folder);
+BinSummary show_bin(const std::string& folder, const std::string& bin);
+Atlas load_atlas(const std::string& folder, const std::string& bin);
+CheckReport check_store(const std::string& folder);
+
+// Re-merges the bin's recorded members in their recorded order and stores
+// the result as a new revision. Returns the largest vertex difference to the
+// previous revision, mm (0 when the store is reproducible).
+double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& options = {},
+                   const CpdOptions& registration = {}, const FeatureOptions& features = {});
+
+// SHA-256 of bytes, lowercase hex.
+std::string sha256_hex(const std::string& bytes);
+
+}  // namespace cranio

@@ -1,0 +1,569 @@
+// The atlas store: a folder with catalog.sqlite (WAL), bins/<bin>/rev_N.vtp
+// and surfaces/<sha256>.ply.
+//
+// Updates are atomic and serialised: new files are written first (temp +
+// rename, never over a referenced file), then one IMMEDIATE transaction
+// switches the catalog to them. A crash before COMMIT leaves only orphan
+// files, which `check` counts and ignores; the catalog still names the old,
+// complete state. A second writer waits on SQLite's lock (busy timeout), so
+// concurrent adds run one after the other and none is lost; readers are not
+// blocked (WAL).
+#include <sqlite3.h>
+
+#include <cranio/atlas.h>
+#include <cranio/core.h>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace cranio {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kFormat = 1;
+constexpr int kBusyTimeoutMs = 600000;  // a writer waits up to 10 minutes for another
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// RAII statement with typed binding.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& sql, const std::string& store) : db_(db), store_(store) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  Stmt& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bind(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, int v) {
+    sqlite3_bind_int(s_, i, v);
+    return *this;
+  }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+    return false;
+  }
+  std::string text(int c) {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+  double real(int c) { return sqlite3_column_double(s_, c); }
+  int integer(int c) { return sqlite3_column_int(s_, c); }
+
+ private:
+  [[noreturn]] void fail(const char* what) {
+    throw InputError(std::string("the catalog cannot be used (") + what + ": " + sqlite3_errmsg(db_) + ")",
+                     ErrorContext((fs::path(store_) / "catalog.sqlite").string()),
+                     "the store is damaged; restore it from a backup or rebuild it with cranio atlas init and add");
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+  std::string store_;
+};
+
+class Catalog {
+ public:
+  Catalog(const std::string& folder, bool create, bool write) : folder_(folder) {
+    const fs::path file = fs::path(folder) / "catalog.sqlite";
+    std::error_code ec;
+    if (!create && !fs::exists(file, ec))
+      throw InputError("not a cranio atlas store (no catalog.sqlite)", ErrorContext(folder),
+                       "create one with: cranio atlas init " + folder);
+    const int flags = write ? (SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0)) : SQLITE_OPEN_READONLY;
+    if (sqlite3_open_v2(file.string().c_str(), &db_, flags, nullptr) != SQLITE_OK)
+      throw InputError(std::string("cannot open the catalog (") + sqlite3_errmsg(db_) + ")",
+                       ErrorContext(file.string()));
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    if (!create) {
+      // A damaged or foreign file fails here with a clear message.
+      Stmt s(db_, "SELECT value FROM meta WHERE key = 'format'", folder_);
+      if (!s.step() || std::stoi(s.text(0)) != kFormat)
+        throw InputError("the catalog has an unknown format", ErrorContext(file.string()));
+    }
+  }
+  ~Catalog() { sqlite3_close(db_); }
+  Catalog(const Catalog&) = delete;
+  Catalog& operator=(const Catalog&) = delete;
+  void exec(const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string msg = err ? err : "?";
+      sqlite3_free(err);
+      throw InputError("the catalog cannot be updated (" + msg + ")",
+                       ErrorContext((fs::path(folder_) / "catalog.sqlite").string()),
+                       "check the store's permissions and free disk space");
+    }
+  }
+  Stmt stmt(const std::string& sql) { return Stmt(db_, sql, folder_); }
+  [[nodiscard]] const std::string& folder() const { return folder_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string folder_;
+};
+
+// The transaction is rolled back unless committed (exceptions included).
+class Transaction {
+ public:
+  explicit Transaction(Catalog& c) : c_(c) { c_.exec("BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (!done_) rollback();
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit() {
+    c_.exec("COMMIT");
+    done_ = true;
+  }
+
+ private:
+  void rollback() {
+    try {
+      c_.exec("ROLLBACK");
+    } catch (const InputError&) {
+      // The connection closes next; SQLite rolls back an open transaction itself.
+    }
+  }
+  Catalog& c_;
+  bool done_ = false;
+};
+
+std::string parameters_text(const AtlasOptions& o, const CpdOptions& r, const FeatureOptions& f) {
+  ConfigDocument doc;
+  write_section(doc, "atlas", o);
+  write_section(doc, "registration", r);
+  write_section(doc, "features", f);
+  return to_toml(doc);
+}
+
+struct BinRow {
+  bool exists = false;
+  int members = 0, revision = 0;
+  std::string mesh_file, mesh_sha256, parameters;
+};
+
+BinRow read_bin(Catalog& c, const std::string& name) {
+  Stmt s = c.stmt("SELECT members, revision, mesh_file, mesh_sha256, parameters FROM bins WHERE name = ?");
+  s.bind(1, name);
+  BinRow b;
+  if (s.step()) {
+    b.exists = true;
+    b.members = s.integer(0);
+    b.revision = s.integer(1);
+    b.mesh_file = s.text(2);
+    b.mesh_sha256 = s.text(3);
+    b.parameters = s.text(4);
+  }
+  return b;
+}
+
+Atlas load_bin_atlas(const std::string& folder, const std::string& bin, const BinRow& b) {
+  const fs::path file = fs::path(folder) / b.mesh_file;
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    throw InputError("the atlas mesh of bin " + bin + " is missing", ErrorContext(file.string()),
+                     "run cranio atlas check; cranio atlas rebuild --bin " + bin + " restores it");
+  if (sha256_hex(read_bytes(file)) != b.mesh_sha256)
+    throw InputError("the atlas mesh of bin " + bin + " does not match the catalog", ErrorContext(file.string()),
+                     "cranio atlas rebuild --bin " + bin + " restores it from the members");
+  return atlas_from_mesh(read_mesh(file), b.members);
+}
+
+// Writes an atlas revision; returns (relative path, sha256).
+std::pair<std::string, std::string> write_revision(const std::string& folder, const std::string& bin,
+                                                   const Atlas& atlas, int revision) {
+  const std::string rel = "bins/" + bin + "/rev_" + std::to_string(revision) + ".vtp";
+  const fs::path file = fs::path(folder) / rel;
+  fs::create_directories(file.parent_path());
+  write_mesh(atlas_to_mesh(atlas), file);
+  return {rel, sha256_hex(read_bytes(file))};
+}
+
+void store_convergence(Catalog& c, const std::string& bin, int position, const MergeMeasures& m) {
+  c.stmt(
+       "INSERT OR REPLACE INTO convergence(bin, position, d_coordinate, d_normal, d_mean, d_gaussian, "
+       "registration_rms, registration_converged, registration_iterations, seconds) VALUES (?,?,?,?,?,?,?,?,?,?)")
+      .bind(1, bin)
+      .bind(2, position)
+      .bind(3, m.d_coordinate)
+      .bind(4, m.d_normal)
+      .bind(5, m.d_mean)
+      .bind(6, m.d_gaussian)
+      .bind(7, m.registration_rms)
+      .bind(8, m.registration_converged ? 1 : 0)
+      .bind(9, m.registration_iterations)
+      .bind(10, m.seconds)
+      .step();
+}
+
+void remove_quietly(const fs::path& p) {
+  std::error_code ec;
+  fs::remove(p, ec);
+}
+
+}  // namespace
+
+void init_store(const std::string& folder, const AtlasOptions& options) {
+  std::error_code ec;
+  if (fs::exists(fs::path(folder) / "catalog.sqlite", ec))
+    throw InputError("a store exists here already", ErrorContext(folder), "use it, or choose a new folder");
+  if (fs::exists(folder, ec) && !fs::is_empty(folder, ec))
+    throw InputError("the folder is not empty", ErrorContext(folder), "give a new or empty folder for the store");
+  (void)parse_bin(bin_for(options.age_edges_months.front(), "F", options).name(), options);  // validates the edges
+  fs::create_directories(fs::path(folder) / "bins");
+  fs::create_directories(fs::path(folder) / "surfaces");
+  // The catalog is built under a temporary name and renamed: a store either
+  // has a complete catalog or none.
+  const fs::path tmp = fs::path(folder) / "catalog.sqlite.partial";
+  remove_quietly(tmp);
+  {
+    sqlite3* db = nullptr;
+    if (sqlite3_open(tmp.string().c_str(), &db) != SQLITE_OK) {
+      sqlite3_close(db);
+      throw InputError("cannot create the catalog", ErrorContext(tmp.string()));
+    }
+    const std::string schema = R"(
+      PRAGMA journal_mode = DELETE;
+      CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+      CREATE TABLE subjects(key TEXT PRIMARY KEY, created TEXT NOT NULL);
+      CREATE TABLE scans(hash TEXT PRIMARY KEY, subject TEXT NOT NULL REFERENCES subjects(key),
+                         age_months REAL, sex TEXT, added TEXT NOT NULL);
+      CREATE TABLE surfaces(hash TEXT PRIMARY KEY, scan TEXT NOT NULL REFERENCES scans(hash),
+                            file TEXT NOT NULL, vertices INTEGER, faces INTEGER);
+      CREATE TABLE bins(name TEXT PRIMARY KEY, sex TEXT NOT NULL, age_lo REAL, age_hi REAL,
+                        members INTEGER NOT NULL, revision INTEGER NOT NULL, mesh_file TEXT NOT NULL,
+                        mesh_sha256 TEXT NOT NULL, parameters TEXT NOT NULL, software_version TEXT,
+                        updated TEXT NOT NULL);
+      CREATE TABLE members(bin TEXT NOT NULL REFERENCES bins(name), position INTEGER NOT NULL,
+                           scan TEXT NOT NULL REFERENCES scans(hash), surface TEXT NOT NULL REFERENCES surfaces(hash),
+                           added TEXT NOT NULL, PRIMARY KEY(bin, position));
+      CREATE TABLE convergence(bin TEXT NOT NULL, position INTEGER NOT NULL, d_coordinate REAL, d_normal REAL,
+                               d_mean REAL, d_gaussian REAL, registration_rms REAL, registration_converged INTEGER,
+                               registration_iterations INTEGER, seconds REAL, PRIMARY KEY(bin, position));
+    )";
+    char* err = nullptr;
+    const bool ok = sqlite3_exec(db, schema.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
+    sqlite3_free(err);
+    const std::string meta = "INSERT INTO meta VALUES ('format', '" + std::to_string(kFormat) + "'), ('created', '" +
+                             now_utc() + "'), ('software_version', '" + version() + "');";
+    const bool ok2 = ok && sqlite3_exec(db, meta.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
+    sqlite3_close(db);
+    if (!ok2) throw InputError("cannot create the catalog", ErrorContext(tmp.string()));
+  }
+  fs::rename(tmp, fs::path(folder) / "catalog.sqlite");
+  Catalog c(folder, false, true);
+  c.exec("PRAGMA journal_mode = WAL");
+}
+
+AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o,
+                       const CpdOptions& reg, const FeatureOptions& features) {
+  Catalog c(folder, false, true);
+  const BinKey key = bin_for(req.age_months, req.sex, o);
+  const std::string bin = key.name();
+  const std::string params = parameters_text(o, reg, features);
+
+  // The member surface, content-addressed. Written before the transaction:
+  // if anything below fails it is an orphan, never a half-referenced file.
+  std::mt19937_64 rng(std::random_device{}());
+  const fs::path tmp = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
+  write_mesh(surface, tmp);
+  const std::string surface_hash = sha256_hex(read_bytes(tmp));
+  const std::string surface_rel = "surfaces/" + surface_hash + ".ply";
+  std::error_code ec;
+  if (fs::exists(fs::path(folder) / surface_rel, ec))
+    remove_quietly(tmp);
+  else
+    fs::rename(tmp, fs::path(folder) / surface_rel);
+
+  Transaction tx(c);  // waits here while another process updates the store
+  {
+    Stmt s = c.stmt("SELECT m.bin, m.position FROM scans s JOIN members m ON m.scan = s.hash WHERE s.hash = ?");
+    s.bind(1, req.content_hash);
+    if (s.step())
+      throw InputError("this scan is in the store already (bin " + s.text(0) + ", member " +
+                           std::to_string(s.integer(1)) + "); nothing was changed",
+                       ErrorContext(req.source), "each scan is merged once; add a different scan");
+  }
+  const BinRow b = read_bin(c, bin);
+  if (b.exists && b.parameters != params)
+    throw InputError("bin " + bin + " was built with other atlas, registration or feature parameters",
+                     ErrorContext(req.source, "", "[atlas]"),
+                     "use the preset and config the bin was built with (cranio atlas show prints them)");
+  AddResult out;
+  out.bin = bin;
+  Atlas atlas;
+  if (b.exists) {
+    atlas = load_bin_atlas(folder, bin, b);
+    out.measures = merge_into_atlas(atlas, surface, o, reg, features);
+  } else {
+    atlas = start_atlas(surface, o);
+    out.measures.members = 1;
+  }
+  out.members = atlas.members;
+  const int revision = b.revision + 1;
+  const auto [mesh_rel, mesh_sha] = write_revision(folder, bin, atlas, revision);
+
+  const std::string subject = req.subject.empty() ? "S-" + req.content_hash.substr(0, 12) : req.subject;
+  const std::string now = now_utc();
+  c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject).bind(2, now).step();
+  c.stmt("INSERT INTO scans(hash, subject, age_months, sex, added) VALUES (?,?,?,?,?)")
+      .bind(1, req.content_hash)
+      .bind(2, subject)
+      .bind(3, req.age_months)
+      .bind(4, req.sex)
+      .bind(5, now)
+      .step();
+  c.stmt("INSERT OR IGNORE INTO surfaces(hash, scan, file, vertices, faces) VALUES (?,?,?,?,?)")
+      .bind(1, surface_hash)
+      .bind(2, req.content_hash)
+      .bind(3, surface_rel)
+      .bind(4, static_cast<int>(surface.V.rows()))
+      .bind(5, static_cast<int>(surface.F.rows()))
+      .step();
+  c.stmt("INSERT INTO members(bin, position, scan, surface, added) VALUES (?,?,?,?,?)")
+      .bind(1, bin)
+      .bind(2, atlas.members)
+      .bind(3, req.content_hash)
+      .bind(4, surface_hash)
+      .bind(5, now)
+      .step();
+  store_convergence(c, bin, atlas.members, out.measures);
+  c.stmt(
+       "INSERT INTO bins(name, sex, age_lo, age_hi, members, revision, mesh_file, mesh_sha256, parameters, "
+       "software_version, updated) VALUES (?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(name) DO UPDATE SET "
+       "members = excluded.members, revision = excluded.revision, mesh_file = excluded.mesh_file, "
+       "mesh_sha256 = excluded.mesh_sha256, software_version = excluded.software_version, updated = excluded.updated")
+      .bind(1, bin)
+      .bind(2, key.sex)
+      .bind(3, key.age_lo)
+      .bind(4, key.age_hi)
+      .bind(5, atlas.members)
+      .bind(6, revision)
+      .bind(7, mesh_rel)
+      .bind(8, mesh_sha)
+      .bind(9, params)
+      .bind(10, req.software_version)
+      .bind(11, now)
+      .step();
+  tx.commit();
+  if (b.exists) remove_quietly(fs::path(folder) / b.mesh_file);  // the old revision, now unreferenced
+  return out;
+}
+
+namespace {
+
+BinSummary summary_of(Catalog& c, const std::string& name) {
+  BinSummary s;
+  s.name = name;
+  {
+    Stmt q = c.stmt("SELECT members, revision, updated FROM bins WHERE name = ?");
+    q.bind(1, name);
+    if (!q.step())
+      throw InputError("bin " + name + " has no members", ErrorContext(c.folder(), "", "--bin"),
+                       "cranio atlas list shows the bins that have members");
+    s.members = q.integer(0);
+    s.revision = q.integer(1);
+    s.updated = q.text(2);
+  }
+  Stmt q = c.stmt(
+      "SELECT position, d_coordinate, d_normal, d_mean, d_gaussian, registration_rms, registration_converged, "
+      "registration_iterations, seconds FROM convergence WHERE bin = ? ORDER BY position");
+  q.bind(1, name);
+  while (q.step()) {
+    MergeMeasures m;
+    m.members = q.integer(0);
+    m.d_coordinate = q.real(1);
+    m.d_normal = q.real(2);
+    m.d_mean = q.real(3);
+    m.d_gaussian = q.real(4);
+    m.registration_rms = q.real(5);
+    m.registration_converged = q.integer(6) != 0;
+    m.registration_iterations = q.integer(7);
+    m.seconds = q.real(8);
+    s.convergence.push_back(m);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<BinSummary> list_store(const std::string& folder) {
+  Catalog c(folder, false, false);
+  std::vector<std::string> names;
+  {
+    Stmt q = c.stmt("SELECT name FROM bins ORDER BY sex, age_lo");
+    while (q.step()) names.push_back(q.text(0));
+  }
+  std::vector<BinSummary> out;
+  for (const std::string& n : names) out.push_back(summary_of(c, n));
+  return out;
+}
+
+BinSummary show_bin(const std::string& folder, const std::string& bin) {
+  Catalog c(folder, false, false);
+  return summary_of(c, bin);
+}
+
+Atlas load_atlas(const std::string& folder, const std::string& bin) {
+  Catalog c(folder, false, false);
+  const BinRow b = read_bin(c, bin);
+  if (!b.exists)
+    throw InputError("bin " + bin + " has no members", ErrorContext(folder, "", "--bin"),
+                     "cranio atlas list shows the bins that have members");
+  return load_bin_atlas(folder, bin, b);
+}
+
+CheckReport check_store(const std::string& folder) {
+  CheckReport r;
+  auto problem = [&](const std::string& p) {
+    r.consistent = false;
+    r.problems.push_back(p);
+  };
+  Catalog c(folder, false, false);
+  {
+    Stmt q = c.stmt("PRAGMA integrity_check");
+    if (q.step() && q.text(0) != "ok") problem("SQLite integrity check: " + q.text(0));
+  }
+  std::set<std::string> referenced;
+  std::vector<std::pair<std::string, BinRow>> bins;
+  {
+    Stmt q = c.stmt("SELECT name FROM bins");
+    std::vector<std::string> names;
+    while (q.step()) names.push_back(q.text(0));
+    for (const auto& n : names) bins.emplace_back(n, read_bin(c, n));
+  }
+  for (const auto& [name, b] : bins) {
+    referenced.insert(b.mesh_file);
+    const fs::path mesh = fs::path(folder) / b.mesh_file;
+    std::error_code ec;
+    if (!fs::exists(mesh, ec)) {
+      problem("bin " + name + ": atlas mesh " + b.mesh_file + " is missing");
+    } else if (sha256_hex(read_bytes(mesh)) != b.mesh_sha256) {
+      problem("bin " + name + ": atlas mesh " + b.mesh_file + " does not match its recorded hash");
+    }
+    Stmt q = c.stmt("SELECT position FROM members WHERE bin = ? ORDER BY position");
+    q.bind(1, name);
+    int expected = 1;
+    while (q.step()) {
+      if (q.integer(0) != expected)
+        problem("bin " + name + ": member positions are not 1.." + std::to_string(b.members));
+      ++expected;
+    }
+    if (expected - 1 != b.members)
+      problem("bin " + name + ": " + std::to_string(expected - 1) + " members recorded, the bin says " +
+              std::to_string(b.members));
+    Stmt cq = c.stmt("SELECT COUNT(*) FROM convergence WHERE bin = ?");
+    cq.bind(1, name);
+    if (cq.step() && cq.integer(0) != b.members) problem("bin " + name + ": convergence rows do not match the members");
+  }
+  {
+    Stmt q = c.stmt("SELECT hash, file FROM surfaces");
+    while (q.step()) {
+      const std::string hash = q.text(0), file = q.text(1);
+      referenced.insert(file);
+      const fs::path p = fs::path(folder) / file;
+      std::error_code ec;
+      if (!fs::exists(p, ec))
+        problem("surface " + file + " is missing");
+      else if (sha256_hex(read_bytes(p)) != hash)
+        problem("surface " + file + " does not match its hash");
+    }
+  }
+  {
+    Stmt q = c.stmt(
+        "SELECT COUNT(*) FROM members m LEFT JOIN scans s ON s.hash = m.scan LEFT JOIN surfaces f ON f.hash = "
+        "m.surface WHERE s.hash IS NULL OR f.hash IS NULL");
+    if (q.step() && q.integer(0) > 0)
+      problem(std::to_string(q.integer(0)) + " members refer to unknown scans or surfaces");
+  }
+  std::error_code ec;
+  for (const char* sub : {"bins", "surfaces"})
+    for (fs::recursive_directory_iterator it(fs::path(folder) / sub, ec), end; it != end; it.increment(ec)) {
+      if (!it->is_regular_file(ec)) continue;
+      const std::string rel = fs::relative(it->path(), folder, ec).string();
+      if (!referenced.count(rel)) ++r.orphan_files;
+    }
+  return r;
+}
+
+double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& o, const CpdOptions& reg,
+                   const FeatureOptions& features) {
+  Catalog c(folder, false, true);
+  Transaction tx(c);
+  const BinRow b = read_bin(c, bin);
+  if (!b.exists)
+    throw InputError("bin " + bin + " has no members", ErrorContext(folder, "", "--bin"),
+                     "cranio atlas list shows the bins that have members");
+  if (b.parameters != parameters_text(o, reg, features))
+    throw InputError("bin " + bin + " was built with other parameters", ErrorContext(folder, "", "[atlas]"),
+                     "use the preset and config the bin was built with");
+  std::vector<std::string> files;
+  {
+    Stmt q = c.stmt(
+        "SELECT f.file FROM members m JOIN surfaces f ON f.hash = m.surface WHERE m.bin = ? ORDER BY m.position");
+    q.bind(1, bin);
+    while (q.step()) files.push_back(q.text(0));
+  }
+  Atlas atlas;
+  std::vector<MergeMeasures> measures;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const Mesh m = read_mesh(fs::path(folder) / files[i]);
+    if (i == 0) {
+      atlas = start_atlas(m, o);
+      MergeMeasures first;
+      first.members = 1;
+      measures.push_back(first);
+    } else {
+      measures.push_back(merge_into_atlas(atlas, m, o, reg, features));
+    }
+  }
+  double diff = std::numeric_limits<double>::infinity();
+  std::error_code ec;
+  if (fs::exists(fs::path(folder) / b.mesh_file, ec)) {
+    const Mesh previous = read_mesh(fs::path(folder) / b.mesh_file);
+    if (previous.V.rows() == atlas.mesh.V.rows()) diff = (previous.V - atlas.mesh.V).rowwise().norm().maxCoeff();
+  }
+  const auto [mesh_rel, mesh_sha] = write_revision(folder, bin, atlas, b.revision + 1);
+  for (std::size_t i = 0; i < measures.size(); ++i) store_convergence(c, bin, static_cast<int>(i + 1), measures[i]);
+  c.stmt("UPDATE bins SET revision = ?, mesh_file = ?, mesh_sha256 = ?, updated = ? WHERE name = ?")
+      .bind(1, b.revision + 1)
+      .bind(2, mesh_rel)
+      .bind(3, mesh_sha)
+      .bind(4, now_utc())
+      .bind(5, bin)
+      .step();
+  tx.commit();
+  remove_quietly(fs::path(folder) / b.mesh_file);
+  return diff;
+}
+
+}  // namespace cranio

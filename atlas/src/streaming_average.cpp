@@ -1,0 +1,190 @@
+// The thesis's streaming average (Algorithm 1, formulas 4.3-4.5) with
+// per-vertex Welford statistics and the convergence measures 4.6-4.9.
+#include <cranio/atlas.h>
+#include <cranio/core/error.h>
+#include <cmath>
+
+#include <chrono>
+
+#include "closest_point.h"
+
+namespace cranio {
+namespace {
+
+Mesh prepared(const Mesh& m, int target_vertices) {
+  Mesh out = m;
+  if (target_vertices > 0 && out.V.rows() > target_vertices) {
+    DecimationOptions d;
+    d.target_vertices = target_vertices;
+    out = decimate_mesh(out, d);
+  }
+  orient_outward(out);
+  out.arrays.clear();
+  out.colors.resize(0, 3);
+  return out;
+}
+
+SmoothingOptions smoothing_of(const AtlasOptions& o) {
+  SmoothingOptions s;
+  s.method = o.smoothing;
+  s.iterations = o.smoothing_iterations;
+  s.lambda = o.smoothing_lambda;
+  s.mu = o.smoothing_mu;
+  return s;
+}
+
+void check(const Mesh& m, const char* what) {
+  if (m.F.rows() == 0 || m.V.rows() < 100)
+    throw InputError(std::string(what) + " has too few vertices or no faces for an atlas");
+  if (!m.V.allFinite()) throw InputError(std::string(what) + " has NaN or infinite coordinates");
+  const double extent = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).maxCoeff();
+  if (extent < 50.0 || extent > 1000.0)
+    throw InputError(std::string(what) + " spans " + std::to_string(extent) + " mm: not a head in millimetres", {},
+                     "convert the surface to mm (a head spans 100-250 mm)");
+}
+
+}  // namespace
+
+Eigen::VectorXd Atlas::std_mm() const {
+  Eigen::VectorXd s(offset_m2.size());
+  for (Eigen::Index v = 0; v < s.size(); ++v)
+    s(v) = weight(v) > 0 ? std::sqrt(std::max(0.0, offset_m2(v) / weight(v))) : 0.0;
+  return s;
+}
+
+Atlas start_atlas(const Mesh& first, const AtlasOptions& options) {
+  check(first, "the first surface");
+  Atlas a;
+  a.mesh = prepared(first, options.template_vertices);
+  a.members = 1;
+  // The template itself is the first sample: offset 0 with weight 1.
+  a.weight = Eigen::VectorXd::Ones(a.mesh.V.rows());
+  a.offset_mean = Eigen::VectorXd::Zero(a.mesh.V.rows());
+  a.offset_m2 = Eigen::VectorXd::Zero(a.mesh.V.rows());
+  return a;
+}
+
+MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasOptions& o, const CpdOptions& reg,
+                               const FeatureOptions& features) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check(member_in, "the surface");
+  if (atlas.members < 1) throw InputError("the atlas has no template yet");
+  Mesh member = prepared(member_in, o.member_vertices);
+
+  // Thesis Algorithm 1: M_i is the source (GMM centroids), R the target.
+  CpdOptions r = reg;
+  r.posterior_points = o.correspondence == AtlasCorrespondence::Posterior;
+  const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
+  member.V = rr.moved;
+
+  const MeshFeatures before = compute_features(atlas.mesh, features);
+  const int n = atlas.members + 1;
+  const atlas_detail::ClosestPoint closest(member);
+  Mesh next = atlas.mesh;
+  const Eigen::Index nv = atlas.mesh.V.rows();
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index j = 0; j < nv; ++j) {
+    const Eigen::Vector3d R = atlas.mesh.V.row(j).transpose();
+    Eigen::Vector3d x = R;
+    switch (o.correspondence) {
+      case AtlasCorrespondence::Argmax:
+        x = member.V.row(rr.correspondence(j)).transpose();
+        break;
+      case AtlasCorrespondence::Posterior:
+        x = rr.posterior_points.row(j).transpose();
+        break;
+      case AtlasCorrespondence::ClosestPoint:
+        x = closest(R);
+        break;
+    }
+    const double d = (x - R).norm();
+    const double w = std::exp(-o.alpha * d);
+    const double theta = w / n;                                   // thesis 4.4
+    next.V.row(j) = ((1.0 - theta) * R + theta * x).transpose();  // thesis 4.3
+    // Welford with weight w on the signed normal offset of this member.
+    const double offset = (x - R).dot(before.vertex_normals.row(j).transpose());
+    const double W = atlas.weight(j) + w;
+    const double delta = offset - atlas.offset_mean(j);
+    atlas.offset_mean(j) += (w / W) * delta;
+    atlas.offset_m2(j) += w * delta * (offset - atlas.offset_mean(j));
+    atlas.weight(j) = W;
+  }
+  next = smooth_mesh(next, smoothing_of(o));  // thesis 4.5 (or Taubin)
+  if (o.average_size && reg.mode == CpdMode::Rigid && reg.estimate_scale && rr.similarity.scale > 0.0) {
+    // The member's size relative to the atlas is 1 / s; average it in.
+    const double f = (static_cast<double>(n) - 1.0) / n + 1.0 / (n * rr.similarity.scale);
+    const Eigen::RowVector3d c = next.V.colwise().mean();
+    next.V = ((next.V.rowwise() - c) * f).rowwise() + c;
+  }
+  const MeshFeatures after = compute_features(next, features);
+
+  MergeMeasures m;
+  m.members = n;
+  for (Eigen::Index j = 0; j < nv; ++j) {
+    m.d_coordinate += (next.V.row(j) - atlas.mesh.V.row(j)).norm();
+    m.d_normal += std::acos(std::clamp(after.vertex_normals.row(j).dot(before.vertex_normals.row(j)), -1.0, 1.0));
+    m.d_mean += std::abs(after.H(j) - before.H(j));
+    m.d_gaussian += std::abs(after.K(j) - before.K(j));
+  }
+  m.d_coordinate /= static_cast<double>(nv);
+  m.d_normal /= static_cast<double>(nv);
+  m.d_mean /= static_cast<double>(nv);
+  m.d_gaussian /= static_cast<double>(nv);
+  m.registration_rms = rr.rms;
+  m.registration_converged = rr.converged;
+  m.registration_iterations = rr.iterations;
+  atlas.mesh = std::move(next);
+  atlas.members = n;
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return m;
+}
+
+AtlasDeviation atlas_deviation(const Atlas& atlas, const Mesh& surface, const AtlasOptions& o) {
+  const MeshFeatures f = compute_features(atlas.mesh, FeatureOptions{});
+  const atlas_detail::ClosestPoint closest(surface);
+  const Eigen::VectorXd sd = atlas.std_mm();
+  AtlasDeviation d;
+  const Eigen::Index nv = atlas.mesh.V.rows();
+  d.signed_distance_mm.resize(nv);
+  d.z.resize(nv);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index j = 0; j < nv; ++j) {
+    const Eigen::Vector3d R = atlas.mesh.V.row(j).transpose();
+    const Eigen::Vector3d delta = closest(R) - R;
+    const double s = delta.norm() * (delta.dot(f.vertex_normals.row(j).transpose()) < 0 ? -1.0 : 1.0);
+    d.signed_distance_mm(j) = s;
+    d.z(j) = s / std::max(sd(j), o.std_floor_mm);
+  }
+  return d;
+}
+
+Mesh atlas_to_mesh(const Atlas& a) {
+  Mesh m = a.mesh;
+  m.arrays["mean"] = a.mesh.V;
+  m.arrays["std"] = a.std_mm();
+  m.arrays["count"] = Eigen::VectorXd::Constant(a.mesh.V.rows(), a.members);
+  m.arrays["weight"] = a.weight;
+  m.arrays["offset_mean"] = a.offset_mean;
+  m.arrays["offset_m2"] = a.offset_m2;
+  return m;
+}
+
+Atlas atlas_from_mesh(const Mesh& mesh, int members) {
+  Atlas a;
+  a.mesh = mesh;
+  a.mesh.arrays.clear();
+  a.mesh.colors.resize(0, 3);
+  a.members = members;
+  auto get = [&](const char* name) {
+    const auto it = mesh.arrays.find(name);
+    if (it == mesh.arrays.end() || it->second.rows() != mesh.V.rows())
+      throw InputError(std::string("atlas mesh lacks the per-vertex array \"") + name + "\"");
+    return Eigen::VectorXd(it->second.col(0));
+  };
+  a.weight = get("weight");
+  a.offset_mean = get("offset_mean");
+  a.offset_m2 = get("offset_m2");
+  return a;
+}
+
+}  // namespace cranio
