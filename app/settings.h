@@ -20,7 +20,7 @@ namespace cranio::app {
 
 // `cranio demo`: what the main job generates and runs.
 struct DemoOptions {
-  int ct_phantoms = 2;            // CT phantom series written and turned into surfaces
+  int ct_phantoms = 4;            // CT phantom series written, segmented and merged into a demo atlas
   int heads = 4;                  // number of synthetic heads generated
   int vertices = 20000;           // approximate vertices per head
   double flatten_depth_mm = 5.0;  // depth of the flattened demo heads

@@ -13,3 +13,7 @@ target_link_libraries(bench_surface PRIVATE cranio_segmentation cranio_surface c
 target_compile_definitions(bench_surface PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(bench_surface cranio)
 cranio_target(bench_surface)
+
+add_executable(bench_atlas bench_atlas.cpp)
+target_link_libraries(bench_atlas PRIVATE cranio_atlas cranio_fixtures benchmark::benchmark)
+cranio_target(bench_atlas)

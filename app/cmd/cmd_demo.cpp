@@ -2,6 +2,7 @@
 // It grows with every stage: CT phantoms written as DICOM and turned into
 // skin surfaces, synthetic infant heads with known shape changes, their
 // registration and comparison, and the bundled real template.
+#include <cranio/atlas.h>
 #include <cranio/compare.h>
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
@@ -146,14 +147,22 @@ void add_demo_command(CLI::App& app, Context& context) {
     std::printf("\nCT phantoms -> outer skin surface (DICOM series written, read back, segmented):\n");
     std::printf("%-14s %6s %9s %9s %12s %12s %8s\n", "phantom", "tilt", "vertices", "faces", "mean|d|_mm", "p99|d|_mm",
                 "seconds");
-    for (int i = 0; i < s.demo.ct_phantoms; ++i) {
+    // The phantom surfaces also build a demo atlas store (bin F_3-6m from
+    // the DICOM PatientAge and PatientSex); one extra phantom, flattened,
+    // is then compared against it.
+    const fs::path store = dir / "atlas_store";
+    fs::remove_all(store, ec);
+    init_store(store.string(), s.atlas);
+    std::vector<Mesh> phantom_surfaces;
+    for (int i = 0; i <= s.demo.ct_phantoms; ++i) {
       CtPhantomOptions po = s.ct_phantom;
       po.columns = po.rows = 160;
       po.slices = 100;
       po.spacing_mm = {1.1, 1.1, 1.6};
       po.tilt_deg = i == 1 ? 15.0 : 0.0;
       po.seed = s.demo.seed + i;
-      po.head_length_mm *= 1.0 + 0.04 * i;  // a few sizes
+      po.head_length_mm *= 1.0 + 0.03 * (i - 1.5);  // a few sizes and shapes
+      po.head_width_mm *= 1.0 - 0.015 * (i - 1.5);
       const CtPhantom p = ct_phantom(po);
       const std::string name = "ct_phantom_" + std::to_string(i + 1);
       DicomWriteOptions w;
@@ -176,6 +185,57 @@ void add_demo_command(CLI::App& app, Context& context) {
       cs.summary["mean_abs_distance_to_truth_mm"] = mean;
       cs.summary["p99_abs_distance_to_truth_mm"] = p99;
       summary["ct_phantoms"].push_back(cs.summary);
+      if (i == s.demo.ct_phantoms) {
+        phantom_surfaces.push_back(m);  // kept out of the atlas: the patient
+        continue;
+      }
+      AddRequest req;
+      req.source = (dir / name).string();
+      std::string digest;
+      for (const std::string& f : cs.read.series.files) digest += f;  // names are random per series: unique
+      req.content_hash = sha256_hex(digest);
+      req.age_months = cs.read.demographics.age_months;
+      req.sex = cs.read.demographics.sex;
+      req.software_version = version();
+      add_to_store(store.string(), m, req, s.atlas, s.registration, s.features);
+    }
+    if (!phantom_surfaces.empty()) {
+      const BinSummary bin = list_store(store.string()).front();
+      std::printf("\natlas store %s: bin %s, %d members; merge changes (mm):", store.string().c_str(), bin.name.c_str(),
+                  bin.members);
+      for (const MergeMeasures& mm : bin.convergence)
+        if (mm.members > 1) std::printf(" %.3f", mm.d_coordinate);
+      std::printf("\n");
+      // The patient: right-posterior flattening of 5 mm (cos^2 profile, 45 degrees wide).
+      Mesh patient = phantom_surfaces.front();
+      const Eigen::RowVector3d c = patient.V.colwise().mean();
+      const Eigen::RowVector3d dir_rp = Eigen::RowVector3d(-1.0, 1.0, 0.3).normalized();  // LPS: right, posterior
+      for (Eigen::Index v = 0; v < patient.V.rows(); ++v) {
+        const Eigen::RowVector3d u = (patient.V.row(v) - c).normalized();
+        const double ang = std::acos(std::clamp(u.dot(dir_rp), -1.0, 1.0));
+        const double w = ang < 0.785 ? std::pow(std::cos(ang / 0.785 * 1.5707963), 2) : 0.0;
+        patient.V.row(v) -= 5.0 * w * u;
+      }
+      write_mesh(patient, dir / "patient_flattened.ply");
+      Atlas at = load_atlas(store.string(), bin.name);
+      at.mesh.frame = Frame::Lps;
+      const Comparison cmp = compare_surfaces(patient, at.mesh, s.compare, s.registration, s.features);
+      Atlas moved = at;
+      moved.mesh.V = cmp.b_head.V;
+      const AtlasDeviation dev = atlas_deviation(moved, cmp.a_head, s.atlas);
+      Eigen::Index deepest = 0;
+      const double peak = dev.signed_distance_mm.minCoeff(&deepest);
+      Mesh out = atlas_to_mesh(moved);
+      out.arrays["signed_distance_mm"] = dev.signed_distance_mm;
+      out.arrays["z"] = dev.z;
+      write_mesh(out, dir / "patient_vs_atlas.vtp");
+      std::printf(
+          "patient (5 mm right-posterior flattening) vs atlas: most negative signed distance %.2f mm, lowest z %.1f\n",
+          peak, dev.z.minCoeff());
+      summary["atlas"] = {{"bin", bin.name},
+                          {"members", bin.members},
+                          {"patient_min_signed_distance_mm", peak},
+                          {"patient_min_z", dev.z.minCoeff()}};
     }
 
     // Real data: the bundled infant template, when the shared folder is present.

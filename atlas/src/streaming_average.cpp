@@ -77,7 +77,8 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
   member.V = rr.moved;
 
-  const MeshFeatures before = compute_features(atlas.mesh, features);
+  const bool cached = atlas.features.H.size() == atlas.mesh.V.rows();
+  const MeshFeatures before = cached ? atlas.features : compute_features(atlas.mesh, features);
   const int n = atlas.members + 1;
   const atlas_detail::ClosestPoint closest(member);
   Mesh next = atlas.mesh;
@@ -134,6 +135,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   m.registration_converged = rr.converged;
   m.registration_iterations = rr.iterations;
   atlas.mesh = std::move(next);
+  atlas.features = after;
   atlas.members = n;
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return m;
@@ -166,6 +168,11 @@ Mesh atlas_to_mesh(const Atlas& a) {
   m.arrays["weight"] = a.weight;
   m.arrays["offset_mean"] = a.offset_mean;
   m.arrays["offset_m2"] = a.offset_m2;
+  if (a.features.H.size() == a.mesh.V.rows()) {
+    m.arrays["Normals"] = a.features.vertex_normals;
+    m.arrays["H"] = a.features.H;
+    m.arrays["K"] = a.features.K;
+  }
   return m;
 }
 
@@ -184,6 +191,13 @@ Atlas atlas_from_mesh(const Mesh& mesh, int members) {
   a.weight = get("weight");
   a.offset_mean = get("offset_mean");
   a.offset_m2 = get("offset_m2");
+  const auto n = mesh.arrays.find("Normals"), h = mesh.arrays.find("H"), k = mesh.arrays.find("K");
+  if (n != mesh.arrays.end() && h != mesh.arrays.end() && k != mesh.arrays.end() && n->second.cols() == 3 &&
+      h->second.rows() == mesh.V.rows()) {
+    a.features.vertex_normals = n->second;
+    a.features.H = h->second.col(0);
+    a.features.K = k->second.col(0);
+  }
   return a;
 }
 

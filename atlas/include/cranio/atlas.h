@@ -32,7 +32,7 @@ struct AtlasOptions {
   double alpha = 0.1;  // 1/mm
   AtlasCorrespondence correspondence = AtlasCorrespondence::ClosestPoint;
   int template_vertices = 10000;  // the first member is decimated to this (0: keep)
-  int member_vertices = 20000;    // later members are decimated to this for registration (0: keep)
+  int member_vertices = 10000;    // later members are decimated to this for registration (0: keep)
   // Smoothing after each merge (thesis 4.5: plain Laplacian). Taubin keeps
   // the size: plain Laplacian shrinks the model a little with every merge.
   SmoothingMethod smoothing = SmoothingMethod::Taubin;
@@ -80,6 +80,9 @@ struct Atlas {
   Mesh mesh;
   int members = 0;
   Eigen::VectorXd weight, offset_mean, offset_m2;
+  // Features of `mesh` from the last merge (empty until then): the next
+  // merge's "before" side of 4.6-4.9, so that each merge computes them once.
+  MeshFeatures features;
   [[nodiscard]] Eigen::VectorXd std_mm() const;
 };
 

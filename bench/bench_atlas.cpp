@@ -1,0 +1,71 @@
+// Atlas benchmarks (issue 6 targets on the 2-core reference machine):
+//   adding the 30th surface to a 10k-vertex atlas     <= 3 s
+//   building a 30-member bin from surfaces            <= 60 s
+// Members are generated heads of 20k vertices with their own shape and pose.
+// Run: build/bench/bench_atlas
+#include <benchmark/benchmark.h>
+
+#include <cranio/atlas.h>
+#include <cranio/fixtures.h>
+
+namespace {
+using namespace cranio;
+
+std::vector<Mesh> members(int n) {
+  std::vector<Mesh> out;
+  for (int i = 0; i < n; ++i) {
+    HeadOptions o;
+    o.vertices = 20000;
+    o.seed = i + 1;
+    o.length_mm = 130.0 + 0.4 * i;
+    o.width_mm = 110.0 + 0.25 * (i % 7);
+    o.egg = 0.05 + 0.002 * i;
+    o.random_pose = true;
+    o.pose_max_rotation_deg = 20.0;
+    out.push_back(infant_head(o).mesh);
+  }
+  return out;
+}
+
+void Build30(benchmark::State& state) {
+  const std::vector<Mesh> m = members(30);
+  double last = 0.0;
+  for (auto _ : state) {
+    Atlas a = start_atlas(m[0]);
+    for (std::size_t i = 1; i < m.size(); ++i) last = merge_into_atlas(a, m[i]).seconds;
+    state.counters["atlas_vertices"] = static_cast<double>(a.mesh.V.rows());
+  }
+  state.counters["add_30th_s"] = last;
+}
+BENCHMARK(Build30)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The 30th add alone, through the store (catalog, files, transaction).
+void StoreAdd30th(benchmark::State& state) {
+  const std::vector<Mesh> m = members(30);
+  const std::string dir = (std::filesystem::temp_directory_path() / "cranio_bench_atlas").string();
+  std::filesystem::remove_all(dir);
+  init_store(dir);
+  for (std::size_t i = 0; i + 1 < m.size(); ++i) {
+    AddRequest r;
+    r.content_hash = "bench-" + std::to_string(i);
+    r.age_months = 4;
+    r.sex = "F";
+    add_to_store(dir, m[i], r);
+  }
+  for (auto _ : state) {
+    AddRequest r;
+    r.content_hash = "bench-29";
+    r.age_months = 4;
+    r.sex = "F";
+    const auto t0 = std::chrono::steady_clock::now();
+    const AddResult res = add_to_store(dir, m.back(), r);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    state.counters["members"] = res.members;
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(StoreAdd30th)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
