@@ -15,7 +15,7 @@ find_package(nanoflann 1.4 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel
   IOXML IOLegacy IOGeometry IOImage FiltersCore FiltersGeneral FiltersSources
-  FiltersModeling)
+  FiltersModeling RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle)
 
 # DCMTK 3.6.7: DICOM parsing and the JPEG, JPEG-LS and RLE codecs.
 find_package(DCMTK REQUIRED CONFIG)

@@ -66,7 +66,8 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
   const double denom = 1.0 / (va + vb + vc);
   return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
 }
@@ -84,7 +85,9 @@ struct SurfaceDistance::Impl {
 };
 
 SurfaceDistance::SurfaceDistance(const Mesh& mesh) : impl_(new Impl(mesh)) {}
-SurfaceDistance::~SurfaceDistance() { delete impl_; }
+SurfaceDistance::~SurfaceDistance() {
+  delete impl_;
+}
 
 double SurfaceDistance::operator()(const Eigen::Vector3d& p) const {
   constexpr std::size_t kCandidates = 8;

@@ -330,6 +330,14 @@ TEST(AtlasStore, FlatteningShowsAsTheMostNegativeDeviation) {
   const Eigen::RowVector3d c = scan.V.row(centre);
   EXPECT_LE((dev.V.row(deepest) - c).norm(), 35.0);
   EXPECT_LE((dev.V.row(lowest) - c).norm(), 35.0);
+  // The maps as pictures, where an X display exists (.ci/run: xvfb-run).
+  const char* display = std::getenv("DISPLAY");
+  if (display != nullptr && *display != '\0') {
+    for (const char* f : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"})
+      EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  } else {
+    EXPECT_TRUE(m.contains("pictures_skipped"));
+  }
 }
 
 }  // namespace

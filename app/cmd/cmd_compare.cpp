@@ -196,6 +196,35 @@ void add_compare_command(CLI::App& app, Context& context) {
     write_histogram_png(sa.histogram, dir / "a_normal_histogram.png");
     write_histogram_png(sb.histogram, dir / "b_normal_histogram.png");
 
+    // Pictures: five views each, offscreen (needs X: xvfb-run on servers).
+    nlohmann::json pictures = nlohmann::json::array();
+    std::string skipped;
+    auto render = [&](const Mesh& m, const Eigen::VectorXd& values, const std::string& name, ColourMap colours,
+                      double lo, double hi, const std::string& title) {
+      RenderOptions ro;
+      ro.colours = colours;
+      ro.range_min = lo;
+      ro.range_max = hi;
+      ro.title = title;
+      const RenderResult r = render_views(m, values, dir / name, ro);
+      if (!r.rendered) skipped = r.skipped_reason;
+      for (const auto& f : r.files) pictures.push_back(f.filename().string());
+    };
+    {
+      Eigen::VectorXd c(fa.H.size());
+      for (Eigen::Index v = 0; v < c.size(); ++v)
+        c(v) = normalised_curvature(fa.H(v), s.compare.alpha_principal, s.compare.negative_curvature);
+      render(ha, c, "a_H", ColourMap::ThesisFalseColour, 0.0, 1.0, "c(H)");
+      render(ha, dc.H, "dc_H", ColourMap::ThesisFalseColour, 0.0, 1.0, "DC(H)");
+    }
+    if (atlas) {
+      const Mesh dev = read_mesh(dir / "atlas_deviation.vtp");
+      const Eigen::VectorXd sd = dev.arrays.at("signed_distance_mm").col(0), z = dev.arrays.at("z").col(0);
+      render(dev, sd, "atlas_signed_distance", ColourMap::Diverging, sd.minCoeff(), sd.maxCoeff(),
+             "signed distance (mm)");
+      render(dev, z, "atlas_z", ColourMap::Diverging, -3.0, 3.0, "z-score");
+    }
+
     nlohmann::json metrics;
     metrics["a"] = side_json(sa, ia);
     metrics["b"] = side_json(sb, ib);
@@ -206,6 +235,8 @@ void add_compare_command(CLI::App& app, Context& context) {
           {"max", ds.ds[t][0]}, {"min", ds.ds[t][1]}, {"mean", ds.ds[t][2]}, {"gaussian", ds.ds[t][3]}};
     }
     if (atlas) metrics["atlas"] = atlas_json;
+    metrics["pictures"] = pictures;
+    if (!skipped.empty()) metrics["pictures_skipped"] = skipped;
     metrics["registration"] = registration_json(reg);
     metrics["parameters"] = config_json(to_document(s, "resolved"));
     metrics["inputs"] = {

@@ -1,11 +1,13 @@
-// The report stage: pictures of comparison results. Images are written
-// atomically as PNG (8-bit RGB). Curvature renderings and the HTML report
-// join this header with the rest of issue 5.
+// The report stage: pictures of comparison results. Images are written as
+// PNG (8-bit RGB). Surface renderings use VTK offscreen; Debian's VTK needs
+// an X display for that, so on a headless machine run under `xvfb-run`.
 #pragma once
 
 #include <cranio/compare.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace cranio {
 
@@ -25,5 +27,39 @@ struct HeatmapOptions {
 // Returns the image size in pixels (width, height).
 std::pair<int, int> write_histogram_png(const NormalHistogram& histogram, const std::filesystem::path& path,
                                         const HeatmapOptions& options = {});
+
+enum class ColourMap {
+  ThesisFalseColour,  // formula 3.10 over [0, 1] (curvature maps, DC maps)
+  Diverging,          // blue - white - red, symmetric about 0 (signed distance, z-scores)
+};
+
+struct RenderOptions {
+  int width = 800;  // pixels
+  int height = 800;
+  // Any of front, back, left, right, top (head frame: +x left, +y superior, +z anterior).
+  std::vector<std::string> views{"front", "back", "left", "right", "top"};
+  ColourMap colours = ColourMap::ThesisFalseColour;
+  double range_min = 0.0;  // value shown by the first colour; Diverging uses -max(|min|, |max|) .. +
+  double range_max = 1.0;
+  std::string title;  // colour-bar title, e.g. "c(H)" or "signed distance (mm)"
+
+  template <class V>
+  void visit(V& v) {
+    v("width", width);
+    v("height", height);
+  }
+};
+
+struct RenderResult {
+  std::vector<std::filesystem::path> files;  // one PNG per view: <prefix>_<view>.png
+  bool rendered = false;
+  std::string skipped_reason;  // why nothing was rendered (no X display)
+};
+
+// Renders `mesh` (in the head frame, mm) coloured by per-vertex `values`,
+// with a colour bar, once per view. Without an X display nothing is drawn
+// and skipped_reason says so: pictures are optional, numbers are not.
+RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
+                          const RenderOptions& options = {});
 
 }  // namespace cranio

@@ -1,0 +1,166 @@
+// Offscreen VTK renderings of a scalar field on a head surface, one PNG per
+// standard view, with a colour bar. The camera looks at the head centre
+// along the head frame's axes (+x left, +y superior, +z anterior).
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkLookupTable.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSmartPointer.h>
+#include <vtkTextProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <cranio/core/error.h>
+#include <cranio/report.h>
+#include <cstdlib>
+
+namespace cranio {
+namespace {
+
+template <class T>
+using Ptr = vtkSmartPointer<T>;
+
+Ptr<vtkLookupTable> lookup_table(const RenderOptions& o, double lo, double hi) {
+  auto lut = Ptr<vtkLookupTable>::New();
+  constexpr int kColours = 256;
+  lut->SetNumberOfTableValues(kColours);
+  lut->SetRange(lo, hi);
+  for (int i = 0; i < kColours; ++i) {
+    const double t = i / (kColours - 1.0);
+    Eigen::Vector3d rgb;
+    if (o.colours == ColourMap::ThesisFalseColour) {
+      rgb = false_color(t);
+    } else {
+      // Blue (inside / below the norm) - white - red (outside / above).
+      rgb = t < 0.5 ? Eigen::Vector3d(2 * t, 2 * t, 1.0) : Eigen::Vector3d(1.0, 2 * (1 - t), 2 * (1 - t));
+    }
+    lut->SetTableValue(i, rgb.x(), rgb.y(), rgb.z(), 1.0);
+  }
+  lut->Build();
+  return lut;
+}
+
+}  // namespace
+
+RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
+                          const RenderOptions& o) {
+  RenderResult result;
+  if (values.size() != mesh.V.rows())
+    throw InputError("one value per vertex is needed to render", {prefix.string(), "", "values"});
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    result.skipped_reason = "no X display (Debian's VTK renders through X); run under xvfb-run for the pictures";
+    return result;
+  }
+  vtkObject::GlobalWarningDisplayOff();  // libraries do not print
+
+  auto points = Ptr<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(mesh.V.rows());
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) points->SetPoint(v, mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
+  auto polys = Ptr<vtkCellArray>::New();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const vtkIdType ids[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+    polys->InsertNextCell(3, ids);
+  }
+  auto scalars = Ptr<vtkDoubleArray>::New();
+  scalars->SetNumberOfTuples(mesh.V.rows());
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) scalars->SetValue(v, values(v));
+  auto pd = Ptr<vtkPolyData>::New();
+  pd->SetPoints(points);
+  pd->SetPolys(polys);
+  pd->GetPointData()->SetScalars(scalars);
+  auto normals = Ptr<vtkPolyDataNormals>::New();  // smooth shading
+  normals->SetInputData(pd);
+  normals->SplittingOff();
+  normals->ConsistencyOff();
+
+  double lo = o.range_min, hi = o.range_max;
+  if (o.colours == ColourMap::Diverging) {
+    const double m = std::max({std::abs(lo), std::abs(hi), 1e-9});
+    lo = -m;
+    hi = m;
+  }
+  const Ptr<vtkLookupTable> lut = lookup_table(o, lo, hi);
+  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  mapper->SetInputConnection(normals->GetOutputPort());
+  mapper->SetLookupTable(lut);
+  mapper->SetScalarRange(lo, hi);
+  mapper->SetScalarModeToUsePointData();
+  mapper->ScalarVisibilityOn();
+  auto actor = Ptr<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetAmbient(0.25);
+  actor->GetProperty()->SetDiffuse(0.75);
+  auto bar = Ptr<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lut);
+  bar->SetTitle(o.title.c_str());
+  bar->SetNumberOfLabels(5);
+  bar->SetWidth(0.12);
+  bar->SetHeight(0.6);
+  bar->SetPosition(0.86, 0.2);
+  bar->GetTitleTextProperty()->SetColor(0, 0, 0);
+  bar->GetLabelTextProperty()->SetColor(0, 0, 0);
+  auto renderer = Ptr<vtkRenderer>::New();
+  renderer->AddActor(actor);
+  renderer->AddActor2D(bar);
+  renderer->SetBackground(1, 1, 1);
+  auto window = Ptr<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);
+
+  const Eigen::RowVector3d c = (mesh.V.colwise().maxCoeff() + mesh.V.colwise().minCoeff()) / 2.0;
+  const double extent = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
+  for (const std::string& view : o.views) {
+    Eigen::Vector3d dir, up(0, 1, 0);  // from the centre towards the camera
+    if (view == "front")
+      dir = {0, 0, 1};
+    else if (view == "back")
+      dir = {0, 0, -1};
+    else if (view == "left")
+      dir = {1, 0, 0};
+    else if (view == "right")
+      dir = {-1, 0, 0};
+    else if (view == "top") {
+      dir = {0, 1, 0};
+      up = {0, 0, 1};
+    } else
+      throw InputError("unknown view '" + view + "'", {prefix.string(), "", "views"},
+                       "use front, back, left, right, top");
+    vtkCamera* cam = renderer->GetActiveCamera();
+    cam->SetFocalPoint(c.x(), c.y(), c.z());
+    const Eigen::Vector3d eye = c.transpose() + 3.0 * extent * dir;
+    cam->SetPosition(eye.x(), eye.y(), eye.z());
+    cam->SetViewUp(up.x(), up.y(), up.z());
+    cam->SetViewAngle(30.0);
+    renderer->ResetCameraClippingRange();
+    window->Render();
+    auto grab = Ptr<vtkWindowToImageFilter>::New();
+    grab->SetInput(window);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->Update();
+    const std::filesystem::path file = prefix.string() + "_" + view + ".png";
+    auto png = Ptr<vtkPNGWriter>::New();
+    png->SetFileName(file.string().c_str());
+    png->SetInputConnection(grab->GetOutputPort());
+    png->Write();
+    if (png->GetErrorCode() != 0) throw InputError("cannot write the picture", {file.string()});
+    result.files.push_back(file);
+  }
+  result.rendered = true;
+  return result;
+}
+
+}  // namespace cranio
