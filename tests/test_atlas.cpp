@@ -333,8 +333,8 @@ TEST(AtlasStore, FlatteningShowsAsTheMostNegativeDeviation) {
   // The maps as pictures, where an X display exists (.ci/run: xvfb-run).
   const char* display = std::getenv("DISPLAY");
   if (display != nullptr && *display != '\0') {
-    for (const char* f : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"})
-      EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"})
+      EXPECT_TRUE(fs::exists(dir / "out" / png)) << png;
   } else {
     EXPECT_TRUE(m.contains("pictures_skipped"));
   }
