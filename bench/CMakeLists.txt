@@ -17,3 +17,7 @@ cranio_target(bench_surface)
 add_executable(bench_atlas bench_atlas.cpp)
 target_link_libraries(bench_atlas PRIVATE cranio_atlas cranio_fixtures benchmark::benchmark)
 cranio_target(bench_atlas)
+
+add_executable(bench_compare bench_compare.cpp)
+target_link_libraries(bench_compare PRIVATE cranio_compare cranio_fixtures benchmark::benchmark)
+cranio_target(bench_compare)

@@ -20,10 +20,14 @@ void check_units(const Mesh& m, const char* which) {
 }
 }  // namespace
 
-Comparison compare_surfaces(const Mesh& a, const Mesh& b, const CompareOptions& o, const CpdOptions& reg,
+Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOptions& o, const CpdOptions& reg,
                             const FeatureOptions& features) {
-  check_units(a, "surface a");
-  check_units(b, "surface b");
+  check_units(a_in, "surface a");
+  check_units(b_in, "surface b");
+  DecimationOptions dec;
+  dec.target_vertices = o.decimate_vertices;
+  const Mesh a = o.decimate_vertices > 0 ? decimate_mesh(a_in, dec) : a_in;
+  const Mesh b = o.decimate_vertices > 0 ? decimate_mesh(b_in, dec) : b_in;
   Comparison c;
   // b moves onto a: the correspondence then gives a partner in b for every
   // vertex of a, which is what formula 3.12 needs.

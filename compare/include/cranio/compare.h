@@ -43,7 +43,10 @@ struct CompareOptions {
   NegativeCurvature negative_curvature = NegativeCurvature::Signed;
   DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
   double dc_epsilon = 0.01;  // denominator floor, relative to the mesh mean of |K(x)| + |K(y)|
-  int azimuth_bins = 12;     // thesis: 12 x 12
+  // > 0: both surfaces are decimated to about this many vertices before the
+  // comparison, as the thesis did (section 3.6.1: about 8000). 0 keeps them.
+  int decimate_vertices = 0;
+  int azimuth_bins = 12;  // thesis: 12 x 12
   int elevation_bins = 12;
   // Elevation bands of the flatness scores, degrees, in the thesis frame
   // (y inferior, so negative elevation points up): the forehead band is the
@@ -68,6 +71,7 @@ struct CompareOptions {
     v("dc_epsilon", dc_epsilon);
     v("azimuth_bins", azimuth_bins);
     v("elevation_bins", elevation_bins);
+    v("decimate_vertices", decimate_vertices);
     v("anterior_elevation_min_deg", anterior_elevation_min_deg);
     v("anterior_elevation_max_deg", anterior_elevation_max_deg);
     v("posterior_elevation_min_deg", posterior_elevation_min_deg);
