@@ -1,5 +1,6 @@
 # cranio_compare: the comparison framework of thesis chapter 3.
 add_library(cranio_compare
+  src/auto_frame.cpp
   src/compare_surfaces.cpp
   src/curvature_difference.cpp
   src/false_color.cpp

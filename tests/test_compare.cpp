@@ -1,6 +1,8 @@
 // The comparison framework's formulas and scores against known answers.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <cranio/compare.h>
 #include <cranio/fixtures.h>
 
@@ -225,6 +227,39 @@ TEST(Compare, ChangedAreaOfAKnownBump) {
   const ChangedArea ds = changed_area(curvature_differences(fa, fb, same), fa);
   const double share = 2 * std::numbers::pi * R * R * (1 - std::cos(rho / R)) / fa.total_area_mm2;
   EXPECT_NEAR(ds.ds[0][2], share, 0.25 * share);
+}
+
+}  // namespace
+}  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+// --input-frame auto: a generated head under a random rotation of up to 180
+// degrees is put back into LPS by the reference head.
+TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
+  HeadOptions ref_options;
+  const Mesh reference = infant_head(ref_options).clean;
+  HeadOptions o;
+  o.vertices = 12000;
+  o.seed = 3;
+  o.length_mm = 138.0;
+  o.width_mm = 110.0;
+  o.random_pose = true;
+  o.pose_max_rotation_deg = 175.0;
+  o.pose_max_translation_mm = 40.0;
+  const HeadResult h = infant_head(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const FrameEstimate e = estimate_head_frame(h.mesh, reference);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // to_lps * pose should be a pure translation (the head's own frame is LPS).
+  const Eigen::Matrix3d R = e.to_lps.R * h.pose.R;
+  const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+  std::printf(
+      "auto frame: orientation error %.2f deg, confidence %s, fit %.2f mm, symmetry %.2f mm (%.2f deg), %.2f s\n",
+      angle, e.confidence.c_str(), e.fit_median_mm, e.symmetry_rms_mm, e.symmetry_correction_deg, seconds);
+  EXPECT_LE(angle, 3.0);
+  EXPECT_EQ(e.confidence, "high");
 }
 
 }  // namespace

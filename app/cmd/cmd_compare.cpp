@@ -3,6 +3,7 @@
 #include <cranio/atlas.h>
 #include <cranio/compare.h>
 #include <cranio/core.h>
+#include <cranio/fixtures.h>
 #include <cranio/registration.h>
 #include <cranio/report.h>
 #include <cranio/surface.h>
@@ -54,7 +55,7 @@ void add_compare_command(CLI::App& app, Context& context) {
       app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
   struct Args {
     std::string a, b, out, frame = "lps";
-    std::string atlas, bin, sex;
+    std::string atlas, bin, sex, reference;
     double age = std::numeric_limits<double>::quiet_NaN();
   };
   auto args = std::make_shared<Args>();
@@ -66,9 +67,12 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->add_option("--sex", args->sex, "Pick the atlas bin by sex (with --age-months)")
       ->check(CLI::IsMember({"F", "M"}));
   cmd->add_option("-o,--out", args->out, "Output folder (created if missing)")->required();
-  cmd->add_option("--input-frame", args->frame, "Frame of both inputs: lps (DICOM patient) or ras")
-      ->check(CLI::IsMember({"lps", "ras"}))
+  cmd->add_option("--input-frame", args->frame,
+                  "Frame of the inputs: lps (DICOM patient), ras, or auto (3dMD scans: aligned to a reference head)")
+      ->check(CLI::IsMember({"lps", "ras", "auto"}))
       ->capture_default_str();
+  cmd->add_option("--reference", args->reference,
+                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
   cmd->callback([&context, args] {
     namespace fs = std::filesystem;
     const Settings& s = context.settings();
@@ -89,8 +93,32 @@ void add_compare_command(CLI::App& app, Context& context) {
       atlas = load_atlas(args->atlas, bin);
       atlas->mesh.frame = Frame::Lps;
     }
-    const Mesh a = to_lps(read_mesh(args->a), args->frame);
-    const Mesh b = atlas ? atlas->mesh : to_lps(read_mesh(args->b), args->frame);
+    nlohmann::json frame_json;
+    std::optional<Mesh> reference;
+    auto place = [&](Mesh m, const std::string& name) {
+      if (args->frame != "auto") return to_lps(std::move(m), args->frame);
+      if (!reference) reference = args->reference.empty() ? infant_head(s.head).clean : read_mesh(args->reference);
+      const FrameEstimate e = estimate_head_frame(m, *reference);
+      frame_json[name] = {{"confidence", e.confidence},
+                          {"fit_median_mm", e.fit_median_mm},
+                          {"coarse_rms_best", e.best_coarse_rms},
+                          {"coarse_rms_second", e.second_coarse_rms},
+                          {"symmetry_rms_mm", e.symmetry_rms_mm},
+                          {"symmetry_correction_deg", e.symmetry_correction_deg},
+                          {"to_lps",
+                           {{"scale", e.to_lps.scale},
+                            {"rotation",
+                             {{e.to_lps.R(0, 0), e.to_lps.R(0, 1), e.to_lps.R(0, 2)},
+                              {e.to_lps.R(1, 0), e.to_lps.R(1, 1), e.to_lps.R(1, 2)},
+                              {e.to_lps.R(2, 0), e.to_lps.R(2, 1), e.to_lps.R(2, 2)}}},
+                            {"translation", {e.to_lps.t.x(), e.to_lps.t.y(), e.to_lps.t.z()}}}}};
+      context.info(name + ": automatic frame, confidence " + e.confidence);
+      Mesh out = transformed(m, e.to_lps);
+      out.frame = Frame::Lps;
+      return out;
+    };
+    const Mesh a = place(read_mesh(args->a), "a");
+    const Mesh b = atlas ? atlas->mesh : place(read_mesh(args->b), "b");
     const fs::path dir = args->out;
     context.info("comparing " + args->b + " with " + args->a);
     Comparison cmp;
@@ -236,6 +264,7 @@ void add_compare_command(CLI::App& app, Context& context) {
     }
     if (atlas) metrics["atlas"] = atlas_json;
     metrics["pictures"] = pictures;
+    if (!frame_json.is_null()) metrics["frame"] = frame_json;
     if (!skipped.empty()) metrics["pictures_skipped"] = skipped;
     metrics["registration"] = registration_json(reg);
     metrics["parameters"] = config_json(to_document(s, "resolved"));

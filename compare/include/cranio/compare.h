@@ -84,6 +84,27 @@ struct CompareOptions {
 // whose centre is `origin_lps`.
 Similarity lps_to_head(const Eigen::Vector3d& origin_lps);
 
+// Automatic frame for a scan with no known orientation (3dMD): principal
+// axes, every proper axis assignment scored by a coarse rigid CPD against a
+// reference head in LPS (such as the infant template), the best refined,
+// then the mid-sagittal plane estimated from the scan's own mirror symmetry.
+struct AutoFrameOptions {
+  int coarse_points = 400;  // points per side when scoring the 24 axis assignments (dense CPD)
+  bool refine_symmetry = true;
+};
+struct FrameEstimate {
+  Similarity to_lps;             // maps the scan into the reference's LPS frame (scale 1)
+  double fit_median_mm = 0.0;    // median match distance of the refined fit to the reference
+  double best_coarse_rms = 0.0;  // best and runner-up of the 24 assignments (normalised units)
+  double second_coarse_rms = 0.0;
+  double symmetry_rms_mm = 0.0;          // mirrored scan onto itself
+  double symmetry_correction_deg = 0.0;  // rotation the symmetry plane added
+  // "high": fit median < 2.5 mm and symmetry correction < 5 deg; "medium":
+  // < 5 mm and < 15 deg; else "low" (check the orientation by eye).
+  std::string confidence;
+};
+FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference_lps, const AutoFrameOptions& options = {});
+
 // Formula 3.10: c in [0, 1] -> RGB in [0, 1]; blue (0), green (0.5), red (1).
 Eigen::Vector3d false_color(double c);
 // Formula 3.11 with the chosen handling of negative curvature; in [0, 1].
