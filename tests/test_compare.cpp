@@ -262,5 +262,32 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   EXPECT_EQ(e.confidence, "high");
 }
 
+// Indices need a closed vault: a hole at the vertex is refused, an open base is not.
+TEST(CompareBadInput, OpenVaultIsRefusedOpenBaseIsNot) {
+  HeadOptions o;
+  o.vertices = 8000;
+  o.open_base = true;
+  const Mesh open_base = infant_head(o).mesh;
+  EXPECT_NO_THROW(head_indices(transformed(open_base, lps_to_head(open_base.V.colwise().mean()))));
+  Mesh holed = open_base;
+  Eigen::Index top = 0;
+  holed.V.col(2).maxCoeff(&top);
+  std::vector<Eigen::RowVector3i> keep;
+  for (Eigen::Index f = 0; f < holed.F.rows(); ++f) {
+    const Eigen::RowVector3d c =
+        (holed.V.row(holed.F(f, 0)) + holed.V.row(holed.F(f, 1)) + holed.V.row(holed.F(f, 2))) / 3.0;
+    if ((c - holed.V.row(top)).norm() > 12.0) keep.push_back(holed.F.row(f));
+  }
+  holed.F.resize(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t i = 0; i < keep.size(); ++i) holed.F.row(static_cast<Eigen::Index>(i)) = keep[i];
+  ScratchDir dir;
+  write_mesh(holed, dir / "holed.ply");
+  write_mesh(open_base, dir / "open.ply");
+  const RunResult r = run_cranio("compare '" + (dir / "holed.ply").string() + "' '" + (dir / "open.ply").string() +
+                                 "' -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("open above the measurement plane"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace cranio::test

@@ -287,6 +287,9 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
 AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o,
                        const CpdOptions& reg, const FeatureOptions& features) {
   Catalog c(folder, false, true);
+  if (surface.frame == Frame::Head)
+    throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
+                     "add the surface as extracted (cranio surface writes LPS)");
   const BinKey key = bin_for(req.age_months, req.sex, o);
   const std::string bin = key.name();
   const std::string params = parameters_text(o, reg, features);

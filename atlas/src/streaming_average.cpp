@@ -75,6 +75,14 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   CpdOptions r = reg;
   r.posterior_points = o.correspondence == AtlasCorrespondence::Posterior;
   const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
+  if (reg.mode == CpdMode::Rigid) {
+    const double angle =
+        std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / 3.14159265358979;
+    if (angle > o.max_rotation_deg)
+      throw InputError("the surface had to be rotated by " + std::to_string(static_cast<int>(angle)) +
+                           " degrees onto the atlas: it is not in the atlas's frame (patient LPS)",
+                       {}, "export the surface in DICOM patient coordinates (LPS), or align it first");
+  }
   member.V = rr.moved;
 
   const bool cached = atlas.features.H.size() == atlas.mesh.V.rows();

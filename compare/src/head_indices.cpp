@@ -4,6 +4,7 @@
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -103,6 +104,35 @@ HeadIndices head_indices(const Mesh& head, const IndexOptions& o) {
   r.diagonal_right_mm = chord(section, c, Eigen::Vector2d(-std::sin(a), std::cos(a)));
   r.cvai =
       100.0 * std::abs(r.diagonal_left_mm - r.diagonal_right_mm) / std::max(r.diagonal_left_mm, r.diagonal_right_mm);
+
+  // The volume needs a closed vault: boundary edges above the plane (holes
+  // in the scan's cranium) would make it meaningless.
+  {
+    std::vector<std::pair<long long, int>> edges;
+    edges.reserve(static_cast<std::size_t>(3 * head.F.rows()));
+    for (Eigen::Index f = 0; f < head.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const long long i = head.F(f, k), j = head.F(f, (k + 1) % 3);
+        edges.emplace_back(std::min(i, j) << 32 | std::max(i, j), 0);
+      }
+    std::sort(edges.begin(), edges.end());
+    long long open_above = 0;
+    for (std::size_t e = 0; e < edges.size();) {
+      std::size_t g = e;
+      while (g < edges.size() && edges[g].first == edges[e].first) ++g;
+      if (g - e == 1) {
+        const auto i = static_cast<Eigen::Index>(edges[e].first >> 32),
+                   j = static_cast<Eigen::Index>(edges[e].first & 0xFFFFFFFF);
+        if (head.V(i, 1) > r.plane_height_mm + 1.0 && head.V(j, 1) > r.plane_height_mm + 1.0) ++open_above;
+      }
+      e = g;
+    }
+    if (open_above > 0)
+      throw InputError("the surface is open above the measurement plane (" + std::to_string(open_above) +
+                           " boundary edges there); the cranial volume and circumference need a closed vault",
+                       ErrorContext("", "", "surface"),
+                       "fill the holes in the scan (for example in MeshLab), or re-export it without gaps");
+  }
 
   // Volume above the plane: divergence theorem with the apex on the plane,
   // so the (implicit) planar cap contributes nothing; triangles crossing the

@@ -45,6 +45,10 @@ struct AtlasOptions {
   // is rescaled after each merge to the running mean size of its members
   // (1 / registration scale, equal weights). The thesis preset keeps it off.
   bool average_size = true;
+  // Members must arrive in the atlas's frame (LPS for CT): a registration
+  // that has to rotate a member further than this means it is in another
+  // frame (RAS, a scanner's own) and it is refused rather than merged.
+  double max_rotation_deg = 45.0;
   // Age bins in months (edges, ascending) crossed with sex F and M.
   std::vector<double> age_edges_months{0, 3, 6, 9, 12, 18, 24, 36};
 
@@ -66,6 +70,7 @@ struct AtlasOptions {
     v("smoothing_mu", smoothing_mu);
     v("std_floor_mm", std_floor_mm);
     v("average_size", average_size);
+    v("max_rotation_deg", max_rotation_deg);
     v("age_edges_months", age_edges_months);
   }
 };
