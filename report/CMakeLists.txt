@@ -1,6 +1,6 @@
 # cranio_report: pictures of comparison results (VTK private): histogram heat
 # maps without a display, surface renderings offscreen through X (xvfb-run).
-add_library(cranio_report src/histogram_png.cpp src/render_views.cpp)
+add_library(cranio_report src/histogram_png.cpp src/html_report.cpp src/render_views.cpp)
 add_library(cranio::report ALIAS cranio_report)
 target_include_directories(cranio_report PUBLIC include PRIVATE src)
 target_link_libraries(cranio_report PUBLIC cranio_compare

@@ -330,11 +330,18 @@ TEST(AtlasStore, FlatteningShowsAsTheMostNegativeDeviation) {
   const Eigen::RowVector3d c = scan.V.row(centre);
   EXPECT_LE((dev.V.row(deepest) - c).norm(), 35.0);
   EXPECT_LE((dev.V.row(lowest) - c).norm(), 35.0);
+  // The report page names the bin and shows the deviation table.
+  const std::string html = read_file(dir / "out" / "report.html");
+  EXPECT_NE(html.find("M_3-6m"), std::string::npos);
+  EXPECT_NE(html.find("Deviation from the norm"), std::string::npos);
+  EXPECT_NE(html.find("Relative changed surface area"), std::string::npos);
   // The maps as pictures, where an X display exists (.ci/run: xvfb-run).
   const char* display = std::getenv("DISPLAY");
   if (display != nullptr && *display != '\0') {
-    for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"})
+    for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"}) {
       EXPECT_TRUE(fs::exists(dir / "out" / png)) << png;
+      EXPECT_NE(html.find(png), std::string::npos) << png << " not in the report";
+    }
   } else {
     EXPECT_TRUE(m.contains("pictures_skipped"));
   }

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "commands.h"
 
@@ -271,6 +272,67 @@ void add_compare_command(CLI::App& app, Context& context) {
     metrics["inputs"] = {
         {"a", args->a}, {"b", atlas ? args->atlas + " (" + bin + ")" : args->b}, {"input_frame", args->frame}};
     write_text_atomically(dir / "metrics.json", metrics.dump(2) + "\n");
+
+    // The page surgeons read: the same numbers and the pictures.
+    {
+      auto num = [](double x, int digits = 3) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.*f", digits, x);
+        return std::string(text);
+      };
+      const std::string b_name = atlas ? "atlas " + bin : "b";
+      HtmlReport rep;
+      rep.title = "cranio comparison: " + fs::path(args->a).filename().string() + " vs " +
+                  (atlas ? args->atlas + " (" + bin + ")" : fs::path(args->b).filename().string());
+      rep.facts = {
+          {"a", args->a},
+          {"b", atlas ? args->atlas + ", bin " + bin + ", " + std::to_string(atlas->members) + " members" : args->b},
+          {"registration", mode_name(reg.mode) + " CPD, rms " + num(reg.rms) + " mm, " +
+                               (reg.converged ? "converged" : "NOT converged")},
+          {"preset", context.options().preset},
+          {"cranio", version()}};
+      if (!frame_json.is_null())
+        for (const char* side : {"a", "b"})
+          if (frame_json.contains(side))
+            rep.facts.emplace_back(std::string("automatic frame of ") + side,
+                                   frame_json[side]["confidence"].get<std::string>() + " confidence");
+      HtmlTable scores{"Flatness and asymmetry (thesis 3.14; AS < 0: left flatter), clinical indices",
+                       {"", "LAFS", "RAFS", "AS", "LPFS", "RPFS", "PAS", "CI", "CVAI %", "HC mm", "volume ml"},
+                       {}};
+      for (const auto& [name, f, ix] : {std::tuple{std::string("a"), sa, ia}, std::tuple{b_name, sb, ib}})
+        scores.rows.push_back({name, num(f.LAFS, 2), num(f.RAFS, 2), num(f.AS, 4), num(f.LPFS, 2), num(f.RPFS, 2),
+                               num(f.PAS, 4), num(ix.cephalic_index, 1), num(ix.cvai, 2),
+                               num(ix.head_circumference_mm, 1), num(ix.volume_ml, 0)});
+      rep.tables.push_back(scores);
+      HtmlTable dst{
+          "Relative changed surface area DS (thesis Tables 3.3-3.5)", {"t", "max", "min", "mean", "gaussian"}, {}};
+      for (std::size_t t = 0; t < ds.thresholds.size(); ++t)
+        dst.rows.push_back({num(ds.thresholds[t], 2), num(ds.ds[t][0], 4), num(ds.ds[t][1], 4), num(ds.ds[t][2], 4),
+                            num(ds.ds[t][3], 4)});
+      rep.tables.push_back(dst);
+      if (atlas)
+        rep.tables.push_back({"Deviation from the norm (negative: inside the atlas mean)",
+                              {"", "min", "max", "mean"},
+                              {{"signed distance mm", num(atlas_json["signed_distance_mm"]["min"].get<double>(), 2),
+                                num(atlas_json["signed_distance_mm"]["max"].get<double>(), 2),
+                                num(atlas_json["signed_distance_mm"]["mean"].get<double>(), 2)},
+                               {"z-score", num(atlas_json["z"]["min"].get<double>(), 2),
+                                num(atlas_json["z"]["max"].get<double>(), 2), ""}}});
+      auto group = [&](const std::string& caption, const std::string& prefix) {
+        HtmlFigureGroup g{caption, {}};
+        for (const auto& p : pictures)
+          if (p.get<std::string>().rfind(prefix, 0) == 0) g.images.push_back(p.get<std::string>());
+        if (!g.images.empty()) rep.figures.push_back(g);
+      };
+      group("Mean curvature c(H) of a (thesis 3.10, 3.11)", "a_H_");
+      group("Curvature difference DC(H) (thesis 3.12)", "dc_H_");
+      group("Signed distance to the atlas mean", "atlas_signed_distance_");
+      group("z-score against the atlas", "atlas_z_");
+      rep.figures.push_back(
+          {"Weighted normal histograms (thesis 3.13)", {"a_normal_histogram.png", "b_normal_histogram.png"}});
+      rep.note = skipped;
+      write_html_report(rep, dir / "report.html");
+    }
     context.record_config(dir);
 
     std::printf("compare %s vs %s -> %s\n", args->a.c_str(),

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cranio {
@@ -61,5 +62,26 @@ struct RenderResult {
 // and skipped_reason says so: pictures are optional, numbers are not.
 RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
                           const RenderOptions& options = {});
+
+// A self-contained HTML page for the surgeon: facts, tables and figure
+// groups (images referenced by path relative to the page). Text is escaped.
+struct HtmlTable {
+  std::string caption;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+struct HtmlFigureGroup {
+  std::string caption;
+  std::vector<std::string> images;  // relative paths
+};
+struct HtmlReport {
+  std::string title;
+  std::vector<std::pair<std::string, std::string>> facts;  // label, value
+  std::vector<HtmlTable> tables;
+  std::vector<HtmlFigureGroup> figures;
+  std::string note;  // e.g. why pictures are missing
+};
+// Written atomically.
+void write_html_report(const HtmlReport& report, const std::filesystem::path& path);
 
 }  // namespace cranio
