@@ -26,8 +26,8 @@ CtSurface ct_to_surface(const std::string& input, const Settings& s,
     progress(m.str());
   }
   HeadMask mask = head_mask(out.read, s.segmentation);
-  progress("head mask: " + std::to_string(mask.voxels_in_mask) + " voxels, " +
-           std::to_string(mask.components_removed) + " components removed");
+  progress("head mask: " + std::to_string(mask.voxels_in_mask) + " voxels, " + std::to_string(mask.components_removed) +
+           " components removed");
   nlohmann::json vol = {{"dimensions", {v.size[0], v.size[1], v.size[2]}},
                         {"spacing_mm", {v.spacing[0], v.spacing[1], v.spacing[2]}},
                         {"origin_mm", {v.origin[0], v.origin[1], v.origin[2]}},
@@ -49,45 +49,51 @@ CtSurface ct_to_surface(const std::string& input, const Settings& s,
   stages.push_back({{"stage", "closing"}, {"seconds", mask.seconds_closing}});
   if (s.segmentation.fill_cavities) stages.push_back({{"stage", "fill_cavities"}, {"seconds", mask.seconds_fill}});
   for (const StageReport& r : out.surface.stages)
-    stages.push_back({{"stage", r.stage}, {"faces", r.faces_after}, {"faces_removed", r.faces_removed}, {"seconds", r.seconds}});
+    stages.push_back(
+        {{"stage", r.stage}, {"faces", r.faces_after}, {"faces_removed", r.faces_removed}, {"seconds", r.seconds}});
   const CleanupReport& c = out.surface.cleanup;
   const OuterShellReport& o = out.surface.outer_shell;
-  out.summary = {
-      {"input", input},
-      {"source", out.read.source},
-      {"series_uid", out.read.series.uid},
-      {"modality", out.read.modality},
-      {"slices", out.read.series.slices},
-      {"volume", vol},
-      {"thresholds", {{"lower", mask.lower}, {"upper", mask.upper}, {"method", mask.threshold_method}, {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
-      {"iso_value", out.surface.iso_value},
-      {"structuring_element",
-       {{"shape", "ellipsoid"}, {"radii_mm", s.segmentation.closing_radii_mm}, {"radii_voxels", mask.closing_radii_voxels}}},
-      {"mask",
-       {{"voxels_thresholded", mask.voxels_thresholded},
-        {"voxels", mask.voxels_in_mask},
-        {"components_found", mask.components_found},
-        {"components_removed", mask.components_removed},
-        {"voxels_removed", mask.voxels_removed},
-        {"voxels_filled", mask.voxels_filled}}},
-      {"cleanup",
-       {{"degenerate_faces_removed", c.degenerate_faces_removed},
-        {"non_manifold_vertices_split", c.non_manifold_vertices_split},
-        {"non_manifold_faces_removed", c.non_manifold_faces_removed},
-        {"components_removed", c.components_removed},
-        {"component_faces_removed", c.component_faces_removed},
-        {"isolated_vertices_removed", c.isolated_vertices_removed}}},
-      {"outer_shell",
-       {{"faces_rejected", o.faces_rejected},
-        {"faces_readmitted", o.faces_readmitted},
-        {"faces_disconnected", o.faces_disconnected},
-        {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
-        {"rays", o.rays}}},
-      {"stages", stages},
-      {"vertices", out.surface.mesh.V.rows()},
-      {"faces", out.surface.mesh.F.rows()},
-      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-      {"peak_rss_mib", peak_rss_mib()}};
+  out.summary = {{"input", input},
+                 {"source", out.read.source},
+                 {"series_uid", out.read.series.uid},
+                 {"modality", out.read.modality},
+                 {"slices", out.read.series.slices},
+                 {"volume", vol},
+                 {"thresholds",
+                  {{"lower", mask.lower},
+                   {"upper", mask.upper},
+                   {"method", mask.threshold_method},
+                   {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
+                 {"iso_value", out.surface.iso_value},
+                 {"structuring_element",
+                  {{"shape", "ellipsoid"},
+                   {"radii_mm", s.segmentation.closing_radii_mm},
+                   {"radii_voxels", mask.closing_radii_voxels}}},
+                 {"mask",
+                  {{"voxels_thresholded", mask.voxels_thresholded},
+                   {"voxels", mask.voxels_in_mask},
+                   {"components_found", mask.components_found},
+                   {"components_removed", mask.components_removed},
+                   {"voxels_removed", mask.voxels_removed},
+                   {"voxels_filled", mask.voxels_filled}}},
+                 {"cleanup",
+                  {{"degenerate_faces_removed", c.degenerate_faces_removed},
+                   {"non_manifold_vertices_split", c.non_manifold_vertices_split},
+                   {"non_manifold_faces_removed", c.non_manifold_faces_removed},
+                   {"components_removed", c.components_removed},
+                   {"component_faces_removed", c.component_faces_removed},
+                   {"isolated_vertices_removed", c.isolated_vertices_removed}}},
+                 {"outer_shell",
+                  {{"faces_rejected", o.faces_rejected},
+                   {"faces_readmitted", o.faces_readmitted},
+                   {"faces_disconnected", o.faces_disconnected},
+                   {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
+                   {"rays", o.rays}}},
+                 {"stages", stages},
+                 {"vertices", out.surface.mesh.V.rows()},
+                 {"faces", out.surface.mesh.F.rows()},
+                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+                 {"peak_rss_mib", peak_rss_mib()}};
   return out;
 }
 

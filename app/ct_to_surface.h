@@ -16,7 +16,7 @@ namespace cranio::app {
 
 struct CtSurface {
   HeadSurface surface;
-  VolumeRead read;       // the volume is released after masking; geometry and stats stay
+  VolumeRead read;         // the volume is released after masking; geometry and stats stay
   nlohmann::json summary;  // the `cranio surface` JSON (series, thresholds, stages, memory)
 };
 

@@ -75,9 +75,10 @@ long long fill_enclosed_background(std::vector<std::uint8_t>& mask, const std::a
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         if (i != 0 && j != 0 && k != 0 && i != nx - 1 && j != ny - 1 && k != nz - 1) continue;
-        const std::size_t idx = static_cast<std::size_t>(i) +
-                                static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) +
-                                                                static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+        const std::size_t idx =
+            static_cast<std::size_t>(i) +
+            static_cast<std::size_t>(nx) *
+                (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
         touches[lab[idx]] = 1;
       }
   long long filled = 0;

@@ -7,11 +7,11 @@
 // records as 5 and 2 mm while its slices are 7 mm apart). The k axis of the
 // volume is the actual step direction, so a gantry-tilted series is
 // represented exactly as a sheared grid instead of being resampled.
+#include <cranio/core/error.h>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <Eigen/Geometry>
-#include <cranio/core/error.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -84,11 +84,20 @@ Demographics read_demographics(DcmItem& ds) {
   if (age.size() == 4 && std::isdigit(static_cast<unsigned char>(age[0]))) {
     const double n = std::atof(age.substr(0, 3).c_str());
     switch (age[3]) {
-      case 'D': d.age_months = n / 30.4375; break;
-      case 'W': d.age_months = n * 7.0 / 30.4375; break;
-      case 'M': d.age_months = n; break;
-      case 'Y': d.age_months = n * 12.0; break;
-      default: break;
+      case 'D':
+        d.age_months = n / 30.4375;
+        break;
+      case 'W':
+        d.age_months = n * 7.0 / 30.4375;
+        break;
+      case 'M':
+        d.age_months = n;
+        break;
+      case 'Y':
+        d.age_months = n * 12.0;
+        break;
+      default:
+        break;
     }
   }
   if (std::isnan(d.age_months)) {
@@ -140,8 +149,8 @@ enum class Probe { NotDicom, NonImage, Image };
 Probe probe_file(const std::string& path, SliceHeader& out) {
   DcmFileFormat ff;
   const bool preamble = has_dicom_preamble(path);
-  const OFCondition st = ff.loadFile(OFFilename(path.c_str()), EXS_Unknown, EGL_noChange, 4096,
-                                     preamble ? ERM_fileOnly : ERM_dataset);
+  const OFCondition st =
+      ff.loadFile(OFFilename(path.c_str()), EXS_Unknown, EGL_noChange, 4096, preamble ? ERM_fileOnly : ERM_dataset);
   if (st.bad()) {
     if (!preamble) return Probe::NotDicom;
     throw InputError(std::string("damaged or truncated DICOM file (") + st.text() + ")", ErrorContext(path),
@@ -165,8 +174,8 @@ Discovered discover(const std::string& path, bool is_folder) {
   std::vector<std::string> files;
   if (is_folder) {
     std::error_code ec;
-    for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end;
-         it != end; it.increment(ec)) {
+    for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end; it != end;
+         it.increment(ec)) {
       if (ec) break;
       if (it->is_regular_file(ec)) files.push_back(it->path().string());
     }
@@ -178,9 +187,15 @@ Discovered discover(const std::string& path, bool is_folder) {
     ++d.summary.files_scanned;
     SliceHeader h;
     switch (probe_file(f, h)) {
-      case Probe::NotDicom: ++d.summary.non_dicom_files; break;
-      case Probe::NonImage: ++d.summary.non_image_objects; break;
-      case Probe::Image: d.headers[h.series_uid].push_back(std::move(h)); break;
+      case Probe::NotDicom:
+        ++d.summary.non_dicom_files;
+        break;
+      case Probe::NonImage:
+        ++d.summary.non_image_objects;
+        break;
+      case Probe::Image:
+        d.headers[h.series_uid].push_back(std::move(h));
+        break;
     }
   }
   for (auto& [uid, hs] : d.headers) {
@@ -217,7 +232,9 @@ std::string describe(const DicomSeries& s) {
   return o.str();
 }
 
-std::string short_name(const std::string& p) { return fs::path(p).filename().string(); }
+std::string short_name(const std::string& p) {
+  return fs::path(p).filename().string();
+}
 
 // Reads and rescales one slice into `dst` (#rows*#columns floats).
 void read_pixels(const SliceHeader& h, const std::string& series, float* dst) {
@@ -227,8 +244,7 @@ void read_pixels(const SliceHeader& h, const std::string& series, float* dst) {
   if (st.bad()) throw InputError(std::string("cannot read the slice (") + st.text() + ")", ctx);
   DcmDataset& ds = *ff.getDataset();
   if (DcmXfer(ds.getOriginalXfer()).isEncapsulated()) {
-    if (ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() ||
-        !ds.canWriteXfer(EXS_LittleEndianExplicit))
+    if (ds.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() || !ds.canWriteXfer(EXS_LittleEndianExplicit))
       throw InputError(std::string("cannot decompress transfer syntax ") + DcmXfer(ds.getOriginalXfer()).getXferName(),
                        ctx, "convert the series with dcmdjpeg or dcmdrle, or use an uncompressed export");
   }
@@ -249,8 +265,8 @@ void read_pixels(const SliceHeader& h, const std::string& series, float* dst) {
     const int shift = 16 - std::clamp<int>(bits_stored, 1, 16);
     for (std::size_t i = 0; i < n; ++i) {
       const Uint16 raw = static_cast<Uint16>(px[i] << shift);
-      const double stored = is_signed ? static_cast<double>(static_cast<Sint16>(raw) >> shift)
-                                      : static_cast<double>(raw >> shift);
+      const double stored =
+          is_signed ? static_cast<double>(static_cast<Sint16>(raw) >> shift) : static_cast<double>(raw >> shift);
       dst[i] = static_cast<float>(stored * h.slope + h.intercept);
     }
   } else if (bits_allocated == 8) {
@@ -307,10 +323,9 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
       if (is_allowed(s.modality)) qualifying.push_back(&s);
     if (qualifying.empty()) {
       const DicomSeries& s = d.summary.series.front();
-      throw InputError("modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities +
-                           ")",
-                       ErrorContext(path, s.uid, "Modality"),
-                       "pass --allow-modality " + s.modality + " to read it anyway");
+      throw InputError(
+          "modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
+          ErrorContext(path, s.uid, "Modality"), "pass --allow-modality " + s.modality + " to read it anyway");
     }
     if (qualifying.size() > 1) {
       std::string list;
@@ -321,10 +336,10 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
     chosen = qualifying.front();
   }
   if (!is_allowed(chosen->modality))
-    throw InputError("modality " + chosen->modality + " is not read by default (allowed: " +
-                         options.allowed_modalities + ")",
-                     ErrorContext(path, chosen->uid, "Modality"),
-                     "pass --allow-modality " + chosen->modality + " to read it anyway");
+    throw InputError(
+        "modality " + chosen->modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
+        ErrorContext(path, chosen->uid, "Modality"),
+        "pass --allow-modality " + chosen->modality + " to read it anyway");
 
   std::vector<SliceHeader> hs = d.headers.at(chosen->uid);
   const std::string& uid = chosen->uid;
@@ -348,9 +363,11 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
                        ErrorContext(h.path, uid, "ImageOrientationPatient"),
                        "the series mixes orientations (a scout or reformat?); pick another series");
     if (std::abs(h.row_spacing - first.row_spacing) > 1e-4 || std::abs(h.column_spacing - first.column_spacing) > 1e-4)
-      throw InputError("pixel spacing differs from " + short_name(first.path), ErrorContext(h.path, uid, "PixelSpacing"));
+      throw InputError("pixel spacing differs from " + short_name(first.path),
+                       ErrorContext(h.path, uid, "PixelSpacing"));
   }
-  if (hs.size() < 2) throw InputError("the series has a single slice", ErrorContext(first.path, uid), "a volume needs slices");
+  if (hs.size() < 2)
+    throw InputError("the series has a single slice", ErrorContext(first.path, uid), "a volume needs slices");
   const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
   std::sort(hs.begin(), hs.end(), [&](const SliceHeader& a, const SliceHeader& b) {
     return normal.dot(a.position) < normal.dot(b.position);
@@ -363,10 +380,10 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
   const double median_gap = sorted_gaps[sorted_gaps.size() / 2];
   for (std::size_t k = 0; k < gaps.size(); ++k)
     if (gaps[k] < 1e-3 * std::max(median_gap, 1e-3) || (hs[k + 1].position - hs[k].position).norm() < 1e-4)
-      throw InputError("two slices at the same position (" + short_name(hs[k].path) + " and " +
-                           short_name(hs[k + 1].path) + ")",
-                       ErrorContext(hs[k + 1].path, uid, "ImagePositionPatient"),
-                       "the series holds a duplicated slice; remove one copy");
+      throw InputError(
+          "two slices at the same position (" + short_name(hs[k].path) + " and " + short_name(hs[k + 1].path) + ")",
+          ErrorContext(hs[k + 1].path, uid, "ImagePositionPatient"),
+          "the series holds a duplicated slice; remove one copy");
   const std::size_t n = hs.size();
   const Eigen::Vector3d step = (hs.back().position - hs.front().position) / static_cast<double>(n - 1);
   for (std::size_t k = 0; k < n; ++k) {

@@ -2,10 +2,10 @@
 // with the patient geometry, rescale and (optionally) compressed pixels.
 // UIDs use the 2.25 (UUID-derived) root with values hashed from the seed,
 // so a phantom written twice is identical.
+#include <cranio/core/error.h>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
-#include <cranio/core/error.h>
 #include <filesystem>
 #include <iomanip>
 #include <numeric>
@@ -63,7 +63,8 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
   namespace fs = std::filesystem;
   if (volume.num_voxels() == 0 || volume.voxels.size() != volume.num_voxels())
     throw InputError("empty volume", ErrorContext(folder));
-  if (volume.size[0] > 65535 || volume.size[1] > 65535) throw InputError("slice too large for DICOM", ErrorContext(folder));
+  if (volume.size[0] > 65535 || volume.size[1] > 65535)
+    throw InputError("slice too large for DICOM", ErrorContext(folder));
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw InputError("cannot create the folder (" + ec.message() + ")", ErrorContext(folder));

@@ -44,8 +44,7 @@ void pass_1d(float* data, std::size_t stride, int n, double w, std::vector<float
   for (int q = 0; q < n; ++q) {
     while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
     const int p = v[static_cast<std::size_t>(j)];
-    d[static_cast<std::size_t>(q)] =
-        static_cast<float>(w * (q - p) * (q - p) + f[static_cast<std::size_t>(p)]);
+    d[static_cast<std::size_t>(q)] = static_cast<float>(w * (q - p) * (q - p) + f[static_cast<std::size_t>(p)]);
   }
   for (int q = 0; q < n; ++q) data[static_cast<std::size_t>(q) * stride] = d[static_cast<std::size_t>(q)];
 }

@@ -1,8 +1,8 @@
 // Otsu's threshold (1979): the level that maximises the between-class
 // variance of a 256-bin histogram. Used for volumes whose units are not HU.
-#include <algorithm>
 #include <cranio/core/error.h>
 #include <cranio/segmentation.h>
+#include <algorithm>
 
 namespace cranio {
 

@@ -1,8 +1,8 @@
 // read_volume: dispatches a path to the DICOM or the volume-file reader.
+#include <cranio/core/error.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cranio/core/error.h>
 #include <filesystem>
 
 #include "segmentation_internal.h"

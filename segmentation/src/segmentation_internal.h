@@ -12,7 +12,6 @@ namespace cranio::segmentation_detail {
 // DICOM: one file or a folder (recursive). Fills every VolumeRead field.
 VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options);
 
-
 // True when the file starts like DICOM: "DICM" at byte 128.
 bool has_dicom_preamble(const std::string& path);
 
@@ -31,7 +30,5 @@ namespace cranio::segmentation_detail {
 // Voxels outside the grid are not sites. Returns +inf where no site exists.
 std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& sites, const std::array<int, 3>& size,
                                               const std::array<double, 3>& weights);
-
-
 
 }  // namespace cranio::segmentation_detail

@@ -1,8 +1,8 @@
 // NIfTI, NRRD and MetaImage volumes through ITK. ITK gives the geometry in
 // LPS, as DICOM does, so origin, spacing and direction pass through as they
 // are. No Eigen here (see itk_bridge.h).
-#include <algorithm>
 #include <cranio/core/error.h>
+#include <algorithm>
 #include <mutex>
 
 #include "itk_bridge.h"
@@ -42,8 +42,8 @@ PlainVolume itk_read_volume_file(const std::string& path) {
     v.origin[d] = img->GetOrigin()[d];
     for (unsigned e = 0; e < 3; ++e) v.direction[3 * d + e] = img->GetDirection()(d, e);
   }
-  const std::size_t n = static_cast<std::size_t>(v.size[0]) * static_cast<std::size_t>(v.size[1]) *
-                        static_cast<std::size_t>(v.size[2]);
+  const std::size_t n =
+      static_cast<std::size_t>(v.size[0]) * static_cast<std::size_t>(v.size[1]) * static_cast<std::size_t>(v.size[2]);
   const float* src = img->GetBufferPointer();
   v.voxels.assign(src, src + n);
   return v;

@@ -3,9 +3,9 @@
 // Cleanup runs before the outer shell so that ray casting sees one
 // consistently oriented manifold, and again at the end because decimation
 // may pinch vertices.
-#include <chrono>
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
+#include <chrono>
 
 namespace cranio {
 

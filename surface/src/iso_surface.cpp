@@ -2,18 +2,18 @@
 // 0) and mapped to LPS afterwards: VTK 9.1's filter ignores image direction
 // matrices, and the index-space route is exact for any grid, oblique or
 // sheared (gantry tilt).
-#include <algorithm>
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
 #include <vtkCellArray.h>
-#include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
+#include <vtkFlyingEdges3D.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <algorithm>
 
 namespace cranio {
 namespace {
@@ -107,7 +107,8 @@ Mesh iso_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, do
   vtkIdType f = 0;
   for (polys->InitTraversal(); polys->GetNextCell(ids);) {
     if (ids->GetNumberOfIds() != 3) continue;
-    const int a = static_cast<int>(ids->GetId(0)), b = static_cast<int>(ids->GetId(1)), c = static_cast<int>(ids->GetId(2));
+    const int a = static_cast<int>(ids->GetId(0)), b = static_cast<int>(ids->GetId(1)),
+              c = static_cast<int>(ids->GetId(2));
     out.F.row(f++) = mirrored ? Eigen::RowVector3i(a, c, b) : Eigen::RowVector3i(a, b, c);
   }
   out.F.conservativeResize(f, 3);

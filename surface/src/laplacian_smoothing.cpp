@@ -2,9 +2,9 @@
 // neighbours - x), and Taubin's lambda/mu variant, which alternates a
 // shrinking and an inflating step so that low frequencies keep their size
 // (thesis formula 4.5 is the plain Laplacian). Boundary vertices stay fixed.
-#include <algorithm>
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
+#include <algorithm>
 
 #include "surface_internal.h"
 

@@ -9,9 +9,9 @@
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Surface_mesh.h>
-#include <array>
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
+#include <array>
 #include <vector>
 
 namespace cranio {
@@ -27,7 +27,8 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport* report) {
   CleanupReport r;
   std::vector<Point> points(static_cast<std::size_t>(mesh.V.rows()));
-  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) points[static_cast<std::size_t>(i)] = Point(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
+  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
+    points[static_cast<std::size_t>(i)] = Point(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
   std::vector<std::array<std::size_t, 3>> polygons;
   polygons.reserve(static_cast<std::size_t>(mesh.F.rows()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {

@@ -14,7 +14,8 @@
 namespace cranio {
 
 Mesh smooth_mesh(const Mesh& mesh, const SmoothingOptions& options) {
-  if (options.iterations < 0) throw InputError("iterations must be >= 0", ErrorContext("", "", "[smoothing] iterations"));
+  if (options.iterations < 0)
+    throw InputError("iterations must be >= 0", ErrorContext("", "", "[smoothing] iterations"));
   if (options.method == SmoothingMethod::None || options.iterations == 0 || mesh.F.rows() == 0) return mesh;
   if (options.method == SmoothingMethod::Laplacian || options.method == SmoothingMethod::Taubin)
     return surface_detail::laplacian_smoothing(mesh, options);

@@ -23,19 +23,19 @@ namespace cranio {
 
 // One DICOM series found in a folder.
 struct DicomSeries {
-  std::string uid;          // SeriesInstanceUID
-  std::string modality;     // e.g. "CT", "MR"
-  std::string description;  // SeriesDescription
-  int slices = 0;           // image files in the series
+  std::string uid;                                                       // SeriesInstanceUID
+  std::string modality;                                                  // e.g. "CT", "MR"
+  std::string description;                                               // SeriesDescription
+  int slices = 0;                                                        // image files in the series
   double slice_thickness_mm = std::numeric_limits<double>::quiet_NaN();  // as recorded, informative only
-  std::vector<std::string> files;  // in discovery order (not sorted)
+  std::vector<std::string> files;                                        // in discovery order (not sorted)
 };
 
 struct SeriesDiscovery {
   std::vector<DicomSeries> series;  // image series, sorted by UID
   int files_scanned = 0;
-  int non_dicom_files = 0;     // skipped: not DICOM at all
-  int non_image_objects = 0;   // skipped: DICOM without an image (SR, presentation states, ...)
+  int non_dicom_files = 0;    // skipped: not DICOM at all
+  int non_image_objects = 0;  // skipped: DICOM without an image (SR, presentation states, ...)
 };
 
 // Searches `folder` recursively. Files that are not DICOM are skipped;
@@ -44,12 +44,12 @@ SeriesDiscovery discover_series(const std::string& folder);
 
 // Age and sex for atlas bins; nothing that identifies the patient.
 struct Demographics {
-  std::string sex;  // "F", "M", "O" or empty
+  std::string sex;                                               // "F", "M", "O" or empty
   double age_months = std::numeric_limits<double>::quiet_NaN();  // PatientAge, else StudyDate - BirthDate
 };
 
 struct ReadOptions {
-  std::string series_uid;              // empty: the single qualifying series
+  std::string series_uid;                 // empty: the single qualifying series
   std::string allowed_modalities = "CT";  // comma-separated; the CLI's --allow-modality adds to it
   // Largest allowed deviation of a slice from the uniform grid through the
   // first and last slice, as a fraction of the slice spacing: beyond it the
@@ -66,12 +66,12 @@ struct ReadOptions {
 };
 
 struct VolumeRead {
-  Volume volume;              // HU for CT (RescaleSlope/Intercept applied); file values otherwise
-  std::string source;         // "dicom" or "file"
-  DicomSeries series;         // DICOM only: the series read, files sorted along the slice normal
-  std::string modality;       // DICOM modality, empty for files
-  bool values_are_hu = false; // CT DICOM after rescale
-  double rescale_slope = 1.0; // of the first slice; thresholds in stored units use it
+  Volume volume;               // HU for CT (RescaleSlope/Intercept applied); file values otherwise
+  std::string source;          // "dicom" or "file"
+  DicomSeries series;          // DICOM only: the series read, files sorted along the slice normal
+  std::string modality;        // DICOM modality, empty for files
+  bool values_are_hu = false;  // CT DICOM after rescale
+  double rescale_slope = 1.0;  // of the first slice; thresholds in stored units use it
   double rescale_intercept = 0.0;
   double gantry_tilt_deg = 0.0;  // angle between the slice step and the slice normal
   double value_min = 0.0, value_max = 0.0;
@@ -110,9 +110,9 @@ struct DicomWriteOptions {
   double rescale_intercept = -1024.0;  // stored = (HU - intercept) / slope, clamped to the stored range
   double rescale_slope = 1.0;
   PixelEncoding encoding = PixelEncoding::Uncompressed;
-  bool random_file_names = true;         // names carry no order
-  bool reverse_instance_numbers = false; // InstanceNumber runs against the slice order
-  int seed = 1;                          // UIDs and file names derive from it
+  bool random_file_names = true;          // names carry no order
+  bool reverse_instance_numbers = false;  // InstanceNumber runs against the slice order
+  int seed = 1;                           // UIDs and file names derive from it
 };
 
 struct DicomWriteResult {
@@ -146,10 +146,10 @@ struct HeadMaskOptions {
   // j, k axes (an ellipsoid in voxel units when voxels are anisotropic).
   // All zero: no closing.
   std::vector<double> closing_radii_mm{2.0, 2.0, 2.0};
-  bool keep_largest_component = true;  // drops the CT table, head holders and noise
-  double min_component_fraction = 0.0; // with keep_largest_component off: drop components below this share
-  bool fill_cavities = false;          // fill closed internal air (sinuses) in the mask
-  double crop_margin_mm = 10.0;        // the result is cropped to the head's box plus this margin
+  bool keep_largest_component = true;   // drops the CT table, head holders and noise
+  double min_component_fraction = 0.0;  // with keep_largest_component off: drop components below this share
+  bool fill_cavities = false;           // fill closed internal air (sinuses) in the mask
+  double crop_margin_mm = 10.0;         // the result is cropped to the head's box plus this margin
   // Volumes not in HU (MR, raw CT files such as headsq) whose values all lie
   // above an HU lower threshold: use Otsu's threshold instead of failing.
   bool otsu_when_not_hu = true;
@@ -171,17 +171,17 @@ struct HeadMaskOptions {
 // mask: 1 = head, on `volume`'s grid cropped to `crop` (same spacing and
 // direction; origin moved). volume: the input cropped to the same box.
 struct HeadMask {
-  Volume volume;                    // cropped input values
-  std::vector<std::uint8_t> mask;   // volume.num_voxels(), 0 or 1
+  Volume volume;                            // cropped input values
+  std::vector<std::uint8_t> mask;           // volume.num_voxels(), 0 or 1
   std::array<int, 3> crop_offset{0, 0, 0};  // first voxel of the crop in the input grid
-  double lower = 0.0, upper = 0.0;  // thresholds applied, in the volume's units
-  std::string threshold_method;     // "fixed" or "otsu"
+  double lower = 0.0, upper = 0.0;          // thresholds applied, in the volume's units
+  std::string threshold_method;             // "fixed" or "otsu"
   long long voxels_thresholded = 0;
   long long voxels_in_mask = 0;
   int components_found = 0;
   int components_removed = 0;
-  long long voxels_removed = 0;     // by component selection
-  long long voxels_filled = 0;      // by closing and cavity filling
+  long long voxels_removed = 0;              // by component selection
+  long long voxels_filled = 0;               // by closing and cavity filling
   std::vector<double> closing_radii_voxels;  // the structuring element in voxel units (i, j, k)
   double seconds_threshold = 0.0, seconds_components = 0.0, seconds_closing = 0.0, seconds_fill = 0.0;
 };
