@@ -238,7 +238,7 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
     throw InputError("a store exists here already", ErrorContext(folder), "use it, or choose a new folder");
   if (fs::exists(folder, ec) && !fs::is_empty(folder, ec))
     throw InputError("the folder is not empty", ErrorContext(folder), "give a new or empty folder for the store");
-  (void)parse_bin(bin_for(options.age_edges_months.front(), "F", options).name(), options);  // validates the edges
+  (void)bin_for(options.age_edges_months.front(), "F", options);  // validates the age edges
   fs::create_directories(fs::path(folder) / "bins");
   fs::create_directories(fs::path(folder) / "surfaces");
   // The catalog is built under a temporary name and renamed: a store either

@@ -152,14 +152,12 @@ HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& o) {
   }
   out.seconds_closing = since(t0);
   t0 = std::chrono::steady_clock::now();
-  long long filled_cavities = 0;
-  if (o.fill_cavities) filled_cavities = segmentation_detail::fill_enclosed_background(out.mask, c.size);
+  if (o.fill_cavities) segmentation_detail::fill_enclosed_background(out.mask, c.size);
   out.seconds_fill = since(t0);
   long long after = 0;
   for (auto b : out.mask) after += b;
   out.voxels_in_mask = after;
   out.voxels_filled = after - before;
-  (void)filled_cavities;
   return out;
 }
 
