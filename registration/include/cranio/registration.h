@@ -49,9 +49,9 @@ struct CpdOptions {
   // O(N M) per iteration, on the full sets.
   bool accelerate = true;
   int coarse_points = 1000;        // points per set at the coarsest resolution level
-  double level_factor = 8.0;       // growth of the point count from one level to the next
+  double level_factor = 4.0;       // growth of the point count from one level to the next
   double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
-  double truncation = 1e-8;        // Gaussian terms below this factor are dropped (KD-tree radius search)
+  double truncation = 1e-4;        // Gaussian terms below this factor of the peak are dropped (KD-tree radius search)
   int threads = 0;                 // 0: all cores
   int seed = 1;                    // subsampling for the coarse levels
   bool posterior_points = false;   // also return the posterior-weighted point for each fixed point
