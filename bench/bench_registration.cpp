@@ -54,6 +54,7 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
   state.counters["iterations"] = r.iterations;
   state.counters["converged"] = r.converged;
   state.counters["mean_err_mm"] = (r.moved - c.true_positions).rowwise().norm().mean();
+  state.counters["surface_rms_mm"] = r.rms;
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_mb());
   state.counters["N"] = static_cast<double>(c.fixed.rows());
   state.counters["M"] = static_cast<double>(c.moving.rows());
@@ -84,6 +85,22 @@ void BM_nonrigid_80k(benchmark::State& s) {
   o.mode = CpdMode::Nonrigid;
   run(s, c, o);
 }
+// The early stop of nonrigid runs (docs/registration.md): 3-4x faster, with
+// a 2-13 % worse surface fit.
+void BM_nonrigid_8k_early(benchmark::State& s) {
+  static const Case c = make_case(8000, 8000, true);
+  CpdOptions o;
+  o.mode = CpdMode::Nonrigid;
+  o.nonrigid_tolerance = 1e-2;
+  run(s, c, o);
+}
+void BM_nonrigid_80k_early(benchmark::State& s) {
+  static const Case c = make_case(80000, 80000, true);
+  CpdOptions o;
+  o.mode = CpdMode::Nonrigid;
+  o.nonrigid_tolerance = 1e-2;
+  run(s, c, o);
+}
 void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
   CpdOptions o;
@@ -98,5 +115,7 @@ BENCHMARK(BM_rigid_8k)->Name("cpd_rigid_8k")->Unit(benchmark::kMillisecond)->Ite
 BENCHMARK(BM_rigid_80k)->Name("cpd_rigid_80k_88k")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_nonrigid_8k)->Name("cpd_nonrigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_nonrigid_80k)->Name("cpd_nonrigid_80k")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_nonrigid_8k_early)->Name("cpd_nonrigid_8k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_nonrigid_80k_early)->Name("cpd_nonrigid_80k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_rigid_8k_dense)->Name("cpd_rigid_8k_dense_30_iterations")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

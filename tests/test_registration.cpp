@@ -1,6 +1,7 @@
 // CPD against exactly known transforms.
 #include <gtest/gtest.h>
 
+#include <cranio/core/kd_tree.h>
 #include <cranio/registration.h>
 
 #include "registration_cases.h"
@@ -180,6 +181,24 @@ TEST(Registration, NonrigidImprovesOnRigidForSmoothDeformation) {
   const RegistrationResult n = register_cpd(moving, target, nonrigid);
   const double surface_r = r.rms, surface_n = n.rms;
   EXPECT_LT(surface_n, 0.6 * surface_r);
+}
+
+TEST(Registration, BumpedTemplateFitsBetterRotated) {
+  // Why the nonrigid 1 mm target on true positions is out of reach (see
+  // docs/registration.md): on the near-round vault, a rigid fit of a copy
+  // with radial bumps (zero rotation by construction) is rotated by several
+  // degrees, and fits the surface better there than at the true pose. The
+  // likelihood itself prefers the wrong pose.
+  if (!has_shared_data()) GTEST_SKIP();
+  const MatrixX3d moving = template_points();
+  const MatrixX3d bumped = moving + smooth_displacement(moving, 8.0, 6);
+  const RegistrationResult r = register_cpd(moving, bumped);
+  const KdTree tree(moving);
+  double s2 = 0.0;
+  for (Eigen::Index i = 0; i < bumped.rows(); ++i) s2 += tree.nearest(bumped.row(i).data()).second;
+  const double rms_true_pose = std::sqrt(s2 / static_cast<double>(bumped.rows()));
+  EXPECT_GT(rotation_error_deg(r.similarity.R, Eigen::Matrix3d::Identity()), 3.0);
+  EXPECT_LT(r.rms, 0.9 * rms_true_pose);
 }
 
 TEST(Registration, PosteriorPointsLieOnTheMovedSurface) {

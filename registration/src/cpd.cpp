@@ -54,6 +54,7 @@ void validate(const CpdOptions& o) {
   if (!(o.level_factor > 1)) bad("level_factor", "must be greater than 1");
   if (!(o.truncation > 0 && o.truncation < 1)) bad("truncation", "must be in (0, 1)");
   if (!(o.coarse_tolerance > 0)) bad("coarse_tolerance", "must be positive");
+  if (!(o.nonrigid_tolerance >= 0)) bad("nonrigid_tolerance", "must be non-negative");
 }
 
 // Scoped OpenMP thread count (restored on exit).
@@ -218,6 +219,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
       if (o.overrelax_max > 1.0) eta = o.overrelax_growth;
     }
     const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
+    const double sigma2_change = std::abs(s2 - sigma2) / sigma2;
     TY = std::move(TYn);
     sigma2 = s2;
     // The floored phase only has to find the basin: the coarse tolerance
@@ -225,14 +227,22 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
     const bool small_change = std::abs(nll_new - nll) <= tol * std::abs(nll_new);
     nll = nll_new;
-    if (small_change || change < o.parameter_tolerance) {
+    // Nonrigid runs: points that move by a small fraction of sigma per
+    // iteration, with sigma steady, only slide along the surface; the fit
+    // is done. (sigma must be steady too: early on, a strongly regularised
+    // step moves little while the fit is still improving.)
+    const bool settled = o.mode == CpdMode::Nonrigid && change < o.nonrigid_tolerance * std::sqrt(s2) &&
+                         sigma2_change < o.nonrigid_tolerance;
+    if (small_change || change < o.parameter_tolerance || settled) {
       if (floor_active && release_floor) {
         floor_active = false;  // converged on the smooth mixture: now refine freely
         eta = 1.0;
         continue;
       }
       out.converged = true;
-      out.reason = small_change ? "likelihood change below tolerance" : "transform change below tolerance";
+      out.reason = small_change ? "likelihood change below tolerance"
+                   : settled    ? "moved points settled (nonrigid_tolerance)"
+                                : "transform change below tolerance";
       break;
     }
   }
@@ -288,11 +298,28 @@ struct NonrigidStep {
   NonrigidModel kernel;  // for the current level's Y
   Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
   double lambda = 3.0;
-  MatrixX3d apply(const MatrixX3d& Y) const { return Y + kernel.G * C; }
+  // The last T(Y): G C is an M x K product, and EM asks for the same one
+  // again right after the M-step.
+  mutable Eigen::MatrixX3d cached_C;
+  mutable MatrixX3d cached_TY;
+  void set_kernel(Eigen::MatrixXd G, const Eigen::MatrixXd& Gkk) {
+    kernel.G = std::move(G);
+    kernel.Gkk = Gkk;
+    cached_C.resize(0, 3);
+  }
+  MatrixX3d apply(const MatrixX3d& Y) const {
+    if (cached_C.rows() != C.rows() || cached_C != C || cached_TY.rows() != Y.rows()) {
+      cached_TY = Y + kernel.G * C;
+      cached_C = C;
+    }
+    return cached_TY;
+  }
   Eigen::VectorXd params() const { return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size()); }
   void set_params(const Eigen::VectorXd& v) { C = Eigen::Map<const Eigen::MatrixX3d>(v.data(), C.rows(), 3); }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
-    return mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C);
+    const double s2 = mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C, &cached_TY);
+    cached_C = C;
+    return s2;
   }
   double penalty() const { return 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace(); }
 };
@@ -428,10 +455,7 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
     const MatrixX3d ctrl = farthest_points(Y, o.control_points);
     step.C = Eigen::MatrixX3d::Zero(ctrl.rows(), 3);
     const Eigen::MatrixXd Gkk = gaussian_kernel(ctrl, ctrl, o.beta);
-    auto prepare = [&](NonrigidStep& s, const MatrixX3d& Yl) {
-      s.kernel.G = gaussian_kernel(Yl, ctrl, o.beta);
-      s.kernel.Gkk = Gkk;
-    };
+    auto prepare = [&](NonrigidStep& s, const MatrixX3d& Yl) { s.set_kernel(gaussian_kernel(Yl, ctrl, o.beta), Gkk); };
     outcome = run_levels(X, Y, sigma2, o, step, prepare, "nonrigid", nx.scale * nx.scale, result.levels);
     result.iterations += outcome.iterations;
     sigma2 = outcome.sigma2;

@@ -5,6 +5,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <vector>
+
+#include <omp.h>
 
 namespace cranio::reg {
 
@@ -62,12 +66,34 @@ double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, Affi
   return (c.x_term - (c.A * p.B.transpose()).trace()) / (3.0 * e.Np);
 }
 
+namespace {
+// Lower triangle of A^T A (K x K) for tall A (M x K): symmetric rank-k
+// updates over row blocks, one per thread. Half the work of a general
+// product, which Eigen would not split over threads for a symmetric result.
+// LDLT reads only the lower triangle.
+Eigen::MatrixXd gram_lower(const Eigen::MatrixXd& A) {
+  const Eigen::Index M = A.rows(), K = A.cols();
+  const int threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(M / 256) + 1));
+  std::vector<Eigen::MatrixXd> part(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const Eigen::Index begin = M * t / threads, end = M * (t + 1) / threads;
+    Eigen::MatrixXd& g = part[static_cast<std::size_t>(t)];
+    g.setZero(K, K);
+    g.selfadjointView<Eigen::Lower>().rankUpdate(A.middleRows(begin, end - begin).transpose());
+  }
+  for (std::size_t t = 1; t < part.size(); ++t) part[0] += part[t];
+  return part[0];
+}
+}  // namespace
+
 double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model, double lambda,
-                      double sigma2, Eigen::MatrixX3d& C) {
+                      double sigma2, Eigen::MatrixX3d& C, MatrixX3d* TY_out) {
   // Minimise sum_mn P_mn |x_n - y_m - G_m C|^2 / 2s2 + lambda/2 tr(C^T Gkk C):
   //   (G^T dP1 G + lambda s2 Gkk) C = G^T (PX - dP1 Y).
   const Eigen::MatrixXd sqrtPG = model.G.array().colwise() * e.P1.array().sqrt();
-  Eigen::MatrixXd lhs = sqrtPG.transpose() * sqrtPG;
+  Eigen::MatrixXd lhs = gram_lower(sqrtPG);
   lhs.noalias() += lambda * sigma2 * model.Gkk;
   // A little diagonal loading: smooth kernels make Gkk nearly singular.
   lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
@@ -77,6 +103,7 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
   const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
   const double cross = (e.PX.array() * TY.array()).sum();
   const double y_term = (e.P1.array() * TY.rowwise().squaredNorm().array()).sum();
+  if (TY_out) *TY_out = TY;
   return (x_term - 2.0 * cross + y_term) / (3.0 * e.Np);
 }
 

@@ -32,7 +32,7 @@ double mstep_rigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, bool 
 double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, AffineParams& p);
 // `sigma2` is the current variance (it weights the regulariser).
 double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model, double lambda,
-                      double sigma2, Eigen::MatrixX3d& C);
+                      double sigma2, Eigen::MatrixX3d& C, MatrixX3d* TY_out = nullptr);
 
 // Gaussian kernel matrix exp(-|a_i - b_j|^2 / 2 beta^2), rows of A x rows of B.
 Eigen::MatrixXd gaussian_kernel(const MatrixX3d& A, const MatrixX3d& B, double beta);

@@ -42,8 +42,12 @@ struct CpdOptions {
   // G Gaussian of width beta, penalised by lambda (motion coherence).
   double beta = 2.0;           // kernel width, in units of the data's RMS radius after normalisation
   double lambda = 3.0;         // regularisation weight (Myronenko's lambda)
-  int control_points = 200;    // rank of the kernel approximation
+  int control_points = 200;    // rank of the kernel approximation (farthest-point control points)
   bool rigid_prealign = true;  // run rigid CPD first, so that rotation is not absorbed into the deformation
+  // Nonrigid mode (pre-alignment included) also stops when the moved points
+  // change by less than this fraction of sigma per iteration (RMS); later EM
+  // steps only slide points along the surface. 0 = off.
+  double nonrigid_tolerance = 0.0;
 
   // Acceleration. With accelerate = false the E-step is exact and dense,
   // O(N M) per iteration, on the full sets.
@@ -75,6 +79,7 @@ struct CpdOptions {
     v("lambda", lambda);
     v("control_points", control_points);
     v("rigid_prealign", rigid_prealign);
+    v("nonrigid_tolerance", nonrigid_tolerance);
     v("accelerate", accelerate);
     v("coarse_points", coarse_points);
     v("level_factor", level_factor);
