@@ -2,7 +2,6 @@
 # SQLite is private to this stage.
 add_library(cranio_atlas
   src/bins.cpp
-  src/closest_point.cpp
   src/sha256.cpp
   src/store.cpp
   src/streaming_average.cpp)

@@ -1,6 +1,6 @@
 #include "ct_cases.h"
 
-#include <cranio/core/kd_tree.h>
+#include <cranio/core/closest_point.h>
 
 #include <algorithm>
 #include <map>
@@ -47,41 +47,9 @@ long long non_manifold_vertices(const Mesh& mesh) {
   return bad;
 }
 
-namespace {
-
-double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                               const Eigen::Vector3d& c) {
-  // Ericson, Real-Time Collision Detection, 5.1.5.
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
-}  // namespace
-
 struct SurfaceDistance::Impl {
-  const Mesh& mesh;
-  KdTree tree;
-  std::vector<std::vector<int>> faces_of;
-  explicit Impl(const Mesh& m) : mesh(m), tree(m.V), faces_of(static_cast<std::size_t>(m.V.rows())) {
-    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) faces_of[static_cast<std::size_t>(m.F(f, k))].push_back(static_cast<int>(f));
-  }
+  ClosestPoint closest;
+  explicit Impl(const Mesh& m) : closest(m, 8) {}
 };
 
 SurfaceDistance::SurfaceDistance(const Mesh& mesh) : impl_(new Impl(mesh)) {}
@@ -90,18 +58,7 @@ SurfaceDistance::~SurfaceDistance() {
 }
 
 double SurfaceDistance::operator()(const Eigen::Vector3d& p) const {
-  constexpr std::size_t kCandidates = 8;
-  unsigned idx[kCandidates];
-  double d2[kCandidates];
-  const std::size_t n = impl_->tree.knn(p.data(), kCandidates, idx, d2);
-  double best = std::sqrt(d2[0]);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int f : impl_->faces_of[idx[i]]) {
-      const Mesh& m = impl_->mesh;
-      best = std::min(best, point_triangle_distance(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
-                                                    m.V.row(m.F(f, 2)).transpose()));
-    }
-  return best;
+  return (impl_->closest(p) - p).norm();
 }
 
 Eigen::VectorXd face_areas(const Mesh& mesh) {

@@ -6,7 +6,7 @@
 
 #include <chrono>
 
-#include "closest_point.h"
+#include <cranio/core/closest_point.h>
 
 namespace cranio {
 namespace {
@@ -88,7 +88,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const bool cached = atlas.features.H.size() == atlas.mesh.V.rows();
   const MeshFeatures before = cached ? atlas.features : compute_features(atlas.mesh, features);
   const int n = atlas.members + 1;
-  const atlas_detail::ClosestPoint closest(member);
+  const ClosestPoint closest(member, 6);
   Mesh next = atlas.mesh;
   const Eigen::Index nv = atlas.mesh.V.rows();
 #pragma omp parallel for schedule(static)
@@ -151,7 +151,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
 
 AtlasDeviation atlas_deviation(const Atlas& atlas, const Mesh& surface, const AtlasOptions& o) {
   const MeshFeatures f = compute_features(atlas.mesh, FeatureOptions{});
-  const atlas_detail::ClosestPoint closest(surface);
+  const ClosestPoint closest(surface, 6);
   const Eigen::VectorXd sd = atlas.std_mm();
   AtlasDeviation d;
   const Eigen::Index nv = atlas.mesh.V.rows();

@@ -3,6 +3,7 @@
 // UIDs use the 2.25 (UUID-derived) root with values hashed from the seed,
 // so a phantom written twice is identical.
 #include <cranio/core/error.h>
+#include <cranio/core/hash.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -23,16 +24,9 @@
 namespace cranio {
 namespace {
 
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 std::string make_uid(int seed, std::uint64_t what) {
-  return "2.25." + std::to_string(mix(mix(static_cast<std::uint64_t>(seed)) ^ what)) +
-         std::to_string(mix(what * 31 + static_cast<std::uint64_t>(seed)) % 1000000ULL);
+  return "2.25." + std::to_string(splitmix64(splitmix64(static_cast<std::uint64_t>(seed)) ^ what)) +
+         std::to_string(splitmix64(what * 31 + static_cast<std::uint64_t>(seed)) % 1000000ULL);
 }
 
 std::string ds_list(std::initializer_list<double> values) {
@@ -78,7 +72,7 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
   const Eigen::Vector3d r = volume.direction.col(0), c = volume.direction.col(1), kdir = volume.direction.col(2);
   const Eigen::Vector3d n = r.cross(c);
 
-  std::mt19937_64 rng(mix(static_cast<std::uint64_t>(o.seed) + 77));
+  std::mt19937_64 rng(splitmix64(static_cast<std::uint64_t>(o.seed) + 77));
   std::vector<Uint16> pixels(per_slice);
   const E_TransferSyntax xfer = o.encoding == PixelEncoding::JpegLossless     ? EXS_JPEGProcess14SV1
                                 : o.encoding == PixelEncoding::JpegLsLossless ? EXS_JPEGLSLossless

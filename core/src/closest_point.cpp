@@ -1,11 +1,12 @@
-#include "closest_point.h"
+#include <cranio/core/closest_point.h>
 
-namespace cranio::atlas_detail {
-namespace {
+#include <algorithm>
 
-// Ericson, Real-Time Collision Detection, 5.1.5.
-Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
+namespace cranio {
+
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c) {
+  // Voronoi regions of the vertices, then the edges, then the face.
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -25,26 +26,26 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-}  // namespace
-
-ClosestPoint::ClosestPoint(const Mesh& mesh)
-    : mesh_(mesh), tree_(mesh.V), faces_of_(static_cast<std::size_t>(mesh.V.rows())) {
+ClosestPoint::ClosestPoint(const Mesh& mesh, std::size_t candidates)
+    : mesh_(mesh),
+      tree_(mesh.V),
+      faces_of_(static_cast<std::size_t>(mesh.V.rows())),
+      candidates_(std::max<std::size_t>(1, candidates)) {
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) faces_of_[static_cast<std::size_t>(mesh.F(f, k))].push_back(static_cast<int>(f));
 }
 
 Eigen::Vector3d ClosestPoint::operator()(const Eigen::Vector3d& p) const {
-  constexpr std::size_t kCandidates = 6;
-  unsigned idx[kCandidates];
-  double d2[kCandidates];
-  const std::size_t n = tree_.knn(p.data(), kCandidates, idx, d2);
+  std::vector<unsigned> idx(candidates_);
+  std::vector<double> d2(candidates_);
+  const std::size_t n = tree_.knn(p.data(), candidates_, idx.data(), d2.data());
   Eigen::Vector3d best = mesh_.V.row(idx[0]).transpose();
   double best_d2 = d2[0];
   for (std::size_t i = 0; i < n; ++i)
     for (int f : faces_of_[idx[i]]) {
       const Eigen::Vector3d q =
-          closest_on_triangle(p, mesh_.V.row(mesh_.F(f, 0)).transpose(), mesh_.V.row(mesh_.F(f, 1)).transpose(),
-                              mesh_.V.row(mesh_.F(f, 2)).transpose());
+          closest_point_on_triangle(p, mesh_.V.row(mesh_.F(f, 0)).transpose(), mesh_.V.row(mesh_.F(f, 1)).transpose(),
+                                    mesh_.V.row(mesh_.F(f, 2)).transpose());
       const double e = (q - p).squaredNorm();
       if (e < best_d2) {
         best_d2 = e;
@@ -54,4 +55,4 @@ Eigen::Vector3d ClosestPoint::operator()(const Eigen::Vector3d& p) const {
   return best;
 }
 
-}  // namespace cranio::atlas_detail
+}  // namespace cranio

@@ -1,0 +1,35 @@
+// Closest points on a triangle mesh: KD-tree over the vertices, then the
+// exact point-triangle projection over the faces around the nearest few
+// vertices. Exact for well-shaped meshes where the closest face touches one
+// of those vertices; all coordinates in the mesh's frame, mm.
+#pragma once
+
+#include <cranio/core/kd_tree.h>
+#include <cranio/core/mesh.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace cranio {
+
+// The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision
+// Detection, 5.1.5).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
+
+class ClosestPoint {
+ public:
+  // `mesh` must outlive this object. `candidates`: nearest vertices whose
+  // faces are searched.
+  explicit ClosestPoint(const Mesh& mesh, std::size_t candidates = 8);
+  // The closest point of the mesh to p.
+  [[nodiscard]] Eigen::Vector3d operator()(const Eigen::Vector3d& p) const;
+
+ private:
+  const Mesh& mesh_;
+  KdTree tree_;
+  std::vector<std::vector<int>> faces_of_;
+  std::size_t candidates_;
+};
+
+}  // namespace cranio

@@ -1,0 +1,17 @@
+// Splitmix64 (Steele, Lea & Flood 2014): a fast 64-bit mixing function for
+// deterministic, seed-derived values (phantom noise, DICOM UIDs) that do not
+// depend on the order or thread count in which they are drawn.
+#pragma once
+
+#include <cstdint>
+
+namespace cranio {
+
+constexpr std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace cranio
