@@ -73,33 +73,33 @@ void BM_rigid_80k(benchmark::State& s) {
   static const Case c = make_case(80000, 88000, false);
   run(s, c, {});
 }
-void BM_nonrigid_8k(benchmark::State& s) {
-  static const Case c = make_case(8000, 8000, true);
+// Nonrigid on the deformed head; `early_stop` > 0 sets nonrigid_tolerance
+// (docs/registration.md: faster, with a worse surface fit).
+void nonrigid(benchmark::State& s, const Case& c, double early_stop) {
   CpdOptions o;
   o.mode = CpdMode::Nonrigid;
+  o.nonrigid_tolerance = early_stop;
   run(s, c, o);
+}
+const Case& deformed_8k() {
+  static const Case c = make_case(8000, 8000, true);
+  return c;
+}
+const Case& deformed_80k() {
+  static const Case c = make_case(80000, 80000, true);
+  return c;
+}
+void BM_nonrigid_8k(benchmark::State& s) {
+  nonrigid(s, deformed_8k(), 0.0);
 }
 void BM_nonrigid_80k(benchmark::State& s) {
-  static const Case c = make_case(80000, 80000, true);
-  CpdOptions o;
-  o.mode = CpdMode::Nonrigid;
-  run(s, c, o);
+  nonrigid(s, deformed_80k(), 0.0);
 }
-// The early stop of nonrigid runs (docs/registration.md): 3-4x faster, with
-// a 2-13 % worse surface fit.
 void BM_nonrigid_8k_early(benchmark::State& s) {
-  static const Case c = make_case(8000, 8000, true);
-  CpdOptions o;
-  o.mode = CpdMode::Nonrigid;
-  o.nonrigid_tolerance = 1e-2;
-  run(s, c, o);
+  nonrigid(s, deformed_8k(), 1e-2);
 }
 void BM_nonrigid_80k_early(benchmark::State& s) {
-  static const Case c = make_case(80000, 80000, true);
-  CpdOptions o;
-  o.mode = CpdMode::Nonrigid;
-  o.nonrigid_tolerance = 1e-2;
-  run(s, c, o);
+  nonrigid(s, deformed_80k(), 1e-2);
 }
 void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
