@@ -44,9 +44,11 @@ struct CpdOptions {
   double lambda = 3.0;         // regularisation weight (Myronenko's lambda)
   int control_points = 200;    // rank of the kernel approximation (farthest-point control points)
   bool rigid_prealign = true;  // run rigid CPD first, so that rotation is not absorbed into the deformation
-  // Nonrigid mode (pre-alignment included) also stops when the moved points
-  // change by less than this fraction of sigma per iteration (RMS); later EM
-  // steps only slide points along the surface. 0 = off.
+  // Nonrigid mode (pre-alignment included) also stops when, in one iteration,
+  // the moved points change by less than this fraction of sigma (RMS) and
+  // sigma^2 by less than this fraction; later EM steps mostly slide points
+  // along the surface. 1e-2 is 2-3x faster with a 4-13 % worse surface fit
+  // (docs/registration.md). 0 = off.
   double nonrigid_tolerance = 0.0;
 
   // Acceleration. With accelerate = false the E-step is exact and dense,
