@@ -5,6 +5,7 @@ cranio_target(bench_mesh_io)
 
 add_executable(bench_registration bench_registration.cpp)
 target_link_libraries(bench_registration PRIVATE cranio_registration cranio_fixtures benchmark::benchmark)
+target_compile_definitions(bench_registration PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 cranio_target(bench_registration)
 
 add_executable(bench_surface bench_surface.cpp)

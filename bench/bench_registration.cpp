@@ -8,7 +8,10 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <cranio/core/kd_tree.h>
 #include <cranio/registration.h>
+
+#include <filesystem>
 
 #include "../tests/registration_cases.h"
 
@@ -101,6 +104,35 @@ void BM_nonrigid_8k_early(benchmark::State& s) {
 void BM_nonrigid_80k_early(benchmark::State& s) {
   nonrigid(s, deformed_80k(), 1e-2);
 }
+// Why nonrigid cannot reach 1 mm at the true positions (docs/registration.md):
+// rigid fits of the infant template with radial bumps (true rotation 0) for
+// seeds 1-8. Reports the rotation range and for how many seeds the fitted
+// pose has a lower surface RMS than the true pose.
+void BM_bumped_template_rigid_bias(benchmark::State& s) {
+  const std::filesystem::path file = CRANIO_SHARED_DATA "/infant-template/CutExternalHeadSurface.vtp";
+  if (!std::filesystem::exists(file)) {
+    s.SkipWithError("../shared/data is missing");
+    return;
+  }
+  const MatrixX3d moving = read_mesh(file).V;
+  const KdTree tree(moving);
+  double lo = 1e9, hi = 0.0;
+  int better_rotated = 0;
+  for (auto _ : s)
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const MatrixX3d bumped = moving + test::smooth_displacement(moving, 8.0, seed);
+      const RegistrationResult r = register_cpd(moving, bumped);
+      const double deg = test::rotation_error_deg(r.similarity.R, Eigen::Matrix3d::Identity());
+      lo = std::min(lo, deg);
+      hi = std::max(hi, deg);
+      double s2 = 0.0;
+      for (Eigen::Index i = 0; i < bumped.rows(); ++i) s2 += tree.nearest(bumped.row(i).data()).second;
+      better_rotated += r.rms < std::sqrt(s2 / static_cast<double>(bumped.rows())) ? 1 : 0;
+    }
+  s.counters["rot_min_deg"] = lo;
+  s.counters["rot_max_deg"] = hi;
+  s.counters["seeds_fitting_better_rotated"] = better_rotated;
+}
 void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
   CpdOptions o;
@@ -117,5 +149,9 @@ BENCHMARK(BM_nonrigid_8k)->Name("cpd_nonrigid_8k")->Unit(benchmark::kMillisecond
 BENCHMARK(BM_nonrigid_80k)->Name("cpd_nonrigid_80k")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_nonrigid_8k_early)->Name("cpd_nonrigid_8k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_nonrigid_80k_early)->Name("cpd_nonrigid_80k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_bumped_template_rigid_bias)
+    ->Name("cpd_bumped_template_rigid_bias")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_rigid_8k_dense)->Name("cpd_rigid_8k_dense_30_iterations")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
