@@ -4,7 +4,7 @@ target_link_libraries(bench_mesh_io PRIVATE cranio_core cranio_fixtures benchmar
 cranio_target(bench_mesh_io)
 
 add_executable(bench_registration bench_registration.cpp)
-target_link_libraries(bench_registration PRIVATE cranio_registration cranio_fixtures benchmark::benchmark)
+target_link_libraries(bench_registration PRIVATE cranio_registration cranio_surface cranio_fixtures benchmark::benchmark)
 target_compile_definitions(bench_registration PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 cranio_target(bench_registration)
 

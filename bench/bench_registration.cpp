@@ -29,18 +29,18 @@ Case make_case(int n_moving, int n_fixed, bool deform) {
   o.vertices = n_moving;
   o.seed = 11;
   Case c;
+  if (deform) {
+    // Same sampling on both sides so that every point has a true target;
+    // similarity-free bumps of up to 8 mm along the normals.
+    const test::DeformedCase d = test::deformed_case(infant_head(o).mesh, 8.0, 5);
+    return {d.moving, d.fixed, d.pose, d.fixed};
+  }
   c.moving = infant_head(o).mesh.V;
   // A different sampling of the same head for the fixed side.
   o.vertices = n_fixed;
-  MatrixX3d fixed_clean = infant_head(o).mesh.V;
   c.truth = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
+  c.fixed = c.truth.apply(infant_head(o).mesh.V);
   c.true_positions = c.truth.apply(c.moving);
-  if (deform) {
-    // Same sampling on both sides so that every point has a true target.
-    fixed_clean = c.moving + test::smooth_displacement(c.moving, 8.0, 5);
-    c.true_positions = c.truth.apply(fixed_clean);
-  }
-  c.fixed = c.truth.apply(fixed_clean);
   return c;
 }
 
@@ -133,6 +133,42 @@ void BM_bumped_template_rigid_bias(benchmark::State& s) {
   s.counters["rot_max_deg"] = hi;
   s.counters["seeds_fitting_better_rotated"] = better_rotated;
 }
+// Issue 4, item 3 on the infant template over seeds 1-6 (the unit test runs
+// 1-3): mean distance to the true positions for default nonrigid and rigid,
+// and for Myronenko's model (thesis preset values) on seed 1.
+void BM_template_true_positions(benchmark::State& s) {
+  const std::filesystem::path file = CRANIO_SHARED_DATA "/infant-template/CutExternalHeadSurface.vtp";
+  if (!std::filesystem::exists(file)) {
+    s.SkipWithError("../shared/data is missing");
+    return;
+  }
+  const Mesh mesh = read_mesh(file);
+  double lo = 1e9, hi = 0.0, rigid_lo = 1e9, myronenko = 0.0, seconds = 0.0;
+  for (auto _ : s)
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const test::DeformedCase c = test::deformed_case(mesh, 8.0, seed);
+      CpdOptions o;
+      o.mode = CpdMode::Nonrigid;
+      const RegistrationResult r = register_cpd(c.moving, c.fixed, o);
+      const double e = test::true_position_error(r.moved, c);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+      seconds = std::max(seconds, r.seconds);
+      rigid_lo = std::min(rigid_lo, test::true_position_error(register_cpd(c.moving, c.fixed).moved, c));
+      if (seed == 1) {
+        o.beta = 2.0;
+        o.lambda = 3.0;
+        o.similarity_free_deformation = false;
+        o.sliding_penalty = 0.0;
+        myronenko = test::true_position_error(register_cpd(c.moving, c.fixed, o).moved, c);
+      }
+    }
+  s.counters["nonrigid_err_min_mm"] = lo;
+  s.counters["nonrigid_err_max_mm"] = hi;
+  s.counters["nonrigid_max_seconds"] = seconds;
+  s.counters["rigid_err_min_mm"] = rigid_lo;
+  s.counters["myronenko_err_seed1_mm"] = myronenko;
+}
 void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
   CpdOptions o;
@@ -151,6 +187,10 @@ BENCHMARK(BM_nonrigid_8k_early)->Name("cpd_nonrigid_8k_early_stop")->Unit(benchm
 BENCHMARK(BM_nonrigid_80k_early)->Name("cpd_nonrigid_80k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_bumped_template_rigid_bias)
     ->Name("cpd_bumped_template_rigid_bias")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_template_true_positions)
+    ->Name("cpd_nonrigid_template_true_positions")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_rigid_8k_dense)->Name("cpd_rigid_8k_dense_30_iterations")->Unit(benchmark::kMillisecond)->Iterations(1);

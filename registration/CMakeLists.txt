@@ -3,7 +3,8 @@ add_library(cranio_registration
   src/cpd.cpp
   src/estep.cpp
   src/initial_alignment.cpp
-  src/mstep.cpp)
+  src/mstep.cpp
+  src/point_normals.cpp)
 add_library(cranio::registration ALIAS cranio_registration)
 target_include_directories(cranio_registration PUBLIC include PRIVATE src)
 target_link_libraries(cranio_registration

@@ -3,7 +3,9 @@
 
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
+#include <cranio/surface.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -17,15 +19,11 @@ inline double rotation_error_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d
   return std::acos(c) * 180.0 / std::numbers::pi;
 }
 
-// A smooth displacement field, like growth or a bulge: a few Gaussian bumps
-// of width 30-50 mm pushing the surface in or out along the direction from
-// the centroid, scaled so that the largest displacement is `max_mm`.
-// Displacements across the surface rather than along it, so the true
-// position of every point is recoverable from shape.
-inline MatrixX3d smooth_displacement(const MatrixX3d& P, double max_mm, std::uint64_t seed) {
+// Six Gaussian bumps of width 30-50 mm and alternating sign at random points
+// of P: a smooth scalar field on the surface, peak near 1.
+inline Eigen::VectorXd bump_amplitude(const MatrixX3d& P, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<Eigen::Index> pick(0, P.rows() - 1);
-  const Eigen::RowVector3d c = P.colwise().mean();
   Eigen::VectorXd amplitude = Eigen::VectorXd::Zero(P.rows());
   for (int b = 0; b < 6; ++b) {
     const Eigen::RowVector3d centre = P.row(pick(rng));
@@ -33,9 +31,61 @@ inline MatrixX3d smooth_displacement(const MatrixX3d& P, double max_mm, std::uin
     for (Eigen::Index i = 0; i < P.rows(); ++i)
       amplitude(i) += sign * std::exp(-(P.row(i) - centre).squaredNorm() / (2 * width * width));
   }
+  return amplitude;
+}
+
+// A smooth displacement field, like growth or a bulge: the bumps push the
+// surface in or out along the direction from the centroid, scaled so that
+// the largest displacement is `max_mm`. It carries a net rotation, which no
+// surface registration can tell from the pose (docs/registration.md).
+inline MatrixX3d smooth_displacement(const MatrixX3d& P, double max_mm, std::uint64_t seed) {
+  const Eigen::VectorXd amplitude = bump_amplitude(P, seed);
+  const Eigen::RowVector3d c = P.colwise().mean();
   MatrixX3d D(P.rows(), 3);
   for (Eigen::Index i = 0; i < P.rows(); ++i) D.row(i) = amplitude(i) * (P.row(i) - c).normalized();
   return D * (max_mm / D.rowwise().norm().maxCoeff());
+}
+
+// The same bumps along the surface normals (#P x 3, unit), made free of any
+// similarity: the part of the normal field a n that a translation, rotation
+// or scaling of P would produce (a n . n = n, (y x n), y . n) is projected
+// out by least squares. What is left is pure shape change with a defined
+// true position for every point; the similarity part belongs to the pose
+// (docs/registration.md). Largest displacement `max_mm`.
+inline MatrixX3d similarity_free_bumps(const MatrixX3d& P, const MatrixX3d& normals, double max_mm,
+                                       std::uint64_t seed) {
+  Eigen::VectorXd a = bump_amplitude(P, seed);
+  const Eigen::RowVector3d c = P.colwise().mean();
+  Eigen::MatrixXd B(P.rows(), 7);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const Eigen::RowVector3d y = P.row(i) - c, n = normals.row(i);
+    B.block<1, 3>(i, 0) = n;
+    B.block<1, 3>(i, 3) = y.cross(n);
+    B(i, 6) = y.dot(n);
+  }
+  a -= B * (B.transpose() * B).ldlt().solve(B.transpose() * a);
+  const MatrixX3d D = normals.array().colwise() * a.array();
+  return D * (max_mm / D.rowwise().norm().maxCoeff());
+}
+
+// A mesh deformed by similarity_free_bumps and seen in a random pose (up to
+// 30 degrees, 20 mm, scale 0.9-1.1): fixed row i is the true position of
+// moving row i.
+struct DeformedCase {
+  MatrixX3d moving, fixed;
+  Similarity pose;
+};
+inline DeformedCase deformed_case(const Mesh& mesh, double max_mm, std::uint64_t seed) {
+  FeatureOptions f;
+  f.area_weighted_normals = true;
+  f.curvature = CurvatureMethod::OneRing;
+  const MatrixX3d normals = compute_features(mesh, f).vertex_normals;
+  const Similarity pose = random_similarity({30.0, 20.0, 0.9, 1.1}, seed);
+  const MatrixX3d deformed = mesh.V + similarity_free_bumps(mesh.V, normals, max_mm, seed);
+  return {mesh.V, pose.apply(deformed), pose};
+}
+inline double true_position_error(const MatrixX3d& moved, const DeformedCase& c) {
+  return (moved - c.fixed).rowwise().norm().mean();
 }
 
 }  // namespace cranio::test

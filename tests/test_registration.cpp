@@ -169,18 +169,43 @@ TEST(Registration, AffineRecoversKnownAffineMap) {
   EXPECT_LT(r.rms, 1e-3);
 }
 
-TEST(Registration, NonrigidImprovesOnRigidForSmoothDeformation) {
-  // Nonrigid beats rigid on a known smooth deformation (surface distance).
-  // The issue's 1 mm target on true point positions is not met yet (see
-  // docs/registration.md); this guards the direction of the effect only.
-  const MatrixX3d moving = head_points(3000);
-  const MatrixX3d target = moving + smooth_displacement(moving, 6.0, 3);
-  CpdOptions rigid, nonrigid;
-  nonrigid.mode = CpdMode::Nonrigid;
-  const RegistrationResult r = register_cpd(moving, target, rigid);
-  const RegistrationResult n = register_cpd(moving, target, nonrigid);
-  const double surface_r = r.rms, surface_n = n.rms;
-  EXPECT_LT(surface_n, 0.6 * surface_r);
+// Issue 4, item 3: a known smooth deformation of the infant template (bumps
+// of up to 8 mm along the normals, free of any similarity) seen in a random
+// pose. Measured at the true displaced position of every point, not as a
+// surface distance, which hides sliding.
+DeformedCase deformed_template(std::uint64_t seed) {
+  return deformed_case(read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp"), 8.0, seed);
+}
+
+TEST(Registration, NonrigidRecoversTrueTemplatePositions) {
+  if (!has_shared_data()) GTEST_SKIP();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const DeformedCase c = deformed_template(seed);
+    CpdOptions nonrigid;
+    nonrigid.mode = CpdMode::Nonrigid;
+    const double e_nonrigid = true_position_error(register_cpd(c.moving, c.fixed, nonrigid).moved, c);
+    const double e_rigid = true_position_error(register_cpd(c.moving, c.fixed).moved, c);
+    EXPECT_LE(e_nonrigid, 1.0) << "seed " << seed;
+    EXPECT_GE(e_rigid, 1.5) << "seed " << seed;
+    EXPECT_GE(e_rigid, 2.0 * e_nonrigid) << "seed " << seed;
+  }
+}
+
+TEST(Registration, MyronenkoFieldSlidesAlongTheVault) {
+  // Why the default nonrigid model differs from Myronenko's: with beta 2,
+  // lambda 3, an unconstrained field and no sliding cost (the thesis preset),
+  // the same case fits the surface but its points slide by millimetres.
+  if (!has_shared_data()) GTEST_SKIP();
+  const DeformedCase c = deformed_template(1);
+  CpdOptions o;
+  o.mode = CpdMode::Nonrigid;
+  o.beta = 2.0;
+  o.lambda = 3.0;
+  o.similarity_free_deformation = false;
+  o.sliding_penalty = 0.0;
+  const RegistrationResult r = register_cpd(c.moving, c.fixed, o);
+  EXPECT_LT(r.rms, 1.0);
+  EXPECT_GT(true_position_error(r.moved, c), 2.0);
 }
 
 TEST(Registration, BumpedTemplateFitsBetterRotated) {

@@ -16,6 +16,7 @@
 #include "estep.h"
 #include "initial_alignment.h"
 #include "mstep.h"
+#include "point_normals.h"
 
 namespace cranio {
 namespace {
@@ -55,6 +56,8 @@ void validate(const CpdOptions& o) {
   if (!(o.truncation > 0 && o.truncation < 1)) bad("truncation", "must be in (0, 1)");
   if (!(o.coarse_tolerance > 0)) bad("coarse_tolerance", "must be positive");
   if (!(o.nonrigid_tolerance >= 0)) bad("nonrigid_tolerance", "must be non-negative");
+  if (!(o.sliding_penalty >= 0)) bad("sliding_penalty", "must be non-negative");
+  if (o.prealign_points < 0) bad("prealign_points", "must be non-negative");
 }
 
 // Scoped OpenMP thread count (restored on exit).
@@ -319,9 +322,17 @@ struct NonrigidStep {
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
     const double s2 = mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C, &cached_TY);
     cached_C = C;
+    penalty_sigma2 = s2;
     return s2;
   }
-  double penalty() const { return 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace(); }
+  // lambda/2 |v|^2_RKHS + mu/(2 sigma^2) sum |tangential v|^2, sigma^2 from the last M-step.
+  double penalty() const {
+    double p = 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace();
+    if (kernel.sliding > 0 && penalty_sigma2 > 0)
+      p += 0.5 * kernel.sliding / penalty_sigma2 * tangential_energy(kernel, C);
+    return p;
+  }
+  double penalty_sigma2 = 0.0;
 };
 
 // Mean distance from a point to its nearest neighbour (sampled).
@@ -414,15 +425,21 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
   // Stage 1: rigid or affine (also the nonrigid pre-alignment).
   if (o.mode != CpdMode::Nonrigid || o.rigid_prealign) {
     const Normalisation ny = normalisation_of(moving);
-    const MatrixX3d Y = normalised(moving, ny);
-    const RigidParams start = initial_alignment(Y, X, o.initial_alignment);
+    MatrixX3d Y = normalised(moving, ny);
+    MatrixX3d Xr = X;  // the fixed set of this stage
+    if (o.mode == CpdMode::Nonrigid && o.prealign_points > 0) {
+      const Eigen::Index n = o.prealign_points;
+      if (Xr.rows() > n) Xr = rows(X, permutation(X.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 3), n);
+      if (Y.rows() > n) Y = rows(Y, permutation(Y.rows(), static_cast<std::uint64_t>(o.seed) * 2 + 4), n);
+    }
+    const RigidParams start = initial_alignment(Y, Xr, o.initial_alignment);
     Eigen::Matrix3d B;
     Eigen::Vector3d t;
     if (o.mode == CpdMode::Affine) {
       AffineModel m;
       m.p.B = start.R;
       outcome = run_levels(
-          X, Y, 0.0, o, m, [](AffineModel&, const MatrixX3d&) {}, "affine", nx.scale * nx.scale, result.levels);
+          Xr, Y, 0.0, o, m, [](AffineModel&, const MatrixX3d&) {}, "affine", nx.scale * nx.scale, result.levels);
       B = m.p.B;
       t = m.p.t;
     } else {
@@ -430,7 +447,7 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
       m.p = start;
       m.scale = o.estimate_scale;
       outcome = run_levels(
-          X, Y, 0.0, o, m, [](RigidModel&, const MatrixX3d&) {}, "rigid", nx.scale * nx.scale, result.levels);
+          Xr, Y, 0.0, o, m, [](RigidModel&, const MatrixX3d&) {}, "rigid", nx.scale * nx.scale, result.levels);
       B = m.p.s * m.p.R;
       t = m.p.t;
       result.similarity.scale = m.p.s * nx.scale / ny.scale;
@@ -455,7 +472,14 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
     const MatrixX3d ctrl = farthest_points(Y, o.control_points);
     step.C = Eigen::MatrixX3d::Zero(ctrl.rows(), 3);
     const Eigen::MatrixXd Gkk = gaussian_kernel(ctrl, ctrl, o.beta);
-    auto prepare = [&](NonrigidStep& s, const MatrixX3d& Yl) { s.set_kernel(gaussian_kernel(Yl, ctrl, o.beta), Gkk); };
+    const int held = o.rigid_prealign && o.similarity_free_deformation ? (o.estimate_scale ? 7 : 6) : 0;
+    auto prepare = [&](NonrigidStep& s, const MatrixX3d& Yl) {
+      s.set_kernel(gaussian_kernel(Yl, ctrl, o.beta), Gkk);
+      s.kernel.held_moments = held;
+      if (held > 0) set_moments(s.kernel, Yl);
+      s.kernel.sliding = o.sliding_penalty;
+      if (o.sliding_penalty > 0) set_tangent(s.kernel, point_normals(Yl));
+    };
     outcome = run_levels(X, Y, sigma2, o, step, prepare, "nonrigid", nx.scale * nx.scale, result.levels);
     result.iterations += outcome.iterations;
     sigma2 = outcome.sigma2;

@@ -88,17 +88,88 @@ Eigen::MatrixXd gram_lower(const Eigen::MatrixXd& A) {
 }
 }  // namespace
 
+void set_moments(NonrigidModel& model, const MatrixX3d& Y) {
+  const Eigen::Index K = model.G.cols();
+  model.moments.resize(K, 4);
+  model.moments.col(0) = model.G.transpose() * Eigen::VectorXd::Ones(Y.rows());
+  const Eigen::RowVector3d mean = Y.colwise().mean();
+  for (int j = 0; j < 3; ++j) model.moments.col(j + 1) = model.G.transpose() * (Y.col(j).array() - mean(j)).matrix();
+}
+
+void set_tangent(NonrigidModel& model, const MatrixX3d& normals) {
+  const Eigen::Index M = model.G.rows(), K = model.G.cols();
+  Eigen::MatrixXd H(M, 3 * K);  // [diag(n_0) G, diag(n_1) G, diag(n_2) G]
+  for (int j = 0; j < 3; ++j) H.middleCols(j * K, K) = model.G.array().colwise() * normals.col(j).array();
+  model.tangent = -gram_lower(H);
+  const Eigen::MatrixXd GG = gram_lower(model.G);
+  for (int j = 0; j < 3; ++j) model.tangent.block(j * K, j * K, K, K) += GG;
+}
+
+double tangential_energy(const NonrigidModel& model, const Eigen::MatrixX3d& C) {
+  const Eigen::Map<const Eigen::VectorXd> c(C.data(), C.size());
+  return c.dot(model.tangent.selfadjointView<Eigen::Lower>() * c);
+}
+
+namespace {
+// Projects C (K x 3) onto the similarity-free fields in the metric of the
+// M-step's quadratic form A (the constrained minimiser, by Lagrange
+// multipliers): vec C <- vec C - A^-1 D (D^T A^-1 D)^-1 D^T vec C, where the
+// columns of D (3K x n) are the held moments of the field G C:
+//   sum_m v_m (3), sum_m (y_m - mean) x v_m (3), sum_m (y_m - mean) . v_m (1).
+template <class Solve>
+void hold_moments(const NonrigidModel& model, Solve&& solve, Eigen::MatrixX3d& C) {
+  const Eigen::Index K = C.rows();
+  const int n = model.held_moments;
+  const Eigen::MatrixXd& m = model.moments;
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(3 * K, n);
+  auto put = [&](int c, int block, int which, double sign) { D.block(block * K, c, K, 1) += sign * m.col(which); };
+  for (int j = 0; j < 3; ++j) put(j, j, 0, 1.0);  // translation
+  for (int a = 0; a < 3; ++a) {                   // rotation about axis a
+    const int b = (a + 1) % 3, c = (a + 2) % 3;   // (y x v)_a = y_b v_c - y_c v_b
+    put(3 + a, c, 1 + b, 1.0);
+    put(3 + a, b, 1 + c, -1.0);
+  }
+  if (n > 6)
+    for (int j = 0; j < 3; ++j) put(6, j, 1 + j, 1.0);  // scale
+  const Eigen::MatrixXd AD = solve(D);
+  Eigen::Map<Eigen::VectorXd> c(C.data(), 3 * K);
+  const Eigen::VectorXd mult = (D.transpose() * AD).ldlt().solve(D.transpose() * c);
+  c -= AD * mult;
+}
+}  // namespace
+
 double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model, double lambda,
                       double sigma2, Eigen::MatrixX3d& C, MatrixX3d* TY_out) {
   // Minimise sum_mn P_mn |x_n - y_m - G_m C|^2 / 2s2 + lambda/2 tr(C^T Gkk C):
   //   (G^T dP1 G + lambda s2 Gkk) C = G^T (PX - dP1 Y).
+  // With the sliding penalty the three columns couple through the normals:
+  //   (I3 (x) lhs + mu T) vec C = vec rhs, T = model.tangent.
+  const Eigen::Index K = model.G.cols();
   const Eigen::MatrixXd sqrtPG = model.G.array().colwise() * e.P1.array().sqrt();
   Eigen::MatrixXd lhs = gram_lower(sqrtPG);
   lhs.noalias() += lambda * sigma2 * model.Gkk;
   // A little diagonal loading: smooth kernels make Gkk nearly singular.
   lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
   const Eigen::MatrixXd rhs = model.G.transpose() * (e.PX - (Y.array().colwise() * e.P1.array()).matrix());
-  C = lhs.ldlt().solve(rhs);
+  if (model.sliding > 0) {
+    Eigen::MatrixXd big = model.sliding * model.tangent;
+    for (int j = 0; j < 3; ++j) big.block(j * K, j * K, K, K) += lhs;
+    const Eigen::LDLT<Eigen::MatrixXd> solver(big);
+    Eigen::Map<Eigen::VectorXd>(C.data(), 3 * K) = solver.solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), 3 * K));
+    if (model.held_moments > 0)
+      hold_moments(
+          model, [&](const Eigen::MatrixXd& D) { return solver.solve(D); }, C);
+  } else {
+    const Eigen::LDLT<Eigen::MatrixXd> solver(lhs);
+    C = solver.solve(rhs);
+    // Block-diagonal system: solve each column block of D separately.
+    auto solve = [&](const Eigen::MatrixXd& D) {
+      Eigen::MatrixXd out(D.rows(), D.cols());
+      for (int j = 0; j < 3; ++j) out.middleRows(j * K, K) = solver.solve(D.middleRows(j * K, K));
+      return out;
+    };
+    if (model.held_moments > 0) hold_moments(model, solve, C);
+  }
   const MatrixX3d TY = Y + model.G * C;
   const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
   const double cross = (e.PX.array() * TY.array()).sum();

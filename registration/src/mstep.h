@@ -26,7 +26,25 @@ struct AffineParams {
 struct NonrigidModel {
   Eigen::MatrixXd G;    // M x K
   Eigen::MatrixXd Gkk;  // K x K, kernel among control points (the RKHS norm)
+  // Similarity-free field: with held_moments = 6 the displacements G C of
+  // the M points have zero sum and zero moment (no net translation or
+  // rotation); with 7 also no net radial part (scale). 0 = free field.
+  int held_moments = 0;
+  Eigen::MatrixXd moments;  // K x 4: G^T 1 and G^T (Y_j - mean Y_j), j = 0..2
+  // Sliding penalty: mu / (2 sigma^2) sum_m |(I - n_m n_m^T) v_m|^2, the
+  // tangential part of each displacement, costed like a misfit mu times its
+  // size. 0 = Myronenko's model (the columns of C decouple).
+  double sliding = 0.0;
+  Eigen::MatrixXd tangent;  // 3K x 3K, lower triangle: sum_m (I - n n^T) (x) G_m^T G_m, vec(C) column-major
 };
+
+// Fills model.tangent from unit normals (#rows of G x 3; the sign does not matter).
+void set_tangent(NonrigidModel& model, const MatrixX3d& normals);
+// sum_m |(I - n n^T) v_m|^2 for the field G C (uses model.tangent).
+double tangential_energy(const NonrigidModel& model, const Eigen::MatrixX3d& C);
+
+// Fills model.moments for the rows Y that G was built on.
+void set_moments(NonrigidModel& model, const MatrixX3d& Y);
 
 double mstep_rigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, bool estimate_scale, RigidParams& p);
 double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, AffineParams& p);

@@ -40,10 +40,30 @@ struct CpdOptions {
 
   // Nonrigid: displacement v(y) = sum_k G(y, c_k) w_k over control points c_k,
   // G Gaussian of width beta, penalised by lambda (motion coherence).
-  double beta = 2.0;           // kernel width, in units of the data's RMS radius after normalisation
-  double lambda = 3.0;         // regularisation weight (Myronenko's lambda)
+  // Myronenko's 2 and 3 (the thesis preset) are tuned for a few hundred
+  // points: with thousands, the data term outweighs the prior and a kernel
+  // twice the head's radius cannot follow 30-50 mm regional shape changes.
+  double beta = 1.0;           // kernel width, in units of the data's RMS radius after normalisation
+  double lambda = 30.0;        // regularisation weight (Myronenko's lambda)
   int control_points = 200;    // rank of the kernel approximation (farthest-point control points)
   bool rigid_prealign = true;  // run rigid CPD first, so that rotation is not absorbed into the deformation
+  // With the pre-alignment: the deformation has no net translation or
+  // rotation over the moving points (and no net scale when estimate_scale),
+  // so the pose stays with the rigid stage and the field cannot turn or slide
+  // the surface as a whole, which the surface alone does not pin down
+  // (docs/registration.md). false = Myronenko's unconstrained field.
+  bool similarity_free_deformation = true;
+  // Nonrigid: the rigid pre-alignment uses at most this many points per set
+  // (a seeded subsample; 0 = all). On a deformed pair sigma stays at the
+  // deformation's size, and full-resolution rigid E-steps then cost about
+  // 1 s each at 80k points, for a pose the nonrigid stage refines anyway.
+  int prealign_points = 20000;
+  // Cost of sliding: the tangential part of each displacement costs
+  // sliding_penalty times a misfit of the same size. The surface does not
+  // say where along itself a point belongs, and the smooth-field prior alone
+  // lets near-symmetric vaults twist by millimetres (docs/registration.md).
+  // 0 = Myronenko's prior only.
+  double sliding_penalty = 1.0;
   // Nonrigid mode (pre-alignment included) also stops when, in one iteration,
   // the moved points change by less than this fraction of sigma (RMS) and
   // sigma^2 by less than this fraction; later EM steps mostly slide points
@@ -81,6 +101,9 @@ struct CpdOptions {
     v("lambda", lambda);
     v("control_points", control_points);
     v("rigid_prealign", rigid_prealign);
+    v("similarity_free_deformation", similarity_free_deformation);
+    v("prealign_points", prealign_points);
+    v("sliding_penalty", sliding_penalty);
     v("nonrigid_tolerance", nonrigid_tolerance);
     v("accelerate", accelerate);
     v("coarse_points", coarse_points);
