@@ -1,6 +1,7 @@
 // Coherent Point Drift driver: validation, normalisation, coarse-to-fine
 // EM with an adaptive (dense or KD-tree truncated) E-step, and the
 // correspondence map.
+#include <cranio/core/assert.h>
 #include <cranio/core/error.h>
 #include <cranio/registration.h>
 #include <omp.h>
@@ -483,7 +484,9 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
     outcome = run_levels(X, Y, sigma2, o, step, prepare, "nonrigid", nx.scale * nx.scale, result.levels);
     result.iterations += outcome.iterations;
     sigma2 = outcome.sigma2;
-    prepare(step, Y);
+    // The finest level is the whole of Y in its own order: its kernel is
+    // still in place (rebuilding it would redo the tangent Gram matrix).
+    CRANIO_ASSERT(step.kernel.G.rows() == Y.rows(), "nonrigid: the finest level must be the whole moving set");
     moved = step.apply(Y) * nx.scale;
     moved.rowwise() += nx.mean.transpose();
   }
