@@ -76,12 +76,12 @@ void BM_rigid_80k(benchmark::State& s) {
   static const Case c = make_case(80000, 88000, false);
   run(s, c, {});
 }
-// Nonrigid on the deformed head; `early_stop` > 0 sets nonrigid_tolerance
-// (docs/registration.md: faster, with a worse surface fit).
-void nonrigid(benchmark::State& s, const Case& c, double early_stop) {
+// Nonrigid on the deformed head, default preset (nonrigid_tolerance 1e-2)
+// and, for comparison, run to the likelihood tolerance (nonrigid_tolerance 0).
+void nonrigid(benchmark::State& s, const Case& c, bool early_stop) {
   CpdOptions o;
   o.mode = CpdMode::Nonrigid;
-  o.nonrigid_tolerance = early_stop;
+  if (!early_stop) o.nonrigid_tolerance = 0.0;
   run(s, c, o);
 }
 const Case& deformed_8k() {
@@ -93,20 +93,20 @@ const Case& deformed_80k() {
   return c;
 }
 void BM_nonrigid_8k(benchmark::State& s) {
-  nonrigid(s, deformed_8k(), 0.0);
+  nonrigid(s, deformed_8k(), true);
 }
 void BM_nonrigid_80k(benchmark::State& s) {
-  nonrigid(s, deformed_80k(), 0.0);
+  nonrigid(s, deformed_80k(), true);
 }
-void BM_nonrigid_8k_early(benchmark::State& s) {
-  nonrigid(s, deformed_8k(), 1e-2);
+void BM_nonrigid_8k_no_early_stop(benchmark::State& s) {
+  nonrigid(s, deformed_8k(), false);
 }
-void BM_nonrigid_80k_early(benchmark::State& s) {
-  nonrigid(s, deformed_80k(), 1e-2);
+void BM_nonrigid_80k_no_early_stop(benchmark::State& s) {
+  nonrigid(s, deformed_80k(), false);
 }
-// Why nonrigid cannot reach 1 mm at the true positions (docs/registration.md):
-// rigid fits of the infant template with radial bumps (true rotation 0) for
-// seeds 1-8. Reports the rotation range and for how many seeds the fitted
+// Why a deformation with a net rotation is not recoverable from the surface
+// (docs/registration.md): rigid fits of the infant template with radial
+// bumps (true rotation 0) for seeds 1-8. Reports the rotation range and for how many seeds the fitted
 // pose has a lower surface RMS than the true pose.
 void BM_bumped_template_rigid_bias(benchmark::State& s) {
   const std::filesystem::path file = CRANIO_SHARED_DATA "/infant-template/CutExternalHeadSurface.vtp";
@@ -183,8 +183,14 @@ BENCHMARK(BM_rigid_8k)->Name("cpd_rigid_8k")->Unit(benchmark::kMillisecond)->Ite
 BENCHMARK(BM_rigid_80k)->Name("cpd_rigid_80k_88k")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_nonrigid_8k)->Name("cpd_nonrigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_nonrigid_80k)->Name("cpd_nonrigid_80k")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_nonrigid_8k_early)->Name("cpd_nonrigid_8k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_nonrigid_80k_early)->Name("cpd_nonrigid_80k_early_stop")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_nonrigid_8k_no_early_stop)
+    ->Name("cpd_nonrigid_8k_no_early_stop")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK(BM_nonrigid_80k_no_early_stop)
+    ->Name("cpd_nonrigid_80k_no_early_stop")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_bumped_template_rigid_bias)
     ->Name("cpd_bumped_template_rigid_bias")
     ->Unit(benchmark::kMillisecond)

@@ -231,12 +231,13 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
     const bool small_change = std::abs(nll_new - nll) <= tol * std::abs(nll_new);
     nll = nll_new;
-    // Nonrigid runs: points that move by a small fraction of sigma per
+    // Nonrigid stage (not its pre-alignment, whose pose the similarity-free
+    // field keeps): points that move by a small fraction of sigma per
     // iteration, with sigma steady, only slide along the surface; the fit
     // is done. (sigma must be steady too: early on, a strongly regularised
     // step moves little while the fit is still improving.)
-    const bool settled = o.mode == CpdMode::Nonrigid && change < o.nonrigid_tolerance * std::sqrt(s2) &&
-                         sigma2_change < o.nonrigid_tolerance;
+    const bool settled =
+        Model::kDeformable && change < o.nonrigid_tolerance * std::sqrt(s2) && sigma2_change < o.nonrigid_tolerance;
     if (small_change || change < o.parameter_tolerance || settled) {
       if (floor_active && release_floor) {
         floor_active = false;  // converged on the smooth mixture: now refine freely
@@ -255,6 +256,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
 }
 
 struct RigidModel {
+  static constexpr bool kDeformable = false;
   RigidParams p;
   bool scale = true;
   MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
@@ -282,6 +284,7 @@ struct RigidModel {
 };
 
 struct AffineModel {
+  static constexpr bool kDeformable = false;
   AffineParams p;
   MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
   Eigen::VectorXd params() const {
@@ -299,6 +302,7 @@ struct AffineModel {
 };
 
 struct NonrigidStep {
+  static constexpr bool kDeformable = true;
   NonrigidModel kernel;  // for the current level's Y
   Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
   double lambda = 3.0;

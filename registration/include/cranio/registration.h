@@ -64,12 +64,12 @@ struct CpdOptions {
   // lets near-symmetric vaults twist by millimetres (docs/registration.md).
   // 0 = Myronenko's prior only.
   double sliding_penalty = 1.0;
-  // Nonrigid mode (pre-alignment included) also stops when, in one iteration,
-  // the moved points change by less than this fraction of sigma (RMS) and
-  // sigma^2 by less than this fraction; later EM steps mostly slide points
-  // along the surface. 1e-2 is 2-3x faster with a 4-13 % worse surface fit
-  // (docs/registration.md). 0 = off.
-  double nonrigid_tolerance = 0.0;
+  // The nonrigid stage (not its pre-alignment) also stops when, in one
+  // iteration, the moved points change by less than this fraction of sigma
+  // (RMS) and sigma^2 by less than this fraction; later EM steps mostly
+  // slide points along the surface. 1e-2 (default) halves the finest
+  // level's iterations at the same accuracy (docs/registration.md). 0 = off.
+  double nonrigid_tolerance = 1e-2;
 
   // Acceleration. With accelerate = false the E-step is exact and dense,
   // O(N M) per iteration, on the full sets.
