@@ -92,8 +92,13 @@ TEST(Registration, DISABLED_RigidCroppedHeadTenPoses) {
   check_poses(head_points(4000), Condition::Cropped, 0.5);
 }
 
+// Read once: the template tests use it a dozen times.
+const Mesh& template_mesh() {
+  static const Mesh mesh = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+  return mesh;
+}
 MatrixX3d template_points() {
-  return read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp").V;
+  return template_mesh().V;
 }
 TEST(Registration, RigidCleanTemplateTenPoses) {
   if (!has_shared_data()) GTEST_SKIP();
@@ -174,7 +179,7 @@ TEST(Registration, AffineRecoversKnownAffineMap) {
 // pose. Measured at the true displaced position of every point, not as a
 // surface distance, which hides sliding.
 DeformedCase deformed_template(std::uint64_t seed) {
-  return deformed_case(read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp"), 8.0, seed);
+  return deformed_case(template_mesh(), 8.0, seed);
 }
 
 TEST(Registration, NonrigidRecoversTrueTemplatePositions) {
@@ -193,7 +198,8 @@ TEST(Registration, NonrigidRecoversTrueTemplatePositions) {
 
 TEST(Registration, MyronenkoFieldSlidesAlongTheVault) {
   // Why the default nonrigid model differs from Myronenko's: with beta 2,
-  // lambda 3, an unconstrained field and no sliding cost (the thesis preset),
+  // lambda 3, an unconstrained field and no sliding cost (the thesis
+  // preset's nonrigid model),
   // the same case fits the surface but its points slide by millimetres.
   if (!has_shared_data()) GTEST_SKIP();
   const DeformedCase c = deformed_template(1);

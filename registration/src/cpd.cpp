@@ -157,7 +157,7 @@ struct EmOutcome {
 };
 
 // One EM run at one resolution. `Model` provides apply(Y), mstep(e, X, Y, s2),
-// penalty() (regulariser added to the negative log-likelihood), and its
+// penalty(sigma2) (regulariser added to the negative log-likelihood), and its
 // parameters as a vector (params / set_params, which projects back onto
 // the model's family).
 //
@@ -184,7 +184,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
   EmOutcome out;
   MatrixX3d TY = model.apply(Y);
   EStep e = estep(X, tree.get(), TY, sigma2, o);
-  double nll = e.nll + model.penalty();
+  double nll = e.nll + model.penalty(sigma2);
   bool floor_active = sigma2_floor > 0;
   double eta = 1.0;
   for (int it = 0; it < o.max_iterations; ++it) {
@@ -206,7 +206,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
       model.set_params(theta0 + eta * (theta_em - theta0));
       TYn = model.apply(Y);
       EStep et = estep(X, tree.get(), TYn, s2, o);
-      nll_new = et.nll + model.penalty();
+      nll_new = et.nll + model.penalty(s2);
       if (nll_new < nll) {
         e = std::move(et);
         accepted = true;
@@ -219,7 +219,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     if (!accepted) {
       TYn = model.apply(Y);
       e = estep(X, tree.get(), TYn, s2, o);
-      nll_new = e.nll + model.penalty();
+      nll_new = e.nll + model.penalty(s2);
       if (o.overrelax_max > 1.0) eta = o.overrelax_growth;
     }
     const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
@@ -280,7 +280,7 @@ struct RigidModel {
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) {
     return mstep_rigid(e, X, Y, scale, p);
   }
-  double penalty() const { return 0.0; }
+  double penalty(double) const { return 0.0; }
 };
 
 struct AffineModel {
@@ -298,7 +298,7 @@ struct AffineModel {
     p.t = v.tail<3>();
   }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) { return mstep_affine(e, X, Y, p); }
-  double penalty() const { return 0.0; }
+  double penalty(double) const { return 0.0; }
 };
 
 struct NonrigidStep {
@@ -327,17 +327,14 @@ struct NonrigidStep {
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
     const double s2 = mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C, &cached_TY);
     cached_C = C;
-    penalty_sigma2 = s2;
     return s2;
   }
-  // lambda/2 |v|^2_RKHS + mu/(2 sigma^2) sum |tangential v|^2, sigma^2 from the last M-step.
-  double penalty() const {
+  // lambda/2 |v|^2_RKHS + mu/(2 sigma^2) sum |tangential v|^2 at the E-step's sigma^2.
+  double penalty(double sigma2) const {
     double p = 0.5 * lambda * (C.transpose() * kernel.Gkk * C).trace();
-    if (kernel.sliding > 0 && penalty_sigma2 > 0)
-      p += 0.5 * kernel.sliding / penalty_sigma2 * tangential_energy(kernel, C);
+    if (kernel.sliding > 0) p += 0.5 * kernel.sliding / sigma2 * tangential_energy(kernel, C);
     return p;
   }
-  double penalty_sigma2 = 0.0;
 };
 
 // Mean distance from a point to its nearest neighbour (sampled).
