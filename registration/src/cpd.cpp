@@ -317,7 +317,7 @@ struct NonrigidStep {
   }
   MatrixX3d apply(const MatrixX3d& Y) const {
     if (cached_C.rows() != C.rows() || cached_C != C || cached_TY.rows() != Y.rows()) {
-      cached_TY = Y + kernel.G * C;
+      cached_TY = deformed(kernel, Y, C);
       cached_C = C;
     }
     return cached_TY;

@@ -67,13 +67,17 @@ double mstep_affine(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, Affi
 }
 
 namespace {
-// Lower triangle of A^T A (K x K) for tall A (M x K): symmetric rank-k
-// updates over row blocks, one per thread. Half the work of a general
-// product, which Eigen would not split over threads for a symmetric result.
-// LDLT reads only the lower triangle.
-Eigen::MatrixXd gram_lower(const Eigen::MatrixXd& A) {
-  const Eigen::Index M = A.rows(), K = A.cols();
-  const int threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(M / 256) + 1));
+// Lower triangle of B^T B (K x K) for a tall B (M x K) that is never formed:
+// `fill(begin, n, block)` writes rows begin .. begin+n of B into `block`
+// (n x K). Each thread sums symmetric rank-k updates over its own cache-sized
+// row blocks: half the work of a general product, which Eigen would not split
+// over threads for a symmetric result, and no M x K temporary (128 MB at
+// 80k x 200, whose page faults cost as much as the product). LDLT reads only
+// the lower triangle.
+template <class Fill>
+Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
+  constexpr Eigen::Index kBlock = 512;
+  const int threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(M / kBlock) + 1));
   std::vector<Eigen::MatrixXd> part(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
   {
@@ -81,12 +85,41 @@ Eigen::MatrixXd gram_lower(const Eigen::MatrixXd& A) {
     const Eigen::Index begin = M * t / threads, end = M * (t + 1) / threads;
     Eigen::MatrixXd& g = part[static_cast<std::size_t>(t)];
     g.setZero(K, K);
-    g.selfadjointView<Eigen::Lower>().rankUpdate(A.middleRows(begin, end - begin).transpose());
+    Eigen::MatrixXd block(kBlock, K);
+    for (Eigen::Index b = begin; b < end; b += kBlock) {
+      const Eigen::Index n = std::min(kBlock, end - b);
+      fill(b, n, block);
+      g.selfadjointView<Eigen::Lower>().rankUpdate(block.topRows(n).transpose());
+    }
   }
   for (std::size_t t = 1; t < part.size(); ++t) part[0] += part[t];
   return part[0];
 }
 }  // namespace
+
+MatrixX3d deformed(const NonrigidModel& model, const MatrixX3d& Y, const Eigen::MatrixX3d& C) {
+  // Y + G C in one pass over G per row block. Eigen's product into a
+  // row-major result packs all of G first and took twice as long.
+  const Eigen::Index M = Y.rows(), K = model.G.cols();
+  constexpr Eigen::Index kBlock = 256;
+  MatrixX3d out(M, 3);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index b = 0; b < M; b += kBlock) {
+    const Eigen::Index n = std::min(kBlock, M - b);
+    Eigen::Matrix<double, kBlock, 3> acc = Eigen::Matrix<double, kBlock, 3>::Zero();
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const double* g = model.G.col(k).data() + b;
+      const double c0 = C(k, 0), c1 = C(k, 1), c2 = C(k, 2);
+      for (Eigen::Index m = 0; m < n; ++m) {
+        acc(m, 0) += g[m] * c0;
+        acc(m, 1) += g[m] * c1;
+        acc(m, 2) += g[m] * c2;
+      }
+    }
+    out.middleRows(b, n) = Y.middleRows(b, n) + acc.topRows(n);
+  }
+  return out;
+}
 
 void set_moments(NonrigidModel& model, const MatrixX3d& Y) {
   const Eigen::Index K = model.G.cols();
@@ -98,10 +131,14 @@ void set_moments(NonrigidModel& model, const MatrixX3d& Y) {
 
 void set_tangent(NonrigidModel& model, const MatrixX3d& normals) {
   const Eigen::Index M = model.G.rows(), K = model.G.cols();
-  Eigen::MatrixXd H(M, 3 * K);  // [diag(n_0) G, diag(n_1) G, diag(n_2) G]
-  for (int j = 0; j < 3; ++j) H.middleCols(j * K, K) = model.G.array().colwise() * normals.col(j).array();
-  model.tangent = -gram_lower(H);
-  const Eigen::MatrixXd GG = gram_lower(model.G);
+  // H = [diag(n_0) G, diag(n_1) G, diag(n_2) G], M x 3K, by row blocks.
+  model.tangent = -gram_lower(M, 3 * K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
+    for (int j = 0; j < 3; ++j)
+      block.block(0, j * K, n, K) = model.G.middleRows(b, n).array().colwise() * normals.col(j).segment(b, n).array();
+  });
+  const Eigen::MatrixXd GG = gram_lower(M, K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
+    block.topRows(n) = model.G.middleRows(b, n);
+  });
   for (int j = 0; j < 3; ++j) model.tangent.block(j * K, j * K, K, K) += GG;
 }
 
@@ -145,12 +182,17 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
   // With the sliding penalty the three columns couple through the normals:
   //   (I3 (x) lhs + mu T) vec C = vec rhs, T = model.tangent.
   const Eigen::Index K = model.G.cols();
-  const Eigen::MatrixXd sqrtPG = model.G.array().colwise() * e.P1.array().sqrt();
-  Eigen::MatrixXd lhs = gram_lower(sqrtPG);
+  const Eigen::ArrayXd sqrtP1 = e.P1.array().sqrt();
+  Eigen::MatrixXd lhs = gram_lower(model.G.rows(), K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
+    block.topRows(n) = model.G.middleRows(b, n).array().colwise() * sqrtP1.segment(b, n);
+  });
   lhs.noalias() += lambda * sigma2 * model.Gkk;
   // A little diagonal loading: smooth kernels make Gkk nearly singular.
   lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
-  const Eigen::MatrixXd rhs = model.G.transpose() * (e.PX - (Y.array().colwise() * e.P1.array()).matrix());
+  // G^T (PX - dP1 Y) with a column-major right side: Eigen packed the
+  // row-major one at every call.
+  const Eigen::MatrixX3d W = e.PX - (Y.array().colwise() * e.P1.array()).matrix();
+  const Eigen::MatrixXd rhs = model.G.transpose() * W;
   if (model.sliding > 0) {
     Eigen::MatrixXd big = model.sliding * model.tangent;
     for (int j = 0; j < 3; ++j) big.block(j * K, j * K, K, K) += lhs;
@@ -170,7 +212,7 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
     };
     if (model.held_moments > 0) hold_moments(model, solve, C);
   }
-  const MatrixX3d TY = Y + model.G * C;
+  const MatrixX3d TY = deformed(model, Y, C);
   const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
   const double cross = (e.PX.array() * TY.array()).sum();
   const double y_term = (e.P1.array() * TY.rowwise().squaredNorm().array()).sum();

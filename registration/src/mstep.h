@@ -38,6 +38,9 @@ struct NonrigidModel {
   Eigen::MatrixXd tangent;  // 3K x 3K, lower triangle: sum_m (I - n n^T) (x) G_m^T G_m, vec(C) column-major
 };
 
+// Y + G C: the moved points of the field with coefficients C (K x 3).
+[[nodiscard]] MatrixX3d deformed(const NonrigidModel& model, const MatrixX3d& Y, const Eigen::MatrixX3d& C);
+
 // Fills model.tangent from unit normals (#rows of G x 3; the sign does not matter).
 void set_tangent(NonrigidModel& model, const MatrixX3d& normals);
 // sum_m |(I - n n^T) v_m|^2 for the field G C (uses model.tangent).
