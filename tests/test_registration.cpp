@@ -4,6 +4,10 @@
 #include <cranio/core/kd_tree.h>
 #include <cranio/registration.h>
 
+#include <random>
+#include <set>
+
+#include "radius_grid.h"
 #include "registration_cases.h"
 #include "test_support.h"
 
@@ -136,6 +140,36 @@ TEST(Registration, CorrespondenceOnRigidCopy) {
   EXPECT_GE(static_cast<double>(good), 0.99 * static_cast<double>(head.V.rows()));
   EXPECT_LT(r.match_distance.maxCoeff(), 1e-3);
   EXPECT_TRUE(r.converged);
+}
+
+// The truncated E-step's grid search finds exactly the points within the
+// radius, for radii from below the point spacing to the whole set, and for
+// queries inside, beside and far outside the points.
+TEST(Registration, RadiusGridFindsExactlyThePointsWithinTheRadius) {
+  HeadOptions o;
+  o.vertices = 3000;
+  const MatrixX3d P = infant_head(o).mesh.V;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-150.0, 150.0);
+  for (double radius : {0.5, 4.0, 20.0, 400.0}) {
+    const reg::RadiusGrid grid(P, radius);
+    for (int q = 0; q < 200; ++q) {
+      const Eigen::RowVector3d x =
+          q < 100 ? Eigen::RowVector3d(P.row(q * 17)) : Eigen::RowVector3d(u(rng), u(rng), u(rng));
+      std::set<unsigned> want, got;
+      for (Eigen::Index i = 0; i < P.rows(); ++i)
+        if ((P.row(i) - x).squaredNorm() <= radius * radius) want.insert(static_cast<unsigned>(i));
+      grid.for_each(x.data(), [&](unsigned i, double d2) {
+        EXPECT_NEAR(d2, (P.row(i) - x).squaredNorm(), 1e-9);
+        got.insert(i);
+      });
+      ASSERT_EQ(got, want) << "radius " << radius << " query " << q;
+    }
+  }
+  const double far[3] = {1e6, -1e6, 3e5};
+  int found = 0;
+  reg::RadiusGrid(P, 4.0).for_each(far, [&](unsigned, double) { ++found; });
+  EXPECT_EQ(found, 0);
 }
 
 TEST(Registration, AcceleratedMatchesExactDenseEStep) {

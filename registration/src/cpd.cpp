@@ -132,6 +132,10 @@ double initial_sigma2(const MatrixX3d& X, const MatrixX3d& TY) {
   return (M * sx + N * sy - 2.0 * mx.dot(my)) / (3.0 * N * M);
 }
 
+// Neighbours per point above which the truncated E-step searches a uniform
+// grid instead of the KD-tree (measured: the grid is faster from a few dozen).
+constexpr double kGridNeighbours = 32.0;
+
 // Dense when the Gaussian reaches a large share of the points anyway.
 EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double sigma2, const CpdOptions& o) {
   if (!o.accelerate || !tree) return estep_dense(X, TY, sigma2, o.outlier_weight);
@@ -145,8 +149,9 @@ EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double 
     count += static_cast<double>(found.size());
   }
   if (count / samples > 0.2 * static_cast<double>(X.rows())) return estep_dense(X, TY, sigma2, o.outlier_weight);
+  const double per_point = count / samples;
   return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.truncation,
-                         count / samples * static_cast<double>(TY.rows()));
+                         per_point * static_cast<double>(TY.rows()), per_point > kGridNeighbours);
 }
 
 struct EmOutcome {
@@ -155,6 +160,95 @@ struct EmOutcome {
   std::string reason = "max_iterations reached";
   double sigma2 = 0.0;
 };
+
+// SQUAREM (Varadhan & Roland, Scand. J. Stat. 2008, scheme S3) for the
+// rigid and affine stages: from two EM steps r = F(t0) - t0 and
+// v = F(F(t0)) - 2 F(t0) + t0, jump to t0 - 2 a r + a^2 v with
+// a = -|r| / |v| (at most -1, which is plain EM's second step), over the
+// transform and sigma^2 together. On a deformed pair sigma^2 settles within
+// a few steps and EM then crawls along the pose's flat directions: 73
+// iterations at 8k, where each cycle of three E-steps covers many. A jump
+// that does not lower the negative log-likelihood below the second EM
+// step's falls back to that step, so the likelihood never gets worse.
+// The annealing floor, tolerances and outcome are as in run_em.
+template <class Model>
+EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y, double sigma2, double tolerance,
+                      double sigma2_floor, bool release_floor, const CpdOptions& o, Model& model) {
+  EmOutcome out;
+  MatrixX3d TY = model.apply(Y);
+  EStep e = estep(X, tree, TY, sigma2, o);
+  double nll = e.nll;
+  bool floor_active = sigma2_floor > 0;
+  auto pack = [&](double s2) {
+    const Eigen::VectorXd theta = model.params();
+    Eigen::VectorXd p(theta.size() + 1);
+    p << theta, s2;
+    return p;
+  };
+  // One EM map: M-step from `e`, then the E-step at the new parameters.
+  auto em = [&](EStep& ee, double& s2) {
+    s2 = model.mstep(ee, X, Y, s2);
+    ++out.iterations;
+    if (floor_active) s2 = std::max(s2, sigma2_floor);
+    if (!(s2 > kSigma2Floor)) return false;
+    ee = estep(X, tree, model.apply(Y), s2, o);
+    return true;
+  };
+  while (out.iterations < o.max_iterations) {
+    const Eigen::VectorXd t0 = pack(sigma2);
+    double s2 = sigma2;
+    EStep e2 = e;
+    bool exact = !em(e2, s2);
+    const Eigen::VectorXd t1 = pack(s2);
+    if (!exact && out.iterations < o.max_iterations) exact = !em(e2, s2);
+    if (exact) {
+      sigma2 = kSigma2Floor;
+      out.converged = true;
+      out.reason = "exact fit (sigma^2 at its floor)";
+      break;
+    }
+    const Eigen::VectorXd t2 = pack(s2);
+    const Eigen::VectorXd r = t1 - t0, v = t2 - t1 - r;
+    double nll_new = e2.nll;
+    if (v.norm() > 0) {
+      const double a = std::min(-1.0, -r.norm() / v.norm());
+      const Eigen::VectorXd tj = t0 - 2.0 * a * r + a * a * v;
+      // sigma^2 held at the floor stays there (the jump lands on it exactly).
+      const double sj = floor_active ? std::max(tj(tj.size() - 1), sigma2_floor) : tj(tj.size() - 1);
+      if (a < -1.0 && sj > kSigma2Floor) {
+        model.set_params(tj.head(tj.size() - 1));
+        EStep ej = estep(X, tree, model.apply(Y), sj, o);
+        if (ej.nll < e2.nll) {
+          e2 = std::move(ej);
+          s2 = sj;
+          nll_new = e2.nll;
+        } else {
+          model.set_params(t2.head(t2.size() - 1));
+        }
+      }
+    }
+    const MatrixX3d TYn = model.apply(Y);
+    const double change = std::sqrt((TYn - TY).rowwise().squaredNorm().mean());
+    TY = TYn;
+    e = std::move(e2);
+    sigma2 = s2;
+    const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
+    // Over a cycle of at least two EM steps: the same per-step test as run_em.
+    const bool small_change = std::abs(nll_new - nll) <= 2.0 * tol * std::abs(nll_new);
+    nll = nll_new;
+    if (small_change || change < o.parameter_tolerance) {
+      if (floor_active && release_floor) {
+        floor_active = false;
+        continue;
+      }
+      out.converged = true;
+      out.reason = small_change ? "likelihood change below tolerance" : "transform change below tolerance";
+      break;
+    }
+  }
+  out.sigma2 = sigma2;
+  return out;
+}
 
 // One EM run at one resolution. `Model` provides apply(Y), mstep(e, X, Y, s2),
 // penalty(sigma2) (regulariser added to the negative log-likelihood), and its
@@ -181,6 +275,9 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
                  bool release_floor, const CpdOptions& o, Model& model) {
   std::unique_ptr<KdTree> tree;
   if (o.accelerate) tree = std::make_unique<KdTree>(X);
+  if constexpr (!Model::kDeformable) {
+    if (o.squarem) return run_squarem(X, tree.get(), Y, sigma2, tolerance, sigma2_floor, release_floor, o, model);
+  }
   EmOutcome out;
   MatrixX3d TY = model.apply(Y);
   EStep e = estep(X, tree.get(), TY, sigma2, o);

@@ -3,9 +3,12 @@
 // reduced to the sufficient statistics the M-step needs.
 #include "estep.h"
 
+#include "radius_grid.h"
+
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 namespace cranio::reg {
@@ -91,11 +94,13 @@ struct PairList {
 // Finds all (m, n) with exp(-d^2/2s2) >= truncation; den_n accumulates in
 // per-thread arrays. Returns the denominators including c.
 Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double c,
-                             double truncation, double expected_pairs, std::vector<PairList>& lists) {
+                             double truncation, double expected_pairs, bool use_grid, std::vector<PairList>& lists) {
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double k = -0.5 / sigma2;
   const double r2 = 2.0 * sigma2 * std::log(1.0 / truncation);
   const int threads = omp_get_max_threads();
+  std::unique_ptr<RadiusGrid> grid;
+  if (use_grid) grid = std::make_unique<RadiusGrid>(X, std::sqrt(r2));
   lists.assign(static_cast<std::size_t>(threads), {});
   std::vector<Eigen::VectorXd> den_t(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
@@ -115,16 +120,21 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
 #pragma omp for schedule(dynamic, 256)
     for (Eigen::Index m = 0; m < M; ++m) {
       const double q[3] = {TY(m, 0), TY(m, 1), TY(m, 2)};
-      tree_x.radius(q, r2, found);
       L.m.push_back(static_cast<unsigned>(m));
       const std::size_t first = L.n.size();
       L.start.push_back(static_cast<unsigned>(first));
-      for (const auto& [n, d2] : found) {
+      auto add = [&](unsigned n, double d2) {
         L.n.push_back(n);
         L.g.push_back(k * d2);
+      };
+      if (grid) {
+        grid->for_each(q, add);
+      } else {
+        tree_x.radius(q, r2, found);
+        for (const auto& [n, d2] : found) add(n, d2);
       }
       // Batch exponential (vectorised), then scatter into the denominators.
-      Eigen::Map<Eigen::ArrayXd> g(L.g.data() + first, static_cast<Eigen::Index>(found.size()));
+      Eigen::Map<Eigen::ArrayXd> g(L.g.data() + first, static_cast<Eigen::Index>(L.n.size() - first));
       g = g.exp();
       for (std::size_t j = first; j < L.n.size(); ++j) den(L.n[j]) += L.g[j];
     }
@@ -138,11 +148,11 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
 }  // namespace
 
 EStep estep_truncated(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double w,
-                      double truncation, double expected_pairs) {
+                      double truncation, double expected_pairs, bool grid) {
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double c = outlier_constant(sigma2, w, M, N);
   std::vector<PairList> lists;
-  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, expected_pairs, lists);
+  const Eigen::VectorXd den = gather_pairs(X, tree_x, TY, sigma2, c, truncation, expected_pairs, grid, lists);
   EStep out;
   out.Pt1 = (den.array() - c) / den.array();
   out.nll = finish_nll(den.array().log().sum(), sigma2, N);
@@ -181,7 +191,7 @@ MatrixX3d posterior_means(const MatrixX3d& X, const KdTree& tree_x, const Matrix
   const Eigen::Index M = TY.rows(), N = X.rows();
   const double c = outlier_constant(sigma2, w, M, N);
   std::vector<PairList> lists;
-  gather_pairs(X, tree_x, TY, sigma2, c, truncation, 64.0 * static_cast<double>(M), lists);
+  gather_pairs(X, tree_x, TY, sigma2, c, truncation, 64.0 * static_cast<double>(M), false, lists);
   // Normalising by sum_m P_mn cancels den_n: the mean is sum g TY / sum g.
   MatrixX3d num = MatrixX3d::Zero(N, 3);
   Eigen::VectorXd mass = Eigen::VectorXd::Zero(N);

@@ -26,10 +26,12 @@ double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N)
 EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double w);
 
 // Drops terms exp(-d^2 / 2 sigma2) < truncation, found by radius search in
-// `tree_x` (built over X). Memory O((N + M) k) for k neighbours per point.
-// `expected_pairs` sizes the buffers (an estimate is enough).
+// `tree_x` (built over X), or in a uniform grid over X built here when
+// `grid` is set (faster once each point has dozens of neighbours). Memory
+// O((N + M) k) for k neighbours per point. `expected_pairs` sizes the
+// buffers (an estimate is enough).
 EStep estep_truncated(const MatrixX3d& X, const KdTree& tree_x, const MatrixX3d& TY, double sigma2, double w,
-                      double truncation, double expected_pairs);
+                      double truncation, double expected_pairs, bool grid = false);
 
 // Posterior-weighted moved point for each x_n: sum_m P_mn TY_m / sum_m P_mn
 // (N x 3); rows with no mass keep x_n.

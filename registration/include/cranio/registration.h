@@ -37,6 +37,9 @@ struct CpdOptions {
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
   double overrelax_growth = 1.5;
+  // SQUAREM extrapolation of EM (Varadhan & Roland 2008) in the rigid and
+  // affine stages, in place of over-relaxation there (false = as above).
+  bool squarem = true;
 
   // Nonrigid: displacement v(y) = sum_k G(y, c_k) w_k over control points c_k,
   // G Gaussian of width beta, penalised by lambda (motion coherence).
@@ -97,6 +100,7 @@ struct CpdOptions {
     v("anneal", anneal);
     v("overrelax_max", overrelax_max);
     v("overrelax_growth", overrelax_growth);
+    v("squarem", squarem);
     v("beta", beta);
     v("lambda", lambda);
     v("control_points", control_points);
