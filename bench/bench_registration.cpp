@@ -133,6 +133,32 @@ void BM_bumped_template_rigid_bias(benchmark::State& s) {
   s.counters["rot_max_deg"] = hi;
   s.counters["seeds_fitting_better_rotated"] = better_rotated;
 }
+// Issue 4, item 1d beyond the unit test's ten poses: the synthetic head
+// (4000 vertices) with 30 % of the fixed surface cropped at the face, poses
+// up to 45 degrees, 30 % translation and scale 0.8-1.25, seeds 1-40.
+// Reports how many meet 0.5 degrees, 0.5 mm and 0.5 %, and the worst error.
+void BM_rigid_cropped_head_40_poses(benchmark::State& s) {
+  HeadOptions o;
+  o.vertices = 4000;
+  o.open_base = true;
+  const MatrixX3d moving = infant_head(o).mesh.V;
+  const double size = (moving.colwise().maxCoeff() - moving.colwise().minCoeff()).norm();
+  int met = 0;
+  double worst_met_deg = 0.0, worst_deg = 0.0;
+  for (auto _ : s)
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      const Similarity T = random_similarity({45.0, 0.3 * size, 0.8, 1.25}, seed);
+      const MatrixX3d fixed = test::crop_face(moving, T.apply(moving), 0.3);
+      const test::PoseError e = test::pose_error(register_cpd(moving, fixed), T, moving);
+      const bool ok = e.rotation_deg <= 0.5 && e.translation_mm <= 0.5 && e.scale_rel <= 0.005;
+      met += ok ? 1 : 0;
+      if (ok) worst_met_deg = std::max(worst_met_deg, e.rotation_deg);
+      worst_deg = std::max(worst_deg, e.rotation_deg);
+    }
+  s.counters["poses_met"] = met;
+  s.counters["worst_met_rot_deg"] = worst_met_deg;
+  s.counters["worst_rot_deg"] = worst_deg;
+}
 // Issue 4, item 3 on the infant template over seeds 1-6 (the unit test runs
 // 1-3): mean distance to the true positions for default nonrigid and rigid,
 // and for Myronenko's model (thesis preset values) on seed 1.
@@ -179,25 +205,30 @@ void BM_rigid_8k_dense(benchmark::State& s) {
 
 }  // namespace
 
-BENCHMARK(BM_rigid_8k)->Name("cpd_rigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_rigid_80k)->Name("cpd_rigid_80k_88k")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_nonrigid_8k)->Name("cpd_nonrigid_8k")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_nonrigid_80k)->Name("cpd_nonrigid_80k")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_nonrigid_8k_no_early_stop)
-    ->Name("cpd_nonrigid_8k_no_early_stop")
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
-BENCHMARK(BM_nonrigid_80k_no_early_stop)
-    ->Name("cpd_nonrigid_80k_no_early_stop")
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK(BM_bumped_template_rigid_bias)
-    ->Name("cpd_bumped_template_rigid_bias")
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK(BM_template_true_positions)
-    ->Name("cpd_nonrigid_template_true_positions")
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-BENCHMARK(BM_rigid_8k_dense)->Name("cpd_rigid_8k_dense_30_iterations")->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_MAIN();
+// One table instead of a BENCHMARK(...) chain per case.
+int main(int argc, char** argv) {
+  struct Entry {
+    const char* name;
+    void (*run)(benchmark::State&);
+    int iterations;
+  };
+  const Entry cases[] = {
+      {"cpd_rigid_8k", BM_rigid_8k, 3},
+      {"cpd_rigid_80k_88k", BM_rigid_80k, 1},
+      {"cpd_nonrigid_8k", BM_nonrigid_8k, 3},
+      {"cpd_nonrigid_80k", BM_nonrigid_80k, 1},
+      {"cpd_nonrigid_8k_no_early_stop", BM_nonrigid_8k_no_early_stop, 3},
+      {"cpd_nonrigid_80k_no_early_stop", BM_nonrigid_80k_no_early_stop, 1},
+      {"cpd_bumped_template_rigid_bias", BM_bumped_template_rigid_bias, 1},
+      {"cpd_nonrigid_template_true_positions", BM_template_true_positions, 1},
+      {"cpd_rigid_cropped_head_40_poses", BM_rigid_cropped_head_40_poses, 1},
+      {"cpd_rigid_8k_dense_30_iterations", BM_rigid_8k_dense, 1},
+  };
+  for (const Entry& e : cases)
+    benchmark::RegisterBenchmark(e.name, e.run)->Unit(benchmark::kMillisecond)->Iterations(e.iterations);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

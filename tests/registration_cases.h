@@ -3,6 +3,7 @@
 
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
+#include <cranio/registration.h>
 #include <cranio/surface.h>
 
 #include <Eigen/Cholesky>
@@ -10,6 +11,7 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <vector>
 
 namespace cranio::test {
 
@@ -86,6 +88,33 @@ inline DeformedCase deformed_case(const Mesh& mesh, double max_mm, std::uint64_t
 }
 inline double true_position_error(const MatrixX3d& moved, const DeformedCase& c) {
   return (moved - c.fixed).rowwise().norm().mean();
+}
+
+struct PoseError {
+  double rotation_deg, translation_mm, scale_rel;
+};
+
+// Translation error is measured at the moving set's centroid, where it does
+// not mix with the rotation error.
+inline PoseError pose_error(const RegistrationResult& r, const Similarity& truth, const MatrixX3d& moving) {
+  const Eigen::Vector3d c = moving.colwise().mean();
+  const Eigen::Vector3d est = r.transform.topLeftCorner<3, 3>() * c + r.transform.topRightCorner<3, 1>();
+  return {rotation_error_deg(r.similarity.R, truth.R), (est - truth.apply(c)).norm(),
+          std::abs(r.similarity.scale / truth.scale - 1.0)};
+}
+
+// The rows of `fixed` (a transformed copy of `moving`) left after removing
+// the `fraction` of points furthest along the face direction (anterior, -y
+// in the moving set's LPS axes).
+inline MatrixX3d crop_face(const MatrixX3d& moving, const MatrixX3d& fixed, double fraction) {
+  const Eigen::VectorXd along = -(moving.col(1));
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(moving.rows()));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return along(a) < along(b); });
+  const auto keep = static_cast<Eigen::Index>((1.0 - fraction) * static_cast<double>(moving.rows()));
+  MatrixX3d cropped(keep, 3);
+  for (Eigen::Index i = 0; i < keep; ++i) cropped.row(i) = fixed.row(order[static_cast<std::size_t>(i)]);
+  return cropped;
 }
 
 }  // namespace cranio::test

@@ -14,19 +14,6 @@
 namespace cranio::test {
 namespace {
 
-struct PoseError {
-  double rotation_deg, translation_mm, scale_rel;
-};
-
-// Translation error is measured at the moving set's centroid, where it does
-// not mix with the rotation error.
-PoseError pose_error(const RegistrationResult& r, const Similarity& truth, const MatrixX3d& moving) {
-  const Eigen::Vector3d c = moving.colwise().mean();
-  const Eigen::Vector3d est = r.transform.topLeftCorner<3, 3>() * c + r.transform.topRightCorner<3, 1>();
-  return {rotation_error_deg(r.similarity.R, truth.R), (est - truth.apply(c)).norm(),
-          std::abs(r.similarity.scale / truth.scale - 1.0)};
-}
-
 enum class Condition { Clean, Noise, Outliers, Cropped };
 
 MatrixX3d make_fixed(const MatrixX3d& moving, const Similarity& T, Condition c, std::uint64_t seed) {
@@ -44,16 +31,7 @@ MatrixX3d make_fixed(const MatrixX3d& moving, const Similarity& T, Condition c, 
     for (Eigen::Index i = fixed.rows() - extra; i < fixed.rows(); ++i)
       for (int k = 0; k < 3; ++k) fixed(i, k) = lo[k] + u(rng) * (hi[k] - lo[k]);
   } else if (c == Condition::Cropped) {
-    // Remove the 30 % of fixed points furthest along the face direction
-    // (anterior, -y in the moving set's LPS axes).
-    const Eigen::VectorXd along = -(moving.col(1));
-    std::vector<Eigen::Index> order(static_cast<std::size_t>(moving.rows()));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return along(a) < along(b); });
-    const auto keep = static_cast<Eigen::Index>(0.7 * static_cast<double>(moving.rows()));
-    MatrixX3d cropped(keep, 3);
-    for (Eigen::Index i = 0; i < keep; ++i) cropped.row(i) = fixed.row(order[static_cast<std::size_t>(i)]);
-    fixed = cropped;
+    fixed = crop_face(moving, fixed, 0.3);
   }
   return fixed;
 }
@@ -88,11 +66,12 @@ TEST(Registration, RigidNoisyHeadTenPoses) {
 TEST(Registration, RigidOutliersHeadTenPoses) {
   check_poses(head_points(4000), Condition::Outliers, 0.5);
 }
-// DISABLED (issue 4 open): with 30 % of the featureless synthetic egg cropped
-// away, CPD's equal-weight mixture is biased by the unsupported moving
-// points: 3.7 degrees for most poses, wrong basins (20-74 degrees) for two.
-// The real template passes the same condition (RigidCroppedTemplateTenPoses).
-TEST(Registration, DISABLED_RigidCroppedHeadTenPoses) {
+// With the face cropped, the rest of the generated head is near-round in the
+// sagittal plane: over-relaxed EM found wrong basins (20-74 degrees) for 3
+// poses, and a floor released at once let 7 lock 3.7 degrees off, one step
+// of the near-regular vertex lattice (SQUAREM and anneal_steps, see
+// docs/registration.md).
+TEST(Registration, RigidCroppedHeadTenPoses) {
   check_poses(head_points(4000), Condition::Cropped, 0.5);
 }
 

@@ -59,6 +59,7 @@ void validate(const CpdOptions& o) {
   if (!(o.nonrigid_tolerance >= 0)) bad("nonrigid_tolerance", "must be non-negative");
   if (!(o.sliding_penalty >= 0)) bad("sliding_penalty", "must be non-negative");
   if (o.prealign_points < 0) bad("prealign_points", "must be non-negative");
+  if (o.anneal_steps < 0) bad("anneal_steps", "must be non-negative");
 }
 
 // Scoped OpenMP thread count (restored on exit).
@@ -161,6 +162,30 @@ struct EmOutcome {
   double sigma2 = 0.0;
 };
 
+// Annealing floor on sigma^2 (see run_em): held while active; at the finest
+// level (release) it is halved `steps` times, EM converging at each, and
+// then dropped. A floor that no longer binds is dropped at once.
+struct AnnealFloor {
+  double value = 0.0;  // normalised units; 0 = none
+  int steps = 0;
+  bool release = false;
+  [[nodiscard]] bool active() const { return value > 0; }
+  [[nodiscard]] double tolerance(double tol, const CpdOptions& o) const {
+    // The floored phase only has to find the basin: the coarse tolerance
+    // suffices there; the full tolerance applies once sigma is free.
+    return active() ? std::max(tol, o.coarse_tolerance) : tol;
+  }
+  // EM has converged with the floor in place: lower it, or drop it.
+  void lower(double sigma2) {
+    if (steps > 0 && sigma2 < 1.5 * value) {
+      value *= 0.5;
+      --steps;
+    } else {
+      value = 0.0;
+    }
+  }
+};
+
 // SQUAREM (Varadhan & Roland, Scand. J. Stat. 2008, scheme S3) for the
 // rigid and affine stages: from two EM steps r = F(t0) - t0 and
 // v = F(F(t0)) - 2 F(t0) + t0, jump to t0 - 2 a r + a^2 v with
@@ -173,12 +198,11 @@ struct EmOutcome {
 // The annealing floor, tolerances and outcome are as in run_em.
 template <class Model>
 EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y, double sigma2, double tolerance,
-                      double sigma2_floor, bool release_floor, const CpdOptions& o, Model& model) {
+                      AnnealFloor floor, const CpdOptions& o, Model& model) {
   EmOutcome out;
   MatrixX3d TY = model.apply(Y);
   EStep e = estep(X, tree, TY, sigma2, o);
   double nll = e.nll;
-  bool floor_active = sigma2_floor > 0;
   auto pack = [&](double s2) {
     const Eigen::VectorXd theta = model.params();
     Eigen::VectorXd p(theta.size() + 1);
@@ -189,7 +213,7 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
   auto em = [&](EStep& ee, double& s2) {
     s2 = model.mstep(ee, X, Y, s2);
     ++out.iterations;
-    if (floor_active) s2 = std::max(s2, sigma2_floor);
+    if (floor.active()) s2 = std::max(s2, floor.value);
     if (!(s2 > kSigma2Floor)) return false;
     ee = estep(X, tree, model.apply(Y), s2, o);
     return true;
@@ -214,7 +238,7 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
       const double a = std::min(-1.0, -r.norm() / v.norm());
       const Eigen::VectorXd tj = t0 - 2.0 * a * r + a * a * v;
       // sigma^2 held at the floor stays there (the jump lands on it exactly).
-      const double sj = floor_active ? std::max(tj(tj.size() - 1), sigma2_floor) : tj(tj.size() - 1);
+      const double sj = floor.active() ? std::max(tj(tj.size() - 1), floor.value) : tj(tj.size() - 1);
       if (a < -1.0 && sj > kSigma2Floor) {
         model.set_params(tj.head(tj.size() - 1));
         EStep ej = estep(X, tree, model.apply(Y), sj, o);
@@ -232,13 +256,12 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
     TY = TYn;
     e = std::move(e2);
     sigma2 = s2;
-    const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
     // Over a cycle of at least two EM steps: the same per-step test as run_em.
-    const bool small_change = std::abs(nll_new - nll) <= 2.0 * tol * std::abs(nll_new);
+    const bool small_change = std::abs(nll_new - nll) <= 2.0 * floor.tolerance(tolerance, o) * std::abs(nll_new);
     nll = nll_new;
     if (small_change || change < o.parameter_tolerance) {
-      if (floor_active && release_floor) {
-        floor_active = false;
+      if (floor.active() && floor.release) {
+        floor.lower(sigma2);
         continue;
       }
       out.converged = true;
@@ -255,12 +278,15 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
 // parameters as a vector (params / set_params, which projects back onto
 // the model's family).
 //
-// Annealing floor: while sigma^2 would fall below `sigma2_floor`, it is held
+// Annealing floor: while sigma^2 would fall below `floor.value`, it is held
 // there. Below the data's own point spacing the mixture stops being a smooth
 // density and EM locks each point onto whichever neighbour is closest,
 // freezing a wrong pose (observed: 5.9 degrees on a clean ellipsoid copy
-// rotated 30 degrees, 1.7 degrees on the infant template). The floor is
-// released once EM has converged above it, and EM then finishes freely.
+// rotated 30 degrees, 1.7 degrees on the infant template). Once EM has
+// converged above it, the floor is halved `anneal_steps` times and then
+// released, and EM finishes freely. Released at once, the floor let the
+// cropped synthetic head lock 3.7 degrees off, one step of its near-regular
+// vertex lattice (docs/registration.md).
 //
 // Adaptive over-relaxation (Salakhutdinov & Roweis, ICML 2003): each EM step
 // is stretched by eta > 1 along its own direction; eta grows while the
@@ -268,27 +294,26 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
 // not, so the likelihood never gets worse. EM alone crawls along the nearly
 // flat directions of smooth head shapes.
 //
-// Coarse levels keep their floor (release_floor = false): they hand sigma at
+// Coarse levels keep their floor (floor.release = false): they hand sigma at
 // their own spacing to the next level, which anneals from there.
 template <class Model>
-EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, double sigma2_floor,
-                 bool release_floor, const CpdOptions& o, Model& model) {
+EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, AnnealFloor floor,
+                 const CpdOptions& o, Model& model) {
   std::unique_ptr<KdTree> tree;
   if (o.accelerate) tree = std::make_unique<KdTree>(X);
   if constexpr (!Model::kDeformable) {
-    if (o.squarem) return run_squarem(X, tree.get(), Y, sigma2, tolerance, sigma2_floor, release_floor, o, model);
+    if (o.squarem) return run_squarem(X, tree.get(), Y, sigma2, tolerance, floor, o, model);
   }
   EmOutcome out;
   MatrixX3d TY = model.apply(Y);
   EStep e = estep(X, tree.get(), TY, sigma2, o);
   double nll = e.nll + model.penalty(sigma2);
-  bool floor_active = sigma2_floor > 0;
   double eta = 1.0;
   for (int it = 0; it < o.max_iterations; ++it) {
     const Eigen::VectorXd theta0 = model.params();
     double s2 = model.mstep(e, X, Y, sigma2);
     ++out.iterations;
-    if (floor_active) s2 = std::max(s2, sigma2_floor);
+    if (floor.active()) s2 = std::max(s2, floor.value);
     if (!(s2 > kSigma2Floor)) {
       sigma2 = kSigma2Floor;
       out.converged = true;
@@ -323,10 +348,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     const double sigma2_change = std::abs(s2 - sigma2) / sigma2;
     TY = std::move(TYn);
     sigma2 = s2;
-    // The floored phase only has to find the basin: the coarse tolerance
-    // suffices there; the full tolerance applies once sigma is free.
-    const double tol = floor_active ? std::max(tolerance, o.coarse_tolerance) : tolerance;
-    const bool small_change = std::abs(nll_new - nll) <= tol * std::abs(nll_new);
+    const bool small_change = std::abs(nll_new - nll) <= floor.tolerance(tolerance, o) * std::abs(nll_new);
     nll = nll_new;
     // Nonrigid stage (not its pre-alignment, whose pose the similarity-free
     // field keeps): points that move by a small fraction of sigma per
@@ -336,8 +358,8 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     const bool settled =
         Model::kDeformable && change < o.nonrigid_tolerance * std::sqrt(s2) && sigma2_change < o.nonrigid_tolerance;
     if (small_change || change < o.parameter_tolerance || settled) {
-      if (floor_active && release_floor) {
-        floor_active = false;  // converged on the smooth mixture: now refine freely
+      if (floor.active() && floor.release) {
+        floor.lower(sigma2);  // converged on the smooth mixture: refine towards a free sigma
         eta = 1.0;
         continue;
       }
@@ -466,7 +488,8 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
     }
     const bool finest = l + 1 == levels.size();
     const double h = o.anneal ? mean_spacing(Xl) : 0.0;
-    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, h * h, finest, o, model);
+    const AnnealFloor floor{h * h, finest ? o.anneal_steps : 0, finest};
+    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, floor, o, model);
     report.push_back({stage, Xl.rows(), Yl.rows(), r.iterations, r.sigma2 * sigma2_unit,
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_level).count(), r.reason});
     total.iterations += r.iterations;

@@ -33,6 +33,9 @@ struct CpdOptions {
   // Hold sigma at or above the fixed set's point spacing until EM converges
   // there, then release it (docs/registration.md). Off reproduces plain CPD.
   bool anneal = true;
+  // Finest level: halve the floor this many times, converging at each,
+  // before releasing it (0 = release at once).
+  int anneal_steps = 2;
   // Adaptive over-relaxed EM: steps stretched by up to overrelax_max while the
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
@@ -98,6 +101,7 @@ struct CpdOptions {
               {"centroid", InitialAlignment::Centroid},
               {"principal_axes", InitialAlignment::PrincipalAxes}});
     v("anneal", anneal);
+    v("anneal_steps", anneal_steps);
     v("overrelax_max", overrelax_max);
     v("overrelax_growth", overrelax_growth);
     v("squarem", squarem);
