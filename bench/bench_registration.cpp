@@ -199,6 +199,7 @@ void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
   CpdOptions o;
   o.accelerate = false;
+  o.squarem = false;  // one E-step per iteration
   o.max_iterations = 30;
   run(s, c, o);
 }

@@ -488,7 +488,11 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
     }
     const bool finest = l + 1 == levels.size();
     const double h = o.anneal ? mean_spacing(Xl) : 0.0;
-    const AnnealFloor floor{h * h, finest ? o.anneal_steps : 0, finest};
+    // Stepwise release in the rigid and affine stages only: the nonrigid
+    // stage starts from their pose, and its sigma^2 ends above the floor
+    // when the fit is good; lowering it there only added iterations
+    // (80k: 34 -> 50).
+    const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal_steps : 0, finest};
     const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, floor, o, model);
     report.push_back({stage, Xl.rows(), Yl.rows(), r.iterations, r.sigma2 * sigma2_unit,
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_level).count(), r.reason});
