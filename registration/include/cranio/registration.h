@@ -34,8 +34,9 @@ struct CpdOptions {
   // there, then release it (docs/registration.md). Off reproduces plain CPD.
   bool anneal = true;
   // Finest level: halve the floor this many times, converging at each,
-  // before releasing it (0 = release at once).
-  int anneal_steps = 2;
+  // before releasing it (0 = release at once). One step is what the cropped
+  // synthetic head needed; each costs iterations (rigid 8k: 16 -> 23 -> 32).
+  int anneal_steps = 1;
   // Adaptive over-relaxed EM: steps stretched by up to overrelax_max while the
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
