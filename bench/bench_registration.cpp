@@ -135,29 +135,35 @@ void BM_bumped_template_rigid_bias(benchmark::State& s) {
 }
 // Issue 4, item 1d beyond the unit test's ten poses: the synthetic head
 // (4000 vertices) with 30 % of the fixed surface cropped at the face, poses
-// up to 45 degrees, 30 % translation and scale 0.8-1.25, seeds 1-40.
-// Reports how many meet 0.5 degrees, 0.5 mm and 0.5 %, and the worst error.
+// up to 45 degrees, 30 % translation and scale 0.8-1.25, seeds 1-40, with
+// the default single start and with 7 coarse-level starts. Reports how many
+// meet 0.5 degrees, 0.5 mm and 0.5 %, and the worst rotation error.
 void BM_rigid_cropped_head_40_poses(benchmark::State& s) {
   HeadOptions o;
   o.vertices = 4000;
   o.open_base = true;
   const MatrixX3d moving = infant_head(o).mesh.V;
   const double size = (moving.colwise().maxCoeff() - moving.colwise().minCoeff()).norm();
-  int met = 0;
-  double worst_met_deg = 0.0, worst_deg = 0.0;
   for (auto _ : s)
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-      const Similarity T = random_similarity({45.0, 0.3 * size, 0.8, 1.25}, seed);
-      const MatrixX3d fixed = test::crop_face(moving, T.apply(moving), 0.3);
-      const test::PoseError e = test::pose_error(register_cpd(moving, fixed), T, moving);
-      const bool ok = e.rotation_deg <= 0.5 && e.translation_mm <= 0.5 && e.scale_rel <= 0.005;
-      met += ok ? 1 : 0;
-      if (ok) worst_met_deg = std::max(worst_met_deg, e.rotation_deg);
-      worst_deg = std::max(worst_deg, e.rotation_deg);
+    for (int starts : {1, 7}) {
+      CpdOptions c;
+      c.starts = starts;
+      int met = 0;
+      double worst = 0.0, seconds = 0.0;
+      for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+        const Similarity T = random_similarity({45.0, 0.3 * size, 0.8, 1.25}, seed);
+        const MatrixX3d fixed = test::crop_face(moving, T.apply(moving), 0.3);
+        const RegistrationResult r = register_cpd(moving, fixed, c);
+        const test::PoseError e = test::pose_error(r, T, moving);
+        met += e.rotation_deg <= 0.5 && e.translation_mm <= 0.5 && e.scale_rel <= 0.005 ? 1 : 0;
+        worst = std::max(worst, e.rotation_deg);
+        seconds += r.seconds;
+      }
+      const std::string tag = "_" + std::to_string(starts) + "_start" + (starts > 1 ? "s" : "");
+      s.counters["poses_met" + tag] = met;
+      s.counters["worst_rot_deg" + tag] = worst;
+      s.counters["mean_seconds" + tag] = seconds / 40.0;
     }
-  s.counters["poses_met"] = met;
-  s.counters["worst_met_rot_deg"] = worst_met_deg;
-  s.counters["worst_rot_deg"] = worst_deg;
 }
 // Issue 4, item 3 on the infant template over seeds 1-6 (the unit test runs
 // 1-3): mean distance to the true positions for default nonrigid and rigid,

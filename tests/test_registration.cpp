@@ -75,6 +75,28 @@ TEST(Registration, RigidCroppedHeadTenPoses) {
   check_poses(head_points(4000), Condition::Cropped, 0.5);
 }
 
+// The one cropped-head pose of 40 that a single start loses (seed 18 of
+// cpd_rigid_cropped_head_40_poses, 74.8 degrees off): 7 coarse-level starts
+// recover it, and the result names the winning start.
+TEST(Registration, StartsRecoverTheCroppedHeadsWrongBasin) {
+  const MatrixX3d moving = head_points(4000);
+  const double size = (moving.colwise().maxCoeff() - moving.colwise().minCoeff()).norm();
+  const Similarity T = random_similarity({45.0, 0.3 * size, 0.8, 1.25}, 18);
+  const MatrixX3d fixed = crop_face(moving, T.apply(moving), 0.3);
+  CpdOptions o;
+  EXPECT_GT(pose_error(register_cpd(moving, fixed, o), T, moving).rotation_deg, 10.0);
+  o.starts = 7;
+  const RegistrationResult r = register_cpd(moving, fixed, o);
+  const PoseError e = pose_error(r, T, moving);
+  EXPECT_LE(e.rotation_deg, 0.5);
+  EXPECT_LE(e.translation_mm, 0.5);
+  EXPECT_LE(e.scale_rel, 0.005);
+  ASSERT_FALSE(r.levels.empty());
+  EXPECT_NE(r.levels.front().stop_reason.find("of 7"), std::string::npos) << r.levels.front().stop_reason;
+  o.starts = 8;
+  EXPECT_THROW(register_cpd(moving, fixed, o), InputError);
+}
+
 // Read once: the template tests use it a dozen times.
 const Mesh& template_mesh() {
   static const Mesh mesh = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");

@@ -11,7 +11,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <random>
+
+#include <Eigen/Geometry>
 
 #include <cranio/core/kd_tree.h>
 #include "estep.h"
@@ -60,6 +63,8 @@ void validate(const CpdOptions& o) {
   if (!(o.sliding_penalty >= 0)) bad("sliding_penalty", "must be non-negative");
   if (o.prealign_points < 0) bad("prealign_points", "must be non-negative");
   if (o.anneal_steps < 0) bad("anneal_steps", "must be non-negative");
+  if (o.starts < 1 || o.starts > 7) bad("starts", "must be 1 to 7 (the given start, then +- about x, y, z)");
+  if (!(o.start_angle_deg > 0 && o.start_angle_deg <= 180)) bad("start_angle_deg", "must be in (0, 180]");
 }
 
 // Scoped OpenMP thread count (restored on exit).
@@ -160,6 +165,7 @@ struct EmOutcome {
   bool converged = false;
   std::string reason = "max_iterations reached";
   double sigma2 = 0.0;
+  double nll = 0.0;  // final negative log-likelihood (with the model's penalty)
 };
 
 // Annealing floor on sigma^2 (see run_em): held while active; at the finest
@@ -270,6 +276,7 @@ EmOutcome run_squarem(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y
     }
   }
   out.sigma2 = sigma2;
+  out.nll = nll;
   return out;
 }
 
@@ -371,6 +378,7 @@ EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double t
     }
   }
   out.sigma2 = sigma2;
+  out.nll = nll;
   return out;
 }
 
@@ -399,6 +407,11 @@ struct RigidModel {
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) {
     return mstep_rigid(e, X, Y, scale, p);
   }
+  // Turns the current transform by Rc about the fixed set's origin.
+  void turn(const Eigen::Matrix3d& Rc) {
+    p.R = Rc * p.R;
+    p.t = Rc * p.t;
+  }
   double penalty(double) const { return 0.0; }
 };
 
@@ -417,6 +430,10 @@ struct AffineModel {
     p.t = v.tail<3>();
   }
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double) { return mstep_affine(e, X, Y, p); }
+  void turn(const Eigen::Matrix3d& Rc) {
+    p.B = Rc * p.B;
+    p.t = Rc * p.t;
+  }
   double penalty(double) const { return 0.0; }
 };
 
@@ -466,6 +483,43 @@ double mean_spacing(const MatrixX3d& P) {
   return sum / n;
 }
 
+// Multiple starts at the coarsest level (rigid and affine): EM from the
+// model's start and from it turned by +-start_angle_deg about the fixed
+// frame's x, y and z axes in turn; the run with the lowest negative
+// log-likelihood goes on to the finer levels. With 30 % of the synthetic
+// head cropped, one pose in 40 otherwise ends in a wrong basin 75 degrees
+// off; 7 starts recover all 40 (bench cpd_rigid_cropped_head_40_poses).
+// `note` names the winning start. Iterations of all starts are counted.
+template <class Model>
+EmOutcome run_starts(const MatrixX3d& X, const MatrixX3d& Y, double tolerance, const AnnealFloor& floor,
+                     const CpdOptions& o, Model& model, std::string& note) {
+  const Model start = model;
+  const char* axes[] = {"x", "y", "z"};
+  EmOutcome best;
+  best.nll = std::numeric_limits<double>::infinity();
+  int iterations = 0;
+  for (int c = 0; c < o.starts; ++c) {
+    Model m = start;
+    const double sign = c % 2 == 1 ? 1.0 : -1.0;
+    const int axis = (c - 1) / 2;
+    if (c > 0)
+      m.turn(Eigen::AngleAxisd(sign * o.start_angle_deg * std::numbers::pi / 180.0, Eigen::Vector3d::Unit(axis))
+                 .toRotationMatrix());
+    const EmOutcome r = run_em(X, Y, initial_sigma2(X, m.apply(Y)), tolerance, floor, o, m);
+    iterations += r.iterations;
+    if (r.nll < best.nll) {
+      best = r;
+      model = m;
+      note = c == 0 ? "; start 1 of " + std::to_string(o.starts) + " (as given)"
+                    : "; start " + std::to_string(c + 1) + " of " + std::to_string(o.starts) + " (" +
+                          (sign > 0 ? "+" : "-") + std::to_string(static_cast<int>(std::lround(o.start_angle_deg))) +
+                          " deg about " + axes[axis] + ")";
+    }
+  }
+  best.iterations = iterations;
+  return best;
+}
+
 // Runs `model` through the resolution levels; returns the last level's outcome
 // with iterations summed.
 template <class Model, class PrepareLevel>
@@ -493,9 +547,16 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
     // when the fit is good; lowering it there only added iterations
     // (80k: 34 -> 50).
     const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal_steps : 0, finest};
-    const EmOutcome r = run_em(Xl, Yl, sigma2, finest ? o.tolerance : o.coarse_tolerance, floor, o, model);
+    const double tol = finest ? o.tolerance : o.coarse_tolerance;
+    EmOutcome r;
+    std::string start_note;
+    if constexpr (!Model::kDeformable) {
+      if (l == 0 && o.starts > 1) r = run_starts(Xl, Yl, tol, floor, o, model, start_note);
+    }
+    if (start_note.empty()) r = run_em(Xl, Yl, sigma2, tol, floor, o, model);
     report.push_back({stage, Xl.rows(), Yl.rows(), r.iterations, r.sigma2 * sigma2_unit,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_level).count(), r.reason});
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_level).count(),
+                      r.reason + start_note});
     total.iterations += r.iterations;
     total.converged = r.converged;
     total.reason = r.reason;

@@ -41,6 +41,13 @@ struct CpdOptions {
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
   double overrelax_growth = 1.5;
+  // Rigid and affine: EM at the coarsest level from this many starts (the
+  // given one, then +-start_angle_deg about the fixed set's x, y, z axes in
+  // turn, at most 7); the lowest negative log-likelihood continues. For
+  // partial surfaces whose pose is weakly determined; each start costs a
+  // coarse level (rigid 8k: 0.3 s with 1, 1.8 s with 7).
+  int starts = 1;
+  double start_angle_deg = 45.0;
   // SQUAREM extrapolation of EM (Varadhan & Roland 2008) in the rigid and
   // affine stages, in place of over-relaxation there (false = as above).
   bool squarem = true;
@@ -106,6 +113,8 @@ struct CpdOptions {
     v("overrelax_max", overrelax_max);
     v("overrelax_growth", overrelax_growth);
     v("squarem", squarem);
+    v("starts", starts);
+    v("start_angle_deg", start_angle_deg);
     v("beta", beta);
     v("lambda", lambda);
     v("control_points", control_points);
