@@ -190,6 +190,22 @@ TEST(CliRegister, JsonKeysAndCorrespondenceCsv) {
   EXPECT_TRUE(fs::exists(dir / "moved.ply.config.toml"));
 }
 
+TEST(CliRegister, StartsFlagAndLevelReport) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 1500;
+  const HeadResult h = infant_head(o);
+  write_mesh(h.mesh, dir / "moving.ply");
+  write_mesh(transformed(h.mesh, random_similarity({25.0, 15.0, 0.9, 1.1}, 4)), dir / "fixed.ply");
+  const RunResult r = run_cranio("register moving.ply fixed.ply -o moved.ply --starts 3 --json reg.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "reg.json"));
+  ASSERT_FALSE(j["levels"].empty());
+  EXPECT_NE(j["levels"][0]["stop_reason"].get<std::string>().find("of 3"), std::string::npos);
+  EXPECT_EQ(j["levels"].back()["fixed_points"].get<long>(), h.mesh.V.rows());
+  EXPECT_EQ(run_cranio("register moving.ply fixed.ply -o moved.ply --starts 9", dir.path()).exit_code, 2);
+}
+
 TEST(CliRegister, BadInputExitsThree) {
   ScratchDir dir;
   HeadOptions o;

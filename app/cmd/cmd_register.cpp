@@ -34,6 +34,17 @@ nlohmann::json registration_json(const RegistrationResult& r) {
   j["stop_reason"] = r.stop_reason;
   j["seconds"] = r.seconds;
   j["rms"] = r.rms;
+  // Per resolution level, coarse to fine: what each stage did and why it
+  // stopped (with several starts, the first level names the winner).
+  j["levels"] = nlohmann::json::array();
+  for (const CpdLevel& l : r.levels)
+    j["levels"].push_back({{"stage", l.stage},
+                           {"fixed_points", l.fixed_points},
+                           {"moving_points", l.moving_points},
+                           {"iterations", l.iterations},
+                           {"sigma2", l.sigma2},
+                           {"seconds", l.seconds},
+                           {"stop_reason", l.stop_reason}});
   return j;
 }
 
@@ -41,6 +52,7 @@ void add_register_command(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("register", "Register a moving surface onto a fixed one (Coherent Point Drift)");
   struct Args {
     std::string moving, fixed, output, mode, correspondence;
+    int starts = 0;  // 0: from the preset
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("moving", a->moving, "Surface to move (GMM centroids)")->required();
@@ -48,6 +60,10 @@ void add_register_command(CLI::App& app, Context& context) {
   cmd->add_option("-o,--output", a->output, "Moved surface (any writable mesh format)")->required();
   cmd->add_option("--mode", a->mode, "rigid, affine or nonrigid (default: from the preset)")
       ->check(CLI::IsMember({"rigid", "affine", "nonrigid"}));
+  cmd->add_option("--starts", a->starts,
+                  "Rigid/affine: coarse-level starts, 1-7 (the given pose, then +-45 deg about x, y, z); for partial "
+                  "surfaces (default: from the preset)")
+      ->check(CLI::Range(1, 7));
   cmd->add_option("--correspondence", a->correspondence,
                   "CSV with, for each fixed vertex, the matched moving vertex and the distance (mm)");
   cmd->callback([&context, a] {
@@ -55,6 +71,7 @@ void add_register_command(CLI::App& app, Context& context) {
     if (a->mode == "rigid") options.mode = CpdMode::Rigid;
     if (a->mode == "affine") options.mode = CpdMode::Affine;
     if (a->mode == "nonrigid") options.mode = CpdMode::Nonrigid;
+    if (a->starts > 0) options.starts = a->starts;
     const Mesh moving = read_mesh(a->moving, {.allow_point_cloud = true});
     const Mesh fixed = read_mesh(a->fixed, {.allow_point_cloud = true});
     context.info("registering " + std::to_string(moving.num_vertices()) + " onto " +
