@@ -163,14 +163,22 @@ namespace cranio::test {
 namespace {
 namespace fs = std::filesystem;
 
+// A generated head and a copy in `pose`, written into `dir` as the
+// registration's moving and fixed meshes.
+HeadResult write_posed_pair(const ScratchDir& dir, int vertices, const Similarity& pose,
+                            const std::string& moving = "moving.ply", const std::string& fixed = "fixed.ply") {
+  HeadOptions o;
+  o.vertices = vertices;
+  HeadResult h = infant_head(o);
+  write_mesh(h.mesh, dir / moving);
+  write_mesh(transformed(h.mesh, pose), dir / fixed);
+  return h;
+}
+
 TEST(CliRegister, JsonKeysAndCorrespondenceCsv) {
   ScratchDir dir;
-  HeadOptions o;
-  o.vertices = 2000;
-  const HeadResult h = infant_head(o);
   const Similarity T = random_similarity({25.0, 15.0, 0.9, 1.1}, 3);
-  write_mesh(h.mesh, dir / "moving.ply");
-  write_mesh(transformed(h.mesh, T), dir / "fixed.ply");
+  const HeadResult h = write_posed_pair(dir, 2000, T);
   const RunResult r =
       run_cranio("register moving.ply fixed.ply -o moved.ply --correspondence corr.csv --json reg.json", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -192,11 +200,7 @@ TEST(CliRegister, JsonKeysAndCorrespondenceCsv) {
 
 TEST(CliRegister, StartsFlagAndLevelReport) {
   ScratchDir dir;
-  HeadOptions o;
-  o.vertices = 1500;
-  const HeadResult h = infant_head(o);
-  write_mesh(h.mesh, dir / "moving.ply");
-  write_mesh(transformed(h.mesh, random_similarity({25.0, 15.0, 0.9, 1.1}, 4)), dir / "fixed.ply");
+  const HeadResult h = write_posed_pair(dir, 1500, random_similarity({25.0, 15.0, 0.9, 1.1}, 4));
   const RunResult r = run_cranio("register moving.ply fixed.ply -o moved.ply --starts 3 --json reg.json", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "reg.json"));
@@ -226,11 +230,7 @@ TEST(CliRegister, BadInputExitsThree) {
 
 TEST(CliRegister, NonConvergenceIsReportedNotFatal) {
   ScratchDir dir;
-  HeadOptions o;
-  o.vertices = 2000;
-  const HeadResult h = infant_head(o);
-  write_mesh(h.mesh, dir / "a.ply");
-  write_mesh(transformed(h.mesh, random_similarity({30.0, 10.0, 1.0, 1.0}, 2)), dir / "b.ply");
+  write_posed_pair(dir, 2000, random_similarity({30.0, 10.0, 1.0, 1.0}, 2), "a.ply", "b.ply");
   write_file(dir / "few.toml", "[registration]\nmax_iterations = 2\n");
   const RunResult r = run_cranio("--config few.toml register a.ply b.ply -o m.ply --json r.json", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
