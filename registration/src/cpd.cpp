@@ -1,5 +1,5 @@
 // Coherent Point Drift driver: validation, normalisation, coarse-to-fine
-// EM with an adaptive (dense or KD-tree truncated) E-step, and the
+// EM with an adaptive (dense, or truncated by KD-tree or grid radius search) E-step, and the
 // correspondence map.
 #include <cranio/core/assert.h>
 #include <cranio/core/error.h>

@@ -1,4 +1,4 @@
-// Private: the CPD E-step, exact-dense and KD-tree-truncated.
+// Private: the CPD E-step, exact-dense and truncated (KD-tree or grid radius search).
 #pragma once
 
 #include <cranio/core/mesh.h>
