@@ -167,6 +167,18 @@ TEST(Registration, RadiusGridFindsExactlyThePointsWithinTheRadius) {
       ASSERT_EQ(got, want) << "radius " << radius << " query " << q;
     }
   }
+  // A flat set (z = 0) with a tiny radius: the cell cap widens the cells,
+  // and the query stays exact.
+  MatrixX3d flat = P;
+  flat.col(2).setZero();
+  const reg::RadiusGrid flat_grid(flat, 1e-6);
+  for (Eigen::Index q = 0; q < flat.rows(); q += 97) {
+    std::set<unsigned> want, got;
+    for (Eigen::Index i = 0; i < flat.rows(); ++i)
+      if ((flat.row(i) - flat.row(q)).squaredNorm() <= 1e-12) want.insert(static_cast<unsigned>(i));
+    flat_grid.for_each(flat.row(q).data(), [&](unsigned i, double) { got.insert(i); });
+    ASSERT_EQ(got, want) << "flat query " << q;
+  }
   const double far[3] = {1e6, -1e6, 3e5};
   int found = 0;
   reg::RadiusGrid(P, 4.0).for_each(far, [&](unsigned, double) { ++found; });

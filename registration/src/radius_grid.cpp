@@ -1,6 +1,7 @@
 // Uniform grid build: one counting sort of the points by cell.
 #include "radius_grid.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cranio::reg {
@@ -8,10 +9,16 @@ namespace cranio::reg {
 RadiusGrid::RadiusGrid(const MatrixX3d& points, double radius) : radius2_(radius * radius) {
   const Eigen::RowVector3d lo = points.colwise().minCoeff(), hi = points.colwise().maxCoeff();
   const Eigen::RowVector3d extent = (hi - lo).cwiseMax(1e-12);
-  // Cap the cell count at ~4 per point: a small radius needs few cells anyway.
+  // Cap the cell count at ~4 per point: a small radius needs few cells
+  // anyway. The volume bound alone does not hold for flat sets (one extent
+  // near zero), so cells also widen until the count is within the cap.
   const double n = static_cast<double>(points.rows());
-  const double min_cell = std::cbrt(extent.prod() / (4.0 * n));
-  const double cell_size = std::max({radius, min_cell, 1e-12 * extent.maxCoeff()});
+  const double max_cells = 4.0 * n + 64.0;
+  double cell_size = std::max({radius, std::cbrt(extent.prod() / (4.0 * n)), 1e-12 * extent.maxCoeff()});
+  auto count = [&](double size) {
+    return (std::floor(extent[0] / size) + 1) * (std::floor(extent[1] / size) + 1) * (std::floor(extent[2] / size) + 1);
+  };
+  while (count(cell_size) > max_cells) cell_size *= 1.25;
   inv_cell_ = 1.0 / cell_size;
   for (int a = 0; a < 3; ++a) {
     lo_[a] = lo[a];
