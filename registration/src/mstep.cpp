@@ -72,7 +72,7 @@ namespace {
 // (n x K). Each thread sums symmetric rank-k updates over its own cache-sized
 // row blocks: half the work of a general product, which Eigen would not split
 // over threads for a symmetric result, and no M x K temporary (128 MB at
-// 80k x 200, whose page faults cost as much as the product). LDLT reads only
+// 80k x 200, whose page faults cost as much as the product). the solvers read only
 // the lower triangle.
 template <class Fill>
 Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
@@ -175,6 +175,25 @@ void hold_moments(const NonrigidModel& model, Solve&& solve, Eigen::MatrixX3d& C
 }
 }  // namespace
 
+namespace {
+// Solves with the lower triangle of a symmetric positive definite matrix by
+// Cholesky; LDLT when rounding makes Cholesky fail (a pivot <= 0).
+class SpdSolver {
+ public:
+  explicit SpdSolver(const Eigen::MatrixXd& A) : llt_(A) {
+    if (llt_.info() != Eigen::Success) ldlt_.compute(A);
+  }
+  template <class Rhs>
+  [[nodiscard]] Eigen::MatrixXd solve(const Rhs& b) const {
+    return llt_.info() == Eigen::Success ? Eigen::MatrixXd(llt_.solve(b)) : Eigen::MatrixXd(ldlt_.solve(b));
+  }
+
+ private:
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+};
+}  // namespace
+
 double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, const NonrigidModel& model, double lambda,
                       double sigma2, Eigen::MatrixX3d& C, MatrixX3d* TY_out) {
   // Minimise sum_mn P_mn |x_n - y_m - G_m C|^2 / 2s2 + lambda/2 tr(C^T Gkk C):
@@ -196,13 +215,16 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
   if (model.sliding > 0) {
     Eigen::MatrixXd big = model.sliding * model.tangent;
     for (int j = 0; j < 3; ++j) big.block(j * K, j * K, K, K) += lhs;
-    const Eigen::LDLT<Eigen::MatrixXd> solver(big);
+    // Cholesky (blocked in Eigen) rather than LDLT (unblocked): 5 ms against
+    // 21 ms for this 600 x 600 system, which was most of the M-step at 8k.
+    // The system is positive definite (diagonal loading above).
+    const SpdSolver solver(big);
     Eigen::Map<Eigen::VectorXd>(C.data(), 3 * K) = solver.solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), 3 * K));
     if (model.held_moments > 0)
       hold_moments(
           model, [&](const Eigen::MatrixXd& D) { return solver.solve(D); }, C);
   } else {
-    const Eigen::LDLT<Eigen::MatrixXd> solver(lhs);
+    const SpdSolver solver(lhs);
     C = solver.solve(rhs);
     // Block-diagonal system: solve each column block of D separately.
     auto solve = [&](const Eigen::MatrixXd& D) {
