@@ -72,7 +72,7 @@ namespace {
 // (n x K). Each thread sums symmetric rank-k updates over its own cache-sized
 // row blocks: half the work of a general product, which Eigen would not split
 // over threads for a symmetric result, and no M x K temporary (128 MB at
-// 80k x 200, whose page faults cost as much as the product). the solvers read only
+// 80k x 200, whose page faults cost as much as the product). The solvers read only
 // the lower triangle.
 template <class Fill>
 Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
