@@ -6,12 +6,14 @@ add_library(cranio_core
   src/closest_point.cpp
   src/config.cpp
   src/error.cpp
+  src/head_size.cpp
   src/kd_tree.cpp
   src/mesh.cpp
   src/mesh_info.cpp
   src/mesh_io.cpp
   src/obj_io.cpp
   src/off_io.cpp
+  src/principal_axes.cpp
   src/ply_io.cpp
   src/stl_io.cpp
   src/vtk_io.cpp)

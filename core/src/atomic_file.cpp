@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <atomic>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace cranio {
@@ -48,6 +49,15 @@ void write_text_atomically(const fs::path& target, std::string_view contents) {
     out.close();
     if (!out) throw InputError("cannot write file", {target.string()}, "check free space and permissions");
   });
+}
+
+std::string read_file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open for reading", {path.string()}, "check that the file exists and is readable");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError("read failed", {path.string()}, "check the disk and the file");
+  return s.str();
 }
 
 }  // namespace cranio

@@ -22,6 +22,12 @@ Error::Error(std::string problem, ErrorContext context, std::string hint)
       context_(std::move(context)),
       hint_(std::move(hint)) {}
 
+InputError with_file(const InputError& e, const std::string& file) {
+  ErrorContext c = e.context();
+  c.file = file;
+  return InputError(e.problem(), c, e.hint());
+}
+
 namespace detail {
 // A broken invariant is a programming error: report where and stop, so that
 // tests fail loudly instead of continuing with corrupt state.

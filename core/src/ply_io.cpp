@@ -147,6 +147,141 @@ class AsciiCursor {
 // Where each vertex property goes.
 enum class Slot { X, Y, Z, Red, Green, Blue, Array, Skip };
 
+struct VertexLayout {
+  std::vector<Slot> slots;  // one per property
+  std::vector<std::string> array_names;
+  bool has_color = false;
+  bool color_is_float = false;  // colours in [0, 1] rather than 0..255
+};
+
+VertexLayout vertex_layout(const Element& el, const fs::path& path) {
+  VertexLayout l;
+  for (const Property& p : el.properties) {
+    const std::string& n = p.name;
+    Slot s = Slot::Array;
+    if (p.is_list)
+      s = Slot::Skip;
+    else if (n == "x")
+      s = Slot::X;
+    else if (n == "y")
+      s = Slot::Y;
+    else if (n == "z")
+      s = Slot::Z;
+    else if (n == "red" || n == "r" || n == "diffuse_red")
+      s = Slot::Red;
+    else if (n == "green" || n == "g" || n == "diffuse_green")
+      s = Slot::Green;
+    else if (n == "blue" || n == "b" || n == "diffuse_blue")
+      s = Slot::Blue;
+    else if (n == "alpha" || n == "a" || n == "diffuse_alpha")
+      s = Slot::Skip;
+    if (s == Slot::Red || s == Slot::Green || s == Slot::Blue) l.color_is_float = p.type == Type::F32 || p.type == Type::F64;
+    if (s == Slot::Array) l.array_names.push_back(n);
+    l.slots.push_back(s);
+  }
+  auto has = [&](Slot s) { return std::count(l.slots.begin(), l.slots.end(), s) > 0; };
+  if (!(has(Slot::X) && has(Slot::Y) && has(Slot::Z))) fail(path, "header", "vertex element lacks x, y or z properties");
+  l.has_color = has(Slot::Red);
+  return l;
+}
+
+template <class Cursor>
+void read_vertices(Cursor& cur, const Element& el, const fs::path& path, Mesh& mesh) {
+  const VertexLayout l = vertex_layout(el, path);
+  const auto nv = static_cast<Eigen::Index>(el.count);
+  std::vector<double> xyz(3 * el.count);
+  if (l.has_color) mesh.colors.resize(nv, 3);
+  std::vector<Eigen::MatrixXd*> arrays;
+  for (const auto& name : l.array_names) {
+    auto& a = mesh.arrays[name];
+    a.resize(nv, 1);
+    arrays.push_back(&a);
+  }
+  for (std::size_t i = 0; i < el.count; ++i) {
+    std::size_t array_k = 0;
+    for (std::size_t k = 0; k < el.properties.size(); ++k) {
+      const Property& p = el.properties[k];
+      if (p.is_list) {
+        const auto n = static_cast<std::size_t>(cur.read(p.count_type, "vertex", i));
+        for (std::size_t j = 0; j < n; ++j) cur.read(p.type, "vertex", i);
+        continue;
+      }
+      const double v = cur.read(p.type, "vertex", i);
+      switch (l.slots[k]) {
+        case Slot::X:
+        case Slot::Y:
+        case Slot::Z:
+          xyz[3 * i + static_cast<std::size_t>(l.slots[k] == Slot::X ? 0 : l.slots[k] == Slot::Y ? 1 : 2)] = v;
+          break;
+        case Slot::Red:
+        case Slot::Green:
+        case Slot::Blue: {
+          const int c = l.slots[k] == Slot::Red ? 0 : l.slots[k] == Slot::Green ? 1 : 2;
+          const double scaled = l.color_is_float ? v * 255.0 : v;
+          mesh.colors(static_cast<Eigen::Index>(i), c) =
+              static_cast<std::uint8_t>(std::clamp(std::lround(scaled), 0L, 255L));
+          break;
+        }
+        case Slot::Array:
+          (*arrays[array_k++])(static_cast<Eigen::Index>(i), 0) = v;
+          break;
+        case Slot::Skip:
+          break;
+      }
+    }
+  }
+  mesh.V = to_vertices(xyz);
+}
+
+// Appends the element's polygons, fan-triangulated, to `faces`.
+template <class Cursor>
+void read_faces(Cursor& cur, const Element& el, const fs::path& path, std::vector<int>& faces) {
+  int index_prop = -1;
+  for (std::size_t k = 0; k < el.properties.size(); ++k)
+    if (el.properties[k].is_list && index_prop < 0) index_prop = static_cast<int>(k);
+  if (index_prop < 0) fail(path, "header", "face element has no vertex index list");
+  faces.reserve(3 * el.count);
+  std::vector<int> poly;
+  for (std::size_t i = 0; i < el.count; ++i) {
+    const auto where = [&] { return "face " + std::to_string(i); };
+    for (std::size_t k = 0; k < el.properties.size(); ++k) {
+      const Property& p = el.properties[k];
+      if (!p.is_list) {
+        cur.read(p.type, "face", i);
+        continue;
+      }
+      const double count = cur.read(p.count_type, "face", i);
+      if (count < 0 || count > 1e6) fail(path, where(), "implausible polygon size");
+      const auto n = static_cast<std::size_t>(count);
+      poly.clear();
+      for (std::size_t j = 0; j < n; ++j) {
+        const double idx = cur.read(p.type, "face", i);
+        if (static_cast<int>(k) == index_prop) {
+          if (idx < -2147483648.0 || idx > 2147483647.0) fail(path, where(), "vertex index out of range");
+          poly.push_back(static_cast<int>(idx));
+        }
+      }
+      if (static_cast<int>(k) == index_prop) {
+        if (n < 3) fail(path, where(), "face has fewer than 3 vertices");
+        add_polygon(poly, faces);
+      }
+    }
+  }
+}
+
+template <class Cursor>
+void skip_element(Cursor& cur, const Element& el) {
+  for (std::size_t i = 0; i < el.count; ++i)
+    for (const Property& p : el.properties) {
+      if (p.is_list) {
+        const auto n = static_cast<std::size_t>(cur.read(p.count_type, el.name.c_str(), i));
+        for (std::size_t j = 0; j < n; ++j) cur.read(p.type, el.name.c_str(), i);
+      } else {
+        cur.read(p.type, el.name.c_str(), i);
+      }
+    }
+}
+
 template <class Cursor>
 void read_body(Cursor& cur, const std::vector<Element>& elements, const fs::path& path, std::size_t body_size,
                Mesh& mesh) {
@@ -156,132 +291,17 @@ void read_body(Cursor& cur, const std::vector<Element>& elements, const fs::path
     if (el.count > body_size / std::max<std::size_t>(1, el.properties.size()))
       fail(path, el.name + " element", "file is truncated (header announces " + std::to_string(el.count) + " items)",
            "the file ended early; re-export or copy it again");
-  std::vector<double> xyz;
+  for (const char* name : {"vertex", "face"})
+    if (std::count_if(elements.begin(), elements.end(), [&](const Element& e) { return e.name == name; }) > 1)
+      fail(path, "header", std::string("more than one ") + name + " element", "re-export the mesh as one surface");
   std::vector<int> faces;
-  std::vector<int> poly;
   for (const Element& el : elements) {
-    if (el.name == "vertex") {
-      std::vector<Slot> slots;
-      std::vector<std::string> array_names;
-      bool color_is_float = false;
-      for (const Property& p : el.properties) {
-        const std::string& n = p.name;
-        Slot s = Slot::Array;
-        if (p.is_list)
-          s = Slot::Skip;
-        else if (n == "x")
-          s = Slot::X;
-        else if (n == "y")
-          s = Slot::Y;
-        else if (n == "z")
-          s = Slot::Z;
-        else if (n == "red" || n == "r" || n == "diffuse_red")
-          s = Slot::Red;
-        else if (n == "green" || n == "g" || n == "diffuse_green")
-          s = Slot::Green;
-        else if (n == "blue" || n == "b" || n == "diffuse_blue")
-          s = Slot::Blue;
-        else if (n == "alpha" || n == "a" || n == "diffuse_alpha")
-          s = Slot::Skip;
-        if (s == Slot::Red || s == Slot::Green || s == Slot::Blue)
-          color_is_float = p.type == Type::F32 || p.type == Type::F64;
-        if (s == Slot::Array) array_names.push_back(n);
-        slots.push_back(s);
-      }
-      const bool has_xyz = std::count(slots.begin(), slots.end(), Slot::X) &&
-                           std::count(slots.begin(), slots.end(), Slot::Y) &&
-                           std::count(slots.begin(), slots.end(), Slot::Z);
-      if (!has_xyz) fail(path, "header", "vertex element lacks x, y or z properties");
-      const bool has_color = std::count(slots.begin(), slots.end(), Slot::Red) > 0;
-      const auto nv = static_cast<Eigen::Index>(el.count);
-      xyz.resize(3 * el.count);
-      if (has_color) mesh.colors.resize(nv, 3);
-      std::vector<Eigen::MatrixXd*> arrays;
-      for (const auto& name : array_names) {
-        auto& a = mesh.arrays[name];
-        a.resize(nv, 1);
-        arrays.push_back(&a);
-      }
-      for (std::size_t i = 0; i < el.count; ++i) {
-        std::size_t array_k = 0;
-        for (std::size_t k = 0; k < el.properties.size(); ++k) {
-          const Property& p = el.properties[k];
-          if (p.is_list) {
-            const auto n = static_cast<std::size_t>(cur.read(p.count_type, "vertex", i));
-            for (std::size_t j = 0; j < n; ++j) cur.read(p.type, "vertex", i);
-            continue;
-          }
-          const double v = cur.read(p.type, "vertex", i);
-          switch (slots[k]) {
-            case Slot::X:
-              xyz[3 * i] = v;
-              break;
-            case Slot::Y:
-              xyz[3 * i + 1] = v;
-              break;
-            case Slot::Z:
-              xyz[3 * i + 2] = v;
-              break;
-            case Slot::Red:
-            case Slot::Green:
-            case Slot::Blue: {
-              const int c = slots[k] == Slot::Red ? 0 : slots[k] == Slot::Green ? 1 : 2;
-              const double scaled = color_is_float ? v * 255.0 : v;
-              mesh.colors(static_cast<Eigen::Index>(i), c) =
-                  static_cast<std::uint8_t>(std::clamp(std::lround(scaled), 0L, 255L));
-              break;
-            }
-            case Slot::Array:
-              (*arrays[array_k++])(static_cast<Eigen::Index>(i), 0) = v;
-              break;
-            case Slot::Skip:
-              break;
-          }
-        }
-      }
-      mesh.V = to_vertices(xyz);
-    } else if (el.name == "face") {
-      int index_prop = -1;
-      for (std::size_t k = 0; k < el.properties.size(); ++k)
-        if (el.properties[k].is_list && index_prop < 0) index_prop = static_cast<int>(k);
-      if (index_prop < 0) fail(path, "header", "face element has no vertex index list");
-      faces.reserve(3 * el.count);
-      for (std::size_t i = 0; i < el.count; ++i) {
-        const auto where = [&] { return "face " + std::to_string(i); };
-        for (std::size_t k = 0; k < el.properties.size(); ++k) {
-          const Property& p = el.properties[k];
-          if (!p.is_list) {
-            cur.read(p.type, "face", i);
-            continue;
-          }
-          const double count = cur.read(p.count_type, "face", i);
-          if (count < 0 || count > 1e6) fail(path, where(), "implausible polygon size");
-          const auto n = static_cast<std::size_t>(count);
-          poly.clear();
-          for (std::size_t j = 0; j < n; ++j) {
-            const double idx = cur.read(p.type, "face", i);
-            if (static_cast<int>(k) == index_prop) {
-              if (idx < -2147483648.0 || idx > 2147483647.0) fail(path, where(), "vertex index out of range");
-              poly.push_back(static_cast<int>(idx));
-            }
-          }
-          if (static_cast<int>(k) == index_prop) {
-            if (n < 3) fail(path, where(), "face has fewer than 3 vertices");
-            add_polygon(poly, faces);
-          }
-        }
-      }
-    } else {
-      for (std::size_t i = 0; i < el.count; ++i)
-        for (const Property& p : el.properties) {
-          if (p.is_list) {
-            const auto n = static_cast<std::size_t>(cur.read(p.count_type, el.name.c_str(), i));
-            for (std::size_t j = 0; j < n; ++j) cur.read(p.type, el.name.c_str(), i);
-          } else {
-            cur.read(p.type, el.name.c_str(), i);
-          }
-        }
-    }
+    if (el.name == "vertex")
+      read_vertices(cur, el, path, mesh);
+    else if (el.name == "face")
+      read_faces(cur, el, path, faces);
+    else
+      skip_element(cur, el);
   }
   mesh.F = to_faces(faces);
 }

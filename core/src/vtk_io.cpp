@@ -119,8 +119,11 @@ Mesh from_polydata(vtkPolyData* pd, const fs::path& path) {
   if (auto* fd = pd->GetFieldData())
     if (auto* frame = vtkStringArray::SafeDownCast(fd->GetAbstractArray("cranio_frame")))
       if (frame->GetNumberOfValues() > 0) {
-        const std::string f = frame->GetValue(0);
-        mesh.frame = f == "lps" ? Frame::Lps : f == "head" ? Frame::Head : Frame::Unknown;
+        try {
+          mesh.frame = frame_from_name(frame->GetValue(0));
+        } catch (const InputError& e) {
+          throw with_file(e, path.string());
+        }
       }
   return mesh;
 }
@@ -219,3 +222,11 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
 }
 
 }  // namespace cranio::io
+
+namespace cranio {
+
+void set_vtk_warnings(bool enabled) {
+  vtkObject::SetGlobalWarningDisplay(enabled ? 1 : 0);
+}
+
+}  // namespace cranio

@@ -109,4 +109,75 @@ void write_section(ConfigDocument& doc, const std::string& section, Options opti
   options.visit(writer);
 }
 
+// ---------------------------------------------------------------------------
+// Settings trees. An Options struct that runs other stages holds their
+// Options as members and lists them in a `subsections` member:
+//
+//   template <class S> void subsections(S& s) {
+//     s.section("smoothing", smoothing);        // [atlas.smoothing]
+//     s.shared("registration", registration);   // [atlas.registration], starting from [registration]
+//   }
+//
+// A `shared` subsection first takes the values of the top-level section of
+// the same name, then its own keys on top, so that one [registration] tunes
+// every stage that registers and a stage can still differ key by key.
+// walk_tree calls f(section_name, options, base_section) for every node,
+// parents first; base_section is the shared top-level name or empty.
+
+template <class Options>
+concept HasKeys = requires(Options& o, ConfigWriter& w) {
+  o.visit(w);
+};
+
+template <class F>
+struct TreeWalker {
+  const std::string& prefix;
+  F& f;
+  template <class Child>
+  void section(const char* name, Child& child);
+  template <class Child>
+  void shared(const char* name, Child& child);
+};
+
+template <class Options, class F>
+void walk_tree(const std::string& name, Options& options, F& f, const std::string& base = {}) {
+  if constexpr (HasKeys<Options>) f(name, options, base);
+  if constexpr (requires(TreeWalker<F> & w) { options.subsections(w); }) {
+    TreeWalker<F> walker{name, f};
+    options.subsections(walker);
+  }
+}
+
+template <class F>
+template <class Child>
+void TreeWalker<F>::section(const char* name, Child& child) {
+  walk_tree(prefix.empty() ? std::string(name) : prefix + "." + name, child, f);
+}
+template <class F>
+template <class Child>
+void TreeWalker<F>::shared(const char* name, Child& child) {
+  walk_tree(prefix.empty() ? std::string(name) : prefix + "." + name, child, f, prefix.empty() ? "" : name);
+}
+
+// Fills a tree from `doc` (shared subsections from their base first) and
+// returns the section names it knows. Unknown keys throw ConfigError.
+template <class Options>
+std::set<std::string> read_tree(const ConfigDocument& doc, const std::string& name, Options& options) {
+  std::set<std::string> known;
+  auto f = [&](const std::string& section, auto& o, const std::string& base) {
+    known.insert(section);
+    if (!base.empty()) read_section(doc, base, o);
+    read_section(doc, section, o);
+  };
+  walk_tree(name, options, f);
+  return known;
+}
+
+// Writes every section of a tree, every key, as resolved.
+template <class Options>
+void write_tree(ConfigDocument& doc, const std::string& name, Options options) {
+  auto f = [&](const std::string& section, auto& o, const std::string&) { write_section(doc, section, o); };
+  walk_tree(name, options, f);
+}
+
 }  // namespace cranio

@@ -11,11 +11,16 @@ namespace cranio {
 // Where a problem was found. Empty fields are omitted from the message.
 struct ErrorContext {
   ErrorContext() = default;
-  ErrorContext(std::string file_, std::string series_ = {}, std::string field_ = {})
-      : file(std::move(file_)), series(std::move(series_)), field(std::move(field_)) {}
+  ErrorContext(std::string file_, std::string series_ = {}, std::string field_ = {}, std::string role_ = {})
+      : file(std::move(file_)), series(std::move(series_)), field(std::move(field_)), role(std::move(role_)) {}
   std::string file;    // path of the offending input
   std::string series;  // DICOM SeriesInstanceUID, when one is involved
   std::string field;   // element, key or record, e.g. "face 12" or "[registration] mode"
+  // Which input of a computation is to blame, when the library does not know
+  // its file: "moving" / "fixed" (registration), "a" / "b" (comparison),
+  // "member" (atlas). The caller that knows the files fills `file` from it
+  // (with_file below); it is not part of the message.
+  std::string role;
 };
 
 class Error : public std::runtime_error {
@@ -49,6 +54,10 @@ class ComputationError : public Error {
  public:
   using Error::Error;
 };
+
+// The same error of the same type with `file` set, e.g. once the caller has
+// mapped the error's role onto the file it read for that role.
+InputError with_file(const InputError& e, const std::string& file);
 
 // One line: "file: series S: field: problem. Hint: hint"
 std::string format_message(const ErrorContext& context, const std::string& problem, const std::string& hint);

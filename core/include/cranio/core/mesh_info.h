@@ -4,6 +4,7 @@
 #include <cranio/core/mesh.h>
 
 #include <optional>
+#include <string>
 
 namespace cranio {
 
@@ -43,5 +44,18 @@ MeshInfo mesh_info(const Mesh& mesh, const MeshInfoOptions& options = {});
 // outward-oriented closed meshes; meaningless for open meshes).
 double surface_area(const Mesh& mesh);
 double signed_volume(const Mesh& mesh);
+
+// Principal axes of a point set: columns in decreasing variance, made
+// right-handed (det +1); `centroid` receives the mean. Frame of the points.
+Eigen::Matrix3d principal_axes(const MatrixX3d& points, Eigen::Vector3d* centroid = nullptr);
+
+// A head in mm spans 50-1000 mm along its bounding-box diagonal; anything
+// outside is another unit (m, cm) or not a head. Throws InputError with the
+// given role (docs: ErrorContext::role), also for NaN or infinite coordinates.
+struct HeadSizeLimits {
+  double min_diagonal_mm = 50.0;
+  double max_diagonal_mm = 1000.0;
+};
+void require_head_in_mm(const Mesh& mesh, const std::string& role, const HeadSizeLimits& limits = {});
 
 }  // namespace cranio

@@ -37,4 +37,9 @@ void write_mesh(const Mesh& mesh, const std::filesystem::path& path, const MeshW
 // True when the extension (case-insensitive) is one read_mesh understands.
 bool is_mesh_file(const std::filesystem::path& path);
 
+// Process-wide: VTK's global warning display (every stage that uses VTK:
+// mesh I/O, renderings). The app sets it once at start; readers report
+// problems through their errors either way.
+void set_vtk_warnings(bool enabled);
+
 }  // namespace cranio
