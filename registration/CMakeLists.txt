@@ -1,8 +1,11 @@
 # cranio_registration: Coherent Point Drift (rigid with scale, affine, nonrigid).
 add_library(cranio_registration
   src/cpd.cpp
+  src/em_driver.cpp
   src/estep.cpp
   src/initial_alignment.cpp
+  src/levels.cpp
+  src/models.cpp
   src/mstep.cpp
   src/point_normals.cpp
   src/radius_grid.cpp)

@@ -19,6 +19,13 @@ double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N)
 }
 
 namespace {
+// Buffers that Eigen's vectorised exp and sums run over are aligned to its
+// packet size: with a malloc-aligned buffer the first elements of a span go
+// through the scalar path or not depending on the heap address, and the
+// scalar and packet exp differ in the last bit, so results changed with
+// the command line's length. Aligned, they depend on the data alone.
+using AlignedDoubles = std::vector<double, Eigen::aligned_allocator<double>>;
+
 double finish_nll(double sum_log_den, double sigma2, Eigen::Index N) {
   return -sum_log_den + 1.5 * static_cast<double>(N) * std::log(sigma2);
 }
@@ -40,7 +47,7 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
     const int tid = omp_get_thread_num();
     Eigen::MatrixXd& a = acc[static_cast<std::size_t>(tid)];
     a.setZero(4, M);
-    std::vector<double> e(static_cast<std::size_t>(M));
+    AlignedDoubles e(static_cast<std::size_t>(M));
     const double* px = yx.data();
     const double* py = yy.data();
     const double* pz = yz.data();
@@ -88,7 +95,7 @@ namespace {
 struct PairList {
   std::vector<unsigned> m, start;  // start[i] .. start[i+1] are the pairs of m[i]
   std::vector<unsigned> n;
-  std::vector<double> g;
+  AlignedDoubles g;
 };
 
 // Finds all (m, n) with exp(-d^2/2s2) >= truncation; den_n accumulates in
@@ -117,7 +124,10 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
     Eigen::VectorXd& den = den_t[static_cast<std::size_t>(tid)];
     den.setZero(N);
     std::vector<std::pair<unsigned, double>> found;
-#pragma omp for schedule(dynamic, 256)
+    // Static chunks: each thread sums its denominators over the same points
+    // in the same order every run, so a registration is reproducible to the
+    // bit (dynamic scheduling changed the sums' order from run to run).
+#pragma omp for schedule(static, 256)
     for (Eigen::Index m = 0; m < M; ++m) {
       const double q[3] = {TY(m, 0), TY(m, 1), TY(m, 2)};
       L.m.push_back(static_cast<unsigned>(m));

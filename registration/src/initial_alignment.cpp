@@ -3,20 +3,11 @@
 // the one with the smallest mean nearest-neighbour distance wins.
 #include "initial_alignment.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <cranio/core/kd_tree.h>
+#include <cranio/core/mesh_info.h>
 
 namespace cranio::reg {
 namespace {
-
-Eigen::Matrix3d principal_axes(const MatrixX3d& P) {
-  const Eigen::Matrix3d cov = P.transpose() * P / static_cast<double>(P.rows());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  Eigen::Matrix3d axes = es.eigenvectors();  // columns, ascending eigenvalues
-  if (axes.determinant() < 0) axes.col(0) *= -1.0;
-  return axes;
-}
 
 double mean_nn_distance(const KdTree& tree, const MatrixX3d& Q, Eigen::Index stride) {
   double sum = 0.0;

@@ -12,18 +12,6 @@
 
 namespace cranio::reg {
 
-MatrixX3d RigidParams::apply(const MatrixX3d& Y) const {
-  MatrixX3d out = s * (Y * R.transpose());
-  out.rowwise() += t.transpose();
-  return out;
-}
-
-MatrixX3d AffineParams::apply(const MatrixX3d& Y) const {
-  MatrixX3d out = Y * B.transpose();
-  out.rowwise() += t.transpose();
-  return out;
-}
-
 namespace {
 // Weighted means and centred sets shared by rigid and affine updates.
 struct Centred {

@@ -5,38 +5,9 @@
 #include <cranio/core/mesh.h>
 
 #include "estep.h"
+#include "models.h"
 
 namespace cranio::reg {
-
-struct RigidParams {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  double s = 1.0;
-  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
-};
-
-struct AffineParams {
-  Eigen::Matrix3d B = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
-};
-
-// Low-rank nonrigid model: T(Y) = Y + G C with G (M x K) the Gaussian kernel
-// between the points and K control points, C (K x 3) the coefficients.
-struct NonrigidModel {
-  Eigen::MatrixXd G;    // M x K
-  Eigen::MatrixXd Gkk;  // K x K, kernel among control points (the RKHS norm)
-  // Similarity-free field: with held_moments = 6 the displacements G C of
-  // the M points have zero sum and zero moment (no net translation or
-  // rotation); with 7 also no net radial part (scale). 0 = free field.
-  int held_moments = 0;
-  Eigen::MatrixXd moments;  // K x 4: G^T 1 and G^T (Y_j - mean Y_j), j = 0..2
-  // Sliding penalty: mu / (2 sigma^2) sum_m |(I - n_m n_m^T) v_m|^2, the
-  // tangential part of each displacement, costed like a misfit mu times its
-  // size. 0 = Myronenko's model (the columns of C decouple).
-  double sliding = 0.0;
-  Eigen::MatrixXd tangent;  // 3K x 3K, lower triangle: sum_m (I - n n^T) (x) G_m^T G_m, vec(C) column-major
-};
 
 // Y + G C: the moved points of the field with coefficients C (K x 3).
 [[nodiscard]] MatrixX3d deformed(const NonrigidModel& model, const MatrixX3d& Y, const Eigen::MatrixX3d& C);

@@ -92,7 +92,6 @@ struct CpdOptions {
   double level_factor = 4.0;       // growth of the point count from one level to the next
   double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
   double truncation = 1e-4;        // Gaussian terms below this factor of the peak are dropped (KD-tree radius search)
-  int threads = 0;                 // 0: all cores
   int seed = 1;                    // subsampling for the coarse levels
   bool posterior_points = false;   // also return the posterior-weighted point for each fixed point
 
@@ -128,7 +127,6 @@ struct CpdOptions {
     v("level_factor", level_factor);
     v("coarse_tolerance", coarse_tolerance);
     v("truncation", truncation);
-    v("threads", threads);
     v("seed", seed);
     v("posterior_points", posterior_points);
   }

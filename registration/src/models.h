@@ -1,0 +1,95 @@
+// Private: the CPD transform models, their parameters and the adapters
+// the EM driver runs (em_driver.h): apply(Y), mstep(e, X, Y, sigma2),
+// penalty(sigma2) (the regulariser added to the negative log-likelihood)
+// and the parameters as one vector (params / set_params, which projects
+// back onto the model's family). All in normalised coordinates.
+#pragma once
+
+#include <cranio/core/mesh.h>
+
+#include "estep.h"
+
+namespace cranio::reg {
+
+struct RigidParams {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double s = 1.0;
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
+};
+
+struct AffineParams {
+  Eigen::Matrix3d B = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
+};
+
+// Low-rank nonrigid model: T(Y) = Y + G C with G (M x K) the Gaussian kernel
+// between the points and K control points, C (K x 3) the coefficients.
+struct NonrigidModel {
+  Eigen::MatrixXd G;    // M x K
+  Eigen::MatrixXd Gkk;  // K x K, kernel among control points (the RKHS norm)
+  // Similarity-free field: with held_moments = 6 the displacements G C of
+  // the M points have zero sum and zero moment (no net translation or
+  // rotation); with 7 also no net radial part (scale). 0 = free field.
+  int held_moments = 0;
+  Eigen::MatrixXd moments;  // K x 4: G^T 1 and G^T (Y_j - mean Y_j), j = 0..2
+  // Sliding penalty: mu / (2 sigma^2) sum_m |(I - n_m n_m^T) v_m|^2, the
+  // tangential part of each displacement, costed like a misfit mu times its
+  // size. 0 = Myronenko's model (the columns of C decouple).
+  double sliding = 0.0;
+  Eigen::MatrixXd tangent;  // 3K x 3K, lower triangle: sum_m (I - n n^T) (x) G_m^T G_m, vec(C) column-major
+};
+
+// ---------------------------------------------------------------------------
+// Adapters
+
+// Rigid with optional scale: s R y + t.
+struct RigidModel {
+  static constexpr bool kDeformable = false;
+  RigidParams p;
+  bool scale = true;
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  // (s R, t) as 12 numbers; set_params projects s R back onto a similarity
+  // (polar decomposition: nearest rotation, mean singular value as scale).
+  [[nodiscard]] Eigen::VectorXd params() const;
+  void set_params(const Eigen::VectorXd& v);
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
+  // Turns the current transform by Rc about the fixed set's origin.
+  void turn(const Eigen::Matrix3d& Rc);
+  [[nodiscard]] double penalty(double) const { return 0.0; }
+};
+
+// Affine: B y + t.
+struct AffineModel {
+  static constexpr bool kDeformable = false;
+  AffineParams p;
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+  [[nodiscard]] Eigen::VectorXd params() const;
+  void set_params(const Eigen::VectorXd& v);
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
+  void turn(const Eigen::Matrix3d& Rc);
+  [[nodiscard]] double penalty(double) const { return 0.0; }
+};
+
+// Nonrigid: Y + G C over the current level's kernel G, with coefficients C
+// shared by all levels (the control points stay fixed).
+struct NonrigidField {
+  static constexpr bool kDeformable = true;
+  NonrigidModel kernel;  // for the current level's Y
+  Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
+  double lambda = 3.0;
+  // The last T(Y): G C is an M x K product, and EM asks for the same one
+  // again right after the M-step.
+  mutable Eigen::MatrixX3d cached_C;
+  mutable MatrixX3d cached_TY;
+  void set_kernel(Eigen::MatrixXd G, const Eigen::MatrixXd& Gkk);
+  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
+  [[nodiscard]] Eigen::VectorXd params() const { return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size()); }
+  void set_params(const Eigen::VectorXd& v) { C = Eigen::Map<const Eigen::MatrixX3d>(v.data(), C.rows(), 3); }
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
+  // lambda/2 |v|^2_RKHS + mu/(2 sigma^2) sum |tangential v|^2 at the E-step's sigma^2.
+  [[nodiscard]] double penalty(double sigma2) const;
+};
+
+}  // namespace cranio::reg
