@@ -41,18 +41,14 @@ struct Embree {
   }
 };
 
-}  // namespace
+// Rays start this many face sizes off the face, and ignore hits closer than
+// that: no self-hit on its own plane or its neighbours' in float.
+constexpr float kRayOffset = 1e-3f;
 
-Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellReport* report) {
-  OuterShellReport rep;
+// Share of front-hemisphere rays that escape the mesh, per face; `rays`
+// receives the number cast.
+std::vector<float> face_visibility(const Mesh& mesh, int directions, long long& rays) {
   const auto nf = static_cast<std::size_t>(mesh.F.rows());
-  if (nf == 0) throw InputError("the mesh has no faces");
-  if (options.directions < 4 || options.directions > 4096)
-    throw InputError("directions must be 4..4096", ErrorContext("", "", "[outer_shell] directions"));
-  if (!options.enabled) {
-    if (report) *report = rep;
-    return mesh;
-  }
   Embree e;
   e.device = rtcNewDevice(nullptr);
   if (!e.device) throw ComputationError("cannot start Embree");
@@ -75,10 +71,10 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
   rtcReleaseGeometry(geom);
   rtcCommitScene(e.scene);
 
-  const std::vector<Eigen::Vector3f> dirs = fibonacci_directions(options.directions);
+  const std::vector<Eigen::Vector3f> dirs = fibonacci_directions(directions);
   std::vector<float> visibility(nf, 0.0f);
-  long long rays = 0;
-#pragma omp parallel for schedule(dynamic, 1024) reduction(+ : rays)
+  long long cast = 0;
+#pragma omp parallel for schedule(dynamic, 1024) reduction(+ : cast)
   for (long fi = 0; fi < static_cast<long>(nf); ++fi) {
     const auto f = static_cast<Eigen::Index>(fi);
     const Eigen::Vector3f a(vb + 3 * mesh.F(f, 0)), b(vb + 3 * mesh.F(f, 1)), c(vb + 3 * mesh.F(f, 2));
@@ -87,96 +83,121 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
     if (len <= 0.0f) continue;
     n /= len;
     const Eigen::Vector3f o = (a + b + c) / 3.0f;
-    const float scale = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const float offset = kRayOffset * std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     int front = 0, open = 0;
     for (const Eigen::Vector3f& d : dirs) {
-      const float cosine = d.dot(n);
-      if (cosine <= 0.0f) continue;
+      if (d.dot(n) <= 0.0f) continue;
       ++front;
       RTCRay ray{};
-      const Eigen::Vector3f start = o + 1e-3f * scale * n;
+      const Eigen::Vector3f start = o + offset * n;
       ray.org_x = start.x();
       ray.org_y = start.y();
       ray.org_z = start.z();
       ray.dir_x = d.x();
       ray.dir_y = d.y();
       ray.dir_z = d.z();
-      ray.tnear = 1e-3f * scale;
+      ray.tnear = offset;
       ray.tfar = std::numeric_limits<float>::infinity();
       ray.mask = 0xFFFFFFFFu;
       rtcOccluded1(e.scene, &ctx, &ray);
       if (ray.tfar >= 0.0f) ++open;  // tfar = -inf marks an occluded ray
     }
-    rays += front;
+    cast += front;
     visibility[static_cast<std::size_t>(fi)] = front > 0 ? static_cast<float>(open) / static_cast<float>(front) : 0.0f;
   }
-  rep.rays = rays;
+  rays = cast;
+  return visibility;
+}
 
+// Keeps only the largest face-connected component of `keep`; returns the
+// faces dropped.
+long long keep_largest(const std::vector<std::array<int, 3>>& neighbours, std::vector<char>& keep) {
+  int count = 0;
+  const std::vector<int> label = surface_detail::face_components(neighbours, keep, count);
+  std::vector<long long> size(static_cast<std::size_t>(count), 0);
+  for (std::size_t f = 0; f < keep.size(); ++f)
+    if (label[f] >= 0) ++size[static_cast<std::size_t>(label[f])];
+  const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  long long dropped = 0;
+  for (std::size_t f = 0; f < keep.size(); ++f)
+    if (keep[f] && label[f] != best) {
+      keep[f] = 0;
+      ++dropped;
+    }
+  return dropped;
+}
+
+// Puts back shallow rejected regions (creases, dimples): every rejected
+// region whose vertices all lie within depth_mm of the kept surface.
+// Returns the faces put back.
+long long readmit_shallow(const Mesh& mesh, const std::vector<std::array<int, 3>>& neighbours,
+                          std::vector<char>& keep, double depth_mm) {
+  const std::size_t nf = keep.size();
+  std::vector<char> rejected(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) rejected[f] = keep[f] ? 0 : 1;
+  int count = 0;
+  const std::vector<int> label = surface_detail::face_components(neighbours, rejected, count);
+  std::vector<char> kept_vertex(static_cast<std::size_t>(mesh.V.rows()), 0);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (keep[f])
+      for (int k = 0; k < 3; ++k) kept_vertex[static_cast<std::size_t>(mesh.F(static_cast<Eigen::Index>(f), k))] = 1;
+  MatrixX3d kept_points(std::count(kept_vertex.begin(), kept_vertex.end(), 1), 3);
+  Eigen::Index row = 0;
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (kept_vertex[static_cast<std::size_t>(v)]) kept_points.row(row++) = mesh.V.row(v);
+  const KdTree tree(kept_points);
+  // Depth of a region = its vertex farthest from the kept surface; a region
+  // is abandoned as soon as one vertex is too deep (the inner shells).
+  std::vector<double> depth(static_cast<std::size_t>(count), 0.0);
+  std::vector<char> seen(static_cast<std::size_t>(mesh.V.rows()), 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (label[f] < 0) continue;
+    double& d = depth[static_cast<std::size_t>(label[f])];
+    if (d > depth_mm) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.F(static_cast<Eigen::Index>(f), k);
+      if (seen[static_cast<std::size_t>(v)]) continue;
+      seen[static_cast<std::size_t>(v)] = 1;
+      const Eigen::Vector3d p = mesh.V.row(v);
+      d = std::max(d, std::sqrt(tree.nearest(p.data()).second));
+    }
+  }
+  long long readmitted = 0;
+  for (std::size_t f = 0; f < nf; ++f)
+    if (label[f] >= 0 && depth[static_cast<std::size_t>(label[f])] <= depth_mm) {
+      keep[f] = 1;
+      ++readmitted;
+    }
+  return readmitted;
+}
+
+}  // namespace
+
+Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellReport* report) {
+  OuterShellReport rep;
+  const auto nf = static_cast<std::size_t>(mesh.F.rows());
+  if (nf == 0) throw InputError("the mesh has no faces");
+  if (options.directions < 4 || options.directions > 4096)
+    throw InputError("directions must be 4..4096", ErrorContext("", "", "[outer_shell] directions"));
+  if (!options.enabled) {
+    if (report) *report = rep;
+    return mesh;
+  }
+  const std::vector<float> visibility = face_visibility(mesh, options.directions, rep.rays);
   // Faces bright enough, then their largest component.
   std::vector<char> keep(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) keep[f] = visibility[f] >= options.min_visibility ? 1 : 0;
   rep.faces_rejected = static_cast<long long>(std::count(keep.begin(), keep.end(), 0));
-  const std::vector<std::array<int, 3>> neighbours = surface_detail::face_neighbours(mesh.F);
-  auto largest_only = [&](std::vector<char>& k) {
-    int count = 0;
-    const std::vector<int> label = surface_detail::face_components(neighbours, k, count);
-    std::vector<long long> size(static_cast<std::size_t>(count), 0);
-    for (std::size_t f = 0; f < nf; ++f)
-      if (label[f] >= 0) ++size[static_cast<std::size_t>(label[f])];
-    const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
-    long long dropped = 0;
-    for (std::size_t f = 0; f < nf; ++f)
-      if (k[f] && label[f] != best) {
-        k[f] = 0;
-        ++dropped;
-      }
-    return dropped;
-  };
   if (rep.faces_rejected == static_cast<long long>(nf))
     throw ComputationError("no face is visible from outside", ErrorContext("", "", "[outer_shell] min_visibility"),
                            "check that the mesh is oriented outward, or lower min_visibility");
-  rep.faces_disconnected = largest_only(keep);
-
-  // Put back shallow rejected regions: every vertex within readmit_depth_mm of the kept surface.
-  if (options.readmit_depth_mm > 0.0) {
-    std::vector<char> rejected(nf, 0);
-    for (std::size_t f = 0; f < nf; ++f) rejected[f] = keep[f] ? 0 : 1;
-    int count = 0;
-    const std::vector<int> label = surface_detail::face_components(neighbours, rejected, count);
-    std::vector<char> kept_vertex(static_cast<std::size_t>(mesh.V.rows()), 0);
-    for (std::size_t f = 0; f < nf; ++f)
-      if (keep[f])
-        for (int k = 0; k < 3; ++k) kept_vertex[static_cast<std::size_t>(mesh.F(static_cast<Eigen::Index>(f), k))] = 1;
-    MatrixX3d kept_points(std::count(kept_vertex.begin(), kept_vertex.end(), 1), 3);
-    Eigen::Index row = 0;
-    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
-      if (kept_vertex[static_cast<std::size_t>(v)]) kept_points.row(row++) = mesh.V.row(v);
-    const KdTree tree(kept_points);
-    // Depth of a region = its vertex farthest from the kept surface; a region
-    // is abandoned as soon as one vertex is too deep (the inner shells).
-    std::vector<double> depth(static_cast<std::size_t>(count), 0.0);
-    std::vector<char> seen(static_cast<std::size_t>(mesh.V.rows()), 0);
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (label[f] < 0) continue;
-      double& d = depth[static_cast<std::size_t>(label[f])];
-      if (d > options.readmit_depth_mm) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.F(static_cast<Eigen::Index>(f), k);
-        if (seen[static_cast<std::size_t>(v)]) continue;
-        seen[static_cast<std::size_t>(v)] = 1;
-        const Eigen::Vector3d p = mesh.V.row(v);
-        d = std::max(d, std::sqrt(tree.nearest(p.data()).second));
-      }
-    }
-    for (std::size_t f = 0; f < nf; ++f)
-      if (label[f] >= 0 && depth[static_cast<std::size_t>(label[f])] <= options.readmit_depth_mm) {
-        keep[f] = 1;
-        ++rep.faces_readmitted;
-      }
-  }
-  rep.faces_disconnected += largest_only(keep);
+  const std::vector<std::array<int, 3>> neighbours = surface_detail::face_neighbours(mesh.F);
+  rep.faces_disconnected = keep_largest(neighbours, keep);
+  if (options.readmit_depth_mm > 0.0)
+    rep.faces_readmitted = readmit_shallow(mesh, neighbours, keep, options.readmit_depth_mm);
+  rep.faces_disconnected += keep_largest(neighbours, keep);
   Mesh out = surface_detail::submesh(mesh, keep);
   if (report) *report = rep;
   return out;
