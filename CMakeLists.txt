@@ -35,6 +35,7 @@ add_subdirectory(registration)
 add_subdirectory(atlas)
 add_subdirectory(compare)
 add_subdirectory(report)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 
 if(CRANIO_BUILD_TESTS)

@@ -1,36 +1,36 @@
 #include "cli_support.h"
 
+#include <unistd.h>
+
 #include <cranio/core.h>
 
 #include <cstdio>
-#include <variant>
 
 namespace cranio::app {
 
-nlohmann::json config_json(const ConfigDocument& doc) {
-  nlohmann::json j;
-  for (const auto& [section, values] : doc.sections)
-    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
-  return j;
-}
-
-const Settings& Context::settings() {
+Settings& Context::settings() {
   if (!settings_) {
     std::optional<std::filesystem::path> file;
     if (!options_.config_file.empty()) file = options_.config_file;
     settings_ = resolve_settings(options_.preset, file);
+    apply_runtime(settings_->runtime);
   }
   return *settings_;
 }
 
-void Context::record_config(const std::filesystem::path& output) {
-  const auto target = std::filesystem::is_directory(output) ? output / "config.toml"
-                                                            : std::filesystem::path(output.string() + ".config.toml");
-  std::string source = "preset " + options_.preset;
-  if (!options_.config_file.empty()) source += " + " + options_.config_file;
-  const std::string text = "# Resolved cranio configuration (" + source + ")\n# cranio " + version() + "\n\n" +
-                           to_toml(to_document(settings(), source));
-  write_text_atomically(target, text);
+Run Context::run(bool progress_at_terminal) {
+  Run r;
+  r.settings = settings();
+  r.source = "preset " + options_.preset;
+  if (!options_.config_file.empty()) r.source += " + " + options_.config_file;
+  if (!flags_.empty()) {
+    r.source += " + flags";
+    for (const std::string& f : flags_) r.source += " " + f;
+  }
+  const bool show = options_.verbosity > 0 || (progress_at_terminal && isatty(STDERR_FILENO) == 1);
+  if (show) r.progress = [](const std::string& line) { std::fprintf(stderr, "cranio: %s\n", line.c_str()); };
+  r.output = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
+  return r;
 }
 
 void Context::write_summary(const nlohmann::json& summary) const {

@@ -1,13 +1,13 @@
-// What every subcommand shares: global flags, settings, the JSON summary,
-// the resolved-config record and progress messages on stderr.
+// What every subcommand shares: global flags, the settings tree with the
+// command's flags applied, the --json summary and progress on stderr.
 #pragma once
 
-#include <filesystem>
+#include <cranio/pipeline.h>
+
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include "settings.h"
+#include <vector>
 
 namespace cranio::app {
 
@@ -18,39 +18,32 @@ struct GlobalOptions {
   int verbosity = 0;        // -v: 1, -vv: 2
 };
 
-// A config document as JSON: {section: {key: value}}.
-nlohmann::json config_json(const ConfigDocument& doc);
-
-// One Options struct as a JSON object of its config keys.
-template <class Options>
-nlohmann::json options_json(Options options) {
-  ConfigDocument doc;
-  write_section(doc, "options", options);
-  return config_json(doc)["options"];
-}
-
 class Context {
  public:
   // `options` is filled by the argument parser after construction; it must
   // outlive the context.
   explicit Context(const GlobalOptions& options) : options_(options) {}
 
-  // Resolved once, on first use, so that --config errors surface only for
-  // commands that need settings.
-  const Settings& settings();
-  // Writes the resolved configuration as `<output>.config.toml` (or
-  // `config.toml` inside an output folder).
-  void record_config(const std::filesystem::path& output);
-  // Writes the --json summary if one was asked for.
-  void write_summary(const nlohmann::json& summary) const;
-  // Progress and diagnostics on stderr, shown with -v.
-  void info(const std::string& message) const;
+  // Resolved once, by main right after parsing; [runtime] is applied to the
+  // process then (the only place cranio changes process-wide state).
+  // Commands apply their flags to it before they run, so that the record
+  // is what ran.
+  Settings& settings();
+  // Marks a flag that changed a setting, for the record's source line.
+  void flagged(const std::string& flag) { flags_.push_back(flag); }
+  // The run: settings as they are now, their source, and sinks: results to
+  // stdout; progress to stderr with -v (or, if asked, whenever stderr is a
+  // terminal).
+  Run run(bool progress_at_terminal = false);
 
+  void write_summary(const nlohmann::json& summary) const;  // if --json was given
+  void info(const std::string& message) const;              // stderr with -v
   [[nodiscard]] const GlobalOptions& options() const { return options_; }
 
  private:
   const GlobalOptions& options_;
   std::optional<Settings> settings_;
+  std::vector<std::string> flags_;
 };
 
 }  // namespace cranio::app

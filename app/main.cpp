@@ -1,5 +1,7 @@
 // cranio: the command-line program. This file is the one error boundary:
-// typed errors become an exit code and one line on stderr.
+// typed errors become an exit code and one line on stderr. Process-wide
+// state (OpenMP threads, VTK and DCMTK logging) is set here, once, from
+// the [runtime] section (docs/architecture.md).
 //   0 ok, 2 usage, 3 bad input, 4 computation failed (docs/conventions.md)
 #include <cranio/core.h>
 
@@ -39,6 +41,9 @@ int main(int argc, char** argv) {
   app::add_phantom_command(app, context);
   app::add_atlas_commands(app, context);
   app::add_demo_command(app, context);
+  // Once the flags are parsed and before any command runs: resolve the
+  // settings and apply [runtime] (threads, library logging) to the process.
+  app.parse_complete_callback([&context] { (void)context.settings(); });
 
   try {
     app.parse(argc, argv);

@@ -254,7 +254,7 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // to_lps * pose should be a pure translation (the head's own frame is LPS).
   const Eigen::Matrix3d R = e.to_lps.R * h.pose.R;
-  const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+  const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   std::printf(
       "auto frame: orientation error %.2f deg, confidence %s, fit %.2f mm, symmetry %.2f mm (%.2f deg), %.2f s\n",
       angle, e.confidence.c_str(), e.fit_median_mm, e.symmetry_rms_mm, e.symmetry_correction_deg, seconds);

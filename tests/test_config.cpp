@@ -1,37 +1,69 @@
 // Presets and config files: 1:1 mapping, unknown keys, types, round trips.
 #include <gtest/gtest.h>
 
-#include "settings.h"
+#include <cranio/pipeline.h>
+
 #include "test_support.h"
 
 namespace cranio::test {
 namespace {
-using app::Settings;
+
+// Sections that start from a top-level section of the same name; the
+// presets leave them out unless a stage should differ.
+bool inherits(const std::string& section) {
+  return section == "compare.registration" || section == "compare.features" || section == "atlas.registration" ||
+         section == "atlas.features";
+}
 
 TEST(Config, DefaultPresetEqualsOptionsDefaults) {
   // configs/default.toml lists every key with the value the structs carry,
   // so reading the preset onto defaults must change nothing.
-  const ConfigDocument from_structs = app::to_document(Settings{}, "structs");
-  const ConfigDocument preset = parse_config(app::builtin_presets().at("default"), "default");
-  EXPECT_EQ(preset.sections, from_structs.sections);
+  const ConfigDocument from_structs = to_document(Settings{}, "structs");
+  const ConfigDocument preset = parse_config(builtin_presets().at("default"), "default");
+  auto listed = from_structs.sections;
+  std::erase_if(listed, [](const auto& kv) { return inherits(kv.first); });
+  EXPECT_EQ(preset.sections, listed);
+  // ... and the shared sections resolve to their bases, which equal the structs.
+  EXPECT_EQ(to_document(resolve_settings("default", std::nullopt), "x").sections, from_structs.sections);
+}
+
+TEST(Config, SharedSectionsStartFromTheirBaseAndOverrideKeyByKey) {
+  ScratchDir dir;
+  write_file(dir / "c.toml",
+             "[registration]\nmax_iterations = 77\n[atlas.registration]\nmode = \"affine\"\n"
+             "[compare.features]\njet_neighbours = 123\n");
+  const Settings s = resolve_settings("default", dir / "c.toml");
+  EXPECT_EQ(s.registration.max_iterations, 77);
+  EXPECT_EQ(s.compare.registration.max_iterations, 77);
+  EXPECT_EQ(s.atlas.registration.max_iterations, 77);
+  EXPECT_EQ(s.atlas.registration.mode, CpdMode::Affine);
+  EXPECT_EQ(s.compare.registration.mode, CpdMode::Rigid);
+  EXPECT_EQ(s.registration.mode, CpdMode::Rigid);
+  EXPECT_EQ(s.compare.features.jet_neighbours, 123);
+  EXPECT_EQ(s.features.jet_neighbours, Settings{}.features.jet_neighbours);
+  EXPECT_EQ(s.atlas.features.jet_neighbours, Settings{}.features.jet_neighbours);
+  // The record lists every shared section whole, so it reproduces the run.
+  write_file(dir / "rec.toml", to_toml(to_document(s, "rec")));
+  EXPECT_EQ(to_document(resolve_settings("default", dir / "rec.toml"), "x").sections, to_document(s, "x").sections);
 }
 
 TEST(Config, ThesisPresetListsEverySection) {
-  const ConfigDocument from_structs = app::to_document(Settings{}, "structs");
-  const ConfigDocument thesis = parse_config(app::builtin_presets().at("thesis"), "thesis");
+  const ConfigDocument from_structs = to_document(Settings{}, "structs");
+  const ConfigDocument thesis = parse_config(builtin_presets().at("thesis"), "thesis");
   for (const auto& [section, values] : from_structs.sections) {
+    if (inherits(section)) continue;
     ASSERT_TRUE(thesis.sections.count(section)) << section;
     for (const auto& [key, value] : values)
       EXPECT_TRUE(thesis.sections.at(section).count(key)) << section << "." << key;
   }
-  EXPECT_NO_THROW(app::resolve_settings("thesis", std::nullopt));
+  EXPECT_NO_THROW(resolve_settings("thesis", std::nullopt));
 }
 
 TEST(Config, UnknownKeyIsAnErrorNamingFileSectionAndKey) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[demo]\nheads = 2\nhaeds = 3\n");
   try {
-    app::resolve_settings("default", dir / "c.toml");
+    resolve_settings("default", dir / "c.toml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
@@ -44,34 +76,34 @@ TEST(Config, UnknownKeyIsAnErrorNamingFileSectionAndKey) {
 TEST(Config, UnknownSectionIsAnError) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[demoo]\nheads = 2\n");
-  EXPECT_THROW(app::resolve_settings("default", dir / "c.toml"), ConfigError);
+  EXPECT_THROW(resolve_settings("default", dir / "c.toml"), ConfigError);
   write_file(dir / "top.toml", "heads = 2\n");
-  EXPECT_THROW(app::resolve_settings("default", dir / "top.toml"), ConfigError);
+  EXPECT_THROW(resolve_settings("default", dir / "top.toml"), ConfigError);
 }
 
 TEST(Config, WrongTypeIsAnError) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[demo]\nheads = \"four\"\n");
   try {
-    app::resolve_settings("default", dir / "c.toml");
+    resolve_settings("default", dir / "c.toml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("expected an integer"), std::string::npos) << e.what();
   }
   write_file(dir / "d.toml", "[demo]\nheads = 2.5\n");
-  EXPECT_THROW(app::resolve_settings("default", dir / "d.toml"), ConfigError);
+  EXPECT_THROW(resolve_settings("default", dir / "d.toml"), ConfigError);
 }
 
 TEST(Config, IntegerIsAcceptedForANumber) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[demo]\nflatten_depth_mm = 3\n");
-  EXPECT_DOUBLE_EQ(app::resolve_settings("default", dir / "c.toml").demo.flatten_depth_mm, 3.0);
+  EXPECT_DOUBLE_EQ(resolve_settings("default", dir / "c.toml").demo.flatten_depth_mm, 3.0);
 }
 
 TEST(Config, FileOverridesPresetKeyByKey) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[fixtures.head]\nwidth_mm = 100.5\n");
-  const Settings s = app::resolve_settings("default", dir / "c.toml");
+  const Settings s = resolve_settings("default", dir / "c.toml");
   EXPECT_DOUBLE_EQ(s.head.width_mm, 100.5);
   EXPECT_DOUBLE_EQ(s.head.length_mm, HeadOptions{}.length_mm);
 }
@@ -80,7 +112,7 @@ TEST(Config, SyntaxErrorNamesTheLine) {
   ScratchDir dir;
   write_file(dir / "c.toml", "[demo]\nheads = 2\nseed = = 3\n");
   try {
-    app::resolve_settings("default", dir / "c.toml");
+    resolve_settings("default", dir / "c.toml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
@@ -94,13 +126,13 @@ TEST(Config, ResolvedConfigRoundTrips) {
   s.head.flatten_region = "left_posterior";
   s.demo.heads = 9;
   s.mesh_info.relative_area_eps = 3e-9;
-  write_file(dir / "resolved.toml", to_toml(app::to_document(s, "test")));
-  const Settings r = app::resolve_settings("default", dir / "resolved.toml");
-  EXPECT_EQ(app::to_document(r, "x").sections, app::to_document(s, "x").sections);
+  write_file(dir / "resolved.toml", to_toml(to_document(s, "test")));
+  const Settings r = resolve_settings("default", dir / "resolved.toml");
+  EXPECT_EQ(to_document(r, "x").sections, to_document(s, "x").sections);
 }
 
 TEST(Config, UnknownPresetIsAnError) {
-  EXPECT_THROW(app::resolve_settings("fast", std::nullopt), ConfigError);
+  EXPECT_THROW(resolve_settings("fast", std::nullopt), ConfigError);
 }
 
 enum class Mode { Rigid, Affine };

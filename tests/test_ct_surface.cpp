@@ -3,6 +3,8 @@
 // bad input through the CLI.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -81,7 +83,8 @@ TEST(CtSurface, ObliqueReversedShuffledSeriesGivesTheSameSurface) {
   write_dicom_series(issue_phantom(15.0).hu, (dir / "oblique").string(), w);
   const CtRun a = run_ct_pipeline((dir / "straight").string());
   const CtRun b = run_ct_pipeline((dir / "oblique").string());
-  EXPECT_NEAR(b.read.volume.direction.col(2).dot(Eigen::Vector3d::UnitZ()), std::cos(15.0 * M_PI / 180.0), 1e-6);
+  EXPECT_NEAR(b.read.volume.direction.col(2).dot(Eigen::Vector3d::UnitZ()), std::cos(15.0 * std::numbers::pi / 180.0),
+              1e-6);
   const SurfaceDistance to_a(a.surface.mesh), to_b(b.surface.mesh);
   double sum = 0.0;
   for (Eigen::Index v = 0; v < b.surface.mesh.V.rows(); ++v) sum += to_a(b.surface.mesh.V.row(v));
@@ -161,7 +164,7 @@ TEST(CtSurface, RealHeadCtGivesOneOuterSurface) {
   int histogram[6] = {0, 0, 0, 0, 0, 0};
   for (int i = 0; i < 400; ++i) {
     const double z = 1.0 - (2.0 * i + 1.0) / 400.0;
-    const double rr = std::sqrt(1 - z * z), phi = i * M_PI * (3.0 - std::sqrt(5.0));
+    const double rr = std::sqrt(1 - z * z), phi = i * std::numbers::pi * (3.0 - std::sqrt(5.0));
     const Eigen::Vector3d d(rr * std::cos(phi), rr * std::sin(phi), z);
     if (std::abs(d.z()) > 0.35) continue;
     int hits = 0;

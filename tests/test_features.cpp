@@ -1,6 +1,8 @@
 // Per-vertex features against analytic ground truth (issue 5, acceptance 1).
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <cranio/fixtures.h>
 #include <cranio/surface.h>
 
@@ -43,7 +45,7 @@ TEST(Features, NormalsAreasMatchAnalyticSphere) {
   // Unweighted vertex normals of a geodesic sphere are within 0.1 degree of
   // the radial direction.
   const Eigen::VectorXd dots = (f.vertex_normals.array() * s.normals.array()).rowwise().sum();
-  EXPECT_GT(dots.minCoeff(), std::cos(0.1 * 3.14159265 / 180));
+  EXPECT_GT(dots.minCoeff(), std::cos(0.1 * std::numbers::pi / 180));
 }
 
 TEST(Features, JetCurvatureCleanMeshes) {

@@ -32,10 +32,8 @@ void write_file(const fs::path& path, const std::string& bytes) {
 }
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::error_code ec;
+  return fs::exists(path, ec) ? read_file_bytes(path) : std::string();
 }
 
 RunResult run_cranio(const std::string& args, const fs::path& cwd) {

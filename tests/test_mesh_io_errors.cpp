@@ -34,6 +34,16 @@ TEST(MeshIoErrors, TruncatedBinaryPly) {
   EXPECT_NE(read_error(dir / "cut2.ply").find("truncated"), std::string::npos);
 }
 
+TEST(MeshIoErrors, PlyWithTwoVertexElementsIsRefused) {
+  // Used to abort in CRANIO_ASSERT, or to read and then abort on writing.
+  ScratchDir dir;
+  const std::string vertices = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  write_file(dir / "two.ply", "ply\nformat ascii 1.0\n" + vertices + vertices +
+                                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 1\n0 1 1\n3 0 1 2\n");
+  EXPECT_NE(read_error(dir / "two.ply").find("more than one vertex element"), std::string::npos);
+}
+
 TEST(MeshIoErrors, PlyFaceIndexOutOfRange) {
   ScratchDir dir;
   write_file(dir / "bad.ply",

@@ -1,6 +1,8 @@
 // The surface stage's mesh operations on shapes with known answers.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <cranio/core.h>
 #include <cranio/fixtures.h>
 #include <cranio/surface.h>
@@ -73,7 +75,9 @@ TEST(OuterShell, ShallowConcavitiesAreKept) {
   for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
     const Eigen::Vector3d n = m.V.row(v).normalized();
     const double ang = std::acos(std::clamp(n.z(), -1.0, 1.0));
-    if (ang < 0.15) m.V.row(v) = (60.0 - 2.0 * std::cos(ang / 0.15 * M_PI / 2) * std::cos(ang / 0.15 * M_PI / 2)) * n;
+    if (ang < 0.15)
+      m.V.row(v) =
+          (60.0 - 2.0 * std::cos(ang / 0.15 * std::numbers::pi / 2) * std::cos(ang / 0.15 * std::numbers::pi / 2)) * n;
   }
   const Mesh out = outer_shell(m);
   EXPECT_EQ(out.F.rows(), m.F.rows());

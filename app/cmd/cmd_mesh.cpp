@@ -1,55 +1,13 @@
 // `cranio mesh info` and `cranio mesh convert`.
 #include <cranio/core.h>
+#include <cranio/pipeline.h>
 
 #include <cstdio>
 #include <memory>
-#include <sstream>
 
 #include "commands.h"
 
 namespace cranio::app {
-
-nlohmann::json mesh_info_json(const MeshInfo& info) {
-  nlohmann::json j;
-  j["vertices"] = info.vertices;
-  j["faces"] = info.faces;
-  j["components"] = info.components;
-  j["boundary_edges"] = info.boundary_edges;
-  j["non_manifold_edges"] = info.non_manifold_edges;
-  j["degenerate_faces"] = info.degenerate_faces;
-  j["isolated_vertices"] = info.isolated_vertices;
-  j["inconsistent_edges"] = info.inconsistent_edges;
-  j["edges"] = info.edges;
-  j["closed"] = info.closed();
-  j["area_mm2"] = info.area_mm2;
-  j["volume_mm3"] = info.volume_mm3 ? nlohmann::json(*info.volume_mm3) : nlohmann::json(nullptr);
-  j["mean_edge_length_mm"] = info.mean_edge_length_mm;
-  j["bbox"] = {{"min", {info.bbox_min.x(), info.bbox_min.y(), info.bbox_min.z()}},
-               {"max", {info.bbox_max.x(), info.bbox_max.y(), info.bbox_max.z()}}};
-  return j;
-}
-
-std::string mesh_info_text(const MeshInfo& info) {
-  std::ostringstream s;
-  s.precision(6);
-  const Eigen::Vector3d ext = info.bbox_max - info.bbox_min;
-  s << "  vertices            " << info.vertices << "\n"
-    << "  faces               " << info.faces << "\n"
-    << "  components          " << info.components << "\n"
-    << "  boundary edges      " << info.boundary_edges << "\n"
-    << "  non-manifold edges  " << info.non_manifold_edges << "\n"
-    << "  degenerate faces    " << info.degenerate_faces << "\n"
-    << "  isolated vertices   " << info.isolated_vertices << "\n"
-    << "  inconsistent edges  " << info.inconsistent_edges << "\n"
-    << "  area                " << info.area_mm2 << " mm^2\n"
-    << "  volume              " << (info.volume_mm3 ? std::to_string(*info.volume_mm3) + " mm^3" : "- (open mesh)")
-    << "\n"
-    << "  bounding box        [" << info.bbox_min.x() << ", " << info.bbox_min.y() << ", " << info.bbox_min.z()
-    << "] .. [" << info.bbox_max.x() << ", " << info.bbox_max.y() << ", " << info.bbox_max.z() << "] mm\n"
-    << "  extent              " << ext.x() << " x " << ext.y() << " x " << ext.z() << " mm\n"
-    << "  mean edge length    " << info.mean_edge_length_mm << " mm\n";
-  return s.str();
-}
 
 void add_mesh_commands(CLI::App& app, Context& context) {
   auto* mesh = app.add_subcommand("mesh", "Inspect and convert meshes");
@@ -82,7 +40,7 @@ void add_mesh_commands(CLI::App& app, Context& context) {
     context.info("read " + std::to_string(m.num_vertices()) + " vertices, " + std::to_string(m.num_faces()) +
                  " faces from " + in_path);
     write_mesh(m, out_path, {ascii});
-    context.record_config(out_path);
+    record_config(context.run(), out_path);
     context.write_summary(
         {{"input", in_path}, {"output", out_path}, {"vertices", m.num_vertices()}, {"faces", m.num_faces()}});
   });

@@ -1,11 +1,6 @@
 // `cranio phantom ct -o DIR`: a CT head phantom written as a real DICOM
 // series (DCMTK), with its analytic outer skin in DIR/truth.json.
-#include <cranio/core.h>
-#include <cranio/fixtures.h>
-#include <cranio/segmentation.h>
-
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "commands.h"
@@ -38,8 +33,7 @@ void add_phantom_command(CLI::App& app, Context& context) {
   cmd->add_option("--compress", a->encoding, "Pixel encoding: none, jpeg-lossless, jpeg-ls, rle")
       ->check(CLI::IsMember({"none", "jpeg-lossless", "jpeg-ls", "rle"}));
   cmd->callback([&context, a] {
-    namespace fs = std::filesystem;
-    CtPhantomOptions o = context.settings().ct_phantom;
+    CtPhantomOptions& o = context.settings().ct_phantom;
     if (!a->size.empty()) {
       o.columns = a->size[0];
       o.rows = a->size[1];
@@ -50,37 +44,15 @@ void add_phantom_command(CLI::App& app, Context& context) {
     if (!std::isnan(a->noise)) o.noise_hu = a->noise;
     if (a->seed >= 0) o.seed = a->seed;
     if (a->no_table) o.table = false;
-    std::error_code ec;
-    if (fs::exists(a->output, ec))
-      throw InputError("the output folder exists already", ErrorContext(a->output), "give a new folder name");
-    context.info("generating a " + std::to_string(o.columns) + "x" + std::to_string(o.rows) + "x" +
-                 std::to_string(o.slices) + " phantom");
-    const CtPhantom p = ct_phantom(o);
-    DicomWriteOptions w;
-    w.seed = o.seed;
-    w.reverse_instance_numbers = a->reverse;
-    w.random_file_names = !a->ordered_names;
-    w.encoding = a->encoding == "jpeg-lossless" ? PixelEncoding::JpegLossless
-                 : a->encoding == "jpeg-ls"     ? PixelEncoding::JpegLsLossless
-                 : a->encoding == "rle"         ? PixelEncoding::Rle
-                                                : PixelEncoding::Uncompressed;
-    // Written into a temporary folder and renamed: -o holds a complete series or nothing.
-    const fs::path tmp = fs::path(a->output).string() + ".partial";
-    fs::remove_all(tmp, ec);
-    const DicomWriteResult r = write_dicom_series(p.hu, tmp.string(), w);
-    const CtPhantomTruth& t = p.truth;
-    const nlohmann::json truth = {
-        {"frame", "LPS mm; the head centre is the origin"},
-        {"outer_skin", "boundary of (ellipsoid U neck cylinder about z for z <= 0)"},
-        {"ellipsoid_semi_axes_mm", {t.semi_axes_mm.x(), t.semi_axes_mm.y(), t.semi_axes_mm.z()}},
-        {"neck_radius_mm", t.neck_radius_mm},
-        {"table", t.table},
-        {"table_y_range_mm", {t.table_front_y_mm, t.table_back_y_mm}},
-        {"series_uid", r.series_uid},
-        {"options", options_json(o)}};
-    write_text_atomically((tmp / "truth.json").string(), truth.dump(2) + "\n");
-    fs::rename(tmp, a->output, ec);
-    if (ec) throw InputError("cannot create the output folder (" + ec.message() + ")", ErrorContext(a->output));
+    PhantomRequest rq;
+    rq.output = a->output;
+    rq.reverse_instance_numbers = a->reverse;
+    rq.random_file_names = !a->ordered_names;
+    rq.encoding = a->encoding == "jpeg-lossless" ? PixelEncoding::JpegLossless
+                  : a->encoding == "jpeg-ls"     ? PixelEncoding::JpegLsLossless
+                  : a->encoding == "rle"         ? PixelEncoding::Rle
+                                                 : PixelEncoding::Uncompressed;
+    const DicomWriteResult r = run_phantom_ct(rq, context.run());
     std::printf("phantom: %d slices of %dx%d at %.2fx%.2fx%.2f mm, series %s -> %s\n", o.slices, o.columns, o.rows,
                 o.spacing_mm[0], o.spacing_mm[1], o.spacing_mm[2], r.series_uid.c_str(), a->output.c_str());
     context.write_summary({{"series_uid", r.series_uid}, {"files", r.files.size()}, {"output", a->output}});

@@ -1,9 +1,8 @@
-// Registration of the subcommands; each lives in its own cmd_*.cpp.
+// Registration of the subcommands; each lives in its own cmd_*.cpp and
+// only parses flags, calls one pipeline function and prints its result.
 #pragma once
 
 #include <CLI/CLI.hpp>
-
-#include <cranio/registration.h>
 
 #include "cli_support.h"
 
@@ -17,10 +16,8 @@ void add_compare_command(CLI::App& app, Context& context);
 void add_surface_command(CLI::App& app, Context& context);
 void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);
-
-// JSON and text renderings of a MeshInfo, shared by `mesh info` and `demo`.
-nlohmann::json mesh_info_json(const MeshInfo& info);
-std::string mesh_info_text(const MeshInfo& info);
-nlohmann::json registration_json(const RegistrationResult& result);
+void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, check, show, export
+// CT flags shared by `surface` and `atlas add` (cmd_surface.cpp).
+void apply_ct_flags(Context& context, const std::vector<std::string>& modalities, double threshold);
 
 }  // namespace cranio::app

@@ -37,13 +37,6 @@ std::string now_utc() {
   return buf;
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // RAII statement with typed binding.
 class Stmt {
  public:
@@ -157,11 +150,10 @@ class Transaction {
   bool done_ = false;
 };
 
-std::string parameters_text(const AtlasOptions& o, const CpdOptions& r, const FeatureOptions& f) {
+// Every parameter that changes a merge: [atlas] and its nested sections.
+std::string parameters_text(const AtlasOptions& o) {
   ConfigDocument doc;
-  write_section(doc, "atlas", o);
-  write_section(doc, "registration", r);
-  write_section(doc, "features", f);
+  write_tree(doc, "atlas", o);
   return to_toml(doc);
 }
 
@@ -192,7 +184,7 @@ Atlas load_bin_atlas(const std::string& folder, const std::string& bin, const Bi
   if (!fs::exists(file, ec))
     throw InputError("the atlas mesh of bin " + bin + " is missing", ErrorContext(file.string()),
                      "run cranio atlas check; cranio atlas rebuild --bin " + bin + " restores it");
-  if (sha256_hex(read_bytes(file)) != b.mesh_sha256)
+  if (sha256_hex(read_file_bytes(file)) != b.mesh_sha256)
     throw InputError("the atlas mesh of bin " + bin + " does not match the catalog", ErrorContext(file.string()),
                      "cranio atlas rebuild --bin " + bin + " restores it from the members");
   return atlas_from_mesh(read_mesh(file), b.members);
@@ -205,7 +197,7 @@ std::pair<std::string, std::string> write_revision(const std::string& folder, co
   const fs::path file = fs::path(folder) / rel;
   fs::create_directories(file.parent_path());
   write_mesh(atlas_to_mesh(atlas), file);
-  return {rel, sha256_hex(read_bytes(file))};
+  return {rel, sha256_hex(read_file_bytes(file))};
 }
 
 void store_convergence(Catalog& c, const std::string& bin, int position, const MergeMeasures& m) {
@@ -284,22 +276,21 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
   c.exec("PRAGMA journal_mode = WAL");
 }
 
-AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o,
-                       const CpdOptions& reg, const FeatureOptions& features) {
+AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o) {
   Catalog c(folder, false, true);
   if (surface.frame == Frame::Head)
     throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
                      "add the surface as extracted (cranio surface writes LPS)");
   const BinKey key = bin_for(req.age_months, req.sex, o);
   const std::string bin = key.name();
-  const std::string params = parameters_text(o, reg, features);
+  const std::string params = parameters_text(o);
 
   // The member surface, content-addressed. Written before the transaction:
   // if anything below fails it is an orphan, never a half-referenced file.
   std::mt19937_64 rng(std::random_device{}());
   const fs::path tmp = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
   write_mesh(surface, tmp);
-  const std::string surface_hash = sha256_hex(read_bytes(tmp));
+  const std::string surface_hash = sha256_hex(read_file_bytes(tmp));
   const std::string surface_rel = "surfaces/" + surface_hash + ".ply";
   std::error_code ec;
   if (fs::exists(fs::path(folder) / surface_rel, ec))
@@ -326,7 +317,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   Atlas atlas;
   if (b.exists) {
     atlas = load_bin_atlas(folder, bin, b);
-    out.measures = merge_into_atlas(atlas, surface, o, reg, features);
+    out.measures = merge_into_atlas(atlas, surface, o);
   } else {
     atlas = start_atlas(surface, o);
     out.measures.members = 1;
@@ -470,7 +461,7 @@ CheckReport check_store(const std::string& folder) {
     std::error_code ec;
     if (!fs::exists(mesh, ec)) {
       problem("bin " + name + ": atlas mesh " + b.mesh_file + " is missing");
-    } else if (sha256_hex(read_bytes(mesh)) != b.mesh_sha256) {
+    } else if (sha256_hex(read_file_bytes(mesh)) != b.mesh_sha256) {
       problem("bin " + name + ": atlas mesh " + b.mesh_file + " does not match its recorded hash");
     }
     Stmt q = c.stmt("SELECT position FROM members WHERE bin = ? ORDER BY position");
@@ -497,7 +488,7 @@ CheckReport check_store(const std::string& folder) {
       std::error_code ec;
       if (!fs::exists(p, ec))
         problem("surface " + file + " is missing");
-      else if (sha256_hex(read_bytes(p)) != hash)
+      else if (sha256_hex(read_file_bytes(p)) != hash)
         problem("surface " + file + " does not match its hash");
     }
   }
@@ -518,15 +509,14 @@ CheckReport check_store(const std::string& folder) {
   return r;
 }
 
-double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& o, const CpdOptions& reg,
-                   const FeatureOptions& features) {
+double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& o) {
   Catalog c(folder, false, true);
   Transaction tx(c);
   const BinRow b = read_bin(c, bin);
   if (!b.exists)
     throw InputError("bin " + bin + " has no members", ErrorContext(folder, "", "--bin"),
                      "cranio atlas list shows the bins that have members");
-  if (b.parameters != parameters_text(o, reg, features))
+  if (b.parameters != parameters_text(o))
     throw InputError("bin " + bin + " was built with other parameters", ErrorContext(folder, "", "[atlas]"),
                      "use the preset and config the bin was built with");
   std::vector<std::string> files;
@@ -546,7 +536,7 @@ double rebuild_bin(const std::string& folder, const std::string& bin, const Atla
       first.members = 1;
       measures.push_back(first);
     } else {
-      measures.push_back(merge_into_atlas(atlas, m, o, reg, features));
+      measures.push_back(merge_into_atlas(atlas, m, o));
     }
   }
   double diff = std::numeric_limits<double>::infinity();

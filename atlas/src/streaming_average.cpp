@@ -2,7 +2,9 @@
 // per-vertex Welford statistics and the convergence measures 4.6-4.9.
 #include <cranio/atlas.h>
 #include <cranio/core/error.h>
+#include <cranio/core/mesh_info.h>
 #include <cmath>
+#include <numbers>
 
 #include <chrono>
 
@@ -24,23 +26,13 @@ Mesh prepared(const Mesh& m, int target_vertices) {
   return out;
 }
 
-SmoothingOptions smoothing_of(const AtlasOptions& o) {
-  SmoothingOptions s;
-  s.method = o.smoothing;
-  s.iterations = o.smoothing_iterations;
-  s.lambda = o.smoothing_lambda;
-  s.mu = o.smoothing_mu;
-  return s;
-}
+// Fewer vertices than this cannot carry an atlas's per-vertex statistics.
+constexpr Eigen::Index kMinVertices = 100;
 
 void check(const Mesh& m, const char* what) {
-  if (m.F.rows() == 0 || m.V.rows() < 100)
-    throw InputError(std::string(what) + " has too few vertices or no faces for an atlas");
-  if (!m.V.allFinite()) throw InputError(std::string(what) + " has NaN or infinite coordinates");
-  const double extent = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).maxCoeff();
-  if (extent < 50.0 || extent > 1000.0)
-    throw InputError(std::string(what) + " spans " + std::to_string(extent) + " mm: not a head in millimetres", {},
-                     "convert the surface to mm (a head spans 100-250 mm)");
+  if (m.F.rows() == 0 || m.V.rows() < kMinVertices)
+    throw InputError(std::string(what) + " has too few vertices or no faces for an atlas", {{}, {}, {}, "member"});
+  require_head_in_mm(m, "member");
 }
 
 }  // namespace
@@ -64,8 +56,9 @@ Atlas start_atlas(const Mesh& first, const AtlasOptions& options) {
   return a;
 }
 
-MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasOptions& o, const CpdOptions& reg,
-                               const FeatureOptions& features) {
+MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasOptions& o) {
+  const CpdOptions& reg = o.registration;
+  const FeatureOptions& features = o.features;
   const auto t0 = std::chrono::steady_clock::now();
   check(member_in, "the surface");
   if (atlas.members < 1) throw InputError("the atlas has no template yet");
@@ -77,7 +70,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
   if (reg.mode == CpdMode::Rigid) {
     const double angle =
-        std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / 3.14159265358979;
+        std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
     if (angle > o.max_rotation_deg)
       throw InputError("the surface had to be rotated by " + std::to_string(static_cast<int>(angle)) +
                            " degrees onto the atlas: it is not in the atlas's frame (patient LPS)",
@@ -88,7 +81,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const bool cached = atlas.features.H.size() == atlas.mesh.V.rows();
   const MeshFeatures before = cached ? atlas.features : compute_features(atlas.mesh, features);
   const int n = atlas.members + 1;
-  const ClosestPoint closest(member, 6);
+  const ClosestPoint closest(member, static_cast<std::size_t>(o.closest_point_candidates));
   Mesh next = atlas.mesh;
   const Eigen::Index nv = atlas.mesh.V.rows();
 #pragma omp parallel for schedule(static)
@@ -118,7 +111,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
     atlas.offset_m2(j) += w * delta * (offset - atlas.offset_mean(j));
     atlas.weight(j) = W;
   }
-  next = smooth_mesh(next, smoothing_of(o));  // thesis 4.5 (or Taubin)
+  next = smooth_mesh(next, o.smoothing);  // thesis 4.5 (or Taubin)
   if (o.average_size && reg.mode == CpdMode::Rigid && reg.estimate_scale && rr.similarity.scale > 0.0) {
     // The member's size relative to the atlas is 1 / s; average it in.
     const double f = (static_cast<double>(n) - 1.0) / n + 1.0 / (n * rr.similarity.scale);
@@ -150,8 +143,8 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
 }
 
 AtlasDeviation atlas_deviation(const Atlas& atlas, const Mesh& surface, const AtlasOptions& o) {
-  const MeshFeatures f = compute_features(atlas.mesh, FeatureOptions{});
-  const ClosestPoint closest(surface, 6);
+  const MeshFeatures f = compute_features(atlas.mesh, o.features);
+  const ClosestPoint closest(surface, static_cast<std::size_t>(o.closest_point_candidates));
   const Eigen::VectorXd sd = atlas.std_mm();
   AtlasDeviation d;
   const Eigen::Index nv = atlas.mesh.V.rows();

@@ -3,10 +3,12 @@
 // -> mid-sagittal plane from the scan's mirror symmetry.
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
+#include <cranio/core/mesh_info.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace cranio {
@@ -20,24 +22,14 @@ MatrixX3d subsample(const MatrixX3d& V, int n) {
   return out;
 }
 
-// Principal axes (columns, decreasing variance) and centroid.
-std::pair<Eigen::Matrix3d, Eigen::Vector3d> principal_axes(const MatrixX3d& V) {
-  const Eigen::Vector3d c = V.colwise().mean().transpose();
-  const MatrixX3d X = V.rowwise() - c.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(X.transpose() * X / static_cast<double>(V.rows()));
-  Eigen::Matrix3d axes;
-  for (int k = 0; k < 3; ++k) axes.col(k) = es.eigenvectors().col(2 - k);
-  if (axes.determinant() < 0) axes.col(2) *= -1.0;
-  return {axes, c};
-}
-
 }  // namespace
 
 FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const AutoFrameOptions& o) {
   if (scan.V.rows() < 100 || reference.V.rows() < 100)
     throw InputError("automatic alignment needs meshes with at least 100 vertices");
-  const auto [As, cs] = principal_axes(scan.V);
-  const auto [Ar, cr] = principal_axes(reference.V);
+  Eigen::Vector3d cs, cr;
+  const Eigen::Matrix3d As = principal_axes(scan.V, &cs);
+  const Eigen::Matrix3d Ar = principal_axes(reference.V, &cr);
   const MatrixX3d ref_coarse = subsample(reference.V, o.coarse_points);
   const MatrixX3d scan_coarse = subsample(scan.V, o.coarse_points);
 
@@ -47,8 +39,8 @@ FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   CpdOptions coarse;
   coarse.estimate_scale = true;
-  coarse.max_iterations = 60;
-  coarse.tolerance = 1e-6;
+  coarse.max_iterations = o.coarse_max_iterations;
+  coarse.tolerance = o.coarse_tolerance;
   coarse.anneal = false;
   for (const auto& p : perms)
     for (int signs = 0; signs < 8; ++signs) {
@@ -72,7 +64,7 @@ FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const
   CpdOptions fine;
   fine.estimate_scale = true;
   const MatrixX3d start_pts = scored[0].second.apply(scan.V);
-  const RegistrationResult rr = register_cpd(start_pts, subsample(reference.V, 20000), fine);
+  const RegistrationResult rr = register_cpd(start_pts, subsample(reference.V, o.fine_points), fine);
   Similarity T = rr.similarity * scored[0].second;
   {
     // Median match distance: robust to parts one surface has and the other
@@ -91,7 +83,7 @@ FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const
     // Mirror about the current sagittal plane (x = centre) and register onto
     // the unmirrored scan: R_m * S is then a reflection whose -1 eigenvector
     // is the true plane normal.
-    const MatrixX3d P = T.apply(subsample(scan.V, 8000));
+    const MatrixX3d P = T.apply(subsample(scan.V, o.symmetry_points));
     const Eigen::Vector3d c = P.colwise().mean().transpose();
     MatrixX3d M = P;
     M.col(0) = 2.0 * c.x() - M.col(0).array();
@@ -106,9 +98,9 @@ FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const
     Eigen::Vector3d n = es.eigenvectors().col(0);  // eigenvalue -1
     if (n.x() < 0) n = -n;
     const double angle = std::acos(std::clamp(n.x(), -1.0, 1.0));
-    out.symmetry_correction_deg = angle * 180.0 / M_PI;
+    out.symmetry_correction_deg = angle * 180.0 / std::numbers::pi;
     // Rotate n onto +x about the centre, when the correction is plausible.
-    if (out.symmetry_correction_deg < 15.0) {
+    if (out.symmetry_correction_deg < o.max_symmetry_correction_deg) {
       const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitX()).toRotationMatrix();
       Similarity fix;
       fix.R = Q;
@@ -119,9 +111,9 @@ FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const
   out.to_lps = T;
   // The fit to the reference says whether the assignment is right; the
   // symmetry correction whether the mid-sagittal plane agrees with it.
-  if (out.fit_median_mm < 2.5 && out.symmetry_correction_deg < 5.0)
+  if (out.fit_median_mm < o.high_fit_median_mm && out.symmetry_correction_deg < o.high_symmetry_deg)
     out.confidence = "high";
-  else if (out.fit_median_mm < 5.0 && out.symmetry_correction_deg < 15.0)
+  else if (out.fit_median_mm < o.medium_fit_median_mm && out.symmetry_correction_deg < o.medium_symmetry_deg)
     out.confidence = "medium";
   else
     out.confidence = "low";

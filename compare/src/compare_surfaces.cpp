@@ -6,24 +6,31 @@
 
 namespace cranio {
 namespace {
-// Heads are 100-400 mm across; anything far outside is another unit.
-void check_units(const Mesh& m, const char* which) {
-  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
-  if (diag < 50.0 || diag > 1000.0)
-    throw InputError("surface is " + std::to_string(diag) + " across; a head in mm is 100-400 mm", {{}, {}, which},
-                     diag < 50.0 ? "it is probably in metres or cm: convert it to mm" : "check its units");
+void check_surface(const Mesh& m, const std::string& role) {
+  require_head_in_mm(m, role);
   // Curvature, normals and the correspondence need a 2-manifold surface.
   const MeshInfo info = mesh_info(m);
   if (info.non_manifold_edges > 0)
-    throw InputError("surface has " + std::to_string(info.non_manifold_edges) + " non-manifold edges", {{}, {}, which},
-                     "repair the mesh (edges shared by three or more faces) before comparing");
+    throw InputError("surface has " + std::to_string(info.non_manifold_edges) + " non-manifold edges",
+                     {{}, {}, {}, role}, "repair the mesh (edges shared by three or more faces) before comparing");
+}
+
+// Registration moves b onto a: its "moving" set is b, its "fixed" set a.
+RegistrationResult register_b_onto_a(const Mesh& a, const Mesh& b, const CpdOptions& options) {
+  try {
+    return register_cpd(b.V, a.V, options);
+  } catch (const InputError& e) {
+    ErrorContext c = e.context();
+    if (c.role == "moving") c.role = "b";
+    if (c.role == "fixed") c.role = "a";
+    throw InputError(e.problem(), c, e.hint());
+  }
 }
 }  // namespace
 
-Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOptions& o, const CpdOptions& reg,
-                            const FeatureOptions& features) {
-  check_units(a_in, "surface a");
-  check_units(b_in, "surface b");
+Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOptions& o) {
+  check_surface(a_in, "a");
+  check_surface(b_in, "b");
   DecimationOptions dec;
   dec.target_vertices = o.decimate_vertices;
   const Mesh a = o.decimate_vertices > 0 ? decimate_mesh(a_in, dec) : a_in;
@@ -31,21 +38,21 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   Comparison c;
   // b moves onto a: the correspondence then gives a partner in b for every
   // vertex of a, which is what formula 3.12 needs.
-  c.registration = register_cpd(b.V, a.V, reg);
+  c.registration = register_b_onto_a(a, b, o.registration);
   Mesh b_moved = b;
   b_moved.V = c.registration.moved;
   const Similarity to_head = lps_to_head(a.V.colwise().mean());
   c.a_head = transformed(a, to_head);
   c.b_head = transformed(b_moved, to_head);
   c.a_head.frame = c.b_head.frame = Frame::Head;
-  c.a_features = compute_features(c.a_head, features);
-  c.b_features = compute_features(c.b_head, features);
+  c.a_features = compute_features(c.a_head, o.features);
+  c.b_features = compute_features(c.b_head, o.features);
   c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o);
   c.changed = changed_area(c.dc, c.a_features, o);
   c.a_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
   c.b_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
-  c.a_indices = head_indices(c.a_head);
-  c.b_indices = head_indices(c.b_head);
+  c.a_indices = head_indices(c.a_head, o.indices);
+  c.b_indices = head_indices(c.b_head, o.indices);
   return c;
 }
 

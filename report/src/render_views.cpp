@@ -50,20 +50,8 @@ Ptr<vtkLookupTable> lookup_table(const RenderOptions& o, double lo, double hi) {
   return lut;
 }
 
-}  // namespace
-
-RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
-                          const RenderOptions& o) {
-  RenderResult result;
-  if (values.size() != mesh.V.rows())
-    throw InputError("one value per vertex is needed to render", {prefix.string(), "", "values"});
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0') {
-    result.skipped_reason = "no X display (Debian's VTK renders through X); run under xvfb-run for the pictures";
-    return result;
-  }
-  vtkObject::GlobalWarningDisplayOff();  // libraries do not print
-
+// The mesh with its per-vertex values, smooth-shaded.
+Ptr<vtkPolyDataNormals> shaded_surface(const Mesh& mesh, const Eigen::VectorXd& values) {
   auto points = Ptr<vtkPoints>::New();
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(mesh.V.rows());
@@ -80,11 +68,16 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
   pd->SetPoints(points);
   pd->SetPolys(polys);
   pd->GetPointData()->SetScalars(scalars);
-  auto normals = Ptr<vtkPolyDataNormals>::New();  // smooth shading
+  auto normals = Ptr<vtkPolyDataNormals>::New();
   normals->SetInputData(pd);
   normals->SplittingOff();
   normals->ConsistencyOff();
+  return normals;
+}
 
+// The coloured surface and its colour bar on a white offscreen window.
+Ptr<vtkRenderWindow> scene(const Mesh& mesh, const Eigen::VectorXd& values, const RenderOptions& o,
+                           Ptr<vtkRenderer>& renderer) {
   double lo = o.range_min, hi = o.range_max;
   if (o.colours == ColourMap::Diverging) {
     const double m = std::max({std::abs(lo), std::abs(hi), 1e-9});
@@ -93,7 +86,7 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
   }
   const Ptr<vtkLookupTable> lut = lookup_table(o, lo, hi);
   auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(normals->GetOutputPort());
+  mapper->SetInputConnection(shaded_surface(mesh, values)->GetOutputPort());
   mapper->SetLookupTable(lut);
   mapper->SetScalarRange(lo, hi);
   mapper->SetScalarModeToUsePointData();
@@ -111,7 +104,7 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
   bar->SetPosition(0.86, 0.2);
   bar->GetTitleTextProperty()->SetColor(0, 0, 0);
   bar->GetLabelTextProperty()->SetColor(0, 0, 0);
-  auto renderer = Ptr<vtkRenderer>::New();
+  renderer = Ptr<vtkRenderer>::New();
   renderer->AddActor(actor);
   renderer->AddActor2D(bar);
   renderer->SetBackground(1, 1, 1);
@@ -119,25 +112,38 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
   window->SetOffScreenRendering(1);
   window->SetSize(o.width, o.height);
   window->AddRenderer(renderer);
+  return window;
+}
 
+// Camera direction (from the centre towards the eye) and up vector of a
+// named view, head frame (+x left, +y superior, +z anterior).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> view_direction(const std::string& view, const std::filesystem::path& prefix) {
+  if (view == "front") return {{0, 0, 1}, {0, 1, 0}};
+  if (view == "back") return {{0, 0, -1}, {0, 1, 0}};
+  if (view == "left") return {{1, 0, 0}, {0, 1, 0}};
+  if (view == "right") return {{-1, 0, 0}, {0, 1, 0}};
+  if (view == "top") return {{0, 1, 0}, {0, 0, 1}};
+  throw InputError("unknown view '" + view + "'", {prefix.string(), "", "views"}, "use front, back, left, right, top");
+}
+
+}  // namespace
+
+RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
+                          const RenderOptions& o) {
+  RenderResult result;
+  if (values.size() != mesh.V.rows())
+    throw InputError("one value per vertex is needed to render", {prefix.string(), "", "values"});
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    result.skipped_reason = "no X display (Debian's VTK renders through X); run under xvfb-run for the pictures";
+    return result;
+  }
+  Ptr<vtkRenderer> renderer;
+  const Ptr<vtkRenderWindow> window = scene(mesh, values, o, renderer);
   const Eigen::RowVector3d c = (mesh.V.colwise().maxCoeff() + mesh.V.colwise().minCoeff()) / 2.0;
   const double extent = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
   for (const std::string& view : o.views) {
-    Eigen::Vector3d dir, up(0, 1, 0);  // from the centre towards the camera
-    if (view == "front")
-      dir = {0, 0, 1};
-    else if (view == "back")
-      dir = {0, 0, -1};
-    else if (view == "left")
-      dir = {1, 0, 0};
-    else if (view == "right")
-      dir = {-1, 0, 0};
-    else if (view == "top") {
-      dir = {0, 1, 0};
-      up = {0, 0, 1};
-    } else
-      throw InputError("unknown view '" + view + "'", {prefix.string(), "", "views"},
-                       "use front, back, left, right, top");
+    const auto [dir, up] = view_direction(view, prefix);
     vtkCamera* cam = renderer->GetActiveCamera();
     cam->SetFocalPoint(c.x(), c.y(), c.z());
     const Eigen::Vector3d eye = c.transpose() + 3.0 * extent * dir;

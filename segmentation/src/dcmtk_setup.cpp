@@ -1,5 +1,7 @@
 #include "dcmtk_setup.h"
 
+#include <cranio/segmentation.h>
+
 #include <dcmtk/config/osconfig.h>
 // osconfig.h first
 #include <dcmtk/dcmdata/dcrledrg.h>
@@ -16,9 +18,6 @@ namespace cranio::segmentation_detail {
 void ensure_dcmtk_ready() {
   static std::once_flag once;
   std::call_once(once, [] {
-    // DCMTK logs parser warnings (the GE quirks of mr-dicom-series, for one)
-    // to stderr by default; cranio reports problems through its errors only.
-    OFLog::configure(OFLogger::OFF_LOG_LEVEL);
     DJDecoderRegistration::registerCodecs();
     DJLSDecoderRegistration::registerCodecs();
     DcmRLEDecoderRegistration::registerCodecs();
@@ -29,3 +28,11 @@ void ensure_dcmtk_ready() {
 }
 
 }  // namespace cranio::segmentation_detail
+
+namespace cranio {
+
+void set_dcmtk_logging(bool enabled) {
+  OFLog::configure(enabled ? OFLogger::WARN_LOG_LEVEL : OFLogger::OFF_LOG_LEVEL);
+}
+
+}  // namespace cranio

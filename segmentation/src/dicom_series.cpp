@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "dcmtk_setup.h"
@@ -292,21 +294,18 @@ bool has_dicom_preamble(const std::string& path) {
   return buf[128] == 'D' && buf[129] == 'I' && buf[130] == 'C' && buf[131] == 'M';
 }
 
-VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Discovered d = discover(path, path_is_folder);
+namespace {
+
+// The series to read: the one named by options.series_uid, else the single
+// series of an allowed modality.
+const DicomSeries& choose_series(const Discovered& d, const std::string& path, const ReadOptions& options) {
   const ErrorContext where(path);
-  if (d.headers.empty()) {
-    if (d.summary.non_image_objects > 0)
-      throw InputError("no image series: " + std::to_string(d.summary.non_image_objects) +
-                           " DICOM object(s) without pixel data (structured reports, presentation states, ...)",
-                       where, "point cranio at the folder of the CT series");
-    throw InputError("no DICOM files found (" + std::to_string(d.summary.files_scanned) + " files searched)", where,
-                     "give the folder holding the CT series, or a .nii/.nrrd/.nhdr/.mha volume");
-  }
   const std::vector<std::string> allowed = split_modalities(options.allowed_modalities);
   auto is_allowed = [&](const std::string& m) { return std::find(allowed.begin(), allowed.end(), m) != allowed.end(); };
-
+  auto refuse_modality = [&](const DicomSeries& s) {
+    throw InputError("modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
+                     ErrorContext(path, s.uid, "Modality"), "pass --allow-modality " + s.modality + " to read it anyway");
+  };
   const DicomSeries* chosen = nullptr;
   if (!options.series_uid.empty()) {
     for (const DicomSeries& s : d.summary.series)
@@ -321,12 +320,7 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
     std::vector<const DicomSeries*> qualifying;
     for (const DicomSeries& s : d.summary.series)
       if (is_allowed(s.modality)) qualifying.push_back(&s);
-    if (qualifying.empty()) {
-      const DicomSeries& s = d.summary.series.front();
-      throw InputError(
-          "modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
-          ErrorContext(path, s.uid, "Modality"), "pass --allow-modality " + s.modality + " to read it anyway");
-    }
+    if (qualifying.empty()) refuse_modality(d.summary.series.front());
     if (qualifying.size() > 1) {
       std::string list;
       for (const DicomSeries* s : qualifying) list += (list.empty() ? "" : "; ") + describe(*s);
@@ -335,14 +329,13 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
     }
     chosen = qualifying.front();
   }
-  if (!is_allowed(chosen->modality))
-    throw InputError(
-        "modality " + chosen->modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
-        ErrorContext(path, chosen->uid, "Modality"),
-        "pass --allow-modality " + chosen->modality + " to read it anyway");
+  if (!is_allowed(chosen->modality)) refuse_modality(*chosen);
+  return *chosen;
+}
 
-  std::vector<SliceHeader> hs = d.headers.at(chosen->uid);
-  const std::string& uid = chosen->uid;
+// Every slice has geometry, one frame, and the first slice's size,
+// orientation and pixel spacing.
+void check_slices(const std::vector<SliceHeader>& hs, const std::string& uid, const ReadOptions& options) {
   const SliceHeader& first = hs.front();
   for (const SliceHeader& h : hs) {
     if (!h.has_geometry)
@@ -362,12 +355,20 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
       throw InputError("slice orientation differs from " + short_name(first.path),
                        ErrorContext(h.path, uid, "ImageOrientationPatient"),
                        "the series mixes orientations (a scout or reformat?); pick another series");
-    if (std::abs(h.row_spacing - first.row_spacing) > 1e-4 || std::abs(h.column_spacing - first.column_spacing) > 1e-4)
+    if (std::abs(h.row_spacing - first.row_spacing) > options.pixel_spacing_tolerance_mm ||
+        std::abs(h.column_spacing - first.column_spacing) > options.pixel_spacing_tolerance_mm)
       throw InputError("pixel spacing differs from " + short_name(first.path),
                        ErrorContext(h.path, uid, "PixelSpacing"));
   }
   if (hs.size() < 2)
     throw InputError("the series has a single slice", ErrorContext(first.path, uid), "a volume needs slices");
+}
+
+// Sorts the slices along their normal (never by InstanceNumber or file
+// name) and checks that they lie on one uniform grid; returns the step
+// between slices (LPS mm).
+Eigen::Vector3d sort_on_uniform_grid(std::vector<SliceHeader>& hs, const std::string& uid, const ReadOptions& options) {
+  const SliceHeader& first = hs.front();
   const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
   std::sort(hs.begin(), hs.end(), [&](const SliceHeader& a, const SliceHeader& b) {
     return normal.dot(a.position) < normal.dot(b.position);
@@ -388,59 +389,88 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
   const Eigen::Vector3d step = (hs.back().position - hs.front().position) / static_cast<double>(n - 1);
   for (std::size_t k = 0; k < n; ++k) {
     const Eigen::Vector3d expected = hs.front().position + static_cast<double>(k) * step;
-    const double dev = (hs[k].position - expected).norm();
-    if (dev > options.slice_position_tolerance * step.norm()) {
-      std::size_t worst = 0;
-      for (std::size_t g = 0; g < gaps.size(); ++g)
-        if (std::abs(gaps[g] - median_gap) > std::abs(gaps[worst] - median_gap)) worst = g;
-      std::ostringstream o;
-      o << "slices are not evenly spaced: gap of " << gaps[worst] << " mm between " << short_name(hs[worst].path)
-        << " and " << short_name(hs[worst + 1].path) << " where the series steps " << median_gap << " mm";
-      throw InputError(o.str(), ErrorContext(hs[worst + 1].path, uid, "ImagePositionPatient"),
-                       gaps[worst] > 1.5 * median_gap ? "a slice is missing; re-export the complete series"
-                                                      : "the spacing is not uniform; resample the series first");
+    if ((hs[k].position - expected).norm() <= options.slice_position_tolerance * step.norm()) continue;
+    std::size_t worst = 0;
+    for (std::size_t g = 0; g < gaps.size(); ++g)
+      if (std::abs(gaps[g] - median_gap) > std::abs(gaps[worst] - median_gap)) worst = g;
+    std::ostringstream o;
+    o << "slices are not evenly spaced: gap of " << gaps[worst] << " mm between " << short_name(hs[worst].path)
+      << " and " << short_name(hs[worst + 1].path) << " where the series steps " << median_gap << " mm";
+    throw InputError(o.str(), ErrorContext(hs[worst + 1].path, uid, "ImagePositionPatient"),
+                     gaps[worst] > 1.5 * median_gap ? "a slice is missing; re-export the complete series"
+                                                    : "the spacing is not uniform; resample the series first");
+  }
+  return step;
+}
+
+// Decodes every slice into v.voxels in parallel. An error in a slice is
+// kept and rethrown after the parallel region (exceptions cannot leave it),
+// with the slice's file as context when it is an InputError.
+void read_slices(const std::vector<SliceHeader>& hs, const std::string& uid, Volume& v) {
+  const std::size_t n = hs.size();
+  const std::size_t per_slice = static_cast<std::size_t>(hs.front().rows) * static_cast<std::size_t>(hs.front().columns);
+  std::vector<std::exception_ptr> errors(n);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (long k = 0; k < static_cast<long>(n); ++k) {
+    try {
+      read_pixels(hs[static_cast<std::size_t>(k)], uid, v.voxels.data() + static_cast<std::size_t>(k) * per_slice);
+    } catch (const std::exception&) {
+      errors[static_cast<std::size_t>(k)] = std::current_exception();
     }
   }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!errors[k]) continue;
+    try {
+      std::rethrow_exception(errors[k]);
+    } catch (const InputError& e) {
+      throw InputError(e.problem(), ErrorContext(hs[k].path, uid, "PixelData"), e.hint());
+    }
+  }
+}
+
+}  // namespace
+
+VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Discovered d = discover(path, path_is_folder);
+  if (d.headers.empty()) {
+    if (d.summary.non_image_objects > 0)
+      throw InputError("no image series: " + std::to_string(d.summary.non_image_objects) +
+                           " DICOM object(s) without pixel data (structured reports, presentation states, ...)",
+                       ErrorContext(path), "point cranio at the folder of the CT series");
+    throw InputError("no DICOM files found (" + std::to_string(d.summary.files_scanned) + " files searched)",
+                     ErrorContext(path), "give the folder holding the CT series, or a .nii/.nrrd/.nhdr/.mha volume");
+  }
+  const DicomSeries& chosen = choose_series(d, path, options);
+  const std::string& uid = chosen.uid;
+  std::vector<SliceHeader> hs = d.headers.at(uid);
+  check_slices(hs, uid, options);
+  const Eigen::Vector3d step = sort_on_uniform_grid(hs, uid, options);
+  const SliceHeader& first = hs.front();
+  const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
 
   VolumeRead out;
   out.source = "dicom";
-  out.modality = chosen->modality;
-  out.values_are_hu = chosen->modality == "CT";
+  out.modality = chosen.modality;
+  out.values_are_hu = chosen.modality == "CT";
   out.rescale_slope = first.slope;
   out.rescale_intercept = first.intercept;
   out.demographics = first.demographics;
-  out.series = *chosen;
+  out.series = chosen;
   out.series.files.clear();
   for (const SliceHeader& h : hs) out.series.files.push_back(h.path);
-  out.gantry_tilt_deg = std::acos(std::clamp(std::abs(normal.dot(step.normalized())), 0.0, 1.0)) * 180.0 / M_PI;
+  out.gantry_tilt_deg =
+      std::acos(std::clamp(std::abs(normal.dot(step.normalized())), 0.0, 1.0)) * 180.0 / std::numbers::pi;
 
   Volume& v = out.volume;
-  v.size = {first.columns, first.rows, static_cast<int>(n)};
+  v.size = {first.columns, first.rows, static_cast<int>(hs.size())};
   v.spacing = Eigen::Vector3d(first.column_spacing, first.row_spacing, step.norm());
   v.origin = first.position;
   v.direction.col(0) = first.row_dir.normalized();
   v.direction.col(1) = first.col_dir.normalized();
   v.direction.col(2) = step.normalized();
   v.voxels.assign(v.num_voxels(), 0.0f);
-  const std::size_t per_slice = static_cast<std::size_t>(first.rows) * static_cast<std::size_t>(first.columns);
-  std::vector<std::string> errors(n);
-  std::vector<int> failed(n, 0);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (long k = 0; k < static_cast<long>(n); ++k) {
-    try {
-      read_pixels(hs[static_cast<std::size_t>(k)], uid, v.voxels.data() + static_cast<std::size_t>(k) * per_slice);
-    } catch (const InputError& e) {
-      // Exceptions cannot leave an OpenMP region; the first is rethrown below.
-      errors[static_cast<std::size_t>(k)] = e.problem() + "|" + e.hint();
-      failed[static_cast<std::size_t>(k)] = 1;
-    }
-  }
-  for (std::size_t k = 0; k < n; ++k)
-    if (failed[k]) {
-      const std::string& e = errors[k];
-      const auto bar = e.find('|');
-      throw InputError(e.substr(0, bar), ErrorContext(hs[k].path, uid, "PixelData"), e.substr(bar + 1));
-    }
+  read_slices(hs, uid, v);
   const auto [lo, hi] = std::minmax_element(v.voxels.begin(), v.voxels.end());
   out.value_min = *lo;
   out.value_max = *hi;

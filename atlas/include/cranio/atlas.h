@@ -33,13 +33,10 @@ struct AtlasOptions {
   AtlasCorrespondence correspondence = AtlasCorrespondence::ClosestPoint;
   int template_vertices = 10000;  // the first member is decimated to this (0: keep)
   int member_vertices = 10000;    // later members are decimated to this for registration (0: keep)
-  // Smoothing after each merge (thesis 4.5: plain Laplacian). Taubin keeps
-  // the size: plain Laplacian shrinks the model a little with every merge.
-  SmoothingMethod smoothing = SmoothingMethod::Taubin;
-  int smoothing_iterations = 2;
-  double smoothing_lambda = 0.5;
-  double smoothing_mu = -0.53;
-  double std_floor_mm = 0.5;  // z-scores divide by max(std, this)
+  double std_floor_mm = 0.5;      // z-scores divide by max(std, this)
+  // Faces searched around this many nearest member vertices for each
+  // closest-point match (closest_point correspondence and deviations).
+  int closest_point_candidates = 6;
   // Registration with scale fits every member to the atlas's size, so the
   // atlas would keep its template's size for ever. With this on, the atlas
   // is rescaled after each merge to the running mean size of its members
@@ -52,6 +49,18 @@ struct AtlasOptions {
   // Age bins in months (edges, ascending) crossed with sex F and M.
   std::vector<double> age_edges_months{0, 3, 6, 9, 12, 18, 24, 36};
 
+  // The stages a merge runs, each its own config section.
+  // [atlas.smoothing], after each merge (thesis 4.5: plain Laplacian).
+  // Taubin keeps the size: plain Laplacian shrinks the model a little with
+  // every merge.
+  SmoothingOptions smoothing{SmoothingMethod::Taubin, 2, 0.1, 0.5, -0.53};
+  // [atlas.registration] and [atlas.features] start from [registration]
+  // and [features] and override key by key (docs/architecture.md).
+  CpdOptions registration;
+  FeatureOptions features;
+
+  // The keys of [atlas] itself; the nested sections are visited by the
+  // settings tree.
   template <class V>
   void visit(V& v) {
     v("alpha", alpha);
@@ -61,17 +70,17 @@ struct AtlasOptions {
               {"closest_point", AtlasCorrespondence::ClosestPoint}});
     v("template_vertices", template_vertices);
     v("member_vertices", member_vertices);
-    v.choice("smoothing", smoothing,
-             {{"none", SmoothingMethod::None},
-              {"laplacian", SmoothingMethod::Laplacian},
-              {"taubin", SmoothingMethod::Taubin}});
-    v("smoothing_iterations", smoothing_iterations);
-    v("smoothing_lambda", smoothing_lambda);
-    v("smoothing_mu", smoothing_mu);
     v("std_floor_mm", std_floor_mm);
+    v("closest_point_candidates", closest_point_candidates);
     v("average_size", average_size);
     v("max_rotation_deg", max_rotation_deg);
     v("age_edges_months", age_edges_months);
+  }
+  template <class S>
+  void subsections(S& s) {
+    s.section("smoothing", smoothing);
+    s.shared("registration", registration);
+    s.shared("features", features);
   }
 };
 
@@ -110,8 +119,8 @@ Atlas start_atlas(const Mesh& first, const AtlasOptions& options = {});
 // Registers `member` onto the atlas, updates every atlas vertex by thesis
 // 4.3-4.4, smooths, updates the statistics. Costs one registration plus
 // O(atlas vertices); earlier members are never touched.
-MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member, const AtlasOptions& options = {},
-                               const CpdOptions& registration = {}, const FeatureOptions& features = {});
+// Throws InputError with role "member" for a surface that is not a head in mm.
+MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member, const AtlasOptions& options = {});
 
 // Per-vertex deviation of a surface from an atlas, both in the same frame:
 // for each atlas vertex, the signed distance along its outward normal to
@@ -181,8 +190,7 @@ void init_store(const std::string& folder, const AtlasOptions& options = {});
 // lock); atomic (new files, then one transaction). Throws InputError for a
 // scan already in the store (nothing changes), a wrong store, a bad bin.
 AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& request,
-                       const AtlasOptions& options = {}, const CpdOptions& registration = {},
-                       const FeatureOptions& features = {});
+                       const AtlasOptions& options = {});
 
 std::vector<BinSummary> list_store(const std::string& folder);
 BinSummary show_bin(const std::string& folder, const std::string& bin);
@@ -192,8 +200,7 @@ CheckReport check_store(const std::string& folder);
 // Re-merges the bin's recorded members in their recorded order and stores
 // the result as a new revision. Returns the largest vertex difference to the
 // previous revision, mm (0 when the store is reproducible).
-double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& options = {},
-                   const CpdOptions& registration = {}, const FeatureOptions& features = {});
+double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& options = {});
 
 // SHA-256 of bytes, lowercase hex.
 std::string sha256_hex(const std::string& bytes);

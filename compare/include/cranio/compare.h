@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cranio/core/mesh.h>
+#include <cranio/core/mesh_info.h>
 #include <cranio/registration.h>
 #include <cranio/surface.h>
 
@@ -33,6 +34,18 @@ enum class DifferenceDenominator {
   GuardedSum,  // thesis: |K(x) + K(y)|
   AbsSum,      // |K(x)| + |K(y)|: the ratio stays in [0, 1]
   // Both are floored at dc_epsilon * mean(|K(x)| + |K(y)|) over the mesh.
+};
+
+// Clinical head indices (docs/indices.md); section [compare.indices].
+struct IndexOptions {
+  double diagonal_angle_deg = 30.0;  // CVAI diagonals, from the antero-posterior axis
+  double plane_step_mm = 1.0;        // search step for the maximum-circumference plane
+
+  template <class V>
+  void visit(V& v) {
+    v("diagonal_angle_deg", diagonal_angle_deg);
+    v("plane_step_mm", plane_step_mm);
+  }
 };
 
 struct CompareOptions {
@@ -57,7 +70,15 @@ struct CompareOptions {
   double posterior_elevation_min_deg = -30.0;
   double posterior_elevation_max_deg = 0.0;
   bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
+  // The stages the comparison runs, each its own config section:
+  // [compare.registration] and [compare.features] start from [registration]
+  // and [features] and override key by key (docs/architecture.md).
+  CpdOptions registration;
+  FeatureOptions features;
+  IndexOptions indices;  // [compare.indices]
 
+  // The keys of [compare] itself; the nested sections are visited by the
+  // settings tree.
   template <class V>
   void visit(V& v) {
     v("alpha_principal", alpha_principal);
@@ -78,6 +99,12 @@ struct CompareOptions {
     v("posterior_elevation_max_deg", posterior_elevation_max_deg);
     v("area_weighted_histogram", area_weighted_histogram);
   }
+  template <class S>
+  void subsections(S& s) {
+    s.shared("registration", registration);
+    s.shared("features", features);
+    s.section("indices", indices);
+  }
 };
 
 // LPS (+x left, +y posterior, +z superior) to the head frame, for a head
@@ -88,9 +115,35 @@ Similarity lps_to_head(const Eigen::Vector3d& origin_lps);
 // axes, every proper axis assignment scored by a coarse rigid CPD against a
 // reference head in LPS (such as the infant template), the best refined,
 // then the mid-sagittal plane estimated from the scan's own mirror symmetry.
+// Section [frame].
 struct AutoFrameOptions {
-  int coarse_points = 400;  // points per side when scoring the 24 axis assignments (dense CPD)
-  bool refine_symmetry = true;
+  int coarse_points = 400;                    // points per side when scoring the 24 axis assignments (dense CPD)
+  int coarse_max_iterations = 60;             // EM iterations per assignment: enough to rank them, not to refine
+  double coarse_tolerance = 1e-6;             // relative likelihood change ending an assignment's EM
+  int fine_points = 20000;                    // reference points for the refining rigid CPD
+  bool refine_symmetry = true;                // mid-sagittal plane from the scan's mirror symmetry
+  int symmetry_points = 8000;                 // scan points mirrored onto themselves
+  double max_symmetry_correction_deg = 15.0;  // larger corrections are implausible and not applied
+  // Confidence: "high" below both high_* limits, "medium" below both medium_*.
+  double high_fit_median_mm = 2.5;
+  double high_symmetry_deg = 5.0;
+  double medium_fit_median_mm = 5.0;
+  double medium_symmetry_deg = 15.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("coarse_points", coarse_points);
+    v("coarse_max_iterations", coarse_max_iterations);
+    v("coarse_tolerance", coarse_tolerance);
+    v("fine_points", fine_points);
+    v("refine_symmetry", refine_symmetry);
+    v("symmetry_points", symmetry_points);
+    v("max_symmetry_correction_deg", max_symmetry_correction_deg);
+    v("high_fit_median_mm", high_fit_median_mm);
+    v("high_symmetry_deg", high_symmetry_deg);
+    v("medium_fit_median_mm", medium_fit_median_mm);
+    v("medium_symmetry_deg", medium_symmetry_deg);
+  }
 };
 struct FrameEstimate {
   Similarity to_lps;             // maps the scan into the reference's LPS frame (scale 1)
@@ -99,8 +152,8 @@ struct FrameEstimate {
   double second_coarse_rms = 0.0;
   double symmetry_rms_mm = 0.0;          // mirrored scan onto itself
   double symmetry_correction_deg = 0.0;  // rotation the symmetry plane added
-  // "high": fit median < 2.5 mm and symmetry correction < 5 deg; "medium":
-  // < 5 mm and < 15 deg; else "low" (check the orientation by eye).
+  // "high", "medium" or "low" (check the orientation by eye), by the
+  // AutoFrameOptions limits on the fit median and the symmetry correction.
   std::string confidence;
 };
 FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference_lps, const AutoFrameOptions& options = {});
@@ -172,11 +225,6 @@ struct HeadIndices {
   double width_mm = 0.0, length_mm = 0.0;
 };
 
-struct IndexOptions {
-  double diagonal_angle_deg = 30.0;  // CVAI diagonals, from the antero-posterior axis
-  double plane_step_mm = 1.0;        // search step for the maximum-circumference plane
-};
-
 // `head`: a mesh in the head frame. The measurement plane is the axial
 // plane (normal +y) of maximum circumference. Throws InputError when no
 // closed cross-section is found.
@@ -196,9 +244,8 @@ struct Comparison {
   HeadIndices a_indices, b_indices;
 };
 
-// Throws InputError for meshes that are not heads in mm (size outside
-// 50-1000 mm) or otherwise unusable.
-Comparison compare_surfaces(const Mesh& a_lps, const Mesh& b_lps, const CompareOptions& options = {},
-                            const CpdOptions& registration = {}, const FeatureOptions& features = {});
+// Throws InputError for meshes that are not heads in mm or otherwise
+// unusable; its context's role says which surface ("a" or "b").
+Comparison compare_surfaces(const Mesh& a_lps, const Mesh& b_lps, const CompareOptions& options = {});
 
 }  // namespace cranio

@@ -51,6 +51,25 @@ struct RenderOptions {
   }
 };
 
+// Section [report], with [report.render] and [report.heatmap]: how the
+// comparison's pictures are drawn.
+struct ReportOptions {
+  // z-score maps are coloured over [-z_clamp, +z_clamp]; beyond reads as the end colour.
+  double z_clamp = 3.0;
+  RenderOptions render;
+  HeatmapOptions heatmap;
+
+  template <class V>
+  void visit(V& v) {
+    v("z_clamp", z_clamp);
+  }
+  template <class S>
+  void subsections(S& s) {
+    s.section("render", render);
+    s.section("heatmap", heatmap);
+  }
+};
+
 struct RenderResult {
   std::vector<std::filesystem::path> files;  // one PNG per view: <prefix>_<view>.png
   bool rendered = false;

@@ -55,13 +55,17 @@ struct ReadOptions {
   // first and last slice, as a fraction of the slice spacing: beyond it the
   // series has a missing or unevenly spaced slice.
   double slice_position_tolerance = 0.1;
-  double orientation_tolerance = 1e-3;  // max |difference| of direction cosines within a series
+  double orientation_tolerance = 1e-3;       // max |difference| of direction cosines within a series
+  double pixel_spacing_tolerance_mm = 1e-4;  // max difference of PixelSpacing within a series
 
+  // series_uid is an input selection (the --series flag), not a setting: it
+  // is not part of the config and not recorded (a UID identifies a study).
   template <class V>
   void visit(V& v) {
     v("allowed_modalities", allowed_modalities);
     v("slice_position_tolerance", slice_position_tolerance);
     v("orientation_tolerance", orientation_tolerance);
+    v("pixel_spacing_tolerance_mm", pixel_spacing_tolerance_mm);
   }
 };
 
@@ -153,6 +157,14 @@ struct HeadMaskOptions {
   // Volumes not in HU (MR, raw CT files such as headsq) whose values all lie
   // above an HU lower threshold: use Otsu's threshold instead of failing.
   bool otsu_when_not_hu = true;
+  // Sanity limits that tell a threshold below the volume's air: the
+  // thresholds may select at most this share of the volume, and the kept
+  // head at most this share of the field of view.
+  double max_selected_fraction = 0.98;
+  double max_head_fraction = 0.9;
+  // The crop margin also holds the closing: at least this many closing
+  // radii plus 1 mm on each side.
+  double crop_margin_closing_radii = 1.5;
 
   template <class V>
   void visit(V& v) {
@@ -165,6 +177,9 @@ struct HeadMaskOptions {
     v("fill_cavities", fill_cavities);
     v("crop_margin_mm", crop_margin_mm);
     v("otsu_when_not_hu", otsu_when_not_hu);
+    v("max_selected_fraction", max_selected_fraction);
+    v("max_head_fraction", max_head_fraction);
+    v("crop_margin_closing_radii", crop_margin_closing_radii);
   }
 };
 
@@ -193,5 +208,10 @@ double otsu_threshold(const std::vector<float>& values);
 // when the thresholds are inconsistent or catch nothing, with a hint for
 // volumes that are not in HU.
 HeadMask head_mask(const VolumeRead& read, const HeadMaskOptions& options = {});
+
+// Process-wide: DCMTK's own log (parser warnings such as the GE quirks of
+// mr-dicom-series) on stderr, or off. The app sets it once at start; cranio
+// reports problems through its errors.
+void set_dcmtk_logging(bool enabled);
 
 }  // namespace cranio

@@ -1,11 +1,14 @@
-#include "ct_to_surface.h"
+// CT (DICOM folder or volume file) -> outer skin surface: the segmentation
+// and surface stages chained with the run's settings.
+#include <cranio/core.h>
+#include <cranio/pipeline.h>
 
 #include <sys/resource.h>
 
 #include <chrono>
 #include <sstream>
 
-namespace cranio::app {
+namespace cranio {
 
 double peak_rss_mib() {
   rusage u{};
@@ -13,12 +16,15 @@ double peak_rss_mib() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
 }
 
-CtSurface ct_to_surface(const std::string& input, const Settings& s,
-                        const std::function<void(const std::string&)>& progress) {
+CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run) {
+  const Settings& s = run.settings;
+  const auto progress = [&](const std::string& line) { run.info(line); };
   CtSurface out;
   const auto t0 = std::chrono::steady_clock::now();
   progress("reading " + input);
-  out.read = read_volume(input, s.dicom);
+  ReadOptions read_options = s.dicom;
+  read_options.series_uid = series_uid;
+  out.read = read_volume(input, read_options);
   const Volume& v = out.read.volume;
   {
     std::ostringstream m;
@@ -97,4 +103,12 @@ CtSurface ct_to_surface(const std::string& input, const Settings& s,
   return out;
 }
 
-}  // namespace cranio::app
+CtSurface run_surface(const SurfaceRequest& request, const Run& run) {
+  CtSurface r = ct_to_surface(request.input, request.series_uid, run);
+  write_mesh(r.surface.mesh, request.output);
+  record_config(run, request.output);
+  r.summary["output"] = request.output.string();
+  return r;
+}
+
+}  // namespace cranio

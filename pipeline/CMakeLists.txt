@@ -1,0 +1,37 @@
+# cranio_pipeline: what the commands orchestrate (CT -> surface, comparison
+# and its outputs, atlas add, the demo), over the stage libraries.
+
+# Presets are compiled in so that `--preset NAME` works wherever the binary is.
+set(CRANIO_PRESETS default thesis)
+set(preset_entries "")
+foreach(preset IN LISTS CRANIO_PRESETS)
+  set(preset_file ${PROJECT_SOURCE_DIR}/configs/${preset}.toml)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${preset_file})
+  file(READ ${preset_file} preset_text)
+  string(APPEND preset_entries "    {\"${preset}\", R\"cranio_preset(${preset_text})cranio_preset\"},\n")
+endforeach()
+configure_file(src/presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp @ONLY)
+
+add_library(cranio_pipeline
+  src/atlas_add.cpp
+  src/compare_metrics.cpp
+  src/compare_outputs.cpp
+  src/compare_report.cpp
+  src/compare_run.cpp
+  src/ct_to_surface.cpp
+  src/demo.cpp
+  src/features_run.cpp
+  src/input_frame.cpp
+  src/outputs.cpp
+  src/phantom_run.cpp
+  src/register_run.cpp
+  src/result_json.cpp
+  src/settings.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp)
+add_library(cranio::pipeline ALIAS cranio_pipeline)
+target_include_directories(cranio_pipeline PUBLIC include PRIVATE src)
+target_link_libraries(cranio_pipeline
+  PUBLIC cranio_core cranio_fixtures cranio_segmentation cranio_surface cranio_registration cranio_atlas
+         cranio_compare cranio_report nlohmann_json::nlohmann_json
+  PRIVATE OpenMP::OpenMP_CXX)
+cranio_target(cranio_pipeline)

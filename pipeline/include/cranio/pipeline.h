@@ -1,0 +1,295 @@
+// The pipeline stage: what the commands orchestrate. It chains the stage
+// libraries with one settings tree and writes their outputs, so that every
+// command can be called (and tested) in process; `app/` only parses flags,
+// calls one function here and prints its result (docs/architecture.md).
+//
+// Frames and units: inputs are read in the frame their request names and
+// moved into patient LPS, mm; comparison outputs are in the subject's head
+// frame (docs/conventions.md). Heavy libraries stay inside the stages.
+#pragma once
+
+#include <cranio/atlas.h>
+#include <cranio/compare.h>
+#include <cranio/core/config.h>
+#include <cranio/core/mesh_info.h>
+#include <cranio/fixtures.h>
+#include <cranio/registration.h>
+#include <cranio/report.h>
+#include <cranio/segmentation.h>
+#include <cranio/surface.h>
+
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cranio {
+
+// ---------------------------------------------------------------------------
+// Settings: one tree, one node per config section (configs/*.toml).
+
+// [runtime]: process-wide, applied once by the app at start (apply_runtime).
+struct RuntimeOptions {
+  int threads = 0;              // OpenMP threads for every parallel stage; 0: all cores
+  bool quiet_libraries = true;  // VTK warnings and DCMTK's log off
+
+  template <class V>
+  void visit(V& v) {
+    v("threads", threads);
+    v("quiet_libraries", quiet_libraries);
+  }
+};
+
+// [demo]: what `cranio demo` generates and runs.
+struct DemoOptions {
+  int ct_phantoms = 4;                      // CT phantom series written, segmented and merged into a demo atlas
+  int heads = 4;                            // number of synthetic heads generated
+  int vertices = 20000;                     // approximate vertices per head
+  double flatten_depth_mm = 5.0;            // depth of the flattened demo heads and of the patient phantom
+  double patient_flatten_width_deg = 45.0;  // half-width of the patient phantom's flattening
+  int seed = 7;
+
+  template <class V>
+  void visit(V& v) {
+    v("ct_phantoms", ct_phantoms);
+    v("heads", heads);
+    v("vertices", vertices);
+    v("flatten_depth_mm", flatten_depth_mm);
+    v("patient_flatten_width_deg", patient_flatten_width_deg);
+    v("seed", seed);
+  }
+};
+
+struct Settings {
+  RuntimeOptions runtime;
+  MeshInfoOptions mesh_info;
+  DemoOptions demo;
+  CpdOptions registration;  // `cranio register`; the base of [compare.registration], [atlas.registration]
+  FeatureOptions features;  // `cranio features`; the base of [compare.features], [atlas.features]
+  CompareOptions compare;   // with [compare.registration], [compare.features], [compare.indices]
+  AutoFrameOptions frame;   // --input-frame auto
+  ReportOptions report;     // with [report.render], [report.heatmap]
+  HeadOptions head;         // [fixtures.head]: base head of the generators (demo, phantoms)
+  ReadOptions dicom;
+  HeadMaskOptions segmentation;
+  HeadSurfaceOptions surface;   // [iso_surface], [cleanup], [outer_shell], [smoothing], [decimation]
+  AtlasOptions atlas;           // with [atlas.smoothing], [atlas.registration], [atlas.features]
+  CtPhantomOptions ct_phantom;  // [fixtures.ct]
+
+  template <class S>
+  void subsections(S& s) {
+    s.section("runtime", runtime);
+    s.section("mesh_info", mesh_info);
+    s.section("demo", demo);
+    s.section("registration", registration);
+    s.section("features", features);
+    s.section("compare", compare);
+    s.section("frame", frame);
+    s.section("report", report);
+    s.section("fixtures.head", head);
+    s.section("dicom", dicom);
+    s.section("segmentation", segmentation);
+    s.section("iso_surface", surface.iso);
+    s.section("cleanup", surface.cleanup);
+    s.section("outer_shell", surface.outer_shell);
+    s.section("smoothing", surface.smoothing);
+    s.section("decimation", surface.decimation);
+    s.section("atlas", atlas);
+    s.section("fixtures.ct", ct_phantom);
+  }
+};
+
+// The compiled-in presets (configs/*.toml): name -> TOML text.
+const std::map<std::string, std::string>& builtin_presets();
+
+// Defaults <- preset <- config file. Throws ConfigError for unknown
+// presets, sections, keys and wrong value types.
+Settings resolve_settings(const std::string& preset, const std::optional<std::filesystem::path>& config_file);
+
+// The settings as a config document: every section, every key.
+ConfigDocument to_document(const Settings& settings, const std::string& source);
+nlohmann::json config_json(const ConfigDocument& doc);  // {section: {key: value}}
+
+// Applies [runtime] to the process (threads, library logging). For the
+// app's start only: it changes process-wide state.
+void apply_runtime(const RuntimeOptions& runtime);
+
+// ---------------------------------------------------------------------------
+// One run of a command: the settings exactly as they will run (flags
+// applied) and as they are recorded next to the outputs, where they came
+// from, and sinks for progress (diagnostics) and results as they are ready.
+
+using Sink = std::function<void(const std::string& line)>;
+
+struct Run {
+  Settings settings;
+  std::string source = "preset default";  // e.g. "preset thesis + my.toml + flags --mode"
+  Sink progress;                          // may be empty
+  Sink output;                            // may be empty
+
+  void info(const std::string& line) const;
+  void say(const std::string& line) const;
+};
+
+// Writes the run's settings as `<output>.config.toml`, or `config.toml`
+// inside an output folder. Re-running with `--config` on it reproduces the run.
+void record_config(const Run& run, const std::filesystem::path& output);
+
+// ---------------------------------------------------------------------------
+// JSON forms of stage results (the --json summaries and metrics.json).
+
+nlohmann::json registration_json(const RegistrationResult& result);
+nlohmann::json mesh_info_json(const MeshInfo& info);
+std::string mesh_info_text(const MeshInfo& info);  // the `cranio mesh info` report
+nlohmann::json merge_measures_json(const MergeMeasures& measures);
+
+// ---------------------------------------------------------------------------
+// CT -> outer skin surface (`cranio surface`, `atlas add`, demo)
+
+struct CtSurface {
+  HeadSurface surface;
+  VolumeRead read;         // the volume is released after masking; geometry and stats stay
+  nlohmann::json summary;  // series, thresholds, faces and time per stage, peak memory
+};
+// `series_uid`: the series to read when the input holds several (empty: the one).
+CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run);
+
+// Peak resident memory of this process so far, MiB.
+double peak_rss_mib();
+
+struct SurfaceRequest {
+  std::string input;       // DICOM folder or file, or a volume file
+  std::string series_uid;  // input selection, not a setting (never recorded)
+  std::filesystem::path output;
+};
+// Writes the surface and its config record; summary["output"] is set.
+CtSurface run_surface(const SurfaceRequest& request, const Run& run);
+
+// ---------------------------------------------------------------------------
+// Registration (`cranio register`)
+
+struct RegisterRequest {
+  std::string moving, fixed;
+  std::filesystem::path output;
+  std::filesystem::path correspondence_csv;  // empty: none
+};
+// Errors name the file of the point set they blame.
+RegistrationResult run_register(const RegisterRequest& request, const Run& run);
+
+// ---------------------------------------------------------------------------
+// Features (`cranio features`)
+
+struct FeaturesRequest {
+  std::string input;
+  std::filesystem::path output, csv;  // csv empty: none
+};
+struct FeaturesRun {
+  Mesh mesh;  // with the features attached and c(H) as colours
+  MeshFeatures features;
+  nlohmann::json summary;
+};
+FeaturesRun run_features(const FeaturesRequest& request, const Run& run);
+
+// ---------------------------------------------------------------------------
+// Input frames
+
+// Moves a surface into LPS. `frame`: "lps", "ras" or "auto" (orientation
+// estimated against `reference_lps`, reported in `estimate`).
+struct PlacedSurface {
+  Mesh mesh;                              // LPS
+  std::optional<FrameEstimate> estimate;  // auto only
+};
+PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const Mesh* reference_lps,
+                           const AutoFrameOptions& options);
+nlohmann::json frame_estimate_json(const FrameEstimate& estimate);
+
+// ---------------------------------------------------------------------------
+// Comparison (`cranio compare`): thesis chapter 3 plus its outputs.
+
+struct CompareRequest {
+  std::string a;            // pre-surgery or subject surface
+  std::string b;            // post-surgery or reference surface; empty with an atlas
+  std::string atlas_store;  // compare against this store's bin mean instead of b
+  std::string bin;          // the bin; empty: from age and sex
+  double age_months = std::numeric_limits<double>::quiet_NaN();
+  std::string sex;
+  std::string input_frame = "lps";  // lps | ras | auto
+  std::string reference;            // LPS reference head for auto; empty: the generated infant head
+  std::filesystem::path out_dir;
+};
+
+// The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
+struct AtlasComparison {
+  std::string bin;
+  int members = 0;
+  Atlas moved;  // the atlas mean moved onto the scan (its vertex order kept)
+  AtlasDeviation deviation;
+};
+
+struct CompareRun {
+  Comparison comparison;
+  std::optional<AtlasComparison> atlas;
+  std::map<std::string, FrameEstimate> frames;  // "a", "b" with --input-frame auto
+  std::vector<std::string> pictures;            // file names in out_dir
+  std::string pictures_skipped;                 // why, when no picture was drawn
+  nlohmann::json metrics;                       // as written to metrics.json
+};
+
+// Reads, places, compares and writes every output of a comparison:
+// a_features.vtp, b_features.vtp, a_/b_/dc_{k1,k2,H,K}.ply, per_vertex.csv,
+// histogram PNGs, renderings, metrics.json, report.html and config.toml.
+// Errors name the file of the surface they blame.
+CompareRun run_compare(const CompareRequest& request, const Run& run);
+
+// The scan `a_head` against an atlas whose mean became `b_head` by the
+// comparison's registration (b_head keeps the atlas's vertex order).
+AtlasComparison compare_with_atlas(const Atlas& atlas, const std::string& bin, const Comparison& comparison,
+                                   const AtlasOptions& options);
+
+// ---------------------------------------------------------------------------
+// Atlas (`cranio atlas add`, `cranio ingest` later)
+
+struct AtlasAddRequest {
+  std::string store;
+  std::string input;  // a surface mesh, or a CT (DICOM folder or file, volume file)
+  double age_months = std::numeric_limits<double>::quiet_NaN();  // NaN: from DICOM
+  std::string sex;                                               // empty: from DICOM
+  std::string subject;                                           // pseudonymous key
+  std::string series_uid;                                        // input selection
+};
+struct AtlasAddRun {
+  AddResult result;
+  Eigen::Index vertices = 0;  // of the added surface
+};
+AtlasAddRun run_atlas_add(const AtlasAddRequest& request, const Run& run);
+
+// A scan's identity in the store: SHA-256 over the contents of its files
+// (a DICOM series: each file's hash in slice order; otherwise the file).
+std::string scan_content_hash(const std::string& input, const VolumeRead* read);
+
+// ---------------------------------------------------------------------------
+// CT phantom (`cranio phantom ct`): settings from [fixtures.ct]
+
+struct PhantomRequest {
+  std::filesystem::path output;  // a folder that must not exist yet
+  bool reverse_instance_numbers = false;
+  bool random_file_names = true;
+  PixelEncoding encoding = PixelEncoding::Uncompressed;
+};
+// The output holds the complete series and truth.json, or nothing.
+DicomWriteResult run_phantom_ct(const PhantomRequest& request, const Run& run);
+
+// ---------------------------------------------------------------------------
+// Demo (`cranio demo`): the main job on generated and bundled data. Result
+// lines go to run.output as they are ready; `summary` is also written to
+// out_dir/summary.json.
+struct DemoRun {
+  nlohmann::json summary;
+};
+DemoRun run_demo(const std::filesystem::path& out_dir, const std::filesystem::path& shared_data, const Run& run);
+
+}  // namespace cranio

@@ -1,0 +1,51 @@
+// `cranio atlas add`: one normal head (a surface, or a CT turned into one)
+// merged into its age/sex bin.
+#include <cranio/core.h>
+#include <cranio/pipeline.h>
+
+namespace cranio {
+
+std::string scan_content_hash(const std::string& input, const VolumeRead* read) {
+  // A DICOM series is identified by its files' contents in slice order, so
+  // that the same slices under other names or folders are known again.
+  if (read != nullptr && read->source == "dicom") {
+    std::string digest;
+    for (const std::string& f : read->series.files) digest += sha256_hex(read_file_bytes(f));
+    return sha256_hex(digest);
+  }
+  return sha256_hex(read_file_bytes(input));
+}
+
+AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
+  if (rq.subject.find('^') != std::string::npos)
+    throw InputError("subject keys must be pseudonyms, not DICOM person names", {"", "", "--subject"});
+  AddRequest req;
+  req.source = rq.input;
+  req.subject = rq.subject;
+  req.software_version = version();
+  Mesh surface;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(rq.input, ec) && is_mesh_file(rq.input)) {
+    surface = read_mesh(rq.input);
+    req.content_hash = scan_content_hash(rq.input, nullptr);
+  } else {
+    CtSurface cs = ct_to_surface(rq.input, rq.series_uid, run);
+    surface = std::move(cs.surface.mesh);
+    req.content_hash = scan_content_hash(rq.input, &cs.read);
+    req.age_months = cs.read.demographics.age_months;
+    req.sex = cs.read.demographics.sex;
+  }
+  if (!std::isnan(rq.age_months)) req.age_months = rq.age_months;
+  if (!rq.sex.empty()) req.sex = rq.sex;
+  AtlasAddRun out;
+  out.vertices = surface.V.rows();
+  try {
+    out.result = add_to_store(rq.store, surface, req, run.settings.atlas);
+  } catch (const InputError& e) {
+    if (e.context().role == "member" && e.context().file.empty()) throw with_file(e, rq.input);
+    throw;
+  }
+  return out;
+}
+
+}  // namespace cranio

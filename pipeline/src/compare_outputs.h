@@ -1,0 +1,23 @@
+// The files of one comparison (private to pipeline/): maps, pictures,
+// metrics and the report, each written by its own function.
+#pragma once
+
+#include <cranio/pipeline.h>
+
+namespace cranio::pipeline_detail {
+
+// a_features.vtp, b_features.vtp, a_/b_/dc_{k1,k2,H,K}.ply, per_vertex.csv,
+// and with an atlas atlas_deviation.vtp and atlas_z.ply.
+void write_comparison_maps(const CompareRun& run, const std::filesystem::path& dir, const Settings& settings);
+
+// Histogram heat maps and five-view renderings; fills run.pictures and
+// run.pictures_skipped.
+void draw_comparison_pictures(CompareRun& run, const std::filesystem::path& dir, const Settings& settings);
+
+// metrics.json's content.
+nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& request, const Settings& settings);
+
+// report.html: the same numbers and the pictures.
+void write_comparison_report(const CompareRun& run, const CompareRequest& request, const Run& settings_run);
+
+}  // namespace cranio::pipeline_detail

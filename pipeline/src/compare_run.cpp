@@ -1,0 +1,99 @@
+// `cranio compare`: two surfaces, or a surface and an atlas bin's mean,
+// through thesis chapter 3, and every output a surgeon reads.
+#include <cranio/core.h>
+#include <cranio/pipeline.h>
+
+#include "compare_outputs.h"
+#include "outputs.h"
+
+namespace cranio {
+namespace {
+
+std::string resolve_bin(const CompareRequest& rq, const AtlasOptions& options) {
+  if (!rq.bin.empty()) return parse_bin(rq.bin, options).name();
+  if (std::isnan(rq.age_months) || rq.sex.empty())
+    throw InputError("which atlas bin?", {rq.atlas_store, "", "--bin"},
+                     "pass --bin B, or --age-months N with --sex F|M");
+  return bin_for(rq.age_months, rq.sex, options).name();
+}
+
+// Reads the inputs in their declared frame and moves them into LPS; with
+// --input-frame auto the reference head is made or read once.
+class Placer {
+ public:
+  Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
+  Mesh operator()(const std::string& file, const std::string& role) {
+    const Mesh* ref = nullptr;
+    if (rq_.input_frame == "auto") {
+      if (!reference_)
+        reference_ = rq_.reference.empty() ? infant_head(run_.settings.head).clean : read_mesh(rq_.reference);
+      ref = &*reference_;
+    }
+    PlacedSurface p = place_in_lps(read_mesh(file), rq_.input_frame, ref, run_.settings.frame);
+    if (p.estimate) {
+      run_.info(role + ": automatic frame, confidence " + p.estimate->confidence);
+      out_.frames[role] = *p.estimate;
+    }
+    return std::move(p.mesh);
+  }
+
+ private:
+  const CompareRequest& rq_;
+  const Run& run_;
+  CompareRun& out_;
+  std::optional<Mesh> reference_;
+};
+
+}  // namespace
+
+AtlasComparison compare_with_atlas(const Atlas& atlas, const std::string& bin, const Comparison& c,
+                                   const AtlasOptions& options) {
+  AtlasComparison out;
+  out.bin = bin;
+  out.members = atlas.members;
+  // The atlas mean moved onto the scan (b_head keeps the atlas's vertex
+  // order); deviations are signed distances along its normals.
+  out.moved = atlas;
+  out.moved.mesh.V = c.b_head.V;
+  out.moved.mesh.frame = c.b_head.frame;
+  out.deviation = atlas_deviation(out.moved, c.a_head, options);
+  return out;
+}
+
+CompareRun run_compare(const CompareRequest& rq, const Run& run) {
+  const Settings& s = run.settings;
+  if (rq.atlas_store.empty() == rq.b.empty())
+    throw InputError("give either a second surface b or --atlas STORE", {"", "", "compare"},
+                     "cranio compare a.ply b.ply -o OUT, or cranio compare a.ply --atlas STORE --bin B -o OUT");
+  std::optional<Atlas> atlas;
+  std::string bin;
+  if (!rq.atlas_store.empty()) {
+    bin = resolve_bin(rq, s.atlas);
+    atlas = load_atlas(rq.atlas_store, bin);
+    atlas->mesh.frame = Frame::Lps;
+  }
+  CompareRun out;
+  Placer place(rq, run, out);
+  const Mesh a = place(rq.a, "a");
+  const Mesh b = atlas ? atlas->mesh : place(rq.b, "b");
+  run.info("comparing " + (atlas ? "the atlas bin " + bin : rq.b) + " with " + rq.a);
+  try {
+    out.comparison = compare_surfaces(a, b, s.compare);
+  } catch (const InputError& e) {
+    const std::string& role = e.context().role;
+    if (role == "a") throw with_file(e, rq.a);
+    if (role == "b") throw with_file(e, atlas ? rq.atlas_store : rq.b);
+    throw;
+  }
+  pipeline_detail::make_output_folder(rq.out_dir);
+  if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
+  pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
+  pipeline_detail::draw_comparison_pictures(out, rq.out_dir, s);
+  out.metrics = pipeline_detail::comparison_metrics(out, rq, s);
+  write_text_atomically(rq.out_dir / "metrics.json", out.metrics.dump(2) + "\n");
+  pipeline_detail::write_comparison_report(out, rq, run);
+  record_config(run, rq.out_dir);
+  return out;
+}
+
+}  // namespace cranio

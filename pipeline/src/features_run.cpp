@@ -1,0 +1,47 @@
+// `cranio features`: per-vertex normals, areas and curvatures (thesis
+// 3.7-3.9, 3.4.1), with the mean curvature in false colour (3.10, 3.11).
+#include <cranio/core.h>
+#include <cranio/pipeline.h>
+
+#include <cstdio>
+
+#include "outputs.h"
+
+namespace cranio {
+
+FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
+  const Settings& s = run.settings;
+  FeaturesRun out;
+  out.mesh = read_mesh(request.input);
+  run.info("computing features of " + std::to_string(out.mesh.num_vertices()) + " vertices");
+  out.features = compute_features(out.mesh, s.features);
+  const MeshFeatures& f = out.features;
+  attach_features(out.mesh, f);
+  pipeline_detail::colour_by(out.mesh, pipeline_detail::curvature_colour(f.H, s.compare.alpha_principal, s.compare));
+  write_mesh(out.mesh, request.output);
+  if (!request.csv.empty()) {
+    std::string csv = "x,y,z,nx,ny,nz,area,k1,k2,H,K\n";
+    char line[512];
+    const Mesh& m = out.mesh;
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", m.V(v, 0), m.V(v, 1),
+                    m.V(v, 2), f.vertex_normals(v, 0), f.vertex_normals(v, 1), f.vertex_normals(v, 2), f.vertex_area(v),
+                    f.k1(v), f.k2(v), f.H(v), f.K(v));
+      csv += line;
+    }
+    write_text_atomically(request.csv, csv);
+  }
+  record_config(run, request.output);
+  auto stats = [](const Eigen::VectorXd& x) {
+    return nlohmann::json{{"min", x.minCoeff()}, {"max", x.maxCoeff()}, {"mean", x.mean()}};
+  };
+  out.summary = {{"vertices", out.mesh.num_vertices()},
+                 {"area_mm2", f.total_area_mm2},
+                 {"k1", stats(f.k1)},
+                 {"k2", stats(f.k2)},
+                 {"H", stats(f.H)},
+                 {"K", stats(f.K)}};
+  return out;
+}
+
+}  // namespace cranio

@@ -1,0 +1,26 @@
+#include "outputs.h"
+
+#include <cranio/core/error.h>
+
+namespace cranio::pipeline_detail {
+
+void colour_by(Mesh& m, const Eigen::VectorXd& c) {
+  m.colors.resize(m.V.rows(), 3);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    m.colors.row(v) = (false_color(c(v)) * 255.0).array().round().cast<std::uint8_t>().transpose();
+}
+
+Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CompareOptions& o) {
+  Eigen::VectorXd c(k.size());
+  for (Eigen::Index v = 0; v < k.size(); ++v) c(v) = normalised_curvature(k(v), alpha, o.negative_curvature);
+  return c;
+}
+
+void make_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir, ec))
+    throw InputError("cannot create output folder", {dir.string()}, "check the path and its permissions");
+}
+
+}  // namespace cranio::pipeline_detail

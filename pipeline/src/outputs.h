@@ -1,0 +1,19 @@
+// Helpers the pipeline's output writers share (private to pipeline/).
+#pragma once
+
+#include <cranio/pipeline.h>
+
+namespace cranio::pipeline_detail {
+
+// Per-vertex colours from values c in [0, 1] through the thesis's false
+// colour (3.10); #V x 3 RGB bytes.
+void colour_by(Mesh& mesh, const Eigen::VectorXd& c);
+
+// c(k) of formula 3.11 per vertex, with the comparison's handling of
+// negative curvature; `alpha` mm (principal, H) or mm^2 (K).
+Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CompareOptions& options);
+
+// Creates an output folder; throws InputError naming it when it cannot.
+void make_output_folder(const std::filesystem::path& dir);
+
+}  // namespace cranio::pipeline_detail

@@ -1,0 +1,115 @@
+// JSON (and text) forms of stage results: the --json summaries and metrics.json.
+#include <cranio/pipeline.h>
+
+#include <sstream>
+
+namespace cranio {
+
+nlohmann::json registration_json(const RegistrationResult& r) {
+  nlohmann::json j;
+  auto rows = [](const auto& M) {
+    nlohmann::json out = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index k = 0; k < M.cols(); ++k) row.push_back(M(i, k));
+      out.push_back(row);
+    }
+    return out;
+  };
+  j["mode"] = mode_name(r.mode);
+  j["transform"] = rows(r.transform);
+  const Eigen::Vector3d t = r.transform.topRightCorner<3, 1>();
+  j["translation"] = {t.x(), t.y(), t.z()};
+  if (r.mode == CpdMode::Rigid) {
+    j["rotation"] = rows(r.similarity.R);
+    j["scale"] = r.similarity.scale;
+  }
+  j["sigma2"] = r.sigma2;
+  j["iterations"] = r.iterations;
+  j["converged"] = r.converged;
+  j["stop_reason"] = r.stop_reason;
+  j["seconds"] = r.seconds;
+  j["rms"] = r.rms;
+  // Per resolution level, coarse to fine: what each stage did and why it
+  // stopped (with several starts, the first level names the winner).
+  j["levels"] = nlohmann::json::array();
+  for (const CpdLevel& l : r.levels)
+    j["levels"].push_back({{"stage", l.stage},
+                           {"fixed_points", l.fixed_points},
+                           {"moving_points", l.moving_points},
+                           {"iterations", l.iterations},
+                           {"sigma2", l.sigma2},
+                           {"seconds", l.seconds},
+                           {"stop_reason", l.stop_reason}});
+  return j;
+}
+
+nlohmann::json mesh_info_json(const MeshInfo& info) {
+  nlohmann::json j;
+  j["vertices"] = info.vertices;
+  j["faces"] = info.faces;
+  j["components"] = info.components;
+  j["boundary_edges"] = info.boundary_edges;
+  j["non_manifold_edges"] = info.non_manifold_edges;
+  j["degenerate_faces"] = info.degenerate_faces;
+  j["isolated_vertices"] = info.isolated_vertices;
+  j["inconsistent_edges"] = info.inconsistent_edges;
+  j["edges"] = info.edges;
+  j["closed"] = info.closed();
+  j["area_mm2"] = info.area_mm2;
+  j["volume_mm3"] = info.volume_mm3 ? nlohmann::json(*info.volume_mm3) : nlohmann::json(nullptr);
+  j["mean_edge_length_mm"] = info.mean_edge_length_mm;
+  j["bbox"] = {{"min", {info.bbox_min.x(), info.bbox_min.y(), info.bbox_min.z()}},
+               {"max", {info.bbox_max.x(), info.bbox_max.y(), info.bbox_max.z()}}};
+  return j;
+}
+
+std::string mesh_info_text(const MeshInfo& info) {
+  std::ostringstream s;
+  s.precision(6);
+  const Eigen::Vector3d ext = info.bbox_max - info.bbox_min;
+  s << "  vertices            " << info.vertices << "\n"
+    << "  faces               " << info.faces << "\n"
+    << "  components          " << info.components << "\n"
+    << "  boundary edges      " << info.boundary_edges << "\n"
+    << "  non-manifold edges  " << info.non_manifold_edges << "\n"
+    << "  degenerate faces    " << info.degenerate_faces << "\n"
+    << "  isolated vertices   " << info.isolated_vertices << "\n"
+    << "  inconsistent edges  " << info.inconsistent_edges << "\n"
+    << "  area                " << info.area_mm2 << " mm^2\n"
+    << "  volume              " << (info.volume_mm3 ? std::to_string(*info.volume_mm3) + " mm^3" : "- (open mesh)")
+    << "\n"
+    << "  bounding box        [" << info.bbox_min.x() << ", " << info.bbox_min.y() << ", " << info.bbox_min.z()
+    << "] .. [" << info.bbox_max.x() << ", " << info.bbox_max.y() << ", " << info.bbox_max.z() << "] mm\n"
+    << "  extent              " << ext.x() << " x " << ext.y() << " x " << ext.z() << " mm\n"
+    << "  mean edge length    " << info.mean_edge_length_mm << " mm\n";
+  return s.str();
+}
+
+nlohmann::json merge_measures_json(const MergeMeasures& m) {
+  return {{"members", m.members},
+          {"d_coordinate_mm", m.d_coordinate},
+          {"d_normal_rad", m.d_normal},
+          {"d_mean_curvature", m.d_mean},
+          {"d_gaussian_curvature", m.d_gaussian},
+          {"registration_rms_mm", m.registration_rms},
+          {"registration_converged", m.registration_converged},
+          {"registration_iterations", m.registration_iterations},
+          {"seconds", m.seconds}};
+}
+
+nlohmann::json frame_estimate_json(const FrameEstimate& e) {
+  const Eigen::Matrix3d& R = e.to_lps.R;
+  return {{"confidence", e.confidence},
+          {"fit_median_mm", e.fit_median_mm},
+          {"coarse_rms_best", e.best_coarse_rms},
+          {"coarse_rms_second", e.second_coarse_rms},
+          {"symmetry_rms_mm", e.symmetry_rms_mm},
+          {"symmetry_correction_deg", e.symmetry_correction_deg},
+          {"to_lps",
+           {{"scale", e.to_lps.scale},
+            {"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+            {"translation", {e.to_lps.t.x(), e.to_lps.t.y(), e.to_lps.t.z()}}}}};
+}
+
+}  // namespace cranio

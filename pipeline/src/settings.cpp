@@ -1,0 +1,74 @@
+// The settings tree: defaults <- preset <- config file, and its record.
+#include <cranio/core.h>
+#include <cranio/pipeline.h>
+
+#include <omp.h>
+
+#include <set>
+#include <variant>
+
+namespace cranio {
+
+Settings resolve_settings(const std::string& preset, const std::optional<std::filesystem::path>& config_file) {
+  const auto& presets = builtin_presets();
+  const auto it = presets.find(preset);
+  if (it == presets.end()) {
+    std::string names;
+    for (const auto& [name, text] : presets) names += (names.empty() ? "" : ", ") + name;
+    throw ConfigError("unknown preset '" + preset + "'", {{}, {}, "--preset"}, "choose one of: " + names);
+  }
+  ConfigDocument doc = parse_config(it->second, "preset " + preset);
+  if (config_file) merge_into(doc, read_config(*config_file));
+
+  Settings settings;
+  const std::set<std::string> known = read_tree(doc, "", settings);
+  for (const auto& [name, values] : doc.sections)
+    if (!known.count(name)) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw ConfigError("unknown section [" + name + "]", {doc.source}, "known sections: " + list);
+    }
+  return settings;
+}
+
+ConfigDocument to_document(const Settings& settings, const std::string& source) {
+  ConfigDocument doc;
+  doc.source = source;
+  write_tree(doc, "", settings);
+  return doc;
+}
+
+nlohmann::json config_json(const ConfigDocument& doc) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [section, values] : doc.sections)
+    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
+  return j;
+}
+
+void apply_runtime(const RuntimeOptions& runtime) {
+  if (runtime.threads < 0)
+    throw ConfigError("threads must be 0 (all cores) or positive", {{}, {}, "[runtime] threads"});
+  if (runtime.threads > 0) omp_set_num_threads(runtime.threads);
+  set_vtk_warnings(!runtime.quiet_libraries);
+  set_dcmtk_logging(!runtime.quiet_libraries);
+}
+
+void Run::info(const std::string& line) const {
+  if (progress) progress(line);
+}
+
+void Run::say(const std::string& line) const {
+  if (output) output(line);
+}
+
+void record_config(const Run& run, const std::filesystem::path& output) {
+  std::error_code ec;
+  const auto target = std::filesystem::is_directory(output, ec)
+                          ? output / "config.toml"
+                          : std::filesystem::path(output.string() + ".config.toml");
+  const std::string text = "# Resolved cranio configuration (" + run.source + ")\n# cranio " + version() + "\n\n" +
+                           to_toml(to_document(run.settings, run.source));
+  write_text_atomically(target, text);
+}
+
+}  // namespace cranio
