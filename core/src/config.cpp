@@ -1,4 +1,5 @@
 // TOML presets and config files (toml++ stays private to this file).
+#include <cranio/core/atomic_file.h>
 #include <cranio/core/config.h>
 
 #include <toml++/toml.h>
@@ -108,10 +109,7 @@ ConfigDocument read_config(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     config_fail(path.string(), {}, "config file not found", "check the --config path");
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_config(ss.str(), path.string());
+  return parse_config(read_file_bytes(path), path.string());
 }
 
 std::string to_toml(const ConfigDocument& doc) {

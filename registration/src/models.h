@@ -44,32 +44,33 @@ struct NonrigidModel {
 // ---------------------------------------------------------------------------
 // Adapters
 
-// Rigid with optional scale: s R y + t.
-struct RigidModel {
+// What the linear models share: parameters P with apply(Y), no
+// deformation, no regulariser. Their 12 numbers are (A, t), A column-major.
+template <class P>
+struct LinearModel {
   static constexpr bool kDeformable = false;
-  RigidParams p;
-  bool scale = true;
+  P p;
   [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
-  // (s R, t) as 12 numbers; set_params projects s R back onto a similarity
-  // (polar decomposition: nearest rotation, mean singular value as scale).
-  [[nodiscard]] Eigen::VectorXd params() const;
-  void set_params(const Eigen::VectorXd& v);
-  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
-  // Turns the current transform by Rc about the fixed set's origin.
-  void turn(const Eigen::Matrix3d& Rc);
   [[nodiscard]] double penalty(double) const { return 0.0; }
 };
 
-// Affine: B y + t.
-struct AffineModel {
-  static constexpr bool kDeformable = false;
-  AffineParams p;
-  [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const { return p.apply(Y); }
+// Rigid with optional scale: s R y + t. set_params projects s R back onto a
+// similarity (polar decomposition: nearest rotation, mean singular value as
+// scale); turn() turns the transform by Rc about the fixed set's origin.
+struct RigidModel : LinearModel<RigidParams> {
+  bool scale = true;
   [[nodiscard]] Eigen::VectorXd params() const;
   void set_params(const Eigen::VectorXd& v);
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
   void turn(const Eigen::Matrix3d& Rc);
-  [[nodiscard]] double penalty(double) const { return 0.0; }
+};
+
+// Affine: B y + t.
+struct AffineModel : LinearModel<AffineParams> {
+  [[nodiscard]] Eigen::VectorXd params() const;
+  void set_params(const Eigen::VectorXd& v);
+  double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
+  void turn(const Eigen::Matrix3d& Rc);
 };
 
 // Nonrigid: Y + G C over the current level's kernel G, with coefficients C
