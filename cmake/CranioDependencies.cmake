@@ -18,6 +18,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   FiltersModeling RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle)
 
 # DCMTK 3.6.7: DICOM parsing and the JPEG, JPEG-LS and RLE codecs.
+# X11: the renderings open the display themselves (report/src/x_display.cpp).
+find_package(X11 REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
 
 # ITK 5.2: found once with every module used. ITK_USE_FILE is not included:

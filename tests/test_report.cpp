@@ -43,6 +43,26 @@ TEST(Report, HistogramHeatmapColoursFollowTheWeights) {
 
 // A sphere coloured by x (head frame: +x patient left): seen from the front
 // the patient's left is on the image's right, so red there, blue on the left.
+TEST(Report, AnUnreachableDisplaySkipsThePicturesInsteadOfAborting) {
+  // VTK aborts the process when it cannot open the display; cranio opens it
+  // first and reports the pictures as skipped. (A display that refuses a
+  // connection now and then is retried: the suite's compares under Xvfb
+  // aborted about one process in 40 before.)
+  ScratchDir dir;
+  const char* old = std::getenv("DISPLAY");
+  const std::string saved = old ? old : "";
+  setenv("DISPLAY", ":54321", 1);  // no server there
+  const Mesh m = icosphere(50, 3).mesh;
+  const RenderResult r = render_views(m, Eigen::VectorXd::Zero(m.V.rows()), dir / "x");
+  if (old)
+    setenv("DISPLAY", saved.c_str(), 1);
+  else
+    unsetenv("DISPLAY");
+  EXPECT_FALSE(r.rendered);
+  EXPECT_TRUE(r.files.empty());
+  EXPECT_NE(r.skipped_reason.find("cannot connect to the X display :54321"), std::string::npos) << r.skipped_reason;
+}
+
 TEST(Report, RendersFiveViewsWithTheDataColours) {
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0') {

@@ -24,8 +24,16 @@
 #include <cranio/report.h>
 #include <cstdlib>
 
+#include "x_display.h"
+
 namespace cranio {
 namespace {
+
+// Connecting to an Xvfb under load fails now and then (measured: about one
+// process in 15 at the suite's pace); a few retries with growing waits make
+// that vanish, and a display that stays away only skips the pictures.
+constexpr int kDisplayAttempts = 6;
+constexpr int kDisplayWaitMs = 50;
 
 template <class T>
 using Ptr = vtkSmartPointer<T>;
@@ -117,7 +125,8 @@ Ptr<vtkRenderWindow> scene(const Mesh& mesh, const Eigen::VectorXd& values, cons
 
 // Camera direction (from the centre towards the eye) and up vector of a
 // named view, head frame (+x left, +y superior, +z anterior).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> view_direction(const std::string& view, const std::filesystem::path& prefix) {
+std::pair<Eigen::Vector3d, Eigen::Vector3d> view_direction(const std::string& view,
+                                                           const std::filesystem::path& prefix) {
   if (view == "front") return {{0, 0, 1}, {0, 1, 0}};
   if (view == "back") return {{0, 0, -1}, {0, 1, 0}};
   if (view == "left") return {{1, 0, 0}, {0, 1, 0}};
@@ -133,13 +142,15 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
   RenderResult result;
   if (values.size() != mesh.V.rows())
     throw InputError("one value per vertex is needed to render", {prefix.string(), "", "values"});
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0') {
-    result.skipped_reason = "no X display (Debian's VTK renders through X); run under xvfb-run for the pictures";
+  // Declared first, so that it outlives the window that draws through it.
+  const report_detail::XDisplay display(kDisplayAttempts, kDisplayWaitMs);
+  if (display.get() == nullptr) {
+    result.skipped_reason = display.error();
     return result;
   }
   Ptr<vtkRenderer> renderer;
   const Ptr<vtkRenderWindow> window = scene(mesh, values, o, renderer);
+  window->SetDisplayId(display.get());
   const Eigen::RowVector3d c = (mesh.V.colwise().maxCoeff() + mesh.V.colwise().minCoeff()) / 2.0;
   const double extent = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
   for (const std::string& view : o.views) {
