@@ -11,6 +11,8 @@ add_executable(cranio_tests
   test_cli.cpp
   test_recorded_config.cpp
   test_pipeline.cpp
+  test_mirror_symmetry.cpp
+  test_flatness_profiles.cpp
   test_registration.cpp
   test_features.cpp
   test_compare.cpp

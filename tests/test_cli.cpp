@@ -306,12 +306,19 @@ TEST(CliCompare, FlatteningShowsAndSurvivesASimilarityMove) {
   write_mesh(flat, dir / "b.ply");
   write_mesh(transformed(flat, random_similarity({25.0, 20.0, 0.9, 1.1}, 4)), dir / "b_moved.ply");
   const auto m = compare_metrics(dir, "a.ply", "b.ply", "out");
-  EXPECT_LT(m["b"]["AS"].get<double>(), -0.05);           // the left is flatter
+  // The left is flatter: the default's sector volumes (the left forehead
+  // sector holds 4-5 % less volume) and the thesis's 3.14 beside them.
+  EXPECT_EQ(m["b"]["flatness_measure"], "sector_volume");
+  EXPECT_LT(m["b"]["AS"].get<double>(), -0.03);
+  EXPECT_LT(m["b"]["thesis_3_14"]["AS"].get<double>(), -0.05);
   EXPECT_LT(std::abs(m["a"]["AS"].get<double>()), 0.03);  // 6k-vertex sampling; 0.01 at 20k in test_compare
   EXPECT_GT(m["DS"]["0.25"]["mean"].get<double>(), 0.0);
   const auto moved = compare_metrics(dir, "a.ply", "b_moved.ply", "out2");
-  for (const char* k : {"AS", "LAFS", "RAFS"})
+  for (const char* k : {"AS", "LAFS", "RAFS"}) {
     EXPECT_NEAR(moved["b"][k].get<double>(), m["b"][k].get<double>(), 1e-3 * std::abs(m["b"][k].get<double>())) << k;
+    const double thesis = m["b"]["thesis_3_14"][k].get<double>();
+    EXPECT_NEAR(moved["b"]["thesis_3_14"][k].get<double>(), thesis, 1e-3 * std::abs(thesis)) << k;
+  }
   EXPECT_NEAR(moved["DS"]["0.25"]["mean"].get<double>(), m["DS"]["0.25"]["mean"].get<double>(),
               1e-3 * m["DS"]["0.25"]["mean"].get<double>());
 }

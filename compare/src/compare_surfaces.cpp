@@ -49,8 +49,11 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.b_features = compute_features(c.b_head, o.features);
   c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o);
   c.changed = changed_area(c.dc, c.a_features, o);
-  c.a_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
-  c.b_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
+  c.a_thesis_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
+  c.b_thesis_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
+  const bool sectors = o.flatness_measure == FlatnessMeasure::SectorVolume;
+  c.a_scores = sectors ? sector_scores(c.a_head, o) : c.a_thesis_scores;
+  c.b_scores = sectors ? sector_scores(c.b_head, o) : c.b_thesis_scores;
   c.a_indices = head_indices(c.a_head, o.indices);
   c.b_indices = head_indices(c.b_head, o.indices);
   return c;

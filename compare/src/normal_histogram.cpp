@@ -3,6 +3,8 @@
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
 
+#include "histogram_bins.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -34,9 +36,82 @@ double NormalHistogram::sum(double az_min, double az_max, double el_min, double 
   return s;
 }
 
+namespace {
+
+// Azimuth bins of a normal (thesis frame) with their shares of its weight.
+// The left-right mirror (x -> -x) maps azimuth theta to 180 - theta (or
+// -180 - theta): the bin is found from phi = acos(|x| / r), which a normal
+// and its mirror image share bit for bit, so mirrored normals land in
+// mirrored bins exactly; a normal on a bin edge (the midline, the band
+// limits) gives half its weight to each side, so neither side is favoured.
+struct AzimuthBins {
+  int first = 0, second = 0;
+  double first_share = 1.0;
+};
+
+// Normals this close to an edge (in bins) count as on it: a normal and its
+// mirror image computed by other floating-point paths agree to far less.
+constexpr double kEdgeTolerance = 1e-9;
+
+AzimuthBins azimuth_bins(const Eigen::Vector3d& n, int bins) {
+  const double r = std::hypot(n.x(), n.z());
+  const double phi = r > 0.0 ? std::acos(std::clamp(std::abs(n.x()) / r, 0.0, 1.0)) : 0.5 * std::numbers::pi;
+  const double q = phi / (2.0 * std::numbers::pi) * bins;  // bins from the +x or -x axis, <= bins/4
+  double whole = std::floor(q);
+  double frac = q - whole;
+  if (frac > 1.0 - kEdgeTolerance) {
+    whole += 1.0;
+    frac = 0.0;
+  }
+  const bool on_edge = frac < kEdgeTolerance;
+  const int k = static_cast<int>(whole);
+  // Bin coordinate u = (theta + 180) / 360 * bins, theta = +-phi (x >= 0)
+  // or +-(180 - phi) (x < 0), signed by z: u = half +- (edge +- frac) with
+  // `edge` the whole bins between theta = 0 and the normal's edge.
+  const int half = bins / 2;
+  const bool plus_x = n.x() >= 0.0;  // -0.0 too: the midline is one case
+  const bool upper = n.z() >= 0.0;
+  const int edge = plus_x ? k : half - k;
+  auto wrap = [bins](int b) { return ((b % bins) + bins) % bins; };
+  AzimuthBins out;
+  if (on_edge) {
+    const int e = upper ? half + edge : half - edge;  // the edge at u = e
+    out.first = wrap(e - 1);
+    out.second = wrap(e);
+    out.first_share = 0.5;
+    return out;
+  }
+  // Off an edge: u = half + s (edge + frac) with s = +1 (x >= 0) or, for
+  // x < 0, u = half + s (edge - frac); the bin is floor(u).
+  int b = 0;
+  if (plus_x)
+    b = upper ? half + edge : half - edge - 1;
+  else
+    b = upper ? half + edge - 1 : half - edge;
+  out.first = out.second = wrap(b);
+  return out;
+}
+
+}  // namespace
+
+void add_to_histogram(NormalHistogram& h, const Eigen::Vector3d& dir_thesis, double w) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const double el = azimuth_elevation(dir_thesis).second;
+  const AzimuthBins a = azimuth_bins(dir_thesis, h.azimuth_bins);
+  const int e = std::clamp(static_cast<int>((el * kDeg + 90.0) / 180.0 * h.elevation_bins), 0, h.elevation_bins - 1);
+  h.weight(e, a.first) += a.first_share * w;
+  if (a.first_share < 1.0) h.weight(e, a.second) += (1.0 - a.first_share) * w;
+}
+
+void check_bins(const CompareOptions& o) {
+  if (o.azimuth_bins < 2 || o.azimuth_bins % 2 != 0 || o.elevation_bins < 1)
+    throw InputError("azimuth_bins must be even (left and right mirror each other) and elevation_bins positive",
+                     {{}, {}, "[compare] azimuth_bins"});
+}
+
 FlatnessScores flatness_scores(const MatrixX3d& normals, const Eigen::VectorXd& H, const Eigen::VectorXd& area,
                                const CompareOptions& o) {
-  if (o.azimuth_bins < 1 || o.elevation_bins < 1) throw InputError("histogram bins must be positive");
+  check_bins(o);
   if (H.size() != normals.rows() || area.size() != normals.rows())
     throw InputError("normals, curvature and areas disagree in length");
   FlatnessScores s;
@@ -45,17 +120,13 @@ FlatnessScores flatness_scores(const MatrixX3d& normals, const Eigen::VectorXd& 
   h.elevation_bins = o.elevation_bins;
   h.weight.setZero(o.elevation_bins, o.azimuth_bins);
   const double mean_area = area.size() ? area.mean() : 1.0;
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   for (Eigen::Index i = 0; i < normals.rows(); ++i) {
     const Eigen::Vector3d n = head_to_thesis_frame(normals.row(i).transpose());
     if (n.squaredNorm() == 0) continue;
-    const auto [az, el] = azimuth_elevation(n);
-    const int a = std::clamp(static_cast<int>((az * kDeg + 180.0) / 360.0 * o.azimuth_bins), 0, o.azimuth_bins - 1);
-    const int e = std::clamp(static_cast<int>((el * kDeg + 90.0) / 180.0 * o.elevation_bins), 0, o.elevation_bins - 1);
     // The weight is c(H) (3.11) clamped at 0: weights must not be negative.
     double w = normalised_curvature(H(i), o.alpha_principal, NegativeCurvature::Clamp);
     if (o.area_weighted_histogram) w *= area(i) / mean_area;
-    h.weight(e, a) += w;
+    add_to_histogram(h, n, w);
   }
   const double ae0 = o.anterior_elevation_min_deg, ae1 = o.anterior_elevation_max_deg;
   const double pe0 = o.posterior_elevation_min_deg, pe1 = o.posterior_elevation_max_deg;

@@ -9,20 +9,27 @@
 namespace cranio::pipeline_detail {
 namespace {
 
-nlohmann::json side_json(const FlatnessScores& f, const HeadIndices& ix) {
-  return {{"LAFS", f.LAFS},
-          {"RAFS", f.RAFS},
-          {"AS", f.AS},
-          {"LPFS", f.LPFS},
-          {"RPFS", f.RPFS},
-          {"PAS", f.PAS},
-          {"indices",
-           {{"cephalic_index", ix.cephalic_index},
-            {"cvai", ix.cvai},
-            {"head_circumference_mm", ix.head_circumference_mm},
-            {"volume_ml", ix.volume_ml},
-            {"width_mm", ix.width_mm},
-            {"length_mm", ix.length_mm}}}};
+nlohmann::json scores_json(const FlatnessScores& f) {
+  return {{"LAFS", f.LAFS}, {"RAFS", f.RAFS}, {"AS", f.AS}, {"LPFS", f.LPFS}, {"RPFS", f.RPFS}, {"PAS", f.PAS}};
+}
+
+// LAFS ... PAS hold the preset's measure; the thesis's literal 3.14 values
+// always sit beside them under "thesis_3_14".
+nlohmann::json side_json(const FlatnessScores& f, const FlatnessScores& thesis, const HeadIndices& ix,
+                         const CompareOptions& o) {
+  nlohmann::json j = scores_json(f);
+  const bool sectors = o.flatness_measure == FlatnessMeasure::SectorVolume;
+  j["flatness_measure"] = sectors ? "sector_volume" : "thesis_histogram";
+  j["flatness_units"] = sectors ? "share of the head volume" : "sum of c(H) weights (thesis 3.13)";
+  j["thesis_3_14"] = scores_json(thesis);
+  j.update(nlohmann::json{{"indices",
+                           {{"cephalic_index", ix.cephalic_index},
+                            {"cvai", ix.cvai},
+                            {"head_circumference_mm", ix.head_circumference_mm},
+                            {"volume_ml", ix.volume_ml},
+                            {"width_mm", ix.width_mm},
+                            {"length_mm", ix.length_mm}}}});
+  return j;
 }
 
 nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const std::string& store) {
@@ -45,8 +52,8 @@ nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const st
 nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& rq, const Settings& s) {
   const Comparison& c = run.comparison;
   nlohmann::json metrics;
-  metrics["a"] = side_json(c.a_scores, c.a_indices);
-  metrics["b"] = side_json(c.b_scores, c.b_indices);
+  metrics["a"] = side_json(c.a_scores, c.a_thesis_scores, c.a_indices, s.compare);
+  metrics["b"] = side_json(c.b_scores, c.b_thesis_scores, c.b_indices, s.compare);
   const ChangedArea& ds = c.changed;
   for (std::size_t t = 0; t < ds.thresholds.size(); ++t) {
     char key[32];

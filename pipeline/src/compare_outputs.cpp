@@ -89,8 +89,8 @@ void write_comparison_maps(const CompareRun& run, const fs::path& dir, const Set
 
 void draw_comparison_pictures(CompareRun& run, const fs::path& dir, const Settings& s) {
   const Comparison& c = run.comparison;
-  write_histogram_png(c.a_scores.histogram, dir / "a_normal_histogram.png", s.report.heatmap);
-  write_histogram_png(c.b_scores.histogram, dir / "b_normal_histogram.png", s.report.heatmap);
+  write_histogram_png(c.a_thesis_scores.histogram, dir / "a_normal_histogram.png", s.report.heatmap);
+  write_histogram_png(c.b_thesis_scores.histogram, dir / "b_normal_histogram.png", s.report.heatmap);
   // Five views each, offscreen (needs X: xvfb-run on servers).
   auto render = [&](const Mesh& m, const Eigen::VectorXd& values, const std::string& name, ColourMap colours, double lo,
                     double hi, const std::string& title) {

@@ -17,15 +17,19 @@ std::string num(double x, int digits = 3) {
   return text;
 }
 
-HtmlTable scores_table(const Comparison& c, const std::string& b_name) {
-  HtmlTable t{"Flatness and asymmetry (thesis 3.14; AS < 0: left flatter), clinical indices",
+HtmlTable scores_table(const Comparison& c, const std::string& b_name, const CompareOptions& o) {
+  const std::string measure = o.flatness_measure == FlatnessMeasure::SectorVolume
+                                  ? "share of the head volume per sector, %"
+                                  : "thesis 3.13/3.14 c(H) weights";
+  HtmlTable t{"Flatness (" + measure + ") and asymmetry (AS < 0: left flatter), clinical indices",
               {"", "LAFS", "RAFS", "AS", "LPFS", "RPFS", "PAS", "CI", "CVAI %", "HC mm", "volume ml"},
               {}};
+  const double scale = o.flatness_measure == FlatnessMeasure::SectorVolume ? 100.0 : 1.0;
   for (const auto& [name, f, ix] :
        {std::tuple{std::string("a"), c.a_scores, c.a_indices}, std::tuple{b_name, c.b_scores, c.b_indices}})
-    t.rows.push_back({name, num(f.LAFS, 2), num(f.RAFS, 2), num(f.AS, 4), num(f.LPFS, 2), num(f.RPFS, 2), num(f.PAS, 4),
-                      num(ix.cephalic_index, 1), num(ix.cvai, 2), num(ix.head_circumference_mm, 1),
-                      num(ix.volume_ml, 0)});
+    t.rows.push_back({name, num(f.LAFS * scale, 2), num(f.RAFS * scale, 2), num(f.AS, 4), num(f.LPFS * scale, 2),
+                      num(f.RPFS * scale, 2), num(f.PAS, 4), num(ix.cephalic_index, 1), num(ix.cvai, 2),
+                      num(ix.head_circumference_mm, 1), num(ix.volume_ml, 0)});
   return t;
 }
 
@@ -64,7 +68,7 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                {"cranio", version()}};
   for (const auto& [side, e] : run.frames)
     rep.facts.emplace_back("automatic frame of " + side, e.confidence + " confidence");
-  rep.tables.push_back(scores_table(c, b_name));
+  rep.tables.push_back(scores_table(c, b_name, settings_run.settings.compare));
   rep.tables.push_back(changed_area_table(c.changed));
   if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));
   auto group = [&](const std::string& caption, const std::string& prefix) {

@@ -48,6 +48,12 @@ struct IndexOptions {
   }
 };
 
+// Which flatness and asymmetry measure metrics.json's LAFS ... PAS hold.
+enum class FlatnessMeasure {
+  SectorVolume,     // share of the head's volume in each sector (default; docs/comparison.md)
+  ThesisHistogram,  // formula 3.13/3.14 as written (the thesis preset)
+};
+
 struct CompareOptions {
   double alpha_principal = 40.0;                    // mm; c(K) for k1, k2 and H (thesis: 40)
   double alpha_gaussian = 2000.0;                   // mm^2; c(K) for K (thesis: 2000)
@@ -70,6 +76,7 @@ struct CompareOptions {
   double posterior_elevation_min_deg = -30.0;
   double posterior_elevation_max_deg = 0.0;
   bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
+  FlatnessMeasure flatness_measure = FlatnessMeasure::SectorVolume;
   // The stages the comparison runs, each its own config section:
   // [compare.registration] and [compare.features] start from [registration]
   // and [features] and override key by key (docs/architecture.md).
@@ -98,6 +105,9 @@ struct CompareOptions {
     v("posterior_elevation_min_deg", posterior_elevation_min_deg);
     v("posterior_elevation_max_deg", posterior_elevation_max_deg);
     v("area_weighted_histogram", area_weighted_histogram);
+    v.choice(
+        "flatness_measure", flatness_measure,
+        {{"sector_volume", FlatnessMeasure::SectorVolume}, {"thesis_histogram", FlatnessMeasure::ThesisHistogram}});
   }
   template <class S>
   void subsections(S& s) {
@@ -189,6 +199,16 @@ struct FlatnessScores {
   double LPFS = 0, RPFS = 0, PAS = 0;
 };
 
+// Flatness by sector volumes: the share of the enclosed volume (cones from
+// the surface's area-weighted centroid) whose direction lies in each sector:
+// LAFS left anterior (thesis-frame azimuth 90..150), RAFS right anterior
+// (30..90), LPFS left posterior (-150..-90), RPFS right posterior (-90..-30),
+// in the options' elevation bands. A flattened side holds less volume, so
+// AS = (LAFS - RAFS) / (LAFS + RAFS) < 0 when the left is flatter, for any
+// flattening profile. `head`: a closed or open surface in the head frame,
+// faces outward. The histogram holds the volumes per direction bin (mm^3).
+FlatnessScores sector_scores(const Mesh& head, const CompareOptions& options = {});
+
 // Head frame -> thesis histogram frame (x -> -x, y -> -y, z -> z).
 Eigen::Vector3d head_to_thesis_frame(const Eigen::Vector3d& v);
 
@@ -240,7 +260,8 @@ struct Comparison {
   MeshFeatures a_features, b_features;
   CurvatureDifferences dc;  // per vertex of a
   ChangedArea changed;
-  FlatnessScores a_scores, b_scores;
+  FlatnessScores a_scores, b_scores;                // options.flatness_measure
+  FlatnessScores a_thesis_scores, b_thesis_scores;  // formula 3.13/3.14 as written, always
   HeadIndices a_indices, b_indices;
 };
 

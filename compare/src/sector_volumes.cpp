@@ -1,0 +1,98 @@
+// Flatness and asymmetry by sector volumes (the default preset's measure;
+// docs/comparison.md): how much of the head's volume lies in each of the
+// four flatness sectors, seen from the head's centre. Any flattening, a
+// planar cut or a gentle indentation, moves the surface inwards and so
+// takes volume out of its sector; the sign cannot flip with the profile.
+#include <cranio/compare.h>
+#include <cranio/core/error.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "histogram_bins.h"
+
+namespace cranio {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// Membership of u (degrees) in [lo, hi] with linear ramps `ramp` wide
+// centred on both limits: continuous, so that no face jumps between
+// sectors when the surface moves a little.
+double soft_box(double u, double lo, double hi, double ramp) {
+  return std::clamp((u - lo) / ramp + 0.5, 0.0, 1.0) * std::clamp((hi - u) / ramp + 0.5, 0.0, 1.0);
+}
+
+// Shares of a direction (thesis frame) in the four sectors: LA, RA, LP, RP.
+// psi is the angle from the anterior (z > 0) or posterior midline towards
+// the patient's right (thesis +x), computed as an odd function of x so that
+// mirror images get exactly mirrored shares; the sectors reach 60 degrees
+// from the midline (the thesis's bands) in the options' elevation bands.
+std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
+  const double r = std::hypot(d.x(), d.z());
+  if (r == 0.0) return {0, 0, 0, 0};
+  const double psi = std::copysign(std::asin(std::min(1.0, std::abs(d.x()) / r)) * kDeg, d.x());
+  const double el = std::atan(d.y() / r) * kDeg;
+  const double ramp_az = 360.0 / o.azimuth_bins, ramp_el = 180.0 / o.elevation_bins;
+  const double right = soft_box(psi, 0.0, 60.0, ramp_az), left = soft_box(-psi, 0.0, 60.0, ramp_az);
+  if (d.z() >= 0.0) {
+    const double band = soft_box(el, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg, ramp_el);
+    return {left * band, right * band, 0.0, 0.0};
+  }
+  const double band = soft_box(el, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg, ramp_el);
+  return {0.0, 0.0, left * band, right * band};
+}
+
+}  // namespace
+
+FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
+  check_bins(o);
+  if (head.F.rows() == 0) throw InputError("the surface has no faces", {{}, {}, "flatness sectors"});
+  // Area-weighted centroid: the same point for any sampling of the surface.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  for (Eigen::Index f = 0; f < head.F.rows(); ++f) {
+    const Eigen::Vector3d a = head.V.row(head.F(f, 0)), b = head.V.row(head.F(f, 1)), c = head.V.row(head.F(f, 2));
+    const double af = 0.5 * (b - a).cross(c - a).norm();
+    centre += af * (a + b + c) / 3.0;
+    area += af;
+  }
+  if (!(area > 0.0)) throw InputError("the surface has no area", {{}, {}, "flatness sectors"});
+  centre /= area;
+  // Each face's cone from the centre (signed tetrahedron volume, mm^3),
+  // shared among the sectors by the direction of the face's centroid; the
+  // histogram keeps the volume per direction bin for display.
+  FlatnessScores s;
+  NormalHistogram& h = s.histogram;
+  h.azimuth_bins = o.azimuth_bins;
+  h.elevation_bins = o.elevation_bins;
+  h.weight.setZero(o.elevation_bins, o.azimuth_bins);
+  double total = 0.0;
+  std::array<double, 4> sector{0, 0, 0, 0};
+  for (Eigen::Index f = 0; f < head.F.rows(); ++f) {
+    const Eigen::Vector3d a = head.V.row(head.F(f, 0)).transpose() - centre;
+    const Eigen::Vector3d b = head.V.row(head.F(f, 1)).transpose() - centre;
+    const Eigen::Vector3d c = head.V.row(head.F(f, 2)).transpose() - centre;
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Eigen::Vector3d g = head_to_thesis_frame((a + b + c) / 3.0);
+    total += v;
+    if (g.squaredNorm() == 0.0) continue;
+    add_to_histogram(h, g, v);
+    const std::array<double, 4> share = sector_shares(g, o);
+    for (int k = 0; k < 4; ++k) sector[static_cast<std::size_t>(k)] += share[static_cast<std::size_t>(k)] * v;
+  }
+  if (!(total > 0.0))
+    throw InputError("the surface encloses no volume around its centre", {{}, {}, "flatness sectors"},
+                     "orient the faces outward (cranio mesh info reports inconsistent edges)");
+  s.LAFS = sector[0] / total;
+  s.RAFS = sector[1] / total;
+  s.LPFS = sector[2] / total;
+  s.RPFS = sector[3] / total;
+  s.AS = s.LAFS + s.RAFS > 0 ? (s.LAFS - s.RAFS) / (s.LAFS + s.RAFS) : 0.0;
+  s.PAS = s.LPFS + s.RPFS > 0 ? (s.LPFS - s.RPFS) / (s.LPFS + s.RPFS) : 0.0;
+  return s;
+}
+
+}  // namespace cranio

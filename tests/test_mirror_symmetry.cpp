@@ -1,0 +1,113 @@
+// Issue 14, point 1: flatness and asymmetry scores are exactly mirror
+// symmetric in both presets. A surface and its mirror image (x -> -x in
+// LPS, faces flipped) swap left and right, and AS / PAS negate, to 1e-9;
+// a symmetric head scores |AS| <= 0.005 (normals on the midline and on
+// band edges no longer fall to one side).
+#include <gtest/gtest.h>
+
+#include <cranio/pipeline.h>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+
+Mesh mirrored(Mesh m) {
+  m.V.col(0) *= -1.0;
+  m.F.col(1).swap(m.F.col(2));  // keep the faces outward
+  return m;
+}
+
+FlatnessScores scores(const Mesh& lps, const CompareOptions& o) {
+  const Mesh head = transformed(lps, lps_to_head(lps.V.colwise().mean()));
+  const MeshFeatures f = compute_features(head, o.features);
+  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, o);
+}
+
+struct Case {
+  std::string name;
+  Mesh mesh;
+};
+
+std::vector<Case> shapes() {
+  std::vector<Case> out;
+  HeadOptions o;
+  o.vertices = 6000;
+  out.push_back({"symmetric head", infant_head(o).clean});
+  o.flatten_region = "left_anterior";
+  o.flatten_depth_mm = 5.0;
+  out.push_back({"left anterior flat head", infant_head(o).clean});
+  o.flatten_region = "right_posterior";
+  o.asymmetry = 0.08;
+  out.push_back({"sheared right posterior flat head", infant_head(o).clean});
+  Mesh e = ellipsoid({56.0, 70.0, 60.0}, 24).mesh;
+  e.frame = Frame::Lps;
+  out.push_back({"ellipsoid", e});
+  if (has_shared_data()) {
+    Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+    out.push_back({"bundled infant template", t});
+  } else {
+    std::printf("SKIPPED part: ../shared/data missing, the infant template is not tested\n");
+  }
+  return out;
+}
+
+void expect_mirror_symmetric(const std::string& preset) {
+  const Settings s = resolve_settings(preset, std::nullopt);
+  for (const Case& c : shapes()) {
+    const FlatnessScores a = scores(c.mesh, s.compare), b = scores(mirrored(c.mesh), s.compare);
+    const double scale = std::max({a.LAFS, a.RAFS, a.LPFS, a.RPFS, 1.0});
+    EXPECT_NEAR(a.LAFS, b.RAFS, 1e-9 * scale) << preset << ": " << c.name;
+    EXPECT_NEAR(a.RAFS, b.LAFS, 1e-9 * scale) << preset << ": " << c.name;
+    EXPECT_NEAR(a.LPFS, b.RPFS, 1e-9 * scale) << preset << ": " << c.name;
+    EXPECT_NEAR(a.RPFS, b.LPFS, 1e-9 * scale) << preset << ": " << c.name;
+    EXPECT_NEAR(a.AS, -b.AS, 1e-9) << preset << ": " << c.name;
+    EXPECT_NEAR(a.PAS, -b.PAS, 1e-9) << preset << ": " << c.name;
+    std::printf("%s, %s: AS %+.6f / mirrored %+.6f, PAS %+.6f / %+.6f\n", preset.c_str(), c.name.c_str(), a.AS, b.AS,
+                a.PAS, b.PAS);
+  }
+}
+
+TEST(MirrorSymmetry, DefaultPresetSwapsSidesExactly) {
+  expect_mirror_symmetric("default");
+}
+TEST(MirrorSymmetry, ThesisPresetSwapsSidesExactly) {
+  expect_mirror_symmetric("thesis");
+}
+
+TEST(MirrorSymmetry, SymmetricHeadScoresSymmetric) {
+  for (const char* preset : {"default", "thesis"}) {
+    const Settings s = resolve_settings(preset, std::nullopt);
+    HeadOptions o;
+    o.vertices = 10000;
+    const FlatnessScores f = scores(infant_head(o).clean, s.compare);
+    EXPECT_LE(std::abs(f.AS), 0.005) << preset;
+    EXPECT_LE(std::abs(f.PAS), 0.005) << preset;
+  }
+}
+
+TEST(MirrorSymmetry, MidlineNormalsSplitBetweenTheSides) {
+  // Normals exactly on the mid-sagittal plane (head-frame x = 0) sit on the
+  // edge between the left and right bands: half their weight goes to each.
+  CompareOptions o;
+  MatrixX3d n(2, 3);
+  n << 0.0, 0.5, std::sqrt(0.75), 0.0, -0.5, std::sqrt(0.75);  // anterior, one up, one down (head frame)
+  const Eigen::VectorXd H = Eigen::VectorXd::Constant(2, 0.02), area = Eigen::VectorXd::Ones(2);
+  const FlatnessScores f = flatness_scores(n, H, area, o);
+  EXPECT_DOUBLE_EQ(f.histogram.weight.sum(),
+                   2.0 * normalised_curvature(0.02, o.alpha_principal, NegativeCurvature::Clamp));
+  EXPECT_EQ(f.AS, 0.0);
+  EXPECT_GT(f.LAFS, 0.0);
+  EXPECT_DOUBLE_EQ(f.LAFS, f.RAFS);
+}
+
+TEST(MirrorSymmetry, OddAzimuthBinsAreRefused) {
+  CompareOptions o;
+  o.azimuth_bins = 11;
+  MatrixX3d n(1, 3);
+  n << 0, 0, 1;
+  EXPECT_THROW(flatness_scores(n, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1), o), InputError);
+}
+
+}  // namespace
+}  // namespace cranio::test
