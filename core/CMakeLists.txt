@@ -16,7 +16,8 @@ add_library(cranio_core
   src/principal_axes.cpp
   src/ply_io.cpp
   src/stl_io.cpp
-  src/vtk_io.cpp)
+  src/vtk_io.cpp
+  src/vtk_legacy_check.cpp)
 add_library(cranio::core ALIAS cranio_core)
 target_include_directories(cranio_core
   PUBLIC include

@@ -44,6 +44,24 @@ TEST(MeshIoErrors, PlyWithTwoVertexElementsIsRefused) {
   EXPECT_NE(read_error(dir / "two.ply").find("more than one vertex element"), std::string::npos);
 }
 
+TEST(MeshIoErrors, LegacyVtkCellsAreCheckedBeforeVtkReadsThem) {
+  // "POLYGONS 1 4" then "100000 0 1 2" crashed VTK's reader (exit 139).
+  ScratchDir dir;
+  const std::string head =
+      "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n";
+  write_file(dir / "count.vtk", head + "POLYGONS 1 4\n100000 0 1 2\n");
+  EXPECT_NE(read_error(dir / "count.vtk").find("announces 100000 points"), std::string::npos);
+  write_file(dir / "index.vtk", head + "POLYGONS 1 4\n3 0 1 7\n");
+  EXPECT_NE(read_error(dir / "index.vtk").find("vertex index 7 outside the 3 points"), std::string::npos);
+  write_file(dir / "size.vtk", head + "POLYGONS 1 5\n3 0 1 2\n");
+  EXPECT_NE(read_error(dir / "size.vtk").find("POLYGONS"), std::string::npos);
+  write_file(dir / "points.vtk", "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 300 float\n0 0 0\n");
+  EXPECT_NE(read_error(dir / "points.vtk").find("truncated"), std::string::npos);
+  // A well-formed file still reads (format 3 here; cranio writes format 5.1).
+  write_file(dir / "ok.vtk", head + "POLYGONS 1 4\n3 0 1 2\n");
+  EXPECT_EQ(read_mesh(dir / "ok.vtk").F.rows(), 1);
+}
+
 TEST(MeshIoErrors, PlyFaceIndexOutOfRange) {
   ScratchDir dir;
   write_file(dir / "bad.ply",

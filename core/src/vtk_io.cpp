@@ -23,6 +23,7 @@
 #include <cctype>
 
 #include "io_common.h"
+#include "vtk_legacy_check.h"
 
 namespace cranio::io {
 namespace fs = std::filesystem;
@@ -146,6 +147,7 @@ Mesh read_vtk(const fs::path& path) {
     pd = reader->GetOutput();
   } else {
     if (bytes.compare(0, 22, "# vtk DataFile Version") != 0) fail(path, "header", "not a legacy VTK file");
+    check_legacy_polydata(bytes, path);
     vtkNew<vtkPolyDataReader> reader;
     reader->AddObserver(vtkCommand::ErrorEvent, catcher);
     reader->AddObserver(vtkCommand::WarningEvent, catcher);
