@@ -2,6 +2,7 @@
 configure_file(src/cranio_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cranio_version.h @ONLY)
 
 add_library(cranio_core
+  src/area_centroid.cpp
   src/atomic_file.cpp
   src/closest_point.cpp
   src/config.cpp

@@ -18,18 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Eigen::Vector3d area_centroid(const Mesh& m) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double area = 0.0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), d = m.V.row(m.F(f, 2));
-    const double af = 0.5 * (b - a).cross(d - a).norm();
-    c += af * (a + b + d) / 3.0;
-    area += af;
-  }
-  return c / area;
-}
-
 // A direction in LPS (+x left, +y posterior, +z superior): `side` +1 left,
 // -1 right; `front` +1 anterior, -1 posterior; `from_midline_deg` from the
 // anterior (or posterior) midline towards the side; `up_deg` above the

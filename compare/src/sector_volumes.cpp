@@ -5,6 +5,7 @@
 // takes volume out of its sector; the sign cannot flip with the profile.
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
+#include <cranio/core/mesh_info.h>
 
 #include <algorithm>
 #include <array>
@@ -51,16 +52,9 @@ FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
   check_bins(o);
   if (head.F.rows() == 0) throw InputError("the surface has no faces", {{}, {}, "flatness sectors"});
   // Area-weighted centroid: the same point for any sampling of the surface.
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double area = 0.0;
-  for (Eigen::Index f = 0; f < head.F.rows(); ++f) {
-    const Eigen::Vector3d a = head.V.row(head.F(f, 0)), b = head.V.row(head.F(f, 1)), c = head.V.row(head.F(f, 2));
-    const double af = 0.5 * (b - a).cross(c - a).norm();
-    centre += af * (a + b + c) / 3.0;
-    area += af;
-  }
+  const Eigen::Vector3d centre = area_centroid(head, &area);
   if (!(area > 0.0)) throw InputError("the surface has no area", {{}, {}, "flatness sectors"});
-  centre /= area;
   // Each face's cone from the centre (signed tetrahedron volume, mm^3),
   // shared among the sectors by the direction of the face's centroid; the
   // histogram keeps the volume per direction bin for display.

@@ -175,12 +175,14 @@ VertexLayout vertex_layout(const Element& el, const fs::path& path) {
       s = Slot::Blue;
     else if (n == "alpha" || n == "a" || n == "diffuse_alpha")
       s = Slot::Skip;
-    if (s == Slot::Red || s == Slot::Green || s == Slot::Blue) l.color_is_float = p.type == Type::F32 || p.type == Type::F64;
+    if (s == Slot::Red || s == Slot::Green || s == Slot::Blue)
+      l.color_is_float = p.type == Type::F32 || p.type == Type::F64;
     if (s == Slot::Array) l.array_names.push_back(n);
     l.slots.push_back(s);
   }
   auto has = [&](Slot s) { return std::count(l.slots.begin(), l.slots.end(), s) > 0; };
-  if (!(has(Slot::X) && has(Slot::Y) && has(Slot::Z))) fail(path, "header", "vertex element lacks x, y or z properties");
+  if (!(has(Slot::X) && has(Slot::Y) && has(Slot::Z)))
+    fail(path, "header", "vertex element lacks x, y or z properties");
   l.has_color = has(Slot::Red);
   return l;
 }

@@ -304,7 +304,8 @@ const DicomSeries& choose_series(const Discovered& d, const std::string& path, c
   auto is_allowed = [&](const std::string& m) { return std::find(allowed.begin(), allowed.end(), m) != allowed.end(); };
   auto refuse_modality = [&](const DicomSeries& s) {
     throw InputError("modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities + ")",
-                     ErrorContext(path, s.uid, "Modality"), "pass --allow-modality " + s.modality + " to read it anyway");
+                     ErrorContext(path, s.uid, "Modality"),
+                     "pass --allow-modality " + s.modality + " to read it anyway");
   };
   const DicomSeries* chosen = nullptr;
   if (!options.series_uid.empty()) {
@@ -408,7 +409,8 @@ Eigen::Vector3d sort_on_uniform_grid(std::vector<SliceHeader>& hs, const std::st
 // with the slice's file as context when it is an InputError.
 void read_slices(const std::vector<SliceHeader>& hs, const std::string& uid, Volume& v) {
   const std::size_t n = hs.size();
-  const std::size_t per_slice = static_cast<std::size_t>(hs.front().rows) * static_cast<std::size_t>(hs.front().columns);
+  const std::size_t per_slice =
+      static_cast<std::size_t>(hs.front().rows) * static_cast<std::size_t>(hs.front().columns);
   std::vector<std::exception_ptr> errors(n);
 #pragma omp parallel for schedule(dynamic, 4)
   for (long k = 0; k < static_cast<long>(n); ++k) {

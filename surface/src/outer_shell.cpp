@@ -132,8 +132,8 @@ long long keep_largest(const std::vector<std::array<int, 3>>& neighbours, std::v
 // Puts back shallow rejected regions (creases, dimples): every rejected
 // region whose vertices all lie within depth_mm of the kept surface.
 // Returns the faces put back.
-long long readmit_shallow(const Mesh& mesh, const std::vector<std::array<int, 3>>& neighbours,
-                          std::vector<char>& keep, double depth_mm) {
+long long readmit_shallow(const Mesh& mesh, const std::vector<std::array<int, 3>>& neighbours, std::vector<char>& keep,
+                          double depth_mm) {
   const std::size_t nf = keep.size();
   std::vector<char> rejected(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) rejected[f] = keep[f] ? 0 : 1;

@@ -45,6 +45,11 @@ MeshInfo mesh_info(const Mesh& mesh, const MeshInfoOptions& options = {});
 double surface_area(const Mesh& mesh);
 double signed_volume(const Mesh& mesh);
 
+// Area-weighted centroid of the faces (the same point for any sampling of
+// the surface), mesh frame; `area` receives the total area, mm^2. Zero for a
+// mesh without area.
+Eigen::Vector3d area_centroid(const Mesh& mesh, double* area = nullptr);
+
 // Principal axes of a point set: columns in decreasing variance, made
 // right-handed (det +1); `centroid` receives the mean. Frame of the points.
 Eigen::Matrix3d principal_axes(const MatrixX3d& points, Eigen::Vector3d* centroid = nullptr);
