@@ -116,6 +116,34 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
               template_cases);
 }
 
+// The thesis's formula 3.14 (the thesis preset) on the same profiles: the
+// table in docs/comparison.md. A gentle flattening concentrates normals and
+// reads as expected; a planar cut makes c(H) ~ 0 on the patch and flips the
+// sign. This characterises the literal formula; it is not the default.
+TEST(FlatnessProfiles, ThesisMeasureFlipsWithThePlanarProfile) {
+  const Settings s = resolve_settings("thesis", std::nullopt);
+  HeadOptions o;
+  o.vertices = 20000;
+  const Mesh base = infant_head(o).clean;
+  auto thesis_as = [&](const Mesh& m) {
+    const Mesh head = transformed(m, lps_to_head(m.V.colwise().mean()));
+    const MeshFeatures f = compute_features(head, s.compare.features);
+    return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare).AS;
+  };
+  const double a0 = thesis_as(base);
+  const Eigen::Vector3d d = direction(+1, +1, 45.0, 30.0);
+  int planar_wrong = 0, gentle_wrong = 0;
+  std::printf("thesis 3.14, left anterior at 45 deg: depth, AS planar, AS gentle 40 mm (expected < 0)\n");
+  for (double depth : {1.0, 2.0, 4.0, 8.0}) {
+    const double p = thesis_as(planar_cut(base, d, depth)) - a0, g = thesis_as(gentle(base, d, depth, 40.0)) - a0;
+    std::printf("  %.0f mm: %+.4f %+.4f\n", depth, p, g);
+    planar_wrong += p >= 0.0;
+    gentle_wrong += g >= 0.0;
+  }
+  EXPECT_EQ(gentle_wrong, 0);
+  EXPECT_GT(planar_wrong, 0);  // the flip the default measure removes
+}
+
 TEST(FlatnessProfiles, SymmetricShapesScoreSymmetric) {
   HeadOptions o;
   o.vertices = 20000;
