@@ -139,5 +139,43 @@ TEST(Pipeline, RegisterErrorsNameTheFileOfThePointSet) {
   }
 }
 
+TEST(Pipeline, OrientationCodesPlaceSurfacesInLps) {
+  // A head in LPS, written in other frames, comes back to LPS exactly, with
+  // its faces outward (positive enclosed volume) for left-handed codes too.
+  const Mesh lps = head(3000).clean;
+  const double volume = signed_volume(lps);
+  struct Code {
+    const char* code;
+    Eigen::Matrix3d to_code;  // LPS -> the code's frame
+  };
+  Eigen::Matrix3d ras, lsa, las;
+  ras << -1, 0, 0, 0, -1, 0, 0, 0, 1;
+  lsa << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // x left, y superior, z anterior
+  las << 1, 0, 0, 0, -1, 0, 0, 0, 1;  // left-handed
+  for (const Code& c :
+       {Code{"LPS", Eigen::Matrix3d::Identity()}, Code{"ras", ras}, Code{"LSA", lsa}, Code{"las", las}}) {
+    Mesh in = lps;
+    in.V = lps.V * c.to_code.transpose();
+    if (c.to_code.determinant() < 0) in.F.col(1).swap(in.F.col(2));
+    const PlacedSurface p = place_in_lps(in, c.code, nullptr, AutoFrameOptions{});
+    EXPECT_LT((p.mesh.V - lps.V).cwiseAbs().maxCoeff(), 1e-12) << c.code;
+    EXPECT_NEAR(signed_volume(p.mesh), volume, 1e-6 * volume) << c.code;
+    EXPECT_EQ(p.mesh.frame, Frame::Lps);
+  }
+  for (const char* bad : {"LPX", "LLS", "LP", "lpsa", "xyz"}) EXPECT_THROW(orientation_to_lps(bad), InputError) << bad;
+}
+
+TEST(Pipeline, FeaturesTakeAnInputFrame) {
+  ScratchDir dir;
+  const Mesh lps = head(3000).clean;
+  Mesh ras = lps;
+  ras.V.col(0) *= -1.0;
+  ras.V.col(1) *= -1.0;
+  write_mesh(ras, dir / "ras.ply");
+  const FeaturesRun r = run_features({(dir / "ras.ply").string(), "RAS", dir / "f.vtp", {}}, quiet_run());
+  EXPECT_LT((r.mesh.V - lps.V).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(read_mesh(dir / "f.vtp").frame, Frame::Lps);
+}
+
 }  // namespace
 }  // namespace cranio::test

@@ -29,8 +29,8 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->add_option("--sex", rq->sex, "Pick the atlas bin by sex (with --age-months)")->check(CLI::IsMember({"F", "M"}));
   cmd->add_option("-o,--out", *out, "Output folder (created if missing)")->required();
   cmd->add_option("--input-frame", rq->input_frame,
-                  "Frame of the inputs: lps (DICOM patient), ras, or auto (3dMD scans: aligned to a reference head)")
-      ->check(CLI::IsMember({"lps", "ras", "auto"}))
+                  "Frame of the inputs: an orientation code (lps = DICOM patient, ras, lsa, ...: where +x, +y, +z "
+                  "point), or auto (3dMD scans: aligned to a reference head)")
       ->capture_default_str();
   cmd->add_option("--reference", rq->reference,
                   "Reference head in LPS for --input-frame auto (default: the generated infant head)");

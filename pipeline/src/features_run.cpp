@@ -12,7 +12,7 @@ namespace cranio {
 FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
   const Settings& s = run.settings;
   FeaturesRun out;
-  out.mesh = read_mesh(request.input);
+  out.mesh = place_in_lps(read_mesh(request.input), request.input_frame, nullptr, s.frame).mesh;
   run.info("computing features of " + std::to_string(out.mesh.num_vertices()) + " vertices");
   out.features = compute_features(out.mesh, s.features);
   const MeshFeatures& f = out.features;

@@ -185,6 +185,7 @@ RegistrationResult run_register(const RegisterRequest& request, const Run& run);
 
 struct FeaturesRequest {
   std::string input;
+  std::string input_frame = "lps";    // an orientation code; the outputs are in LPS
   std::filesystem::path output, csv;  // csv empty: none
 };
 struct FeaturesRun {
@@ -197,8 +198,14 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run);
 // ---------------------------------------------------------------------------
 // Input frames
 
-// Moves a surface into LPS. `frame`: "lps", "ras" or "auto" (orientation
-// estimated against `reference_lps`, reported in `estimate`).
+// The rotation (or reflection) taking coordinates in the frame named by a
+// three-letter orientation code into LPS: each letter is the direction the
+// +x, +y, +z axes point to (L/R, P/A, S/I), e.g. "LPS" (identity), "RAS",
+// "LSA"; case-insensitive. Throws InputError for anything else.
+Eigen::Matrix3d orientation_to_lps(const std::string& code);
+
+// Moves a surface into LPS. `frame`: an orientation code (above), or "auto"
+// (orientation estimated against `reference_lps`, reported in `estimate`).
 struct PlacedSurface {
   Mesh mesh;                              // LPS
   std::optional<FrameEstimate> estimate;  // auto only
@@ -217,7 +224,7 @@ struct CompareRequest {
   std::string bin;          // the bin; empty: from age and sex
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
-  std::string input_frame = "lps";  // lps | ras | auto
+  std::string input_frame = "lps";  // an orientation code (lps, ras, lsa, ...) or auto
   std::string reference;            // LPS reference head for auto; empty: the generated infant head
   std::filesystem::path out_dir;
 };
