@@ -4,6 +4,7 @@
 
 #include <cranio/pipeline.h>
 
+#include <omp.h>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -137,6 +138,23 @@ TEST(Pipeline, RegisterErrorsNameTheFileOfThePointSet) {
     EXPECT_EQ(e.context().file, rq.fixed);
     EXPECT_EQ(e.context().role, "fixed");
   }
+}
+
+TEST(Pipeline, RuntimeThreadsApplyToTheProcess) {
+  // [runtime] threads is the one place the thread count is set (the app
+  // calls apply_runtime once at start); 0 leaves OpenMP's default.
+  const int before = omp_get_max_threads();
+  RuntimeOptions r;
+  r.threads = 1;
+  apply_runtime(r);
+  EXPECT_EQ(omp_get_max_threads(), 1);
+  r.threads = 0;
+  apply_runtime(r);
+  EXPECT_EQ(omp_get_max_threads(), 1);  // unchanged
+  r.threads = -2;
+  EXPECT_THROW(apply_runtime(r), ConfigError);
+  r.threads = before;
+  apply_runtime(r);
 }
 
 TEST(Pipeline, OrientationCodesPlaceSurfacesInLps) {

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "outputs.h"
+
 namespace cranio {
 namespace {
 
@@ -235,9 +237,8 @@ DemoRun run_demo(const fs::path& dir, const fs::path& shared_data, const Run& ru
   const auto t0 = std::chrono::steady_clock::now();
   const Settings& s = run.settings;
   if (s.demo.heads < 1 || s.demo.heads > 100) throw ConfigError("heads must be in [1, 100]", {{}, {}, "[demo] heads"});
+  pipeline_detail::make_output_folder(dir);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw InputError("cannot create output folder", {dir.string()}, "check permissions");
   DemoRun out;
   nlohmann::json& summary = out.summary;
   summary["output"] = dir.string();
