@@ -2,8 +2,10 @@
 # sinc, CGAL cleanup, Embree outer shell, meshoptimizer decimation) and
 # per-vertex features. CGAL templates live in mesh_cleanup.cpp only.
 add_library(cranio_surface
+  src/boundary_loops.cpp
   src/compute_features.cpp
   src/extract_head_surface.cpp
+  src/hole_filling.cpp
   src/iso_surface.cpp
   src/jet_curvature.cpp
   src/laplacian_smoothing.cpp
@@ -13,7 +15,9 @@ add_library(cranio_surface
   src/one_ring_curvature.cpp
   src/orient_outward.cpp
   src/outer_shell.cpp
+  src/plane_crop.cpp
   src/quadric_decimation.cpp
+  src/vertex_attributes.cpp
   src/windowed_sinc_smoothing.cpp)
 add_library(cranio::surface ALIAS cranio_surface)
 target_include_directories(cranio_surface PUBLIC include PRIVATE src)

@@ -95,6 +95,8 @@ Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport
       ++k;
     }
   }
+  // Cleanup merges, splits and drops vertices but never moves one.
+  if (mesh.has_colors() || !mesh.arrays.empty()) carry_vertex_attributes(mesh, out);
   if (report != nullptr) *report = r;
   return out;
 }

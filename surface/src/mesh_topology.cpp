@@ -90,6 +90,17 @@ Mesh submesh(const Mesh& mesh, const std::vector<char>& keep) {
   out.V.resize(nv, 3);
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
     if (remap[static_cast<std::size_t>(v)] >= 0) out.V.row(remap[static_cast<std::size_t>(v)]) = mesh.V.row(v);
+  // Colours and per-vertex arrays follow their vertices.
+  if (mesh.has_colors()) out.colors.resize(nv, 3);
+  for (const auto& [name, a] : mesh.arrays)
+    if (a.rows() == mesh.V.rows()) out.arrays[name].resize(nv, a.cols());
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    const int m = remap[static_cast<std::size_t>(v)];
+    if (m < 0) continue;
+    if (mesh.has_colors()) out.colors.row(m) = mesh.colors.row(v);
+    for (const auto& [name, a] : mesh.arrays)
+      if (a.rows() == mesh.V.rows()) out.arrays[name].row(m) = a.row(v);
+  }
   return out;
 }
 

@@ -17,7 +17,8 @@ std::vector<std::array<int, 3>> face_neighbours(const MatrixX3i& F);
 std::vector<int> face_components(const std::vector<std::array<int, 3>>& neighbours, const std::vector<char>& keep,
                                  int& count);
 
-// The submesh of faces with keep[f] != 0, with unused vertices dropped.
+// The submesh of faces with keep[f] != 0, with unused vertices dropped;
+// colours and per-vertex arrays follow their vertices.
 Mesh submesh(const Mesh& mesh, const std::vector<char>& keep);
 
 }  // namespace cranio::surface_detail

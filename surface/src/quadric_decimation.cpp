@@ -12,12 +12,17 @@
 namespace cranio {
 
 Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
-  if (options.target_vertices < 0)
-    throw InputError("target_vertices must be >= 0", ErrorContext("", "", "[decimation] target_vertices"));
-  if (options.target_vertices == 0 || options.target_vertices >= mesh.V.rows() || mesh.F.rows() == 0) return mesh;
-  if (options.target_vertices < 100)
-    throw InputError("target_vertices must be 0 (off) or at least 100",
-                     ErrorContext("", "", "[decimation] target_vertices"));
+  if (options.target_vertices < 0 || options.target_faces < 0)
+    throw InputError("decimation targets must be >= 0", ErrorContext("", "", "[decimation] target_vertices"));
+  const bool by_faces = options.target_faces > 0;
+  if (by_faces ? options.target_faces >= mesh.F.rows()
+               : (options.target_vertices == 0 || options.target_vertices >= mesh.V.rows()))
+    return mesh;
+  if (mesh.F.rows() == 0) return mesh;
+  if (by_faces ? options.target_faces < 200 : options.target_vertices < 100)
+    throw InputError(
+        by_faces ? "target_faces must be 0 (off) or at least 200" : "target_vertices must be 0 (off) or at least 100",
+        ErrorContext("", "", by_faces ? "[decimation] target_faces" : "[decimation] target_vertices"));
   const auto nv = static_cast<std::size_t>(mesh.V.rows());
   const Eigen::RowVector3d centre = mesh.V.colwise().mean();
   std::vector<float> pos(3 * nv);
@@ -30,7 +35,8 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
     for (int k = 0; k < 3; ++k) idx[static_cast<std::size_t>(3 * f + k)] = static_cast<unsigned>(mesh.F(f, k));
   // Faces per vertex of the input carries over (about 2 for a closed surface).
   const double ratio = static_cast<double>(mesh.F.rows()) / static_cast<double>(mesh.V.rows());
-  const auto target_faces = static_cast<std::size_t>(ratio * options.target_vertices);
+  const auto target_faces = by_faces ? static_cast<std::size_t>(options.target_faces)
+                                     : static_cast<std::size_t>(ratio * options.target_vertices);
   std::vector<unsigned> out_idx(idx.size());
   float error = 0.0f;
   const std::size_t n =
@@ -85,7 +91,10 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   CleanupOptions repair;
   repair.keep_largest_component = false;
   repair.min_component_fraction = 0.001;  // fragments the split leaves behind
-  return cleanup_mesh(out, repair);
+  Mesh repaired = cleanup_mesh(out, repair);
+  // Kept vertices keep their positions: colours and arrays follow them.
+  if (mesh.has_colors() || !mesh.arrays.empty()) carry_vertex_attributes(mesh, repaired);
+  return repaired;
 }
 
 }  // namespace cranio

@@ -150,11 +150,13 @@ struct SmoothingOptions {
 
 struct DecimationOptions {
   int target_vertices = 0;  // 0: keep full resolution. The thesis used about 8000.
+  int target_faces = 0;     // > 0: a face count instead (wins over target_vertices)
   double max_error = 0.05;  // bound on the collapse error relative to the mesh extent
 
   template <class V>
   void visit(V& v) {
     v("target_vertices", target_vertices);
+    v("target_faces", target_faces);
     v("max_error", max_error);
   }
 };
@@ -227,5 +229,63 @@ struct HeadSurface {
 // cranio/segmentation.h). `lower_threshold` is the mask's, in volume units.
 HeadSurface extract_head_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, double lower_threshold,
                                  const HeadSurfaceOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Mesh repair and editing (`cranio mesh ...`). Colours and per-vertex arrays
+// are carried to the output: unchanged vertices keep theirs, new vertices
+// get interpolated values.
+
+// Hole filling (Liepa 2003): every boundary loop no longer than
+// max_perimeter_mm is closed by a minimum-area triangulation, refined to
+// the loop's edge length and faired so that the patch continues the
+// surrounding curvature. Longer loops, such as the open base of a scan,
+// stay open. Section [mesh.fill_holes].
+struct HoleFillingOptions {
+  double max_perimeter_mm = 100.0;  // holes with a longer boundary are left open
+  bool fair = true;                 // false: the flat minimum-area patch, refined but not moved
+  // Interior patch edges longer than this multiple of the loop's mean edge
+  // length are split.
+  double split_ratio = 1.33;
+  int max_refine_rounds = 40;
+
+  template <class V>
+  void visit(V& v) {
+    v("max_perimeter_mm", max_perimeter_mm);
+    v("fair", fair);
+    v("split_ratio", split_ratio);
+    v("max_refine_rounds", max_refine_rounds);
+  }
+};
+
+struct HoleFillingReport {
+  int holes_found = 0;   // boundary loops
+  int holes_filled = 0;  // loops within max_perimeter_mm
+  long long vertices_added = 0;
+  long long faces_added = 0;
+  double filled_area_mm2 = 0.0;
+  std::vector<double> open_perimeters_mm;  // loops left open, longest first
+};
+
+// The mesh must be edge-manifold and consistently oriented (cleanup_mesh).
+// The input's vertices and faces come first in the output, in their order.
+Mesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options = {}, HoleFillingReport* report = nullptr);
+
+// The part of the mesh on the side (x - point) . normal >= 0, with the faces
+// crossing the plane cut exactly at it (new vertices on the cut edges).
+Mesh crop_by_plane(const Mesh& mesh, const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+
+// Boundary loops of an edge-manifold mesh, as vertex cycles in the faces'
+// orientation, and their lengths in mm.
+struct BoundaryLoop {
+  std::vector<int> vertices;
+  double perimeter_mm = 0.0;
+};
+std::vector<BoundaryLoop> boundary_loops(const Mesh& mesh);
+
+// Copies colours and per-vertex arrays from `from` onto the vertices of `to`
+// that lie exactly at a vertex of `from` (cleanup and decimation keep
+// positions); other vertices get the nearest vertex's values. Arrays named
+// in `drop` are not copied.
+void carry_vertex_attributes(const Mesh& from, Mesh& to, const std::vector<std::string>& drop = {});
 
 }  // namespace cranio
