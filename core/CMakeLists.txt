@@ -9,6 +9,7 @@ add_library(cranio_core
   src/error.cpp
   src/head_size.cpp
   src/kd_tree.cpp
+  src/landmark_io.cpp
   src/mesh.cpp
   src/mesh_info.cpp
   src/mesh_io.cpp
@@ -26,6 +27,6 @@ target_include_directories(cranio_core
   PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann
+  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 cranio_target(cranio_core)

@@ -124,6 +124,9 @@ Mesh read_stl(const std::filesystem::path& path);
 void write_stl(const Mesh& mesh, const std::filesystem::path& tmp, bool ascii, const std::filesystem::path& target);
 Mesh read_off(const std::filesystem::path& path);
 Mesh read_vtk(const std::filesystem::path& path);  // .vtp and legacy .vtk
+// Points of a .vtp/.vtk file and their labels (a string array of the point
+// data; empty when it has none).
+MatrixX3d read_vtk_labelled_points(const std::filesystem::path& path, std::vector<std::string>& labels);
 void write_vtk(const Mesh& mesh, const std::filesystem::path& tmp, const std::filesystem::path& target);
 
 }  // namespace cranio::io

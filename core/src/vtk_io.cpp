@@ -131,7 +131,9 @@ Mesh from_polydata(vtkPolyData* pd, const fs::path& path) {
 
 }  // namespace
 
-Mesh read_vtk(const fs::path& path) {
+namespace {
+
+vtkSmartPointer<vtkPolyData> read_polydata(const fs::path& path) {
   const std::string bytes = read_bytes(path);  // existence, folder and emptiness checks
   vtkNew<EventCatcher> catcher;
   vtkSmartPointer<vtkPolyData> pd;
@@ -160,7 +162,33 @@ Mesh read_vtk(const fs::path& path) {
   if (catcher->failed)
     fail(path, {}, "VTK cannot read the file (" + catcher->message + ")", "the file may be truncated or corrupt");
   if (!pd) fail(path, {}, "VTK produced no surface");
-  return from_polydata(pd, path);
+  return pd;
+}
+
+}  // namespace
+
+Mesh read_vtk(const fs::path& path) {
+  return from_polydata(read_polydata(path), path);
+}
+
+MatrixX3d read_vtk_labelled_points(const fs::path& path, std::vector<std::string>& labels) {
+  const vtkSmartPointer<vtkPolyData> pd = read_polydata(path);
+  const vtkIdType n = pd->GetNumberOfPoints();
+  MatrixX3d P(n, 3);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    pd->GetPoint(i, p);
+    P.row(i) << p[0], p[1], p[2];
+  }
+  // The first string array of the point data with one value per point
+  // (3D Slicer and cuMIP call it "LandmarkName").
+  labels.clear();
+  vtkPointData* pdata = pd->GetPointData();
+  for (int a = 0; a < pdata->GetNumberOfArrays() && labels.empty(); ++a)
+    if (auto* names = vtkStringArray::SafeDownCast(pdata->GetAbstractArray(a)))
+      if (names->GetNumberOfValues() >= n)
+        for (vtkIdType i = 0; i < n; ++i) labels.push_back(names->GetValue(i));
+  return P;
 }
 
 void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {

@@ -5,6 +5,7 @@
 #include <cranio/core/atomic_file.h>
 #include <cranio/core/config.h>
 #include <cranio/core/error.h>
+#include <cranio/core/landmarks.h>
 #include <cranio/core/mesh.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/mesh_io.h>
