@@ -10,6 +10,7 @@ add_library(cranio_compare
   src/false_color.cpp
   src/head_frame.cpp
   src/head_indices.cpp
+  src/landmark_frame.cpp
   src/normal_histogram.cpp
   src/growth_reference.cpp
   src/sector_volumes.cpp

@@ -4,6 +4,8 @@
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
 
+#include <limits>
+
 namespace cranio {
 namespace {
 void check_surface(const Mesh& m, const std::string& role) {
@@ -51,11 +53,26 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.changed = changed_area(c.dc, c.a_features, o);
   c.a_thesis_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
   c.b_thesis_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
-  const bool sectors = o.flatness_measure == FlatnessMeasure::SectorVolume;
-  c.a_scores = sectors ? sector_scores(c.a_head, o) : c.a_thesis_scores;
-  c.b_scores = sectors ? sector_scores(c.b_head, o) : c.b_thesis_scores;
   c.a_indices = head_indices(c.a_head, o.indices);
   c.b_indices = head_indices(c.b_head, o.indices);
+  c.a_scores = c.a_thesis_scores;
+  c.b_scores = c.b_thesis_scores;
+  if (o.flatness_measure == FlatnessMeasure::SectorVolume)
+    for (auto [scores, ix, head] :
+         {std::tuple{&c.a_scores, &c.a_indices, &c.a_head}, std::tuple{&c.b_scores, &c.b_indices, &c.b_head}}) {
+      // Sector volumes are shares of the whole head's volume: a partial
+      // scan (no closed section) has no whole. The histogram scores need no
+      // closed surface and stay, under thesis_3_14.
+      if (!ix->unavailable.contains("cephalic_index")) {
+        *scores = sector_scores(*head, o);
+        continue;
+      }
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      scores->LAFS = scores->RAFS = scores->LPFS = scores->RPFS = scores->AS = scores->PAS = nan;
+      ix->unavailable["flatness"] =
+          "the sector-volume flatness needs a closed head (no closed cross-section); the thesis 3.14 histogram "
+          "scores are given";
+    }
   return c;
 }
 

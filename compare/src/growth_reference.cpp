@@ -76,6 +76,10 @@ ReferencePlacement place_cephalic_index(double width_mm, double length_mm, doubl
   p.measured = 100.0 * width_mm / length_mm;
   const double t2 = 2.0 * o.soft_tissue_mm;
   p.bone_equivalent = 100.0 * (width_mm - t2) / (length_mm - t2);
+  if (!std::isfinite(p.measured)) {
+    p.reason = "the scan gives no cephalic index (no closed cross-section)";
+    return p;
+  }
   const bool no_age = std::isnan(age_months), no_sex = sex.empty();
   if (no_age || no_sex) {
     const char* missing = no_age && no_sex ? "age and sex" : no_age ? "age" : "sex";

@@ -12,12 +12,14 @@
 // and its sign convention agree with each other (docs/comparison.md).
 #pragma once
 
+#include <cranio/core/landmarks.h>
 #include <cranio/core/mesh.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/registration.h>
 #include <cranio/surface.h>
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,7 @@ struct IndexOptions {
   double diagonal_angle_deg = 30.0;  // CVAI diagonals, from the antero-posterior axis
   double plane_step_mm = 1.0;        // search step for the maximum-circumference plane
   GrowthReferenceOptions reference;  // [compare.indices.reference]
+  HoleFillingOptions fill_holes;     // [compare.indices.fill_holes], starting from [fill_holes]
 
   template <class V>
   void visit(V& v) {
@@ -74,6 +77,7 @@ struct IndexOptions {
   template <class S>
   void subsections(S& s) {
     s.section("reference", reference);
+    s.shared("fill_holes", fill_holes);
   }
 };
 
@@ -150,6 +154,42 @@ struct CompareOptions {
 // whose centre is `origin_lps`.
 Similarity lps_to_head(const Eigen::Vector3d& origin_lps);
 
+// Head frame from anatomical landmarks (docs/comparison.md, "Landmark
+// frames"): +x (left) along the right-to-left ear pair (porion, else
+// tragion, else euryon); the horizontal plane holds that axis and the
+// Frankfurt line to orbitale, or, without orbitale, the head-length line
+// from opisthocranion (or opisthion) to glabella (or nasion, sellion);
+// +y posterior in it, +z = x × y superior; origin on the ear axis, in the
+// mid-sagittal plane of the midline landmarks. Section [frame.landmarks].
+struct LandmarkFrameOptions {
+  // The landmarks the frame uses must lie on the scan: a median distance
+  // above this means they belong to other coordinates (another export,
+  // RAS against LPS), and the frame is refused.
+  double max_surface_distance_mm = 40.0;
+  // Left and right points closer than this (mm) give no usable left-right
+  // axis: an infant's tragia are about 100 mm apart.
+  double min_lateral_width_mm = 30.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("max_surface_distance_mm", max_surface_distance_mm);
+    v("min_lateral_width_mm", min_lateral_width_mm);
+  }
+};
+
+struct LandmarkFrame {
+  Similarity to_lps;               // proper rotation and translation, scale 1
+  std::string definition;          // "frankfurt" or "head_length"
+  std::vector<std::string> used;   // the names it was built from, as in the file
+  double surface_median_mm = 0.0;  // median distance of those to the surface (NaN without one)
+};
+
+// `surface` may be null (no distance check). Throws InputError naming the
+// missing landmarks, repeated names, coincident points, and landmarks that
+// contradict each other (nasion below the Frankfurt plane: a mirrored scan).
+LandmarkFrame landmark_head_frame(const LandmarkSet& landmarks, const Mesh* surface,
+                                  const LandmarkFrameOptions& options = {});
+
 // Automatic frame for a scan with no known orientation (3dMD): principal
 // axes, every proper axis assignment scored by a coarse rigid CPD against a
 // reference head in LPS (such as the infant template), the best refined,
@@ -168,7 +208,12 @@ struct AutoFrameOptions {
   double high_symmetry_deg = 5.0;
   double medium_fit_median_mm = 5.0;
   double medium_symmetry_deg = 15.0;
+  LandmarkFrameOptions landmarks;  // --input-frame landmarks:FILE
 
+  template <class S>
+  void subsections(S& s) {
+    s.section("landmarks", landmarks);
+  }
   template <class V>
   void visit(V& v) {
     v("coarse_points", coarse_points);
@@ -306,11 +351,18 @@ struct HeadIndices {
   double head_circumference_mm = 0.0;
   double volume_ml = 0.0;  // enclosed above the plane
   double width_mm = 0.0, length_mm = 0.0;
+  // An index this surface cannot give is NaN, with the reason here
+  // (key: the field's name, e.g. "volume_ml").
+  std::map<std::string, std::string> unavailable;
+  int holes_filled = 0;          // small holes closed before measuring ([compare.indices.fill_holes])
+  double filled_area_mm2 = 0.0;  // their area
 };
 
-// `head`: a mesh in the head frame. The measurement plane is the axial
-// plane (normal +y) of maximum circumference. Throws InputError when no
-// closed cross-section is found.
+// `head`: a mesh in the head frame. Holes up to the fill_holes perimeter
+// are filled first; the measurement plane is then the axial plane (normal
+// +y) of maximum circumference whose section is closed. A partial scan with
+// no closed section gets no CI, CVAI, circumference or volume; a vault open
+// above the plane gets no volume (HeadIndices::unavailable says why).
 HeadIndices head_indices(const Mesh& head, const IndexOptions& options = {});
 
 // The whole comparison of two surfaces in LPS (a: pre-surgery or subject,
