@@ -22,6 +22,7 @@ add_library(cranio_pipeline
   src/demo.cpp
   src/features_run.cpp
   src/input_frame.cpp
+  src/mesh_tools.cpp
   src/outputs.cpp
   src/phantom_run.cpp
   src/register_run.cpp

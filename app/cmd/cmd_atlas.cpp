@@ -34,10 +34,18 @@ void add_atlas_commands(CLI::App& app, Context& context) {
   add->add_option("--series", a->rq.series_uid, "SeriesInstanceUID, when the folder holds several");
   add->add_option("--allow-modality", a->modalities, "Also read this modality");
   add->add_option("--threshold", a->threshold, "Lower threshold in the volume's units, for volumes not in HU");
+  add->add_option("--input-frame", a->rq.frame.frame,
+                  "Frame of a surface input: an orientation code (lps, ras, ...), landmarks:FILE or auto")
+      ->capture_default_str();
+  add->add_option("--reference", a->rq.frame.reference,
+                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
+  add->add_flag("--accept-low-confidence", a->rq.frame.accept_low_confidence,
+                "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   add->callback([&context, a] {
     apply_ct_flags(context, a->modalities, a->threshold);
     const AtlasAddRun run = run_atlas_add(a->rq, context.run());
     const AddResult& r = run.result;
+    if (run.frame.method != "code") std::printf("frame: %s\n", input_frame_text(run.frame).c_str());
     if (r.members == 1) {
       std::printf("bin %s: started with this surface as its template (%lld vertices)\n", r.bin.c_str(),
                   static_cast<long long>(run.vertices));
@@ -49,7 +57,10 @@ void add_atlas_commands(CLI::App& app, Context& context) {
           r.measures.registration_converged ? "converged" : "NOT converged", r.measures.d_coordinate,
           r.measures.d_normal);
     }
-    context.write_summary({{"bin", r.bin}, {"members", r.members}, {"measures", merge_measures_json(r.measures)}});
+    context.write_summary({{"bin", r.bin},
+                           {"members", r.members},
+                           {"frame", input_frame_json(run.frame)},
+                           {"measures", merge_measures_json(r.measures)}});
   });
 
   auto bin = std::make_shared<std::string>();

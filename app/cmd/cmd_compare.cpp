@@ -12,6 +12,11 @@ namespace {
 void print_side(const char* name, const FlatnessScores& f, const HeadIndices& ix) {
   std::printf("  %-4s LAFS %8.3f RAFS %8.3f AS %+.4f  LPFS %8.3f RPFS %8.3f PAS %+.4f  CI %.1f CVAI %.2f HC %.1f mm\n",
               name, f.LAFS, f.RAFS, f.AS, f.LPFS, f.RPFS, f.PAS, ix.cephalic_index, ix.cvai, ix.head_circumference_mm);
+  for (const auto& [index, why] : ix.unavailable)
+    std::printf("  %-4s %s unavailable: %s\n", name, index.c_str(), why.c_str());
+  if (ix.holes_filled > 0)
+    std::printf("  %-4s %d small holes filled before measuring (%.0f mm^2)\n", name, ix.holes_filled,
+                ix.filled_area_mm2);
 }
 
 }  // namespace
@@ -32,8 +37,11 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->add_option("-o,--out", *out, "Output folder (created if missing)")->required();
   cmd->add_option("--input-frame", rq->input_frame,
                   "Frame of the inputs: an orientation code (lps = DICOM patient, ras, lsa, ...: where +x, +y, +z "
-                  "point), or auto (3dMD scans: aligned to a reference head)")
+                  "point), landmarks:FILE (.mrk.json, .fcsv, .csv name,x,y,z, .vtp), or auto (3dMD scans: aligned to "
+                  "a reference head)")
       ->capture_default_str();
+  cmd->add_flag("--accept-low-confidence", rq->accept_low_confidence,
+                "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   cmd->add_option("--reference", rq->reference,
                   "Reference head in LPS for --input-frame auto (default: the generated infant head)");
   cmd->callback([&context, rq, out] {
@@ -42,6 +50,7 @@ void add_compare_command(CLI::App& app, Context& context) {
     const Comparison& c = r.comparison;
     const std::string b = r.atlas ? rq->atlas_store + " " + r.atlas->bin : rq->b;
     std::printf("compare %s vs %s -> %s\n", rq->a.c_str(), b.c_str(), out->c_str());
+    for (const auto& [side, f] : r.frames) std::printf("  frame %s: %s\n", side.c_str(), input_frame_text(f).c_str());
     std::printf("  registration: %s, rms %.3f mm, %s\n", mode_name(c.registration.mode).c_str(), c.registration.rms,
                 c.registration.converged ? "converged" : "NOT converged");
     print_side("a", c.a_scores, c.a_indices);

@@ -10,18 +10,25 @@ namespace cranio::app {
 void add_features_command(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("features", "Per-vertex normals, areas and curvatures of a surface");
   struct Args {
-    std::string input, output, csv, frame = "lps";
+    std::string input, output, csv;
+    FrameRequest frame;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("mesh", a->input, "Surface mesh")->required();
   cmd->add_option("-o,--output", a->output, "Mesh with the features as per-vertex arrays (.vtp recommended)")
       ->required();
   cmd->add_option("--csv", a->csv, "Per-vertex CSV: x, y, z, nx, ny, nz, area, k1, k2, H, K");
-  cmd->add_option("--input-frame", a->frame,
-                  "Orientation code of the input (lps, ras, lsa, ...: where +x, +y, +z point); outputs are in LPS")
+  cmd->add_option("--input-frame", a->frame.frame,
+                  "Frame of the input: an orientation code (lps, ras, lsa, ...: where +x, +y, +z point), "
+                  "landmarks:FILE or auto; outputs are in LPS")
       ->capture_default_str();
+  cmd->add_option("--reference", a->frame.reference,
+                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
+  cmd->add_flag("--accept-low-confidence", a->frame.accept_low_confidence,
+                "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   cmd->callback([&context, a] {
     const FeaturesRun r = run_features({a->input, a->frame, a->output, a->csv}, context.run());
+    if (r.frame.method != "code") std::printf("frame: %s\n", input_frame_text(r.frame).c_str());
     std::printf("%s: %lld vertices, area %.1f mm^2, mean H %.5f /mm, mean K %.3g /mm^2 -> %s\n", a->input.c_str(),
                 static_cast<long long>(r.mesh.num_vertices()), r.features.total_area_mm2, r.features.H.mean(),
                 r.features.K.mean(), a->output.c_str());

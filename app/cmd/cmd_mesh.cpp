@@ -1,4 +1,5 @@
-// `cranio mesh info` and `cranio mesh convert`.
+// `cranio mesh info` and `cranio mesh convert`; the editing tools are in
+// cmd_mesh_tools.cpp.
 #include <cranio/core.h>
 #include <cranio/pipeline.h>
 
@@ -10,7 +11,7 @@
 namespace cranio::app {
 
 void add_mesh_commands(CLI::App& app, Context& context) {
-  auto* mesh = app.add_subcommand("mesh", "Inspect and convert meshes");
+  auto* mesh = app.add_subcommand("mesh", "Inspect, convert, repair and edit meshes");
   mesh->require_subcommand(1);
 
   auto* info = mesh->add_subcommand("info", "Report size and topology of a mesh (PLY, OBJ, STL, OFF, VTP, VTK)");
@@ -44,6 +45,7 @@ void add_mesh_commands(CLI::App& app, Context& context) {
     context.write_summary(
         {{"input", in_path}, {"output", out_path}, {"vertices", m.num_vertices()}, {"faces", m.num_faces()}});
   });
+  add_mesh_tool_commands(*mesh, context);
 }
 
 }  // namespace cranio::app

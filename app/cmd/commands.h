@@ -9,6 +9,7 @@
 namespace cranio::app {
 
 void add_mesh_commands(CLI::App& app, Context& context);
+void add_mesh_tool_commands(CLI::App& mesh, Context& context);  // clean, fill-holes, ... (cmd_mesh_tools.cpp)
 void add_demo_command(CLI::App& app, Context& context);
 void add_register_command(CLI::App& app, Context& context);
 void add_features_command(CLI::App& app, Context& context);

@@ -4,6 +4,15 @@
 #include <cranio/pipeline.h>
 
 namespace cranio {
+namespace {
+
+// The orientation code's matrix; a zero matrix for auto and landmarks.
+Eigen::Matrix3d orientation_to_lps_or_none(const std::string& frame) {
+  if (frame == "auto" || frame.rfind("landmarks:", 0) == 0) return Eigen::Matrix3d::Zero();
+  return orientation_to_lps(frame);
+}
+
+}  // namespace
 
 std::string scan_content_hash(const std::string& input, const VolumeRead* read) {
   // A DICOM series is identified by its files' contents in slice order, so
@@ -24,11 +33,19 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
   req.subject = rq.subject;
   req.software_version = version();
   Mesh surface;
+  InputFrame frame;
+  frame.method = "code";
+  frame.code = "LPS";
   std::error_code ec;
   if (!std::filesystem::is_directory(rq.input, ec) && is_mesh_file(rq.input)) {
-    surface = read_mesh(rq.input);
+    PlacedSurface placed = read_in_lps(rq.input, rq.frame, run);
+    surface = std::move(placed.mesh);
+    frame = placed.frame;
     req.content_hash = scan_content_hash(rq.input, nullptr);
   } else {
+    if (orientation_to_lps_or_none(rq.frame.frame) != Eigen::Matrix3d::Identity())
+      throw InputError("a CT is placed in LPS by its own headers", {rq.input, {}, "--input-frame"},
+                       "leave --input-frame out for CT input; it applies to surface meshes");
     CtSurface cs = ct_to_surface(rq.input, rq.series_uid, run);
     surface = std::move(cs.surface.mesh);
     req.content_hash = scan_content_hash(rq.input, &cs.read);
@@ -39,6 +56,7 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
   if (!rq.sex.empty()) req.sex = rq.sex;
   AtlasAddRun out;
   out.vertices = surface.V.rows();
+  out.frame = frame;
   try {
     out.result = add_to_store(rq.store, surface, req, run.settings.atlas);
   } catch (const InputError& e) {

@@ -23,13 +23,19 @@ nlohmann::json side_json(const FlatnessScores& f, const FlatnessScores& thesis, 
   j["flatness_measure"] = sectors ? "sector_volume" : "thesis_histogram";
   j["flatness_units"] = sectors ? "share of the head volume" : "sum of c(H) weights (thesis 3.13)";
   j["thesis_3_14"] = scores_json(thesis);
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j.update(nlohmann::json{{"indices",
-                           {{"cephalic_index", ix.cephalic_index},
-                            {"cvai", ix.cvai},
-                            {"head_circumference_mm", ix.head_circumference_mm},
-                            {"volume_ml", ix.volume_ml},
-                            {"width_mm", ix.width_mm},
-                            {"length_mm", ix.length_mm}}}});
+                           {{"cephalic_index", number(ix.cephalic_index)},
+                            {"cvai", number(ix.cvai)},
+                            {"head_circumference_mm", number(ix.head_circumference_mm)},
+                            {"volume_ml", number(ix.volume_ml)},
+                            {"width_mm", number(ix.width_mm)},
+                            {"length_mm", number(ix.length_mm)},
+                            {"unavailable", ix.unavailable},
+                            {"holes_filled", ix.holes_filled},
+                            {"filled_area_mm2", ix.filled_area_mm2}}}});
+  for (const char* k : {"LAFS", "RAFS", "AS", "LPFS", "RPFS", "PAS"})
+    if (j.contains(k) && j[k].is_number() && !std::isfinite(j[k].get<double>())) j[k] = nullptr;
   return j;
 }
 
@@ -93,7 +99,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
   }
   if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, rq.atlas_store);
   metrics["pictures"] = run.pictures;
-  for (const auto& [side, e] : run.frames) metrics["frame"][side] = frame_estimate_json(e);
+  for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;
   metrics["registration"] = registration_json(c.registration);
   metrics["parameters"] = config_json(to_document(s, "resolved"));

@@ -12,6 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string num(double x, int digits = 3) {
+  if (!std::isfinite(x)) return "unavailable";
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", digits, x);
   return text;
@@ -66,8 +67,17 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                                     (reg.converged ? "converged" : "NOT converged")},
                {"settings", settings_run.source},
                {"cranio", version()}};
-  for (const auto& [side, e] : run.frames)
-    rep.facts.emplace_back("automatic frame of " + side, e.confidence + " confidence");
+  // The frames first: a wrong orientation invalidates every number below;
+  // then what could not be measured, and why.
+  std::vector<std::pair<std::string, std::string>> top;
+  for (const auto& [side, f] : run.frames) top.emplace_back("frame of " + side, input_frame_text(f));
+  for (const auto& [side, ix] : {std::pair{std::string("a"), c.a_indices}, std::pair{b_name, c.b_indices}}) {
+    for (const auto& [index, why] : ix.unavailable) top.emplace_back(index + " of " + side + " unavailable", why);
+    if (ix.holes_filled > 0)
+      top.emplace_back("holes filled in " + side + " before measuring",
+                       std::to_string(ix.holes_filled) + ", " + num(ix.filled_area_mm2, 0) + " mm^2");
+  }
+  rep.facts.insert(rep.facts.begin(), top.begin(), top.end());
   rep.tables.push_back(scores_table(c, b_name, settings_run.settings.compare));
   rep.tables.push_back(changed_area_table(c.changed));
   if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));

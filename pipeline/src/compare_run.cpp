@@ -23,17 +23,8 @@ class Placer {
  public:
   Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
   Mesh operator()(const std::string& file, const std::string& role) {
-    const Mesh* ref = nullptr;
-    if (rq_.input_frame == "auto") {
-      if (!reference_)
-        reference_ = rq_.reference.empty() ? infant_head(run_.settings.head).clean : read_mesh(rq_.reference);
-      ref = &*reference_;
-    }
-    PlacedSurface p = place_in_lps(read_mesh(file), rq_.input_frame, ref, run_.settings.frame);
-    if (p.estimate) {
-      run_.info(role + ": automatic frame, confidence " + p.estimate->confidence);
-      out_.frames[role] = *p.estimate;
-    }
+    PlacedSurface p = read_in_lps(file, {rq_.input_frame, rq_.reference, rq_.accept_low_confidence}, run_, &reference_);
+    out_.frames[role] = p.frame;
     return std::move(p.mesh);
   }
 

@@ -12,7 +12,9 @@ namespace cranio {
 FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
   const Settings& s = run.settings;
   FeaturesRun out;
-  out.mesh = place_in_lps(read_mesh(request.input), request.input_frame, nullptr, s.frame).mesh;
+  PlacedSurface placed = read_in_lps(request.input, request.frame, run);
+  out.frame = placed.frame;
+  out.mesh = std::move(placed.mesh);
   run.info("computing features of " + std::to_string(out.mesh.num_vertices()) + " vertices");
   out.features = compute_features(out.mesh, s.features);
   const MeshFeatures& f = out.features;
@@ -36,6 +38,7 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
     return nlohmann::json{{"min", x.minCoeff()}, {"max", x.maxCoeff()}, {"mean", x.mean()}};
   };
   out.summary = {{"vertices", out.mesh.num_vertices()},
+                 {"frame", input_frame_json(out.frame)},
                  {"area_mm2", f.total_area_mm2},
                  {"k1", stats(f.k1)},
                  {"k2", stats(f.k2)},

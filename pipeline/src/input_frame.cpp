@@ -1,17 +1,22 @@
 // Inputs into patient LPS: a declared orientation code, or the automatic
 // head frame.
 #include <cranio/core/error.h>
+#include <cranio/core/landmarks.h>
+#include <cranio/core/mesh_io.h>
+#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
 
 #include <cctype>
+#include <cstdio>
 
 namespace cranio {
 
 Eigen::Matrix3d orientation_to_lps(const std::string& code) {
   auto bad = [&] {
-    throw InputError("unknown input frame '" + code + "'", {{}, {}, "--input-frame"},
-                     "use auto, or a three-letter orientation code such as LPS, RAS or LSA (the directions the +x, +y "
-                     "and +z axes point to: L/R, P/A, S/I, each axis once)");
+    throw InputError(
+        "unknown input frame '" + code + "'", {{}, {}, "--input-frame"},
+        "use auto, landmarks:FILE, or a three-letter orientation code such as LPS, RAS or LSA (the directions "
+        "the +x, +y and +z axes point to: L/R, P/A, S/I, each axis once)");
   };
   if (code.size() != 3) bad();
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();  // column i: where input axis i points, in LPS
@@ -26,24 +31,87 @@ Eigen::Matrix3d orientation_to_lps(const std::string& code) {
   return M;
 }
 
+namespace {
+
+constexpr const char* kLandmarksPrefix = "landmarks:";
+
+// A mirror (det R < 0) turns the faces inside out: flip them back.
+Mesh moved(const Mesh& input, const Similarity& T) {
+  Mesh m = transformed(input, T);
+  if (T.R.determinant() < 0) m.F.col(1).swap(m.F.col(2));
+  return m;
+}
+
+}  // namespace
+
 PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const Mesh* reference_lps,
                            const AutoFrameOptions& options) {
   PlacedSurface out;
+  InputFrame& f = out.frame;
   if (frame == "auto") {
     if (reference_lps == nullptr)
       throw InputError("the automatic frame needs a reference head", {{}, {}, "--input-frame"});
-    out.estimate = estimate_head_frame(input, *reference_lps, options);
-    out.mesh = transformed(input, out.estimate->to_lps);
+    f.method = "auto";
+    f.estimate = estimate_head_frame(input, *reference_lps, options);
+    f.to_lps = f.estimate->to_lps;
+    f.confidence = f.estimate->confidence;
+  } else if (frame.rfind(kLandmarksPrefix, 0) == 0) {
+    const std::string file = frame.substr(std::string(kLandmarksPrefix).size());
+    if (file.empty())
+      throw InputError("landmarks: needs a file", {{}, {}, "--input-frame"}, "write --input-frame landmarks:FILE");
+    const LandmarkSet set = read_landmarks(file);
+    f.method = "landmarks";
+    f.landmark_coordinates = set.coordinate_system;
+    try {
+      f.landmarks = landmark_head_frame(set, &input, options.landmarks);
+    } catch (const InputError& e) {
+      throw with_file(e, file);
+    }
+    f.to_lps = f.landmarks->to_lps;
   } else {
-    const Eigen::Matrix3d M = orientation_to_lps(frame);
-    out.mesh = input;
-    out.mesh.V = input.V * M.transpose();
-    // A left-handed code (LAS, RPS, ...) mirrors the surface: flip the faces
-    // so that they stay outward.
-    if (M.determinant() < 0) out.mesh.F.col(1).swap(out.mesh.F.col(2));
+    f.method = "code";
+    f.to_lps.R = orientation_to_lps(frame);
+    for (char c : frame) f.code += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   }
+  out.mesh = moved(input, f.to_lps);
   out.mesh.frame = Frame::Lps;
+  // Vector arrays carried by the input (its normals) turn with it.
+  if (auto it = out.mesh.arrays.find("Normals"); it != out.mesh.arrays.end() && it->second.cols() == 3)
+    it->second = it->second * f.to_lps.R.transpose();
   return out;
+}
+
+void require_confident_frame(const InputFrame& frame, bool accept, const std::string& file) {
+  if (frame.method != "auto" || frame.confidence != "low" || accept) return;
+  char fit[64];
+  std::snprintf(fit, sizeof fit, "%.1f", frame.estimate->fit_median_mm);
+  throw InputError("the automatic frame has low confidence (fit median " + std::string(fit) + " mm to the reference)",
+                   {file, {}, "--input-frame"},
+                   "pass the scan's orientation (--input-frame LPS, RAS, ...) or its landmarks (--input-frame "
+                   "landmarks:FILE), or --accept-low-confidence to go on and check the orientation by eye");
+}
+
+PlacedSurface read_in_lps(const std::string& file, const FrameRequest& rq, const Run& run,
+                          std::optional<Mesh>* reference_cache) {
+  return place_input(read_mesh(file), file, rq, run, reference_cache);
+}
+
+PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& rq, const Run& run,
+                          std::optional<Mesh>* reference_cache) {
+  std::optional<Mesh> local;
+  std::optional<Mesh>& reference = reference_cache != nullptr ? *reference_cache : local;
+  if (rq.frame == "auto" && !reference)
+    reference = rq.reference.empty() ? infant_head(run.settings.head).clean : read_mesh(rq.reference);
+  PlacedSurface p;
+  try {
+    p = place_in_lps(input, rq.frame, reference ? &*reference : nullptr, run.settings.frame);
+  } catch (const InputError& e) {
+    if (e.context().file.empty()) throw with_file(e, file);
+    throw;
+  }
+  run.info(std::filesystem::path(file).filename().string() + ": frame " + input_frame_text(p.frame));
+  require_confident_frame(p.frame, rq.accept_low_confidence, file);
+  return p;
 }
 
 }  // namespace cranio

@@ -1,6 +1,9 @@
 // JSON (and text) forms of stage results: the --json summaries and metrics.json.
 #include <cranio/pipeline.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include <sstream>
 
 namespace cranio {
@@ -98,18 +101,53 @@ nlohmann::json merge_measures_json(const MergeMeasures& m) {
           {"seconds", m.seconds}};
 }
 
+namespace {
+
+nlohmann::json similarity_json(const Similarity& T) {
+  const Eigen::Matrix3d& R = T.R;
+  return {{"scale", T.scale},
+          {"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+          {"translation", {T.t.x(), T.t.y(), T.t.z()}}};
+}
+
+}  // namespace
+
+nlohmann::json input_frame_json(const InputFrame& f) {
+  nlohmann::json j = {{"method", f.method}, {"confidence", f.confidence}, {"to_lps", similarity_json(f.to_lps)}};
+  if (f.method == "code") j["code"] = f.code;
+  if (f.estimate) j["auto"] = frame_estimate_json(*f.estimate);
+  if (f.landmarks) {
+    const LandmarkFrame& l = *f.landmarks;
+    j["landmarks"] = {
+        {"definition", l.definition},
+        {"used", l.used},
+        {"surface_median_mm", std::isnan(l.surface_median_mm) ? nlohmann::json() : nlohmann::json(l.surface_median_mm)},
+        {"file_coordinates", f.landmark_coordinates}};
+  }
+  return j;
+}
+
+std::string input_frame_text(const InputFrame& f) {
+  char buf[160];
+  if (f.method == "auto") {
+    std::snprintf(buf, sizeof buf, "auto, confidence %s (fit median %.1f mm, symmetry correction %.1f deg)",
+                  f.confidence.c_str(), f.estimate->fit_median_mm, f.estimate->symmetry_correction_deg);
+    return buf;
+  }
+  if (f.method == "landmarks") {
+    const char* def = f.landmarks->definition == "frankfurt" ? "Frankfurt horizontal" : "head-length line";
+    std::snprintf(buf, sizeof buf, "landmarks, %s (%zu landmarks, median %.1f mm from the surface)", def,
+                  f.landmarks->used.size(), f.landmarks->surface_median_mm);
+    return buf;
+  }
+  return "declared " + f.code;
+}
+
 nlohmann::json frame_estimate_json(const FrameEstimate& e) {
-  const Eigen::Matrix3d& R = e.to_lps.R;
-  return {{"confidence", e.confidence},
-          {"fit_median_mm", e.fit_median_mm},
-          {"coarse_rms_best", e.best_coarse_rms},
-          {"coarse_rms_second", e.second_coarse_rms},
-          {"symmetry_rms_mm", e.symmetry_rms_mm},
-          {"symmetry_correction_deg", e.symmetry_correction_deg},
-          {"to_lps",
-           {{"scale", e.to_lps.scale},
-            {"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-            {"translation", {e.to_lps.t.x(), e.to_lps.t.y(), e.to_lps.t.z()}}}}};
+  return {{"confidence", e.confidence},           {"fit_median_mm", e.fit_median_mm},
+          {"coarse_rms_best", e.best_coarse_rms}, {"coarse_rms_second", e.second_coarse_rms},
+          {"symmetry_rms_mm", e.symmetry_rms_mm}, {"symmetry_correction_deg", e.symmetry_correction_deg},
+          {"to_lps", similarity_json(e.to_lps)}};
 }
 
 }  // namespace cranio

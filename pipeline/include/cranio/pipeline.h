@@ -76,9 +76,10 @@ struct Settings {
   HeadOptions head;         // [fixtures.head]: base head of the generators (demo, phantoms)
   ReadOptions dicom;
   HeadMaskOptions segmentation;
-  HeadSurfaceOptions surface;   // [iso_surface], [cleanup], [outer_shell], [smoothing], [decimation]
-  AtlasOptions atlas;           // with [atlas.smoothing], [atlas.registration], [atlas.features]
-  CtPhantomOptions ct_phantom;  // [fixtures.ct]
+  HeadSurfaceOptions surface;     // [iso_surface], [cleanup], [outer_shell], [smoothing], [decimation]
+  HoleFillingOptions fill_holes;  // `cranio mesh fill-holes`; small holes of compared scans
+  AtlasOptions atlas;             // with [atlas.smoothing], [atlas.registration], [atlas.features]
+  CtPhantomOptions ct_phantom;    // [fixtures.ct]
 
   template <class S>
   void subsections(S& s) {
@@ -98,6 +99,7 @@ struct Settings {
     s.section("outer_shell", surface.outer_shell);
     s.section("smoothing", surface.smoothing);
     s.section("decimation", surface.decimation);
+    s.section("fill_holes", fill_holes);
     s.section("atlas", atlas);
     s.section("fixtures.ct", ct_phantom);
   }
@@ -181,21 +183,6 @@ struct RegisterRequest {
 RegistrationResult run_register(const RegisterRequest& request, const Run& run);
 
 // ---------------------------------------------------------------------------
-// Features (`cranio features`)
-
-struct FeaturesRequest {
-  std::string input;
-  std::string input_frame = "lps";    // an orientation code; the outputs are in LPS
-  std::filesystem::path output, csv;  // csv empty: none
-};
-struct FeaturesRun {
-  Mesh mesh;  // with the features attached and c(H) as colours
-  MeshFeatures features;
-  nlohmann::json summary;
-};
-FeaturesRun run_features(const FeaturesRequest& request, const Run& run);
-
-// ---------------------------------------------------------------------------
 // Input frames
 
 // The rotation (or reflection) taking coordinates in the frame named by a
@@ -204,15 +191,112 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run);
 // "LSA"; case-insensitive. Throws InputError for anything else.
 Eigen::Matrix3d orientation_to_lps(const std::string& code);
 
-// Moves a surface into LPS. `frame`: an orientation code (above), or "auto"
-// (orientation estimated against `reference_lps`, reported in `estimate`).
+// How an input was moved into LPS, whatever --input-frame named.
+struct InputFrame {
+  std::string method;  // "code" (an orientation code), "auto" or "landmarks"
+  std::string code;    // the orientation code, upper case ("code" only)
+  // x_lps = R x + t. R is a rotation, or a reflection for a left-handed
+  // code (RPS, LAS, ...); scale 1.
+  Similarity to_lps;
+  // "declared" for codes and landmarks; the estimate's for auto.
+  std::string confidence = "declared";
+  std::optional<FrameEstimate> estimate;   // auto only
+  std::optional<LandmarkFrame> landmarks;  // landmarks only
+  std::string landmark_coordinates;        // what the landmark file declares (LPS, RAS or empty)
+};
+
+// Moves a surface into LPS. `frame`: an orientation code (above), "auto"
+// (orientation estimated against `reference_lps`), or "landmarks:FILE"
+// (docs/comparison.md, "Landmark frames").
 struct PlacedSurface {
-  Mesh mesh;                              // LPS
-  std::optional<FrameEstimate> estimate;  // auto only
+  Mesh mesh;  // LPS
+  InputFrame frame;
 };
 PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const Mesh* reference_lps,
                            const AutoFrameOptions& options);
+// Throws InputError (exit 3) for an automatic frame of low confidence,
+// unless `accept` (--accept-low-confidence). `file` names the input.
+void require_confident_frame(const InputFrame& frame, bool accept, const std::string& file);
+// What a command was told about its input's frame.
+struct FrameRequest {
+  std::string frame = "lps";           // --input-frame
+  std::string reference;               // auto: LPS reference head file; empty: the generated infant head
+  bool accept_low_confidence = false;  // --accept-low-confidence
+};
+// Reads the surface `file` and places it (errors name the file). With auto,
+// the reference head is made once and kept in `reference_cache` when given.
+PlacedSurface read_in_lps(const std::string& file, const FrameRequest& request, const Run& run,
+                          std::optional<Mesh>* reference_cache = nullptr);
+// The same for a surface already read from `file`.
+PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& request, const Run& run,
+                          std::optional<Mesh>* reference_cache = nullptr);
 nlohmann::json frame_estimate_json(const FrameEstimate& estimate);
+// {"method", "confidence", "to_lps": {"rotation", "translation"}, ...}.
+nlohmann::json input_frame_json(const InputFrame& frame);
+// One line for people: "auto, confidence high (fit median 1.2 mm)".
+std::string input_frame_text(const InputFrame& frame);
+
+// ---------------------------------------------------------------------------
+// Mesh tools (`cranio mesh clean|fill-holes|decimate|smooth|outer-shell|crop|
+// transform`): one operation each, with the settings of its section
+// ([cleanup], [fill_holes], [decimation], [smoothing], [outer_shell]) and
+// the command's flags applied. Colours and per-vertex arrays are kept where
+// they still hold (docs/mesh-tools.md). Outputs are written atomically.
+
+struct MeshToolRequest {
+  std::string input;
+  std::filesystem::path output;
+  bool ascii = false;  // PLY and STL output as text
+};
+struct MeshToolRun {
+  Mesh mesh;               // as written
+  nlohmann::json summary;  // {"operation", "in": {...}, "out": {...}, "report": {...}}
+};
+MeshToolRun run_mesh_clean(const MeshToolRequest& request, const Run& run);
+MeshToolRun run_mesh_fill_holes(const MeshToolRequest& request, const Run& run);
+// [decimation] target_vertices or target_faces (one of them > 0).
+MeshToolRun run_mesh_decimate(const MeshToolRequest& request, const Run& run);
+MeshToolRun run_mesh_smooth(const MeshToolRequest& request, const Run& run);
+MeshToolRun run_mesh_outer_shell(const MeshToolRequest& request, const Run& run);
+
+// The part above a plane: given as a point and a normal (the kept side is
+// the one the normal points to), or fitted through landmarks (least
+// squares; `names` empty: all of the file's), its normal then turned
+// towards the file's +z (superior in LPS and RAS), or away with keep_below.
+struct MeshCropRequest {
+  MeshToolRequest io;
+  std::optional<Eigen::Vector3d> point, normal;
+  std::string landmarks;
+  std::vector<std::string> names;
+  bool keep_below = false;
+};
+MeshToolRun run_mesh_crop(const MeshCropRequest& request, const Run& run);
+
+// A 4x4 affine matrix (16 numbers, row-major, inline or in a file), or any
+// frame --input-frame accepts (code, landmarks:FILE, auto): the mesh is then
+// written in LPS. Normals arrays turn with the mesh; a mirror flips faces.
+struct MeshTransformRequest {
+  MeshToolRequest io;
+  std::string matrix;
+  FrameRequest frame;  // used when matrix is empty
+};
+MeshToolRun run_mesh_transform(const MeshTransformRequest& request, const Run& run);
+
+// ---------------------------------------------------------------------------
+// Features (`cranio features`)
+
+struct FeaturesRequest {
+  std::string input;
+  FrameRequest frame;                 // the outputs are in LPS
+  std::filesystem::path output, csv;  // csv empty: none
+};
+struct FeaturesRun {
+  InputFrame frame;
+  Mesh mesh;  // with the features attached and c(H) as colours
+  MeshFeatures features;
+  nlohmann::json summary;
+};
+FeaturesRun run_features(const FeaturesRequest& request, const Run& run);
 
 // ---------------------------------------------------------------------------
 // Comparison (`cranio compare`): thesis chapter 3 plus its outputs.
@@ -224,8 +308,9 @@ struct CompareRequest {
   std::string bin;          // the bin; empty: from age and sex
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
-  std::string input_frame = "lps";  // an orientation code (lps, ras, lsa, ...) or auto
-  std::string reference;            // LPS reference head for auto; empty: the generated infant head
+  std::string input_frame = "lps";     // an orientation code (lps, ras, lsa, ...), auto or landmarks:FILE
+  std::string reference;               // LPS reference head for auto; empty: the generated infant head
+  bool accept_low_confidence = false;  // go on when the automatic frame's confidence is low
   std::filesystem::path out_dir;
 };
 
@@ -240,7 +325,7 @@ struct AtlasComparison {
 struct CompareRun {
   Comparison comparison;
   std::optional<AtlasComparison> atlas;
-  std::map<std::string, FrameEstimate> frames;  // "a", "b" with --input-frame auto
+  std::map<std::string, InputFrame> frames;  // "a", "b" (b absent with an atlas)
   // Scan a's cephalic index on the reference curve for --age-months and
   // --sex (not placed, with the reason, when either is unknown).
   ReferencePlacement ci_reference;
@@ -270,9 +355,11 @@ struct AtlasAddRequest {
   std::string sex;                                               // empty: from DICOM
   std::string subject;                                           // pseudonymous key
   std::string series_uid;                                        // input selection
+  FrameRequest frame;  // a surface's frame; a CT is placed by its headers (LPS only)
 };
 struct AtlasAddRun {
   AddResult result;
+  InputFrame frame;
   Eigen::Index vertices = 0;  // of the added surface
 };
 AtlasAddRun run_atlas_add(const AtlasAddRequest& request, const Run& run);
