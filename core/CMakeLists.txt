@@ -14,6 +14,7 @@ add_library(cranio_core
   src/mesh_info.cpp
   src/mesh_io.cpp
   src/obj_io.cpp
+  src/obj_texture.cpp
   src/off_io.cpp
   src/principal_axes.cpp
   src/similarity_fit.cpp
@@ -28,5 +29,5 @@ target_include_directories(cranio_core
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
   PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOImage)
 cranio_target(cranio_core)

@@ -1,7 +1,13 @@
-// Wavefront OBJ. Geometry keeps one vertex per `v` line; texture and normal
-// indices (v/vt/vn) are ignored, so 3dMD-style textured meshes whose uv
+// Wavefront OBJ. Geometry keeps one vertex per `v` line, whatever its uv
+// and normal indices (v/vt/vn), so 3dMD-style textured meshes whose uv
 // indices differ from vertex indices load with their true vertex count.
+// Groups and objects (`g`, `o`: 3dMD's pods) all go into the one surface.
+// A texture (`mtllib` + `usemtl` + `map_Kd`) becomes per-vertex colour.
 #include "io_common.h"
+#include "obj_texture.h"
+
+#include <algorithm>
+#include <array>
 
 namespace cranio::io {
 namespace fs = std::filesystem;
@@ -14,6 +20,8 @@ Mesh read_obj(const fs::path& path) {
   std::vector<int> faces, poly;
   std::vector<std::uint8_t> rgb;
   bool any_color = false;
+  ObjTexture texture;
+  int material = 0;
   while (lines.next(line)) {
     Tokens t(line);
     std::string_view word;
@@ -33,12 +41,42 @@ Mesh read_obj(const fs::path& path) {
       if (n == 6) any_color = true;
       for (int c = 0; c < 3; ++c)
         rgb.push_back(n == 6 ? static_cast<std::uint8_t>(std::clamp(std::lround(p[3 + c] * 255.0), 0L, 255L)) : 255);
+    } else if (word == "vt") {
+      std::array<double, 2> uv{0.0, 0.0};
+      std::string_view tok;
+      for (double& c : uv)
+        if (!t.next(tok) || !parse_double(tok, c) || !std::isfinite(c))
+          fail(path, where(), "malformed texture coordinate");
+      texture.uv.push_back(uv);
+    } else if (word == "mtllib" || word == "usemtl") {
+      std::string name(t.rest());
+      while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.erase(0, 1);
+      if (word == "mtllib") {
+        texture.mtllibs.push_back(name);
+      } else {
+        auto it = std::find(texture.materials.begin(), texture.materials.end(), name);
+        material = static_cast<int>(it - texture.materials.begin());
+        if (it == texture.materials.end()) texture.materials.push_back(name);
+      }
     } else if (word == "f") {
       poly.clear();
       std::string_view tok;
       const long long nv = static_cast<long long>(xyz.size() / 3);
+      const long long nt = static_cast<long long>(texture.uv.size());
       while (t.next(tok)) {
-        const std::string_view vpart = tok.substr(0, tok.find('/'));
+        const std::size_t slash = tok.find('/');
+        const std::string_view vpart = tok.substr(0, slash);
+        if (slash != std::string_view::npos && !texture.mtllibs.empty()) {
+          const std::string_view tpart = tok.substr(slash + 1, tok.find('/', slash + 1) - slash - 1);
+          long long ti = 0;
+          if (!tpart.empty() && parse_long(tpart, ti) && ti != 0) {
+            const long long tz = ti > 0 ? ti - 1 : nt + ti;
+            if (tz < 0 || tz >= nt) fail(path, where(), "texture index " + std::to_string(ti) + " is out of range");
+            long long vi = 0;
+            if (parse_long(vpart, vi) && vi != 0)
+              texture.corners.push_back({static_cast<int>(vi > 0 ? vi - 1 : nv + vi), static_cast<int>(tz), material});
+          }
+        }
         long long idx = 0;
         if (!parse_long(vpart, idx) || idx == 0) fail(path, where(), "malformed face index '" + std::string(tok) + "'");
         // 1-based; negative counts back from the latest vertex.
@@ -58,6 +96,10 @@ Mesh read_obj(const fs::path& path) {
   if (any_color) {
     mesh.colors.resize(mesh.V.rows(), 3);
     std::copy(rgb.begin(), rgb.end(), mesh.colors.data());
+  } else if (!texture.corners.empty()) {
+    for (const auto& c : texture.corners)
+      if (c.vertex < 0 || c.vertex >= mesh.V.rows()) fail(path, "face", "face index out of range");
+    mesh.colors = sample_obj_texture(path, texture, mesh.V.rows()).colors;
   }
   return mesh;
 }

@@ -4,7 +4,10 @@
 //   .ply            ASCII, binary LE/BE; extra vertex    binary LE (double xyz),
 //                   properties -> arrays; RGB -> colors  RGB and arrays
 //   .obj            v / v/vt / v/vt/vn / v//vn faces;    yes
-//                   uv indices may differ (3dMD)
+//                   uv indices may differ (3dMD);
+//                   groups (pods) merged into one
+//                   surface; a map_Kd texture is
+//                   sampled to per-vertex RGB colors
 //   .stl            ASCII and binary; corners merged     binary (float32)
 //   .off            yes                                 -
 //   .vtp / .vtk     point-data arrays kept              with arrays, RGB
