@@ -21,6 +21,9 @@ add_executable(cranio_tests
   test_ct_surface.cpp
   test_segmentation.cpp
   test_surface_ops.cpp
+  test_mesh_tools.cpp
+  test_obj_texture.cpp
+  test_landmark_frame.cpp
   test_atlas.cpp
   test_atlas_spread.cpp
   ct_cases.cpp)

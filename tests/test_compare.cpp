@@ -1,6 +1,9 @@
 // The comparison framework's formulas and scores against known answers.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Geometry>
 #include <chrono>
 
 #include <cranio/compare.h>
@@ -235,6 +238,27 @@ TEST(Compare, ChangedAreaOfAKnownBump) {
 namespace cranio::test {
 namespace {
 
+// --input-frame auto on a real surface: the bundled infant template (RAS,
+// turned into LPS), cut at the brow and open at the base, against the
+// generated head as reference. Measured (session 8): the estimate is 96
+// degrees from LPS, the same for rotated copies, with confidence low and a
+// fit median of 7.2 mm, in 46 s. The estimate is wrong (issue 15, item 2,
+// not done); what must hold meanwhile is that it never claims high
+// confidence when it is wrong, so that compare stops with exit 3.
+TEST(AutoFrame, NeverClaimsHighConfidenceWhenWrongOnTheInfantTemplate) {
+  if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the template is not tested";
+  Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+  t.V.col(0) *= -1.0;
+  t.V.col(1) *= -1.0;
+  const FrameEstimate e = estimate_head_frame(t, infant_head(HeadOptions{}).clean);
+  const double err = std::acos(std::clamp((e.to_lps.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  std::printf("template in LPS: auto frame %.2f deg from LPS, confidence %s, fit median %.2f mm\n", err,
+              e.confidence.c_str(), e.fit_median_mm);
+  if (err > 5.0) {
+    EXPECT_EQ(e.confidence, "low");
+  }
+}
+
 // --input-frame auto: a generated head under a random rotation of up to 180
 // degrees is put back into LPS by the reference head.
 TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
@@ -262,31 +286,76 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   EXPECT_EQ(e.confidence, "high");
 }
 
-// Indices need a closed vault: a hole at the vertex is refused, an open base is not.
-TEST(CompareBadInput, OpenVaultIsRefusedOpenBaseIsNot) {
+// Open and partial surfaces (issue 15, item 3): small holes are filled
+// before the indices, a vault open beyond that loses only its volume, and a
+// partial scan keeps its maps and DS while its indices are unavailable.
+Mesh without_faces_near(const Mesh& m, const Eigen::RowVector3d& p, double radius_mm) {
+  std::vector<Eigen::RowVector3i> keep;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::RowVector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
+    if ((c - p).norm() > radius_mm) keep.push_back(m.F.row(f));
+  }
+  Mesh out = m;
+  out.F.resize(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t i = 0; i < keep.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = keep[i];
+  return out;
+}
+
+TEST(OpenSurfaces, SmallHolesAreFilledLargeOnesCostTheVolume) {
   HeadOptions o;
   o.vertices = 8000;
   o.open_base = true;
   const Mesh open_base = infant_head(o).mesh;
-  EXPECT_NO_THROW(head_indices(transformed(open_base, lps_to_head(open_base.V.colwise().mean()))));
-  Mesh holed = open_base;
+  const Similarity to_head = lps_to_head(open_base.V.colwise().mean());
+  const HeadIndices whole = head_indices(transformed(open_base, to_head));
+  EXPECT_TRUE(whole.unavailable.empty());
+  EXPECT_EQ(whole.holes_filled, 0);
   Eigen::Index top = 0;
-  holed.V.col(2).maxCoeff(&top);
-  std::vector<Eigen::RowVector3i> keep;
-  for (Eigen::Index f = 0; f < holed.F.rows(); ++f) {
-    const Eigen::RowVector3d c =
-        (holed.V.row(holed.F(f, 0)) + holed.V.row(holed.F(f, 1)) + holed.V.row(holed.F(f, 2))) / 3.0;
-    if ((c - holed.V.row(top)).norm() > 12.0) keep.push_back(holed.F.row(f));
-  }
-  holed.F.resize(static_cast<Eigen::Index>(keep.size()), 3);
-  for (std::size_t i = 0; i < keep.size(); ++i) holed.F.row(static_cast<Eigen::Index>(i)) = keep[i];
+  open_base.V.col(2).maxCoeff(&top);
+  // A hole of 9 mm radius at the vertex (its zig-zag rim about 85 mm
+  // round on this 2.7 mm mesh): filled, the volume within 0.5 %.
+  const Mesh holed = without_faces_near(open_base, open_base.V.row(top), 9.0);
+  const HeadIndices small = head_indices(transformed(holed, to_head));
+  EXPECT_EQ(small.holes_filled, 1);
+  EXPECT_NEAR(small.filled_area_mm2, std::numbers::pi * 81.0, 0.35 * std::numbers::pi * 81.0);
+  EXPECT_TRUE(small.unavailable.empty());
+  EXPECT_NEAR(small.volume_ml / whole.volume_ml, 1.0, 0.005);
+  EXPECT_NEAR(small.cephalic_index, whole.cephalic_index, 0.05);
+  // A 35 mm hole (about 220 mm round): left open, the volume unavailable,
+  // the other indices kept.
+  const HeadIndices large =
+      head_indices(transformed(without_faces_near(open_base, open_base.V.row(top), 35.0), to_head));
+  EXPECT_EQ(large.holes_filled, 0);
+  EXPECT_TRUE(std::isnan(large.volume_ml));
+  ASSERT_TRUE(large.unavailable.contains("volume_ml"));
+  EXPECT_NE(large.unavailable.at("volume_ml").find("open above the measurement plane"), std::string::npos);
+  EXPECT_NEAR(large.cephalic_index, whole.cephalic_index, 0.05);
+  EXPECT_NEAR(large.head_circumference_mm, whole.head_circumference_mm, 0.5);
+}
+
+TEST(OpenSurfaces, APartialScanKeepsItsMapsAndNamesWhatItLacks) {
+  HeadOptions o;
+  o.vertices = 8000;
+  const Mesh head = infant_head(o).clean;  // LPS
+  // The face and front of the head only: everything behind the ears cut.
+  const Mesh front = crop_by_plane(head, head.V.colwise().mean().transpose(), {0, -1, 0});
   ScratchDir dir;
-  write_mesh(holed, dir / "holed.ply");
-  write_mesh(open_base, dir / "open.ply");
-  const RunResult r = run_cranio("compare '" + (dir / "holed.ply").string() + "' '" + (dir / "open.ply").string() +
+  write_mesh(front, dir / "front.ply");
+  write_mesh(head, dir / "head.ply");
+  const RunResult r = run_cranio("compare '" + (dir / "front.ply").string() + "' '" + (dir / "head.ply").string() +
                                  "' -o '" + (dir / "out").string() + "'");
-  EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("open above the measurement plane"), std::string::npos) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("a    cephalic_index unavailable: no closed axial cross-section"), std::string::npos) << r.out;
+  const auto m = nlohmann::json::parse(read_file(dir / "out" / "metrics.json"));
+  EXPECT_TRUE(m["a"]["indices"]["cephalic_index"].is_null());
+  EXPECT_TRUE(m["a"]["indices"]["volume_ml"].is_null());
+  EXPECT_TRUE(m["a"]["LAFS"].is_null());
+  EXPECT_TRUE(m["a"]["indices"]["unavailable"].contains("flatness"));
+  EXPECT_TRUE(m["a"]["thesis_3_14"]["LAFS"].is_number());
+  EXPECT_TRUE(m["b"]["indices"]["cephalic_index"].is_number());
+  EXPECT_TRUE(m["DS"]["0.5"]["mean"].is_number());
+  EXPECT_FALSE(m["a"]["indices"]["cephalic_index_reference"]["placed"].get<bool>());
+  EXPECT_NE(read_file(dir / "out" / "report.html").find("cephalic_index of a unavailable"), std::string::npos);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace {
 // presets leave them out unless a stage should differ.
 bool inherits(const std::string& section) {
   return section == "compare.registration" || section == "compare.features" || section == "atlas.registration" ||
-         section == "atlas.features";
+         section == "atlas.features" || section == "compare.indices.fill_holes";
 }
 
 TEST(Config, DefaultPresetEqualsOptionsDefaults) {

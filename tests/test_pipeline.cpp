@@ -100,7 +100,7 @@ TEST(Pipeline, AtlasAddMergesSurfacesIntoTheirBinAndRefusesARepeat) {
   const std::vector<BinSummary> bins = list_store(store);
   ASSERT_EQ(bins.size(), 1u);
   EXPECT_EQ(bins[0].members, 3);
-  AtlasAddRequest again{store, (dir / "m1.ply").string(), 4.0, "F", "", ""};
+  AtlasAddRequest again{store, (dir / "m1.ply").string(), 4.0, "F", "", "", {}};
   EXPECT_THROW(run_atlas_add(again, run), InputError);
   EXPECT_EQ(list_store(store)[0].members, 3);
   // The same bytes under another name are the same scan.
@@ -116,7 +116,7 @@ TEST(Pipeline, AtlasAddNamesTheFileOfABadMember) {
   Mesh tiny = head(2000).clean;
   tiny.V /= 100.0;
   write_mesh(tiny, dir / "tiny.ply");
-  AtlasAddRequest rq{store, (dir / "tiny.ply").string(), 4.0, "M", "", ""};
+  AtlasAddRequest rq{store, (dir / "tiny.ply").string(), 4.0, "M", "", "", {}};
   try {
     run_atlas_add(rq, quiet_run());
     ADD_FAILURE() << "accepted a head in dm";
@@ -190,7 +190,11 @@ TEST(Pipeline, FeaturesTakeAnInputFrame) {
   ras.V.col(0) *= -1.0;
   ras.V.col(1) *= -1.0;
   write_mesh(ras, dir / "ras.ply");
-  const FeaturesRun r = run_features({(dir / "ras.ply").string(), "RAS", dir / "f.vtp", {}}, quiet_run());
+  FeaturesRequest rq;
+  rq.input = (dir / "ras.ply").string();
+  rq.frame.frame = "RAS";
+  rq.output = dir / "f.vtp";
+  const FeaturesRun r = run_features(rq, quiet_run());
   EXPECT_LT((r.mesh.V - lps.V).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_EQ(read_mesh(dir / "f.vtp").frame, Frame::Lps);
 }
