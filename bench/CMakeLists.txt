@@ -22,3 +22,10 @@ cranio_target(bench_atlas)
 add_executable(bench_compare bench_compare.cpp)
 target_link_libraries(bench_compare PRIVATE cranio_compare cranio_fixtures benchmark::benchmark)
 cranio_target(bench_compare)
+
+# cranio mesh decimate against meshlabserver, both as processes on one file.
+add_executable(bench_decimate_vs_meshlab bench_decimate_vs_meshlab.cpp)
+target_link_libraries(bench_decimate_vs_meshlab PRIVATE cranio_core cranio_fixtures)
+target_compile_definitions(bench_decimate_vs_meshlab PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_decimate_vs_meshlab cranio)
+cranio_target(bench_decimate_vs_meshlab)
