@@ -5,8 +5,8 @@
 // MeshLab is Debian's `meshlab` package, run as `meshlabserver` under
 // `xvfb-run`; when it is missing the MeshLab column is skipped, visibly.
 // Each time is the best of `runs` (default 3) wall-clock process times;
-// beside it, the output's face count and its mean and maximum distance to
-// the input surface (mm).
+// beside it, the output's face count and the mean and maximum distance of
+// the input's vertices to the output surface (mm).
 #include <cranio/core.h>
 #include <cranio/core/closest_point.h>
 #include <cranio/fixtures.h>
@@ -35,18 +35,21 @@ struct Accuracy {
   double mean_mm = 0.0, max_mm = 0.0;
 };
 
+// How far the input's vertices lie from the decimated surface: both tools
+// keep (cranio) or move (MeshLab's optimal placement) vertices, so the
+// distance of the output's vertices to the input would say nothing.
 Accuracy accuracy(const Mesh& input, const fs::path& output) {
   const Mesh out = read_mesh(output);
-  const ClosestPoint cp(input);
+  const ClosestPoint cp(out);
   Accuracy a;
   a.faces = out.F.rows();
-  for (Eigen::Index v = 0; v < out.V.rows(); ++v) {
-    const Eigen::Vector3d p = out.V.row(v).transpose();
+  for (Eigen::Index v = 0; v < input.V.rows(); ++v) {
+    const Eigen::Vector3d p = input.V.row(v).transpose();
     const double d = (cp(p) - p).norm();
     a.mean_mm += d;
     a.max_mm = std::max(a.max_mm, d);
   }
-  a.mean_mm /= static_cast<double>(std::max<Eigen::Index>(1, out.V.rows()));
+  a.mean_mm /= static_cast<double>(std::max<Eigen::Index>(1, input.V.rows()));
   return a;
 }
 
@@ -75,6 +78,7 @@ void write_mlx(const fs::path& file, long long faces) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as the cases finish
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const fs::path dir = fs::temp_directory_path() / "cranio_bench_decimate";
   fs::create_directories(dir);

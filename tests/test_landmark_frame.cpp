@@ -238,6 +238,29 @@ TEST(LandmarkFrame, CompareAndFeaturesTakeLandmarksAndRecordTheRotation) {
   EXPECT_NE(c2.out.find("frame a: declared RAS"), std::string::npos) << c2.out;
 }
 
+TEST(LandmarkFrame, AtlasAddTakesTheInputFrameOfASurface) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 6000;
+  const Mesh head = infant_head(o).clean;  // LPS
+  Mesh ras = head;
+  ras.V.col(0) *= -1.0;
+  ras.V.col(1) *= -1.0;
+  write_mesh(ras, dir / "ras.ply");
+  const std::string store = (dir / "store").string();
+  ASSERT_EQ(run_cranio("atlas init '" + store + "'").exit_code, 0);
+  const RunResult r = run_cranio("--json '" + (dir / "s.json").string() + "' atlas add '" + store + "' '" +
+                                 (dir / "ras.ply").string() + "' --age-months 4 --sex F --input-frame RAS");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "s.json"))["frame"]["code"], "RAS");
+  ASSERT_EQ(run_cranio("atlas export '" + store + "' --bin F_3-6m -o '" + (dir / "mean.vtp").string() + "'").exit_code,
+            0);
+  // The bin's template is the head in LPS again: same bounding box.
+  const Mesh mean = read_mesh(dir / "mean.vtp");
+  EXPECT_LT((mean.V.colwise().minCoeff() - head.V.colwise().minCoeff()).norm(), 1.0);
+  EXPECT_LT((mean.V.colwise().maxCoeff() - head.V.colwise().maxCoeff()).norm(), 1.0);
+}
+
 TEST(AutoFrame, LowConfidenceStopsCompareUnlessAccepted) {
   ScratchDir dir;
   // A flat slab is no head: the automatic frame cannot be trusted on it.
