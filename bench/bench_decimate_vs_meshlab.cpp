@@ -40,7 +40,9 @@ struct Accuracy {
 // distance of the output's vertices to the input would say nothing.
 Accuracy accuracy(const Mesh& input, const fs::path& output) {
   const Mesh out = read_mesh(output);
-  const ClosestPoint cp(out);
+  // Many candidates: a decimated flat region has long triangles whose
+  // corners are far from the query.
+  const ClosestPoint cp(out, 64);
   Accuracy a;
   a.faces = out.F.rows();
   for (Eigen::Index v = 0; v < input.V.rows(); ++v) {

@@ -1,7 +1,7 @@
 // CT -> surface benchmarks (issue 3 targets on the 2-core reference machine):
 //   end to end, 512x512x300 phantom DICOM series   <= 20 s wall, peak RSS <= 4 GiB
 //   outer shell on a 1M-face mesh                   <= 2 s
-//   decimation 165k -> 16k faces, manifold          <= 0.25 s (MeshLab 2020.09: 2.5 s)
+//   decimation 165k -> 16k faces, manifold          <= 0.25 s (against MeshLab: bench_decimate_vs_meshlab)
 //   decimation 1M -> 100k faces, manifold           <= 1.5 s
 // Run: build/bench/bench_surface   (the end-to-end case runs the cranio
 // binary, so its peak RSS is that of `cranio surface` alone).
