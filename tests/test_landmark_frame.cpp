@@ -255,6 +255,13 @@ TEST(LandmarkFrame, AtlasAddTakesTheInputFrameOfASurface) {
   EXPECT_EQ(nlohmann::json::parse(read_file(dir / "s.json"))["frame"]["code"], "RAS");
   ASSERT_EQ(run_cranio("atlas export '" + store + "' --bin F_3-6m -o '" + (dir / "mean.vtp").string() + "'").exit_code,
             0);
+  // A CT is placed by its own headers: another frame is refused, before
+  // anything is read.
+  std::filesystem::create_directories(dir / "ct");
+  const RunResult ct =
+      run_cranio("atlas add '" + store + "' '" + (dir / "ct").string() + "' --age-months 4 --sex F --input-frame RAS");
+  EXPECT_EQ(ct.exit_code, 3);
+  EXPECT_NE(ct.err.find("a CT is placed in LPS by its own headers"), std::string::npos) << ct.err;
   // The bin's template is the head in LPS again: same bounding box.
   const Mesh mean = read_mesh(dir / "mean.vtp");
   EXPECT_LT((mean.V.colwise().minCoeff() - head.V.colwise().minCoeff()).norm(), 1.0);

@@ -4,15 +4,6 @@
 #include <cranio/pipeline.h>
 
 namespace cranio {
-namespace {
-
-// The orientation code's matrix; a zero matrix for auto and landmarks.
-Eigen::Matrix3d orientation_to_lps_or_none(const std::string& frame) {
-  if (frame == "auto" || frame.rfind("landmarks:", 0) == 0) return Eigen::Matrix3d::Zero();
-  return orientation_to_lps(frame);
-}
-
-}  // namespace
 
 std::string scan_content_hash(const std::string& input, const VolumeRead* read) {
   // A DICOM series is identified by its files' contents in slice order, so
@@ -43,7 +34,9 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
     frame = placed.frame;
     req.content_hash = scan_content_hash(rq.input, nullptr);
   } else {
-    if (orientation_to_lps_or_none(rq.frame.frame) != Eigen::Matrix3d::Identity())
+    const std::string& f = rq.frame.frame;
+    const bool lps = f != "auto" && f.rfind("landmarks:", 0) != 0 && orientation_to_lps(f).isIdentity();
+    if (!lps)
       throw InputError("a CT is placed in LPS by its own headers", {rq.input, {}, "--input-frame"},
                        "leave --input-frame out for CT input; it applies to surface meshes");
     CtSurface cs = ct_to_surface(rq.input, rq.series_uid, run);
