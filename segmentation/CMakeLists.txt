@@ -4,12 +4,16 @@
 add_library(cranio_segmentation
   src/connected_components.cpp
   src/dcmtk_setup.cpp
+  src/dicom_archive.cpp
+  src/dicom_header.cpp
   src/dicom_series.cpp
   src/dicom_writer.cpp
+  src/dicomdir_writer.cpp
   src/distance_transform.cpp
   src/head_mask.cpp
   src/otsu_threshold.cpp
   src/read_volume.cpp
+  src/series_selection.cpp
   src/volume_file.cpp)
 add_library(cranio::segmentation ALIAS cranio_segmentation)
 target_include_directories(cranio_segmentation PUBLIC include PRIVATE src)

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "dcmtk_setup.h"
+#include "dicom_header.h"
 #include "segmentation_internal.h"
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
@@ -30,161 +31,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Everything cranio reads from one image file's header. No identifying fields.
-struct SliceHeader {
-  std::string path;
-  std::string series_uid, modality, description, sop_class;
-  bool is_image = false;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d row_dir = Eigen::Vector3d::Zero(), col_dir = Eigen::Vector3d::Zero();
-  bool has_geometry = false;
-  int rows = 0, columns = 0, frames = 1;
-  double row_spacing = 0.0, column_spacing = 0.0;  // PixelSpacing[0] (between rows), [1] (between columns)
-  double thickness = std::numeric_limits<double>::quiet_NaN();
-  double slope = 1.0, intercept = 0.0;
-  Demographics demographics;
-};
-
-std::string get_string(DcmItem& ds, const DcmTagKey& tag) {
-  OFString s;
-  if (ds.findAndGetOFStringArray(tag, s).good()) {
-    std::string out = s.c_str();
-    while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
-    return out;
-  }
-  return {};
-}
-
-bool get_doubles(DcmItem& ds, const DcmTagKey& tag, double* out, int n) {
-  for (int i = 0; i < n; ++i) {
-    Float64 v = 0.0;
-    if (ds.findAndGetFloat64(tag, v, static_cast<unsigned long>(i)).bad()) return false;
-    out[i] = v;
-  }
-  return true;
-}
-
-// DICOM dates YYYYMMDD -> days since an epoch (civil calendar).
-bool date_days(const std::string& d, long& days) {
-  if (d.size() < 8) return false;
-  int y = 0, m = 0, dd = 0;
-  if (std::sscanf(d.c_str(), "%4d%2d%2d", &y, &m, &dd) != 3 || m < 1 || m > 12 || dd < 1 || dd > 31) return false;
-  y -= m <= 2;
-  const long era = (y >= 0 ? y : y - 399) / 400;
-  const long yoe = y - era * 400;
-  const long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + dd - 1;
-  const long doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  days = era * 146097 + doe - 719468;
-  return true;
-}
-
-Demographics read_demographics(DcmItem& ds) {
-  Demographics d;
-  const std::string sex = get_string(ds, DCM_PatientSex);
-  if (sex == "F" || sex == "M" || sex == "O") d.sex = sex;
-  const std::string age = get_string(ds, DCM_PatientAge);  // nnnD|W|M|Y
-  if (age.size() == 4 && std::isdigit(static_cast<unsigned char>(age[0]))) {
-    const double n = std::atof(age.substr(0, 3).c_str());
-    switch (age[3]) {
-      case 'D':
-        d.age_months = n / 30.4375;
-        break;
-      case 'W':
-        d.age_months = n * 7.0 / 30.4375;
-        break;
-      case 'M':
-        d.age_months = n;
-        break;
-      case 'Y':
-        d.age_months = n * 12.0;
-        break;
-      default:
-        break;
-    }
-  }
-  if (std::isnan(d.age_months)) {
-    // The birth date is used here and dropped: only the age leaves this function.
-    long birth = 0, study = 0;
-    if (date_days(get_string(ds, DCM_PatientBirthDate), birth) && date_days(get_string(ds, DCM_StudyDate), study) &&
-        study >= birth)
-      d.age_months = static_cast<double>(study - birth) / 30.4375;
-  }
-  return d;
-}
-
-SliceHeader parse_header(DcmDataset& ds, const std::string& path) {
-  SliceHeader h;
-  h.path = path;
-  h.series_uid = get_string(ds, DCM_SeriesInstanceUID);
-  h.modality = get_string(ds, DCM_Modality);
-  h.description = get_string(ds, DCM_SeriesDescription);
-  h.sop_class = get_string(ds, DCM_SOPClassUID);
-  h.is_image = ds.tagExists(DCM_PixelData) && ds.tagExists(DCM_Rows) && ds.tagExists(DCM_Columns);
-  Uint16 r = 0, c = 0;
-  ds.findAndGetUint16(DCM_Rows, r);
-  ds.findAndGetUint16(DCM_Columns, c);
-  h.rows = r;
-  h.columns = c;
-  Sint32 frames = 1;
-  if (ds.findAndGetSint32(DCM_NumberOfFrames, frames).good()) h.frames = std::max<Sint32>(frames, 1);
-  double iop[6], ipp[3], ps[2];
-  h.has_geometry = get_doubles(ds, DCM_ImageOrientationPatient, iop, 6) &&
-                   get_doubles(ds, DCM_ImagePositionPatient, ipp, 3) && get_doubles(ds, DCM_PixelSpacing, ps, 2);
-  if (h.has_geometry) {
-    h.row_dir = Eigen::Vector3d(iop[0], iop[1], iop[2]);
-    h.col_dir = Eigen::Vector3d(iop[3], iop[4], iop[5]);
-    h.position = Eigen::Vector3d(ipp[0], ipp[1], ipp[2]);
-    h.row_spacing = ps[0];
-    h.column_spacing = ps[1];
-  }
-  double v = 0.0;
-  if (get_doubles(ds, DCM_SliceThickness, &v, 1)) h.thickness = v;
-  if (get_doubles(ds, DCM_RescaleSlope, &v, 1) && v != 0.0) h.slope = v;
-  if (get_doubles(ds, DCM_RescaleIntercept, &v, 1)) h.intercept = v;
-  h.demographics = read_demographics(ds);
-  return h;
-}
-
-enum class Probe { NotDicom, NonImage, Image };
-
-// Reads the header only: values longer than 4 kB (pixel data) stay on disk.
-Probe probe_file(const std::string& path, SliceHeader& out) {
-  DcmFileFormat ff;
-  const bool preamble = has_dicom_preamble(path);
-  const OFCondition st =
-      ff.loadFile(OFFilename(path.c_str()), EXS_Unknown, EGL_noChange, 4096, preamble ? ERM_fileOnly : ERM_dataset);
-  if (st.bad()) {
-    if (!preamble) return Probe::NotDicom;
-    throw InputError(std::string("damaged or truncated DICOM file (") + st.text() + ")", ErrorContext(path),
-                     "re-export or remove the file");
-  }
-  DcmDataset& ds = *ff.getDataset();
-  if (!preamble && !ds.tagExists(DCM_SOPClassUID) && !ds.tagExists(DCM_SeriesInstanceUID)) return Probe::NotDicom;
-  out = parse_header(ds, path);
-  if (!out.is_image || out.series_uid.empty()) return Probe::NonImage;
-  return Probe::Image;
-}
-
 struct Discovered {
   SeriesDiscovery summary;
   std::map<std::string, std::vector<SliceHeader>> headers;  // by series UID
 };
 
-Discovered discover(const std::string& path, bool is_folder) {
+Discovered discover_files(const std::vector<std::string>& files) {
   ensure_dcmtk_ready();
   Discovered d;
-  std::vector<std::string> files;
-  if (is_folder) {
-    std::error_code ec;
-    for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end; it != end;
-         it.increment(ec)) {
-      if (ec) break;
-      if (it->is_regular_file(ec)) files.push_back(it->path().string());
-    }
-    std::sort(files.begin(), files.end());
-  } else {
-    files.push_back(path);
-  }
   for (const std::string& f : files) {
     ++d.summary.files_scanned;
     SliceHeader h;
@@ -211,6 +65,12 @@ Discovered discover(const std::string& path, bool is_folder) {
     d.summary.series.push_back(std::move(s));
   }
   return d;
+}
+
+Discovered discover(const std::string& path, bool is_folder) {
+  if (is_dicomdir(path)) return discover_files(dicomdir_files(path));
+  if (!is_folder) return discover_files({path});
+  return discover_files(list_files_recursively(path));
 }
 
 std::vector<std::string> split_modalities(const std::string& list) {
@@ -286,6 +146,18 @@ void read_pixels(const SliceHeader& h, const std::string& series, float* dst) {
 }
 
 }  // namespace
+
+std::vector<std::string> list_files_recursively(const std::string& folder) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec), end; it != end;
+       it.increment(ec)) {
+    if (ec) break;
+    if (it->is_regular_file(ec)) files.push_back(it->path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 bool has_dicom_preamble(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -432,9 +304,10 @@ void read_slices(const std::vector<SliceHeader>& hs, const std::string& uid, Vol
 
 }  // namespace
 
-VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Discovered d = discover(path, path_is_folder);
+namespace {
+
+VolumeRead read_discovered(const Discovered& d, const std::string& path, const ReadOptions& options,
+                           std::chrono::steady_clock::time_point t0) {
   if (d.headers.empty()) {
     if (d.summary.non_image_objects > 0)
       throw InputError("no image series: " + std::to_string(d.summary.non_image_objects) +
@@ -478,6 +351,19 @@ VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOp
   out.value_max = *hi;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+}  // namespace
+
+VolumeRead read_dicom(const std::string& path, bool path_is_folder, const ReadOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  return read_discovered(discover(path, path_is_folder), path, options, t0);
+}
+
+VolumeRead read_dicom_list(const std::vector<std::string>& files, const std::string& label,
+                           const ReadOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  return read_discovered(discover_files(files), label, options, t0);
 }
 
 }  // namespace cranio::segmentation_detail

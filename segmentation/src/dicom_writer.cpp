@@ -50,7 +50,62 @@ void put(DcmDataset& ds, const DcmTagKey& tag, const std::string& value, const s
     throw ComputationError("cannot set a DICOM element", ErrorContext(path, "", DcmTag(tag).getTagName()));
 }
 
+std::string study_uid(const DicomWriteOptions& o) {
+  return make_uid(o.study_seed != 0 ? o.study_seed : o.seed, 1);
+}
+
+// The patient and study module, shared by images and reports.
+void put_patient_and_study(DcmDataset& ds, const DicomWriteOptions& o, const std::string& study,
+                           const std::string& path) {
+  put(ds, DCM_StudyInstanceUID, study, path);
+  put(ds, DCM_PatientName, o.patient_name, path);
+  put(ds, DCM_PatientID, o.patient_id, path);
+  put(ds, DCM_PatientBirthDate, o.patient_birth_date, path);
+  put(ds, DCM_PatientSex, o.patient_sex, path);
+  put(ds, DCM_PatientAge, o.patient_age, path);
+  put(ds, DCM_StudyDate, o.study_date, path);
+  put(ds, DCM_StudyTime, "093000", path);
+  put(ds, DCM_StudyID, "1", path);
+  put(ds, DCM_AccessionNumber, o.accession_number, path);
+  put(ds, DCM_ReferringPhysicianName, "", path);
+  put(ds, DCM_SeriesNumber, std::to_string(o.series_number), path);
+}
+
 }  // namespace
+
+DicomWriteResult write_dicom_dose_report(const std::string& file, const DicomWriteOptions& o) {
+  segmentation_detail::ensure_dcmtk_ready();
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(file).parent_path(), ec);
+  DicomWriteResult out;
+  out.study_uid = study_uid(o);
+  out.series_uid = make_uid(o.seed, 2);
+  DcmFileFormat ff;
+  DcmDataset& ds = *ff.getDataset();
+  put(ds, DCM_SOPClassUID, UID_XRayRadiationDoseSRStorage, file);
+  put(ds, DCM_SOPInstanceUID, make_uid(o.seed, 1000), file);
+  put(ds, DCM_SeriesInstanceUID, out.series_uid, file);
+  put(ds, DCM_Modality, "SR", file);
+  put(ds, DCM_SeriesDescription, o.series_description, file);
+  put_patient_and_study(ds, o, out.study_uid, file);
+  put(ds, DCM_InstanceNumber, "1", file);
+  put(ds, DCM_ContentDate, o.study_date, file);
+  put(ds, DCM_ContentTime, "093500", file);
+  put(ds, DCM_ValueType, "CONTAINER", file);
+  DcmItem* title = nullptr;
+  if (ds.findOrCreateSequenceItem(DCM_ConceptNameCodeSequence, title).bad() || title == nullptr)
+    throw ComputationError("cannot set a DICOM element", ErrorContext(file, "", "ConceptNameCodeSequence"));
+  title->putAndInsertString(DCM_CodeValue, "113701");
+  title->putAndInsertString(DCM_CodingSchemeDesignator, "DCM");
+  title->putAndInsertString(DCM_CodeMeaning, "X-Ray Radiation Dose Report");
+  put(ds, DCM_CompletionFlag, "COMPLETE", file);
+  put(ds, DCM_VerificationFlag, "UNVERIFIED", file);
+  const OFCondition st = ff.saveFile(OFFilename(file.c_str()), EXS_LittleEndianExplicit);
+  if (st.bad()) throw InputError(std::string("cannot write (") + st.text() + ")", ErrorContext(file));
+  out.files.push_back(file);
+  return out;
+}
 
 DicomWriteResult write_dicom_series(const Volume& volume, const std::string& folder, const DicomWriteOptions& o) {
   segmentation_detail::ensure_dcmtk_ready();
@@ -64,7 +119,7 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
   if (ec) throw InputError("cannot create the folder (" + ec.message() + ")", ErrorContext(folder));
 
   DicomWriteResult out;
-  out.study_uid = make_uid(o.seed, 1);
+  out.study_uid = study_uid(o);
   out.series_uid = make_uid(o.seed, 2);
   const std::string frame_uid = make_uid(o.seed, 3);
   const int nk = volume.size[2];
@@ -83,7 +138,12 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
     if (o.random_file_names) {
       std::ostringstream h;
       h << std::hex << (rng() & 0xFFFFFFFFFFFFULL);
-      name = "IM" + h.str() + ".dcm";
+      name = o.file_prefix + h.str() + ".dcm";
+      if (o.iso_names) {
+        std::ostringstream iso;
+        iso << std::uppercase << std::hex << std::setw(7) << std::setfill('0') << (rng() & 0xFFFFFFFULL);
+        name = "I" + iso.str();
+      }
     } else {
       std::ostringstream s;
       s << "slice_" << std::setw(4) << std::setfill('0') << k << ".dcm";
@@ -95,19 +155,13 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
     const std::string sop_class = o.modality == "MR" ? UID_MRImageStorage : UID_CTImageStorage;
     put(ds, DCM_SOPClassUID, sop_class, path);
     put(ds, DCM_SOPInstanceUID, make_uid(o.seed, 1000 + static_cast<std::uint64_t>(k)), path);
-    put(ds, DCM_StudyInstanceUID, out.study_uid, path);
+    put_patient_and_study(ds, o, out.study_uid, path);
     put(ds, DCM_SeriesInstanceUID, out.series_uid, path);
     put(ds, DCM_FrameOfReferenceUID, frame_uid, path);
     put(ds, DCM_Modality, o.modality, path);
     put(ds, DCM_SeriesDescription, o.series_description, path);
-    put(ds, DCM_PatientName, o.patient_name, path);
-    put(ds, DCM_PatientID, o.patient_id, path);
-    put(ds, DCM_PatientBirthDate, o.patient_birth_date, path);
-    put(ds, DCM_PatientSex, o.patient_sex, path);
-    put(ds, DCM_PatientAge, o.patient_age, path);
-    put(ds, DCM_StudyDate, o.study_date, path);
-    put(ds, DCM_SeriesNumber, "1", path);
-    put(ds, DCM_ImageType, "ORIGINAL\\PRIMARY\\AXIAL", path);
+    put(ds, DCM_ImageType, o.image_type, path);
+    if (!o.convolution_kernel.empty()) put(ds, DCM_ConvolutionKernel, o.convolution_kernel, path);
     const int instance = o.reverse_instance_numbers ? nk - k : k + 1;
     put(ds, DCM_InstanceNumber, std::to_string(instance), path);
     const Eigen::Vector3d pos = volume.origin + volume.spacing[2] * static_cast<double>(k) * kdir;

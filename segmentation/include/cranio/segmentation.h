@@ -21,6 +21,12 @@ namespace cranio {
 // ---------------------------------------------------------------------------
 // Reading
 
+// Age and sex for atlas bins; nothing that identifies the patient.
+struct Demographics {
+  std::string sex;                                               // "F", "M", "O" or empty
+  double age_months = std::numeric_limits<double>::quiet_NaN();  // PatientAge, else StudyDate - BirthDate
+};
+
 // One DICOM series found in a folder.
 struct DicomSeries {
   std::string uid;                                                       // SeriesInstanceUID
@@ -41,12 +47,6 @@ struct SeriesDiscovery {
 // Searches `folder` recursively. Files that are not DICOM are skipped;
 // files that claim to be DICOM but cannot be parsed throw InputError.
 SeriesDiscovery discover_series(const std::string& folder);
-
-// Age and sex for atlas bins; nothing that identifies the patient.
-struct Demographics {
-  std::string sex;                                               // "F", "M", "O" or empty
-  double age_months = std::numeric_limits<double>::quiet_NaN();  // PatientAge, else StudyDate - BirthDate
-};
 
 struct ReadOptions {
   std::string series_uid;                 // empty: the single qualifying series
@@ -83,6 +83,109 @@ struct VolumeRead {
   double seconds = 0.0;
 };
 
+// ---------------------------------------------------------------------------
+// Archives (`cranio ingest`): every study and series under some roots
+
+// The header facts of one series that choose between the series of a study.
+// The UIDs are held in memory to group files and to recognise a series
+// again; callers never write them out (hash them instead).
+struct ArchiveSeries {
+  DicomSeries series;                          // uid, modality, description, slices, files (sorted by path)
+  std::string study_uid;                       // StudyInstanceUID
+  std::vector<std::string> sop_instance_uids;  // sorted
+  std::string sop_class_uid;
+  std::vector<std::string> image_type;  // ImageType values, upper case ("ORIGINAL", "PRIMARY", "AXIAL")
+  std::string convolution_kernel;       // ConvolutionKernel, upper case (free text: matched, never printed)
+  int series_number = 0;
+  bool is_image = true;  // false: a structured report (dose report), presentation state, ...
+  // Geometry, LPS mm; valid only when geometry_complete.
+  bool geometry_complete = false;  // every slice has IPP, IOP and PixelSpacing, one frame each
+  Eigen::Vector3d slice_normal = Eigen::Vector3d::Zero();
+  double slice_spacing_mm = std::numeric_limits<double>::quiet_NaN();  // median step between positions
+  double extent_mm = 0.0;                                              // first to last slice along the normal
+  double field_of_view_mm = 0.0;                                       // the smaller in-plane side
+  Demographics demographics;                                           // of the first file
+  std::string study_date;                                              // YYYYMMDD; for ordering only
+};
+
+struct ArchiveStudy {
+  std::string study_uid;
+  std::vector<ArchiveSeries> series;  // sorted by SeriesNumber, then UID
+};
+
+struct UnreadableFile {
+  std::string path;
+  std::string reason;  // one line, without the path
+};
+
+struct ArchiveIndex {
+  std::vector<ArchiveStudy> studies;  // sorted by StudyInstanceUID
+  std::vector<UnreadableFile> unreadable;
+  int files_scanned = 0;
+  int non_dicom_files = 0;
+  int dicomdirs = 0;  // DICOMDIR files read (their referenced files are indexed)
+};
+
+// Indexes every DICOM file under `roots`: folders are searched recursively
+// (any file names; a DICOMDIR met there is counted, not followed), and a root
+// that is a DICOMDIR file stands for the files it references.
+// Never throws for a file: unreadable ones are listed with the reason, files
+// that are not DICOM are counted. Throws InputError for a root that does not
+// exist.
+ArchiveIndex index_archive(const std::vector<std::string>& roots);
+
+// Reads one series given as its files (ArchiveSeries::series.files);
+// `label` names it in messages. Same checks and result as read_volume.
+VolumeRead read_dicom_series(const std::vector<std::string>& files, const std::string& label,
+                             const ReadOptions& options = {});
+
+// The series of a study that ingest takes (docs/ingest.md, "Which series").
+// A series is eligible when it is a CT image series, ORIGINAL\\PRIMARY, not
+// a localizer or secondary capture, axial, with complete geometry, covering
+// the head, and within the slice-spacing limit. Among the eligible ones the
+// soft-tissue kernel wins over an unknown kernel over a bone kernel, then
+// the thinnest slices, then the most slices, then the lowest SeriesNumber.
+struct SeriesSelectionOptions {
+  std::string modalities = "CT";      // comma-separated
+  double max_slice_spacing_mm = 3.0;  // thicker series are not taken
+  double min_extent_mm = 80.0;        // head coverage along the slice normal
+  double min_field_of_view_mm = 100.0;
+  double max_tilt_deg = 30.0;  // slice normal to the patient's foot-head axis (gantry tilt)
+  // ConvolutionKernel prefixes, comma-separated, upper case; the longest
+  // match decides (GE, Siemens, Philips, Canon names).
+  std::string soft_kernels =
+      "STANDARD,SOFT,STND,BRAIN,H10,H20,H30,H31,H40,HR38,HR40,B10,B20,B30,B31,B40,BR36,BR38,BR40,J30,J40,I30,I40,"
+      "Q30,Q40,FC2,FC6,UA,UB,UC";
+  std::string bone_kernels =
+      "BONE,SHARP,LUNG,DETAIL,EDGE,CHEST,H60,H70,HR60,HR64,B60,B70,B75,BR60,BR64,J70,I70,Q70,FC3,FC8,YA,YB,YC";
+
+  template <class V>
+  void visit(V& v) {
+    v("modalities", modalities);
+    v("max_slice_spacing_mm", max_slice_spacing_mm);
+    v("min_extent_mm", min_extent_mm);
+    v("min_field_of_view_mm", min_field_of_view_mm);
+    v("max_tilt_deg", max_tilt_deg);
+    v("soft_kernels", soft_kernels);
+    v("bone_kernels", bone_kernels);
+  }
+};
+
+struct SeriesVerdict {
+  bool eligible = false;
+  bool chosen = false;
+  std::string reason_code;   // why not taken: "localizer", "dose_report", "thick_slices", ... (docs/ingest.md)
+  std::string reason;        // one line, without UIDs or free text
+  std::string kernel_class;  // "soft", "bone" or "unknown"
+};
+
+struct StudySelection {
+  int chosen = -1;                      // index into study.series, -1: none eligible
+  std::vector<SeriesVerdict> verdicts;  // one per study.series
+};
+
+StudySelection select_head_ct(const ArchiveStudy& study, const SeriesSelectionOptions& options = {});
+
 // `path` is a folder (DICOM, searched recursively), a single DICOM file, or
 // a NIfTI / NRRD / MetaImage file. Throws InputError with the file and series
 // for: no DICOM, several qualifying series without series_uid (the message
@@ -111,12 +214,21 @@ struct DicomWriteOptions {
   std::string patient_sex = "F";
   std::string patient_age = "003M";  // DICOM AS
   std::string study_date = "20260401";
+  std::string accession_number = "ACC-PHANTOM-0001";
   double rescale_intercept = -1024.0;  // stored = (HU - intercept) / slope, clamped to the stored range
   double rescale_slope = 1.0;
   PixelEncoding encoding = PixelEncoding::Uncompressed;
   bool random_file_names = true;          // names carry no order
+  std::string file_prefix = "IM";         // names: prefix + hex (random) or slice_NNNN.dcm (ordered)
+  bool iso_names = false;                 // random names as 8 upper-case characters without extension (DICOMDIR)
   bool reverse_instance_numbers = false;  // InstanceNumber runs against the slice order
   int seed = 1;                           // UIDs and file names derive from it
+  // Archives: several series of one study share the study seed (its
+  // StudyInstanceUID); 0 derives the study from `seed`.
+  int study_seed = 0;
+  int series_number = 1;
+  std::string image_type = "ORIGINAL\\PRIMARY\\AXIAL";
+  std::string convolution_kernel = "STANDARD";
 };
 
 struct DicomWriteResult {
@@ -130,6 +242,17 @@ struct DicomWriteResult {
 // direction.col(2).
 DicomWriteResult write_dicom_series(const Volume& volume, const std::string& folder,
                                     const DicomWriteOptions& options = {});
+
+// Writes a CT radiation dose report (an X-Ray Radiation Dose SR without
+// content items: what an archive holds beside the images) as `file`, in the
+// study and with the patient fields of `options`.
+DicomWriteResult write_dicom_dose_report(const std::string& file, const DicomWriteOptions& options = {});
+
+// Writes `root`/DICOMDIR (General Purpose profile) referencing `files`,
+// which lie under `root` with ISO 9660 names (at most 8 upper-case
+// characters per component). Returns how many files it references; files
+// DCMTK refuses for the profile are left out.
+int write_dicomdir(const std::string& root, const std::vector<std::string>& files);
 
 // ---------------------------------------------------------------------------
 // Head mask
