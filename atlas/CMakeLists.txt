@@ -4,6 +4,7 @@ add_library(cranio_atlas
   src/bins.cpp
   src/atlas_deviation.cpp
   src/atlas_mesh.cpp
+  src/ledger.cpp
   src/member.cpp
   src/second_pass_spread.cpp
   src/sha256.cpp

@@ -38,7 +38,9 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   // Thesis Algorithm 1: M_i is the source (GMM centroids), R the target.
   CpdOptions r = reg;
   r.posterior_points = o.correspondence == AtlasCorrespondence::Posterior;
+  const auto t_reg = std::chrono::steady_clock::now();
   const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
+  const double registration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_reg).count();
   if (reg.mode == CpdMode::Rigid) {
     const double angle =
         std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
@@ -117,6 +119,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   atlas.spread_bias_mm.resize(0);
   atlas.spread_count.resize(0);
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.registration_seconds = registration_seconds;
   return m;
 }
 

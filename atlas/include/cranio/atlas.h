@@ -12,6 +12,7 @@
 #include <cranio/surface.h>
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -139,7 +140,8 @@ struct MergeMeasures {
   double registration_rms = 0.0;
   bool registration_converged = false;
   int registration_iterations = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;               // the whole merge
+  double registration_seconds = 0.0;  // of which the registration
   // The member's pose: its frame -> the atlas's frame (the registration's
   // similarity). The second pass starts from it.
   Similarity member_pose;
@@ -231,6 +233,46 @@ struct BinSummary {
   std::vector<MergeMeasures> convergence;  // one row per merge, in merge order
 };
 
+// ---------------------------------------------------------------------------
+// The ingest ledger (`cranio ingest`), in the store's catalog: every study
+// and series seen, keyed by salted hashes (ledger_key), never by UIDs.
+
+enum class LedgerState { Pending, Added, Skipped, Failed };
+std::string ledger_state_name(LedgerState state);  // "pending" | "added" | "skipped" | "failed"
+
+// Seconds per stage of one series (0: not run).
+struct StageSeconds {
+  double read = 0.0, mask = 0.0, surface = 0.0, cleanup = 0.0, registration = 0.0, merge = 0.0;
+};
+
+struct LedgerEntry {
+  std::string series_key;  // ledger_key of the sorted SOPInstanceUIDs: the series' content
+  std::string study_key;   // ledger_key of the StudyInstanceUID
+  bool chosen = false;     // the series ingest takes for its study
+  LedgerState state = LedgerState::Pending;
+  std::string reason_code;  // skipped/failed: a short code ("localizer", "read_failed", ...)
+  std::string reason;       // one line, without paths, UIDs or free text
+  std::string bin;          // added (and chosen pending): the bin
+  int slices = 0;
+  int attempts = 0;  // processing attempts of a chosen series
+  StageSeconds seconds;
+  std::string updated;  // UTC ISO 8601, set by the store
+};
+
+// The store's random salt for ledger keys, kept in the catalog; made when
+// missing and `create` is set, else "" when missing.
+std::string ledger_salt(const std::string& folder, bool create);
+// A pseudonymous key: SHA-256 of the salt and `text`, so that a key names
+// the same UIDs within one store and nothing outside it.
+std::string ledger_key(const std::string& salt, const std::string& text);
+
+// Inserts or updates rows, in one transaction. An added row is never
+// changed again (the store holds its surface).
+void record_ledger(const std::string& folder, const std::vector<LedgerEntry>& entries);
+
+// Every row, ordered by study key, then chosen first, then series key.
+std::vector<LedgerEntry> read_ledger(const std::string& folder);
+
 struct AddRequest {
   std::string source;        // the input path, for messages
   std::string content_hash;  // SHA-256 of the input (scan identity)
@@ -238,6 +280,9 @@ struct AddRequest {
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
   std::string software_version;
+  // Set by ingest: this ledger row is marked added in the transaction that
+  // adds the scan, so that a kill between the two cannot add it twice.
+  std::optional<LedgerEntry> ledger;
 };
 
 struct AddResult {

@@ -1,0 +1,159 @@
+// The store's SQLite catalog: a connection, statements with typed binding
+// and transactions (private to the atlas stage; store.cpp, ledger.cpp).
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cranio/core/error.h>
+#include <ctime>
+#include <filesystem>
+#include <string>
+
+namespace cranio::atlas_detail {
+
+namespace fs = std::filesystem;
+
+// Format 2 added bins.statistic (which spread each revision holds).
+inline constexpr int kFormat = 2;
+inline constexpr int kBusyTimeoutMs = 600000;  // a writer waits up to 10 minutes for another
+
+inline std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// RAII statement with typed binding.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& sql, const std::string& store) : db_(db), store_(store) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  Stmt& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bind(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, int v) {
+    sqlite3_bind_int(s_, i, v);
+    return *this;
+  }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+    return false;
+  }
+  std::string text(int c) {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+  double real(int c) { return sqlite3_column_double(s_, c); }
+  int integer(int c) { return sqlite3_column_int(s_, c); }
+
+ private:
+  [[noreturn]] void fail(const char* what) {
+    throw InputError(std::string("the catalog cannot be used (") + what + ": " + sqlite3_errmsg(db_) + ")",
+                     ErrorContext((fs::path(store_) / "catalog.sqlite").string()),
+                     "the store is damaged; restore it from a backup or rebuild it with cranio atlas init and add");
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+  std::string store_;
+};
+
+class Catalog {
+ public:
+  Catalog(const std::string& folder, bool create, bool write) : folder_(folder) {
+    const fs::path file = fs::path(folder) / "catalog.sqlite";
+    std::error_code ec;
+    if (!create && !fs::exists(file, ec))
+      throw InputError("not a cranio atlas store (no catalog.sqlite)", ErrorContext(folder),
+                       "create one with: cranio atlas init " + folder);
+    const int flags = write ? (SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0)) : SQLITE_OPEN_READONLY;
+    if (sqlite3_open_v2(file.string().c_str(), &db_, flags, nullptr) != SQLITE_OK)
+      throw InputError(std::string("cannot open the catalog (") + sqlite3_errmsg(db_) + ")",
+                       ErrorContext(file.string()));
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    if (!create) {
+      // A damaged or foreign file fails here with a clear message.
+      Stmt s(db_, "SELECT value FROM meta WHERE key = 'format'", folder_);
+      if (!s.step()) throw InputError("the catalog has an unknown format", ErrorContext(file.string()));
+      if (s.text(0) == "1")
+        throw InputError(
+            "the store was made by an earlier cranio (catalog format 1), whose spread is biased low",
+            ErrorContext(file.string()),
+            "make a new store with cranio atlas init and add the members again; this one is left as it is");
+      if (s.text(0) != std::to_string(kFormat))
+        throw InputError("the catalog has an unknown format", ErrorContext(file.string()));
+    }
+  }
+  ~Catalog() { sqlite3_close(db_); }
+  Catalog(const Catalog&) = delete;
+  Catalog& operator=(const Catalog&) = delete;
+  void exec(const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      const std::string msg = err ? err : "?";
+      sqlite3_free(err);
+      throw InputError("the catalog cannot be updated (" + msg + ")",
+                       ErrorContext((fs::path(folder_) / "catalog.sqlite").string()),
+                       "check the store's permissions and free disk space");
+    }
+  }
+  Stmt stmt(const std::string& sql) { return Stmt(db_, sql, folder_); }
+  [[nodiscard]] const std::string& folder() const { return folder_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string folder_;
+};
+
+// The transaction is rolled back unless committed (exceptions included).
+class Transaction {
+ public:
+  explicit Transaction(Catalog& c) : c_(c) { c_.exec("BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (!done_) rollback();
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit() {
+    c_.exec("COMMIT");
+    done_ = true;
+  }
+
+ private:
+  void rollback() {
+    try {
+      c_.exec("ROLLBACK");
+    } catch (const InputError&) {
+      // The connection closes next; SQLite rolls back an open transaction itself.
+    }
+  }
+  Catalog& c_;
+  bool done_ = false;
+};
+
+}  // namespace cranio::atlas_detail
+
+#include <cranio/atlas.h>
+
+namespace cranio::atlas_detail {
+
+// The ledger's table, made on first use (stores made before it have none).
+void ensure_ledger_schema(Catalog& c);
+// Inserts or updates one row inside the caller's transaction; added rows stay.
+void upsert_ledger(Catalog& c, const LedgerEntry& e);
+
+}  // namespace cranio::atlas_detail
