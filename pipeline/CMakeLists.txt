@@ -21,9 +21,14 @@ add_library(cranio_pipeline
   src/ct_to_surface.cpp
   src/demo.cpp
   src/features_run.cpp
+  src/ingest_plan.cpp
+  src/ingest_run.cpp
+  src/ingest_status.cpp
+  src/ingest_text.cpp
   src/input_frame.cpp
   src/mesh_tools.cpp
   src/outputs.cpp
+  src/phantom_archive.cpp
   src/phantom_run.cpp
   src/register_run.cpp
   src/result_json.cpp

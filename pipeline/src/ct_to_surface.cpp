@@ -17,14 +17,19 @@ double peak_rss_mib() {
 }
 
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run) {
+  const auto t0 = std::chrono::steady_clock::now();
+  run.info("reading " + input);
+  ReadOptions read_options = run.settings.dicom;
+  read_options.series_uid = series_uid;
+  return surface_from_volume(read_volume(input, read_options), input, run, t0);
+}
+
+CtSurface surface_from_volume(VolumeRead read, const std::string& input, const Run& run,
+                              std::chrono::steady_clock::time_point t0) {
   const Settings& s = run.settings;
   const auto progress = [&](const std::string& line) { run.info(line); };
   CtSurface out;
-  const auto t0 = std::chrono::steady_clock::now();
-  progress("reading " + input);
-  ReadOptions read_options = s.dicom;
-  read_options.series_uid = series_uid;
-  out.read = read_volume(input, read_options);
+  out.read = std::move(read);
   const Volume& v = out.read.volume;
   {
     std::ostringstream m;
@@ -44,6 +49,7 @@ CtSurface ct_to_surface(const std::string& input, const std::string& series_uid,
   // The full volume is no longer needed; the cropped copy lives in `mask`.
   out.read.volume.voxels.clear();
   out.read.volume.voxels.shrink_to_fit();
+  out.seconds_mask = mask.seconds_threshold + mask.seconds_components + mask.seconds_closing + mask.seconds_fill;
   out.surface = extract_head_surface(mask.volume, mask.mask, mask.lower, s.surface);
   for (const StageReport& r : out.surface.stages)
     progress(r.stage + ": " + std::to_string(r.faces_after) + " faces (" + std::to_string(r.seconds) + " s)");

@@ -18,6 +18,7 @@
 #include <cranio/segmentation.h>
 #include <cranio/surface.h>
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -64,6 +65,52 @@ struct DemoOptions {
   }
 };
 
+// [ingest]: `cranio ingest` (docs/ingest.md). The series choice is
+// [ingest.selection].
+struct IngestOptions {
+  int workers = 1;  // surface extractions in parallel (--workers)
+  // Surfaces extracted ahead of the merges, per worker: bounds the memory
+  // while a slow merge holds the queue.
+  int lookahead = 2;
+  bool retry_failed = false;  // process series that failed in an earlier run again
+
+  template <class V>
+  void visit(V& v) {
+    v("workers", workers);
+    v("lookahead", lookahead);
+    v("retry_failed", retry_failed);
+  }
+};
+
+// [fixtures.archive]: `cranio phantom archive`, a PACS-like export of CT
+// studies (every study: a scout, a bone and a soft-tissue series, a dose
+// report), some files broken and some not DICOM. The image grid of the
+// axial series comes from [fixtures.ct]; each study's head is scaled to a
+// random age in [min_age_months, max_age_months].
+struct ArchivePhantomOptions {
+  int studies = 6;
+  int seed = 1;
+  double min_age_months = 0.0, max_age_months = 36.0;
+  std::string sexes = "FM";                 // each study's sex drawn from these letters
+  bool dicomdir = false;                    // also write DIR/DICOMDIR
+  double bone_kernel_spacing_factor = 0.5;  // the bone series' slices are this much thinner
+  int broken_studies_every = 5;             // every n-th study: its soft series truncated (0: none)
+  int no_eligible_every = 4;                // every n-th study: only a scout and a dose report (0: none)
+
+  template <class V>
+  void visit(V& v) {
+    v("studies", studies);
+    v("seed", seed);
+    v("min_age_months", min_age_months);
+    v("max_age_months", max_age_months);
+    v("sexes", sexes);
+    v("dicomdir", dicomdir);
+    v("bone_kernel_spacing_factor", bone_kernel_spacing_factor);
+    v("broken_studies_every", broken_studies_every);
+    v("no_eligible_every", no_eligible_every);
+  }
+};
+
 struct Settings {
   RuntimeOptions runtime;
   MeshInfoOptions mesh_info;
@@ -80,6 +127,9 @@ struct Settings {
   HoleFillingOptions fill_holes;  // `cranio mesh fill-holes`; small holes of compared scans
   AtlasOptions atlas;             // with [atlas.smoothing], [atlas.registration], [atlas.features]
   CtPhantomOptions ct_phantom;    // [fixtures.ct]
+  IngestOptions ingest;
+  SeriesSelectionOptions selection;  // [ingest.selection]
+  ArchivePhantomOptions archive;     // [fixtures.archive]
 
   template <class S>
   void subsections(S& s) {
@@ -102,6 +152,9 @@ struct Settings {
     s.section("fill_holes", fill_holes);
     s.section("atlas", atlas);
     s.section("fixtures.ct", ct_phantom);
+    s.section("ingest", ingest);
+    s.section("ingest.selection", selection);
+    s.section("fixtures.archive", archive);
   }
 };
 
@@ -156,9 +209,14 @@ struct CtSurface {
   HeadSurface surface;
   VolumeRead read;         // the volume is released after masking; geometry and stats stay
   nlohmann::json summary;  // series, thresholds, faces and time per stage, peak memory
+  double seconds_mask = 0.0;
 };
 // `series_uid`: the series to read when the input holds several (empty: the one).
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run);
+// The same from a volume read already (ingest reads a chosen series by its
+// files); `input` names it in the summary, `t0` starts its clock.
+CtSurface surface_from_volume(VolumeRead read, const std::string& input, const Run& run,
+                              std::chrono::steady_clock::time_point t0);
 
 // Peak resident memory of this process so far, MiB.
 double peak_rss_mib();

@@ -1,0 +1,128 @@
+// Archive ingest (`cranio ingest`, docs/ingest.md): every study under some
+// folders or DICOMDIRs, one series chosen per study, its surface extracted
+// and merged into its age/sex bin, with a ledger in the store's catalog.
+//
+// Nothing that identifies a patient or a study leaves this stage: studies
+// and series are named by salted hashes (ledger_key) and by their ordinal
+// in the plan; UIDs, names, dates of birth, descriptions and paths stay in
+// memory (unreadable files are listed by path only in IngestPlan, for
+// `--show-paths`).
+#pragma once
+
+#include <cranio/pipeline.h>
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cranio {
+
+struct IngestRequest {
+  std::vector<std::string> roots;  // folders and DICOMDIR files
+  std::string store;               // created when missing
+  bool dry_run = false;            // plan only: nothing is written
+};
+
+// One series of a study in the plan.
+struct PlannedSeries {
+  std::string key;  // ledger key (salted hash of the sorted SOPInstanceUIDs)
+  int series_number = 0;
+  std::string modality;
+  int slices = 0;
+  double slice_spacing_mm = 0.0;  // NaN when unknown
+  SeriesVerdict verdict;
+  std::vector<std::string> files;  // in memory only
+};
+
+struct PlannedStudy {
+  std::string key;    // ledger key of the StudyInstanceUID
+  std::string label;  // "study 3 of 20 (k1a2b3c4)": ordinal and key prefix, for messages
+  std::vector<PlannedSeries> series;
+  int chosen = -1;                  // index into series; -1: none eligible
+  std::string bin;                  // empty: no bin (reason below)
+  std::string reason_code, reason;  // why the study is skipped, when it is
+  double age_months = 0.0;
+  std::string sex;
+  std::string study_date;                       // ordering only
+  LedgerState previous = LedgerState::Pending;  // the chosen series' ledger state before this run
+  bool in_ledger = false;                       // it has a ledger row already
+};
+
+struct IngestPlan {
+  std::vector<PlannedStudy> studies;  // in merge order: study date, then key
+  std::vector<UnreadableFile> unreadable;
+  int files_scanned = 0, non_dicom_files = 0, dicomdirs = 0;
+  std::string salt;  // the store's ledger salt ("" for a dry run on a store without one)
+};
+
+// Indexes the roots and chooses each study's series and bin; reads the
+// store's ledger (if the store exists) but writes nothing.
+IngestPlan plan_ingest(const IngestRequest& request, const Run& run);
+
+// Progress, reported from the calling thread only (libraries never print).
+struct IngestProgress {
+  int done = 0, total = 0;  // chosen series to process in this run
+  double seconds = 0.0;     // since the processing began
+  std::string current;      // the study being merged or waited for ("study 3 of 20 (...)")
+  std::string stage;        // "extracting", "merging", "added", "failed", "skipped"
+  std::string line;         // a finished study's log line, or empty
+};
+using IngestProgressSink = std::function<void(const IngestProgress&)>;
+
+struct IngestRun {
+  IngestPlan plan;
+  int studies = 0, added = 0, skipped = 0, failed = 0, already_done = 0;
+  int pending = 0;  // a dry run: studies it would process
+  std::map<std::string, int> added_by_bin;
+  std::map<std::string, int> skipped_by_reason;  // reason code -> studies
+  std::map<std::string, int> failed_by_reason;
+  bool created_store = false;
+  double seconds = 0.0;
+  StageSeconds stage_seconds;  // summed over the series processed
+  double peak_rss_mib = 0.0;
+};
+
+// Plans, records the plan in the ledger (pending rows), then extracts the
+// chosen series' surfaces on [ingest] workers threads and merges them in
+// plan order, each merge marking its ledger row in the same transaction.
+// Killed at any moment and run again, it loses nothing and adds nothing
+// twice. A series that fails gets a ledger row with the reason; the run
+// goes on. With dry_run, returns the plan with the counts it would give.
+IngestRun run_ingest(const IngestRequest& request, const Run& run, const IngestProgressSink& progress = {});
+
+// `cranio ingest status STORE`: the ledger grouped by study.
+struct IngestStatus {
+  int studies = 0, series = 0;
+  std::map<std::string, int> studies_by_state;   // state of each study's chosen series, or "skipped"
+  std::map<std::string, int> skipped_by_reason;  // studies
+  std::map<std::string, int> failed_by_reason;
+  std::map<std::string, int> added_by_bin;
+  StageSeconds stage_seconds;  // summed over added series
+  std::vector<LedgerEntry> entries;
+};
+IngestStatus ingest_status(const std::string& store);
+
+// Text forms: the dry run's plan (what is taken, and why each other series
+// is not), the end-of-run summary table, the ledger report, and the one
+// progress line ("3/20 studies, 2.1/min, ETA 8 min: study 4 of 20 (...): extracting").
+// `show_paths` adds the unreadable files' paths (identifying: off by default).
+std::string ingest_plan_text(const IngestRun& run, bool show_paths);
+std::string ingest_summary_text(const IngestRun& run, bool show_paths);
+std::string ingest_status_text(const IngestStatus& status);
+std::string ingest_progress_text(const IngestProgress& progress);
+
+nlohmann::json ingest_run_json(const IngestRun& run);  // the --json summary
+nlohmann::json ingest_status_json(const IngestStatus& status);
+nlohmann::json stage_seconds_json(const StageSeconds& seconds);
+
+// `cranio phantom archive -o DIR`: settings from [fixtures.archive] and
+// [fixtures.ct]. DIR/truth.json names each study's folder, its age, sex,
+// bin and the series folder ingest must take (or why none).
+struct ArchivePhantomRun {
+  int studies = 0, files = 0;
+  nlohmann::json truth;
+};
+ArchivePhantomRun run_phantom_archive(const std::filesystem::path& output, const Run& run);
+
+}  // namespace cranio
