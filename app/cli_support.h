@@ -39,11 +39,16 @@ class Context {
   void write_summary(const nlohmann::json& summary) const;  // if --json was given
   void info(const std::string& message) const;              // stderr with -v
   [[nodiscard]] const GlobalOptions& options() const { return options_; }
+  // A command that finished but with some inputs failed (ingest) sets a
+  // non-zero exit status here; main returns it (docs/conventions.md).
+  void set_exit_code(int code) { exit_code_ = code; }
+  [[nodiscard]] int exit_code() const { return exit_code_; }
 
  private:
   const GlobalOptions& options_;
   std::optional<Settings> settings_;
   std::vector<std::string> flags_;
+  int exit_code_ = 0;
 };
 
 }  // namespace cranio::app

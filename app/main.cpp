@@ -2,7 +2,8 @@
 // typed errors become an exit code and one line on stderr. Process-wide
 // state (OpenMP threads, VTK and DCMTK logging) is set here, once, from
 // the [runtime] section (docs/architecture.md).
-//   0 ok, 2 usage, 3 bad input, 4 computation failed (docs/conventions.md)
+//   0 ok, 2 usage, 3 bad input, 4 computation failed, 5 finished with some
+//   inputs failed (docs/conventions.md)
 #include <cranio/core.h>
 
 #include <cstdio>
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   app::add_surface_command(app, context);
   app::add_phantom_command(app, context);
   app::add_atlas_commands(app, context);
+  app::add_ingest_command(app, context);
   app::add_demo_command(app, context);
   // Once the flags are parsed and before any command runs: resolve the
   // settings and apply [runtime] (threads, library logging) to the process.
@@ -62,5 +64,5 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return report("internal error: ", std::string(e.what()) + " (please report this)", 4);
   }
-  return 0;
+  return context.exit_code();
 }

@@ -10,6 +10,7 @@ namespace cranio::app {
 void add_phantom_command(CLI::App& app, Context& context) {
   auto* phantom = app.add_subcommand("phantom", "Generate synthetic test data");
   phantom->require_subcommand(1);
+  add_phantom_archive_command(*phantom, context);
   auto* cmd = phantom->add_subcommand("ct", "Write an infant CT head phantom as a DICOM series");
   struct Args {
     std::string output;

@@ -17,7 +17,9 @@ void add_compare_command(CLI::App& app, Context& context);
 void add_surface_command(CLI::App& app, Context& context);
 void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);
-void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, check, show, export
+void add_ingest_command(CLI::App& app, Context& context);               // ingest, ingest status
+void add_phantom_archive_command(CLI::App& phantom, Context& context);  // cmd_ingest.cpp
+void add_atlas_inspect_commands(CLI::App& atlas, Context& context);     // list, check, show, export
 // CT flags shared by `surface` and `atlas add` (cmd_surface.cpp).
 void apply_ct_flags(Context& context, const std::vector<std::string>& modalities, double threshold);
 

@@ -1,0 +1,112 @@
+// `cranio ingest ROOT... --store STORE`, `cranio ingest status STORE` and
+// `cranio phantom archive -o DIR`: archives into the atlas (docs/ingest.md).
+#include <unistd.h>
+
+#include <cranio/ingest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+
+namespace cranio::app {
+namespace {
+
+// At a terminal one progress line, rewritten in place; finished studies as
+// log lines on stdout everywhere.
+IngestProgressSink progress_printer() {
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  return [terminal](const IngestProgress& p) {
+    if (terminal) std::fprintf(stderr, "\r\033[K");
+    if (!p.line.empty()) {
+      std::printf("%s\n", p.line.c_str());
+      std::fflush(stdout);
+    }
+    if (terminal && p.done < p.total) std::fprintf(stderr, "%s", ingest_progress_text(p).c_str());
+    if (terminal) std::fflush(stderr);
+  };
+}
+
+void add_status(CLI::App& ingest, Context& context) {
+  auto* cmd = ingest.add_subcommand("status", "Report the ingest ledger of a store");
+  auto store = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("store", *store, "Atlas store")->required();
+  cmd->add_flag("--json", *json, "Print the ledger as JSON instead of the table");
+  cmd->callback([&context, store, json] {
+    const IngestStatus st = ingest_status(*store);
+    const nlohmann::json j = ingest_status_json(st);
+    if (*json)
+      std::printf("%s\n", j.dump(2).c_str());
+    else
+      std::printf("%s", ingest_status_text(st).c_str());
+    context.write_summary(j);
+  });
+}
+
+}  // namespace
+
+void add_ingest_command(CLI::App& app, Context& context) {
+  auto* cmd = app.add_subcommand("ingest", "Add every eligible head CT of archive folders or DICOMDIRs to the atlas");
+  struct Args {
+    IngestRequest request;
+    int workers = 0;
+    bool retry_failed = false, show_paths = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("roots", a->request.roots, "Archive folders (searched recursively) or DICOMDIR files");
+  cmd->add_option("--store", a->request.store, "Atlas store (created when missing)");
+  cmd->add_option("--workers", a->workers, "Surface extractions in parallel ([ingest] workers)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_flag("--dry-run", a->request.dry_run, "Print what would be taken, and why each other series is not");
+  cmd->add_flag("--retry-failed", a->retry_failed, "Process series that failed in an earlier run again");
+  cmd->add_flag("--show-paths", a->show_paths, "List unreadable files by path (paths may identify patients)");
+  add_status(*cmd, context);
+  cmd->callback([&context, cmd, a] {
+    if (cmd->got_subcommand("status")) return;
+    if (a->request.roots.empty() || a->request.store.empty())
+      throw CLI::ValidationError("ingest", "give archive folders and --store STORE (or: cranio ingest status STORE)");
+    IngestOptions& o = context.settings().ingest;
+    if (a->workers > 0) {
+      o.workers = a->workers;
+      context.flagged("--workers");
+    }
+    if (a->retry_failed) {
+      o.retry_failed = true;
+      context.flagged("--retry-failed");
+    }
+    const IngestRun r = run_ingest(a->request, context.run(), progress_printer());
+    if (a->request.dry_run)
+      std::printf("%s", ingest_plan_text(r, a->show_paths).c_str());
+    else
+      std::printf("%s", ingest_summary_text(r, a->show_paths).c_str());
+    context.write_summary(ingest_run_json(r));
+    if (r.failed > 0 && !a->request.dry_run) context.set_exit_code(5);
+  });
+}
+
+void add_phantom_archive_command(CLI::App& phantom, Context& context) {
+  auto* cmd = phantom.add_subcommand("archive", "Write a PACS-like CT archive with the expected choices in truth.json");
+  struct Args {
+    std::string output;
+    int studies = 0, seed = -1;
+    bool dicomdir = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("-o,--output", a->output, "Folder to create (must not exist)")->required();
+  cmd->add_option("--studies", a->studies, "Number of studies ([fixtures.archive] studies)")
+      ->check(CLI::Range(1, 9999));
+  cmd->add_option("--seed", a->seed, "Seed of ages, sexes, UIDs and noise");
+  cmd->add_flag("--dicomdir", a->dicomdir, "Also write a DICOMDIR at the top");
+  cmd->callback([&context, a] {
+    ArchivePhantomOptions& o = context.settings().archive;
+    if (a->studies > 0) o.studies = a->studies;
+    if (a->seed >= 0) o.seed = a->seed;
+    if (a->dicomdir) o.dicomdir = true;
+    const ArchivePhantomRun r = run_phantom_archive(a->output, context.run());
+    std::printf("archive: %d studies, %d DICOM files -> %s\n", r.studies, r.files, a->output.c_str());
+    context.write_summary({{"studies", r.studies}, {"files", r.files}, {"output", a->output}});
+  });
+}
+
+}  // namespace cranio::app
