@@ -1,0 +1,257 @@
+// Archive ingest on generated PACS-like archives: the series chosen against
+// truth.json, DICOMDIR, the ledger, re-runs, 1 vs 2 workers, kill -9 and
+// resume, and no identifiers in what is written.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cranio/ingest.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+namespace fs = std::filesystem;
+
+// A small image grid: 96 x 96 x 64 voxels of 2.2 x 2.2 x 2.5 mm (211 mm
+// field of view, 158 mm coverage: an infant head up to 36 months).
+cranio::Run small_run() {
+  cranio::Run run;
+  run.settings = resolve_settings("default", std::nullopt);
+  CtPhantomOptions& ct = run.settings.ct_phantom;
+  ct.columns = ct.rows = 96;
+  ct.slices = 64;
+  ct.spacing_mm = {2.2, 2.2, 2.5};
+  return run;
+}
+
+nlohmann::json make_archive(const fs::path& dir, cranio::Run run) {
+  run_phantom_archive(dir, run);
+  return nlohmann::json::parse(read_file(dir / "truth.json"));
+}
+
+// The truth entry whose folder holds the plan study's files.
+const nlohmann::json* truth_of(const PlannedStudy& p, const nlohmann::json& truth) {
+  const std::string file = p.series.front().files.front();
+  for (const nlohmann::json& t : truth["studies"])
+    if (file.find("/" + t["folder"].get<std::string>() + "/") != std::string::npos) return &t;
+  return nullptr;
+}
+
+std::string series_folder(const PlannedSeries& s) {
+  return fs::path(s.files.front()).parent_path().filename().string();
+}
+
+TEST(Ingest, ChoosesTheSeriesAndBinsTheTruthNames) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.archive.studies = 8;
+  const nlohmann::json truth = make_archive(dir / "archive", run);
+  IngestRequest rq{{(dir / "archive").string()}, (dir / "store").string(), true};
+  const IngestPlan plan = plan_ingest(rq, run);
+  ASSERT_EQ(plan.studies.size(), 8u);
+  int checked = 0;
+  for (const PlannedStudy& p : plan.studies) {
+    const nlohmann::json* t = truth_of(p, truth);
+    ASSERT_NE(t, nullptr);
+    if ((*t)["expected"].is_null()) {
+      EXPECT_EQ(p.chosen, -1);
+      EXPECT_EQ(p.reason_code, "no_eligible_series");
+    } else {
+      ASSERT_GE(p.chosen, 0);
+      EXPECT_EQ(series_folder(p.series[static_cast<std::size_t>(p.chosen)]), (*t)["expected"]);
+      EXPECT_EQ(p.bin, (*t)["bin"]) << (*t)["folder"] << " age " << (*t)["age_months"];
+      EXPECT_NEAR(p.age_months, (*t)["age_months"].get<double>(), 1e-9);
+    }
+    for (const PlannedSeries& s : p.series) {
+      const std::string expect = (*t)["series"][series_folder(s)];
+      EXPECT_EQ(s.verdict.chosen ? "chosen" : s.verdict.reason_code, expect) << (*t)["folder"] << series_folder(s);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 28);
+  EXPECT_EQ(plan.unreadable.size(), truth["unreadable_files"].size());
+  EXPECT_EQ(plan.non_dicom_files, truth["non_dicom_files"].get<int>());
+  EXPECT_FALSE(fs::exists(dir / "store")) << "a dry run writes nothing";
+}
+
+TEST(Ingest, ADicomdirGivesTheSamePlanAsItsFolder) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.archive.studies = 4;
+  run.settings.archive.dicomdir = true;
+  const nlohmann::json truth = make_archive(dir / "archive", run);
+  EXPECT_GT(truth["dicomdir_files"].get<int>(), 100);
+  const IngestPlan by_folder = plan_ingest({{(dir / "archive").string()}, (dir / "s").string(), true}, run);
+  const IngestPlan by_dir = plan_ingest({{(dir / "archive" / "DICOMDIR").string()}, (dir / "s").string(), true}, run);
+  EXPECT_EQ(by_dir.dicomdirs, 1);
+  ASSERT_EQ(by_dir.studies.size(), by_folder.studies.size());
+  for (std::size_t i = 0; i < by_dir.studies.size(); ++i) {
+    EXPECT_EQ(by_dir.studies[i].key, by_folder.studies[i].key);
+    EXPECT_EQ(by_dir.studies[i].chosen, by_folder.studies[i].chosen);
+    EXPECT_EQ(by_dir.studies[i].bin, by_folder.studies[i].bin);
+  }
+}
+
+// Every bin's current revision file, by bin name.
+std::map<std::string, std::string> revisions(const fs::path& store) {
+  std::map<std::string, std::string> out;
+  for (const BinSummary& b : list_store(store.string()))
+    out[b.name] = read_file(store / "bins" / b.name / ("rev_" + std::to_string(b.revision) + ".vtp"));
+  return out;
+}
+
+// Four studies in one bin (F, 3-6 months), none broken: three merges.
+cranio::Run one_bin_run() {
+  cranio::Run run = small_run();
+  ArchivePhantomOptions& a = run.settings.archive;
+  a.studies = 4;
+  a.min_age_months = 3.0;
+  a.max_age_months = 6.0;
+  a.sexes = "F";
+  a.broken_studies_every = 0;
+  a.no_eligible_every = 0;
+  return run;
+}
+
+TEST(Ingest, OneAndTwoWorkersGiveIdenticalAtlasRevisions) {
+  ScratchDir dir;
+  cranio::Run run = one_bin_run();
+  make_archive(dir / "archive", run);
+  run.settings.ingest.workers = 1;
+  const IngestRun one = run_ingest({{(dir / "archive").string()}, (dir / "one").string(), false}, run);
+  run.settings.ingest.workers = 2;
+  const IngestRun two = run_ingest({{(dir / "archive").string()}, (dir / "two").string(), false}, run);
+  EXPECT_EQ(one.added, 4);
+  EXPECT_EQ(two.added, 4);
+  const auto a = revisions(dir / "one"), b = revisions(dir / "two");
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a.begin()->first, "F_3-6m");
+  EXPECT_EQ(list_store((dir / "two").string()).front().members, 4);
+  EXPECT_TRUE(a == b) << "the revision files differ between 1 and 2 workers";
+}
+
+TEST(Ingest, ARerunSkipsWhatIsDoneAndKeepsFailures) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.archive.studies = 5;  // study 4: no eligible series; study 5: truncated
+  make_archive(dir / "archive", run);
+  const IngestRequest rq{{(dir / "archive").string()}, (dir / "store").string(), false};
+  const IngestRun first = run_ingest(rq, run);
+  EXPECT_EQ(first.studies, 5);
+  EXPECT_EQ(first.added, 3);
+  EXPECT_EQ(first.skipped, 1);
+  EXPECT_EQ(first.failed, 1);
+  EXPECT_EQ(first.skipped_by_reason.at("no_eligible_series"), 1);
+  EXPECT_EQ(first.failed_by_reason.at("extraction_failed"), 1);
+  const auto before = revisions(dir / "store");
+  const IngestRun second = run_ingest(rq, run);
+  EXPECT_EQ(second.added, 0);
+  EXPECT_EQ(second.already_done, 3);
+  EXPECT_EQ(second.failed, 1);
+  EXPECT_TRUE(revisions(dir / "store") == before);
+  const IngestStatus st = ingest_status((dir / "store").string());
+  EXPECT_EQ(st.studies, 5);
+  EXPECT_EQ(st.studies_by_state.at("added"), 3);
+  EXPECT_EQ(st.studies_by_state.at("failed"), 1);
+  EXPECT_EQ(st.studies_by_state.at("skipped"), 1);
+  EXPECT_GT(st.stage_seconds.read + st.stage_seconds.surface, 0.0);
+  // A re-exported archive (the same SOP instances under new file names and
+  // folders) is known again by its content.
+  fs::create_directories(dir / "copy");
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir / "archive"))
+    if (e.is_regular_file())
+      fs::copy_file(e.path(), dir / "copy" / ("X" + std::to_string(std::hash<std::string>{}(e.path().string()))));
+  const IngestRun copy = run_ingest({{(dir / "copy").string()}, (dir / "store").string(), false}, run);
+  EXPECT_EQ(copy.added, 0);
+  EXPECT_EQ(copy.already_done, 3);
+}
+
+// Spawns the binary, kills it with SIGKILL after `delay` unless it ends
+// first; returns true when it ended by itself.
+bool run_and_kill(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string bin = CRANIO_BINARY;
+    argv.push_back(bin.data());
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  const auto end = std::chrono::steady_clock::now() + delay;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status);
+}
+
+TEST(Ingest, KilledAtAnyMomentAndRerunItEndsWithTheSameAtlas) {
+  ScratchDir dir;
+  cranio::Run run = one_bin_run();
+  make_archive(dir / "archive", run);
+  const IngestRun ref = run_ingest({{(dir / "archive").string()}, (dir / "ref").string(), false}, run);
+  ASSERT_EQ(ref.added, 4);
+  const std::string config = (dir / "archive" / "config.toml").string();
+  const std::vector<std::string> args{
+      "--config", config, "ingest", (dir / "archive").string(), "--store", (dir / "killed").string(), "--workers", "2"};
+  int kills = 0;
+  for (int ms : {150, 400, 900, 1500, 2200, 3000, 4000, 6000}) {
+    if (run_and_kill(args, std::chrono::milliseconds(ms))) break;
+    ++kills;
+  }
+  EXPECT_GE(kills, 3) << "the runs were too quick to be interrupted";
+  ASSERT_TRUE(run_and_kill(args, std::chrono::minutes(5)));
+  EXPECT_TRUE(revisions(dir / "killed") == revisions(dir / "ref"));
+  EXPECT_EQ(list_store((dir / "killed").string()).front().members, 4);
+  const CheckReport check = check_store((dir / "killed").string());
+  EXPECT_TRUE(check.consistent) << (check.problems.empty() ? "" : check.problems.front());
+  const IngestStatus st = ingest_status((dir / "killed").string());
+  EXPECT_EQ(st.studies_by_state.at("added"), 4);
+  EXPECT_EQ(st.studies_by_state.count("pending"), 0u);
+}
+
+TEST(Ingest, TheLedgerSummaryAndOutputHoldNoIdentifiers) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.archive.studies = 5;
+  make_archive(dir / "archive", run);
+  const ArchiveIndex index = index_archive({(dir / "archive").string()});
+  const std::string cfg = "--config '" + (dir / "archive" / "config.toml").string() + "' ";
+  const RunResult r = run_cranio(cfg + "--json '" + (dir / "s.json").string() + "' ingest '" +
+                                 (dir / "archive").string() + "' --store '" + (dir / "store").string() + "'");
+  EXPECT_EQ(r.exit_code, 5) << "a failed study makes exit status 5: " << r.err;
+  const RunResult status = run_cranio("ingest status '" + (dir / "store").string() + "' --json");
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  const nlohmann::json j = nlohmann::json::parse(status.out);
+  EXPECT_EQ(j["studies"], 5);
+  EXPECT_EQ(j["bins"].size() + 0, nlohmann::json::parse(read_file(dir / "s.json"))["bins"].size());
+  std::string written =
+      read_file(dir / "store" / "catalog.sqlite") + read_file(dir / "s.json") + r.out + r.err + status.out;
+  if (fs::exists(dir / "store" / "catalog.sqlite-wal")) written += read_file(dir / "store" / "catalog.sqlite-wal");
+  for (const std::string& needle : {std::string("PHANTOM^"), std::string("INFANT0"), std::string("CRANIO-0"),
+                                    std::string("ACCCRANIO"), std::string("P0001"), dir.path().string()})
+    EXPECT_EQ(written.find(needle), std::string::npos) << needle;
+  for (const nlohmann::json& t : nlohmann::json::parse(read_file(dir / "archive" / "truth.json"))["studies"])
+    EXPECT_EQ(written.find(t["birth_date"].get<std::string>()), std::string::npos);
+  for (const ArchiveStudy& s : index.studies) {
+    EXPECT_EQ(written.find(s.study_uid), std::string::npos);
+    for (const ArchiveSeries& se : s.series) EXPECT_EQ(written.find(se.series.uid), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cranio::test
