@@ -12,12 +12,14 @@ add_library(cranio_segmentation
   src/distance_transform.cpp
   src/head_mask.cpp
   src/otsu_threshold.cpp
+  src/pacs_client.cpp
+  src/pacs_storage_scp.cpp
   src/read_volume.cpp
   src/series_selection.cpp
   src/volume_file.cpp)
 add_library(cranio::segmentation ALIAS cranio_segmentation)
 target_include_directories(cranio_segmentation PUBLIC include PRIVATE src)
 target_link_libraries(cranio_segmentation PUBLIC cranio_core
-  PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
+  PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmnet DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
 cranio_target(cranio_segmentation)
 target_include_directories(cranio_segmentation SYSTEM PRIVATE ${CRANIO_ITK_INCLUDE_DIRS})

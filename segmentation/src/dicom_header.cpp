@@ -57,6 +57,8 @@ bool date_days(const std::string& d, long& days) {
   return true;
 }
 
+}  // namespace
+
 Demographics read_demographics(DcmItem& ds) {
   Demographics d;
   const std::string sex = get_string(ds, DCM_PatientSex);
@@ -90,6 +92,8 @@ Demographics read_demographics(DcmItem& ds) {
   }
   return d;
 }
+
+namespace {
 
 SliceHeader parse_header(DcmDataset& ds, const std::string& path) {
   SliceHeader h;

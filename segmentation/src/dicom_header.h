@@ -11,7 +11,13 @@
 #include <string>
 #include <vector>
 
+class DcmItem;
+
 namespace cranio::segmentation_detail {
+
+// Sex and age in months from a dataset (PatientAge, else StudyDate minus
+// PatientBirthDate; the birth date does not leave this function).
+Demographics read_demographics(DcmItem& ds);
 
 struct SliceHeader {
   std::string path;

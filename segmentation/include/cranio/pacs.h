@@ -1,0 +1,94 @@
+// A PACS as an input: C-FIND at study, series and image level, and
+// retrieval by C-GET or by C-MOVE to cranio's own storage SCP, through
+// DCMTK's network classes (DcmSCU, DcmStorageSCP; private to this stage).
+// Failed associations are retried with back-off.
+//
+// UIDs come back in the results because retrieval needs them; callers
+// keep them in memory and never write them out (docs/ingest.md).
+#pragma once
+
+#include <cranio/segmentation.h>
+
+#include <string>
+#include <vector>
+
+namespace cranio {
+
+// [pacs]: the network side of `cranio pacs ...`.
+struct PacsOptions {
+  std::string calling_ae = "CRANIO";  // cranio's AE title (--calling-ae)
+  int timeout_s = 30;                 // connection, ACSE and DIMSE timeouts
+  int retries = 3;                    // further attempts after a failed association or transfer
+  double retry_backoff_s = 1.0;       // first wait; doubled after each failure
+  int max_pdu = 65536;                // bytes
+
+  template <class V>
+  void visit(V& v) {
+    v("calling_ae", calling_ae);
+    v("timeout_s", timeout_s);
+    v("retries", retries);
+    v("retry_backoff_s", retry_backoff_s);
+    v("max_pdu", max_pdu);
+  }
+};
+
+struct PacsNode {
+  std::string host;
+  int port = 104;
+  std::string called_ae;
+};
+
+struct PacsQuery {
+  std::string modality = "CT";  // matched against ModalitiesInStudy; empty: any
+  std::string study_date;       // DICOM date or range: "20250101-20251231", "-20240630", ""
+  double age_from_months = std::numeric_limits<double>::quiet_NaN();  // filtered here (AS has no range matching)
+  double age_to_months = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct PacsSeries {
+  std::string series_uid;
+  std::string modality;
+  int series_number = 0;
+  int instances = 0;  // NumberOfSeriesRelatedInstances (0: not reported)
+};
+
+struct PacsStudy {
+  std::string study_uid;
+  std::string study_date;  // for ordering only
+  Demographics demographics;
+  std::vector<PacsSeries> series;  // by SeriesNumber
+};
+
+// C-FIND at study level (filtered by age), then at series level for each
+// study. Throws InputError when the PACS cannot be reached or refuses the
+// association after the retries, or answers the query with an error.
+std::vector<PacsStudy> pacs_find(const PacsNode& node, const PacsQuery& query, const PacsOptions& options = {});
+
+// C-FIND at image level: the SOPInstanceUIDs of a series, sorted.
+std::vector<std::string> pacs_find_instances(const PacsNode& node, const std::string& study_uid,
+                                             const std::string& series_uid, const PacsOptions& options = {});
+
+enum class RetrieveMethod { Get, Move };
+
+struct RetrieveRequest {
+  std::string study_uid, series_uid;
+  std::string sop_instance_uid;  // non-empty: that instance only
+  std::string folder;            // created; files get names without UIDs
+  RetrieveMethod method = RetrieveMethod::Get;
+  int move_port = 0;    // C-MOVE: the port cranio's storage SCP listens on
+  std::string move_ae;  // C-MOVE destination AE title; empty: options.calling_ae
+};
+
+struct RetrieveResult {
+  int files = 0;      // received and written
+  int completed = 0;  // sub-operations the PACS reports completed
+  int failed = 0;     // and failed
+  int attempts = 0;
+};
+
+// Retrieves a series (or one instance) into request.folder. Throws
+// InputError when, after the retries, the association fails, the PACS
+// reports failed sub-operations, or fewer files arrive than it completed.
+RetrieveResult pacs_retrieve(const PacsNode& node, const RetrieveRequest& request, const PacsOptions& options = {});
+
+}  // namespace cranio
