@@ -28,6 +28,8 @@ add_library(cranio_pipeline
   src/input_frame.cpp
   src/mesh_tools.cpp
   src/outputs.cpp
+  src/pacs_ingest.cpp
+  src/pacs_text.cpp
   src/phantom_archive.cpp
   src/phantom_run.cpp
   src/register_run.cpp

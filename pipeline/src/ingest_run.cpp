@@ -163,15 +163,6 @@ class ExtractionQueue {
   std::size_t window_, next_ = 0, merged_ = 0;
 };
 
-void add_seconds(StageSeconds& sum, const StageSeconds& s) {
-  sum.read += s.read;
-  sum.mask += s.mask;
-  sum.surface += s.surface;
-  sum.cleanup += s.cleanup;
-  sum.registration += s.registration;
-  sum.merge += s.merge;
-}
-
 // Merges one extracted series (or records its failure); returns its log line.
 std::string merge_one(const std::string& store, const PlannedStudy& p, Extracted& x, const Run& run, IngestRun& out) {
   const PlannedSeries& s = p.series[static_cast<std::size_t>(p.chosen)];
@@ -199,7 +190,7 @@ std::string merge_one(const std::string& store, const PlannedStudy& p, Extracted
     const AddResult r = add_to_store(store, x.surface, req, run.settings.atlas);
     e.seconds.registration = r.measures.registration_seconds;
     e.seconds.merge = r.measures.seconds - r.measures.registration_seconds;
-    add_seconds(out.stage_seconds, e.seconds);
+    out.stage_seconds += e.seconds;
     ++out.added;
     ++out.added_by_bin[r.bin];
     return p.label + ": added to " + r.bin + " (member " + std::to_string(r.members) + ")";

@@ -25,13 +25,7 @@ IngestStatus ingest_status(const std::string& store) {
       if (first.state == LedgerState::Failed) ++st.failed_by_reason[first.reason_code];
       if (first.state == LedgerState::Added) {
         ++st.added_by_bin[first.bin];
-        const StageSeconds& s = first.seconds;
-        st.stage_seconds.read += s.read;
-        st.stage_seconds.mask += s.mask;
-        st.stage_seconds.surface += s.surface;
-        st.stage_seconds.cleanup += s.cleanup;
-        st.stage_seconds.registration += s.registration;
-        st.stage_seconds.merge += s.merge;
+        st.stage_seconds += first.seconds;
       }
     }
     i = j;

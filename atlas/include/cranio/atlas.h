@@ -243,6 +243,15 @@ std::string ledger_state_name(LedgerState state);  // "pending" | "added" | "ski
 // Seconds per stage of one series (0: not run).
 struct StageSeconds {
   double read = 0.0, mask = 0.0, surface = 0.0, cleanup = 0.0, registration = 0.0, merge = 0.0;
+  StageSeconds& operator+=(const StageSeconds& o) {
+    read += o.read;
+    mask += o.mask;
+    surface += o.surface;
+    cleanup += o.cleanup;
+    registration += o.registration;
+    merge += o.merge;
+    return *this;
+  }
 };
 
 struct LedgerEntry {

@@ -9,6 +9,7 @@
 // `--show-paths`).
 #pragma once
 
+#include <cranio/pacs.h>
 #include <cranio/pipeline.h>
 
 #include <functional>
@@ -115,6 +116,51 @@ std::string ingest_progress_text(const IngestProgress& progress);
 nlohmann::json ingest_run_json(const IngestRun& run);  // the --json summary
 nlohmann::json ingest_status_json(const IngestStatus& status);
 nlohmann::json stage_seconds_json(const StageSeconds& seconds);
+
+// ---------------------------------------------------------------------------
+// PACS (`cranio pacs find`, `cranio pacs ingest`; settings [pacs])
+
+struct PacsRequest {
+  PacsNode node;
+  PacsQuery query;
+};
+
+struct PacsFindRun {
+  std::vector<PacsStudy> studies;  // UIDs in memory only; printed with show_identifiers
+};
+PacsFindRun run_pacs_find(const PacsRequest& request, const Run& run);
+// One line per study (ordinal, age, sex, series) and per series (number,
+// modality, instances); UIDs only with show_identifiers.
+std::string pacs_find_text(const PacsFindRun& run, bool show_identifiers);
+nlohmann::json pacs_find_json(const PacsFindRun& run, bool show_identifiers);
+
+struct PacsIngestRequest {
+  PacsRequest pacs;
+  std::string store;
+  RetrieveMethod method = RetrieveMethod::Get;
+  int move_port = 0;    // C-MOVE: cranio's storage SCP port
+  std::string move_ae;  // C-MOVE destination; empty: [pacs] calling_ae
+};
+
+struct PacsIngestRun {
+  IngestRun ingest;          // totals over the batches
+  int retrieved_series = 0;  // series retrieved whole (the chosen ones)
+  int sampled_series = 0;    // series judged from one retrieved instance
+  double retrieve_seconds = 0.0;
+};
+
+// Finds the studies; for each one not finished in the ledger, judges its
+// CT series from one retrieved instance each, retrieves the one to take
+// into STORE/spool, and ingests the batch as `cranio ingest` does; the
+// batch's spool is removed after. A study whose retrieval fails after the
+// retries gets a failed ledger row (retrieve_failed) and the run goes on.
+PacsIngestRun run_pacs_ingest(const PacsIngestRequest& request, const Run& run,
+                              const IngestProgressSink& progress = {});
+std::string pacs_ingest_text(const PacsIngestRun& run);
+nlohmann::json pacs_ingest_json(const PacsIngestRun& run);
+
+// Adds a part's counts to a total (batches of one run).
+void accumulate(IngestRun& total, const IngestRun& part);
 
 // `cranio phantom archive -o DIR`: settings from [fixtures.archive] and
 // [fixtures.ct]. DIR/truth.json names each study's folder, its age, sex,

@@ -13,6 +13,7 @@
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/fixtures.h>
+#include <cranio/pacs.h>
 #include <cranio/registration.h>
 #include <cranio/report.h>
 #include <cranio/segmentation.h>
@@ -73,12 +74,16 @@ struct IngestOptions {
   // while a slow merge holds the queue.
   int lookahead = 2;
   bool retry_failed = false;  // process series that failed in an earlier run again
+  // `cranio pacs ingest`: studies retrieved into the spool, then ingested,
+  // per batch (bounds the spool's size on disk).
+  int pacs_batch_studies = 10;
 
   template <class V>
   void visit(V& v) {
     v("workers", workers);
     v("lookahead", lookahead);
     v("retry_failed", retry_failed);
+    v("pacs_batch_studies", pacs_batch_studies);
   }
 };
 
@@ -129,7 +134,8 @@ struct Settings {
   CtPhantomOptions ct_phantom;    // [fixtures.ct]
   IngestOptions ingest;
   SeriesSelectionOptions selection;  // [ingest.selection]
-  ArchivePhantomOptions archive;     // [fixtures.archive]
+  PacsOptions pacs;
+  ArchivePhantomOptions archive;  // [fixtures.archive]
 
   template <class S>
   void subsections(S& s) {
@@ -154,6 +160,7 @@ struct Settings {
     s.section("fixtures.ct", ct_phantom);
     s.section("ingest", ingest);
     s.section("ingest.selection", selection);
+    s.section("pacs", pacs);
     s.section("fixtures.archive", archive);
   }
 };
