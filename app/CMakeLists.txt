@@ -11,6 +11,7 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_mesh.cpp
   cmd/cmd_mesh_tools.cpp
   cmd/cmd_mesh_edit.cpp
+  cmd/cmd_pacs.cpp
   cmd/cmd_phantom.cpp
   cmd/cmd_register.cpp
   cmd/cmd_surface.cpp)

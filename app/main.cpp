@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app::add_phantom_command(app, context);
   app::add_atlas_commands(app, context);
   app::add_ingest_command(app, context);
+  app::add_pacs_commands(app, context);
   app::add_demo_command(app, context);
   // Once the flags are parsed and before any command runs: resolve the
   // settings and apply [runtime] (threads, library logging) to the process.

@@ -12,21 +12,6 @@
 namespace cranio::app {
 namespace {
 
-// At a terminal one progress line, rewritten in place; finished studies as
-// log lines on stdout everywhere.
-IngestProgressSink progress_printer() {
-  const bool terminal = isatty(STDERR_FILENO) == 1;
-  return [terminal](const IngestProgress& p) {
-    if (terminal) std::fprintf(stderr, "\r\033[K");
-    if (!p.line.empty()) {
-      std::printf("%s\n", p.line.c_str());
-      std::fflush(stdout);
-    }
-    if (terminal && p.done < p.total) std::fprintf(stderr, "%s", ingest_progress_text(p).c_str());
-    if (terminal) std::fflush(stderr);
-  };
-}
-
 void add_status(CLI::App& ingest, Context& context) {
   auto* cmd = ingest.add_subcommand("status", "Report the ingest ledger of a store");
   auto store = std::make_shared<std::string>();
@@ -45,6 +30,21 @@ void add_status(CLI::App& ingest, Context& context) {
 }
 
 }  // namespace
+
+// At a terminal one progress line, rewritten in place; finished studies as
+// log lines on stdout everywhere.
+IngestProgressSink ingest_progress_printer() {
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  return [terminal](const IngestProgress& p) {
+    if (terminal) std::fprintf(stderr, "\r\033[K");
+    if (!p.line.empty()) {
+      std::printf("%s\n", p.line.c_str());
+      std::fflush(stdout);
+    }
+    if (terminal && p.done < p.total) std::fprintf(stderr, "%s", ingest_progress_text(p).c_str());
+    if (terminal) std::fflush(stderr);
+  };
+}
 
 void add_ingest_command(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("ingest", "Add every eligible head CT of archive folders or DICOMDIRs to the atlas");
@@ -75,7 +75,7 @@ void add_ingest_command(CLI::App& app, Context& context) {
       o.retry_failed = true;
       context.flagged("--retry-failed");
     }
-    const IngestRun r = run_ingest(a->request, context.run(), progress_printer());
+    const IngestRun r = run_ingest(a->request, context.run(), ingest_progress_printer());
     if (a->request.dry_run)
       std::printf("%s", ingest_plan_text(r, a->show_paths).c_str());
     else

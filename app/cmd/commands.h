@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cranio/ingest.h>
+
 #include "cli_support.h"
 
 namespace cranio::app {
@@ -19,7 +21,10 @@ void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);
 void add_ingest_command(CLI::App& app, Context& context);               // ingest, ingest status
 void add_phantom_archive_command(CLI::App& phantom, Context& context);  // cmd_ingest.cpp
-void add_atlas_inspect_commands(CLI::App& atlas, Context& context);     // list, check, show, export
+void add_pacs_commands(CLI::App& app, Context& context);                // pacs find, pacs ingest
+// Ingest progress: one line rewritten at a terminal, finished studies on stdout (cmd_ingest.cpp).
+IngestProgressSink ingest_progress_printer();
+void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, check, show, export
 // CT flags shared by `surface` and `atlas add` (cmd_surface.cpp).
 void apply_ct_flags(Context& context, const std::vector<std::string>& modalities, double threshold);
 
