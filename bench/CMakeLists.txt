@@ -29,3 +29,10 @@ target_link_libraries(bench_decimate_vs_meshlab PRIVATE cranio_core cranio_fixtu
 target_compile_definitions(bench_decimate_vs_meshlab PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(bench_decimate_vs_meshlab cranio)
 cranio_target(bench_decimate_vs_meshlab)
+
+# cranio ingest on a generated 20-study archive, as a process (issue 16, item 8).
+add_executable(bench_ingest bench_ingest.cpp)
+target_link_libraries(bench_ingest PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_ingest PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_ingest cranio)
+cranio_target(bench_ingest)

@@ -28,6 +28,8 @@ add_executable(cranio_tests
   test_atlas_spread.cpp
   test_ingest.cpp
   test_series_selection.cpp
+  test_pacs.cpp
+  orthanc_server.cpp
   ct_cases.cpp)
 target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
 # White-box tests of registration internals (the E-step's radius grid).

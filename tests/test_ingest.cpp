@@ -12,22 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "test_support.h"
+#include "archive_support.h"
 
 namespace cranio::test {
 namespace {
 namespace fs = std::filesystem;
 
-// A small image grid: 96 x 96 x 64 voxels of 2.2 x 2.2 x 2.5 mm (211 mm
-// field of view, 158 mm coverage: an infant head up to 36 months).
+// A small image grid: 64 slices 2.5 mm apart (158 mm coverage: an infant
+// head up to 36 months).
 cranio::Run small_run() {
-  cranio::Run run;
-  run.settings = resolve_settings("default", std::nullopt);
-  CtPhantomOptions& ct = run.settings.ct_phantom;
-  ct.columns = ct.rows = 96;
-  ct.slices = 64;
-  ct.spacing_mm = {2.2, 2.2, 2.5};
-  return run;
+  return archive_test_run(64, 2.5);
 }
 
 nlohmann::json make_archive(const fs::path& dir, cranio::Run run) {
@@ -98,24 +92,10 @@ TEST(Ingest, ADicomdirGivesTheSamePlanAsItsFolder) {
   }
 }
 
-// Every bin's current revision file, by bin name.
-std::map<std::string, std::string> revisions(const fs::path& store) {
-  std::map<std::string, std::string> out;
-  for (const BinSummary& b : list_store(store.string()))
-    out[b.name] = read_file(store / "bins" / b.name / ("rev_" + std::to_string(b.revision) + ".vtp"));
-  return out;
-}
-
 // Four studies in one bin (F, 3-6 months), none broken: three merges.
 cranio::Run one_bin_run() {
   cranio::Run run = small_run();
-  ArchivePhantomOptions& a = run.settings.archive;
-  a.studies = 4;
-  a.min_age_months = 3.0;
-  a.max_age_months = 6.0;
-  a.sexes = "F";
-  a.broken_studies_every = 0;
-  a.no_eligible_every = 0;
+  one_bin_archive(run.settings.archive, 4, 0);
   return run;
 }
 
@@ -129,7 +109,7 @@ TEST(Ingest, OneAndTwoWorkersGiveIdenticalAtlasRevisions) {
   const IngestRun two = run_ingest({{(dir / "archive").string()}, (dir / "two").string(), false}, run);
   EXPECT_EQ(one.added, 4);
   EXPECT_EQ(two.added, 4);
-  const auto a = revisions(dir / "one"), b = revisions(dir / "two");
+  const auto a = store_revisions(dir / "one"), b = store_revisions(dir / "two");
   ASSERT_EQ(a.size(), 1u);
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(a.begin()->first, "F_3-6m");
@@ -150,12 +130,12 @@ TEST(Ingest, ARerunSkipsWhatIsDoneAndKeepsFailures) {
   EXPECT_EQ(first.failed, 1);
   EXPECT_EQ(first.skipped_by_reason.at("no_eligible_series"), 1);
   EXPECT_EQ(first.failed_by_reason.at("extraction_failed"), 1);
-  const auto before = revisions(dir / "store");
+  const auto before = store_revisions(dir / "store");
   const IngestRun second = run_ingest(rq, run);
   EXPECT_EQ(second.added, 0);
   EXPECT_EQ(second.already_done, 3);
   EXPECT_EQ(second.failed, 1);
-  EXPECT_TRUE(revisions(dir / "store") == before);
+  EXPECT_TRUE(store_revisions(dir / "store") == before);
   const IngestStatus st = ingest_status((dir / "store").string());
   EXPECT_EQ(st.studies, 5);
   EXPECT_EQ(st.studies_by_state.at("added"), 3);
@@ -215,7 +195,7 @@ TEST(Ingest, KilledAtAnyMomentAndRerunItEndsWithTheSameAtlas) {
   }
   EXPECT_GE(kills, 3) << "the runs were too quick to be interrupted";
   ASSERT_TRUE(run_and_kill(args, std::chrono::minutes(5)));
-  EXPECT_TRUE(revisions(dir / "killed") == revisions(dir / "ref"));
+  EXPECT_TRUE(store_revisions(dir / "killed") == store_revisions(dir / "ref"));
   EXPECT_EQ(list_store((dir / "killed").string()).front().members, 4);
   const CheckReport check = check_store((dir / "killed").string());
   EXPECT_TRUE(check.consistent) << (check.problems.empty() ? "" : check.problems.front());

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include <cranio/segmentation.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,5 +77,8 @@ Mesh unit_cube() {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  // As the app does at start: DCMTK's own log off (the archive tests probe
+  // non-DICOM and broken files on purpose); cranio reports through errors.
+  cranio::set_dcmtk_logging(false);
   return RUN_ALL_TESTS();
 }
