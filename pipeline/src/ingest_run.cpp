@@ -148,6 +148,14 @@ class ExtractionQueue {
     slots_[i].reset();
     return e;
   }
+  // No more work is handed out; workers finish their current series.
+  void cancel() {
+    {
+      std::lock_guard lock(m_);
+      next_ = slots_.size();
+    }
+    cv_.notify_all();
+  }
   void merged_one() {
     {
       std::lock_guard lock(m_);
@@ -218,9 +226,18 @@ void process(const std::string& store, const std::vector<const PlannedStudy*>& t
   quiet.output = {};
   // Each worker gets its share of the cores for the stages' OpenMP loops.
   const int threads_each = std::max(1, omp_get_max_threads() / workers);
-  std::vector<std::thread> pool;
+  // If a merge throws (a damaged catalog, a full disk), the workers are
+  // stopped and joined before the error leaves this function.
+  struct Pool {
+    ExtractionQueue& queue;
+    std::vector<std::thread> threads;
+    ~Pool() {
+      queue.cancel();
+      for (std::thread& t : threads) t.join();
+    }
+  } pool{queue, {}};
   for (int w = 0; w < workers; ++w)
-    pool.emplace_back([&] {
+    pool.threads.emplace_back([&] {
       omp_set_num_threads(threads_each);
       while (const std::optional<std::size_t> i = queue.take()) {
         const PlannedStudy& p = *todo[*i];
@@ -246,7 +263,6 @@ void process(const std::string& store, const std::vector<const PlannedStudy*>& t
     ++pr.done;
     report("done", line);
   }
-  for (std::thread& t : pool) t.join();
 }
 
 }  // namespace
