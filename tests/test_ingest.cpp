@@ -214,13 +214,21 @@ TEST(Ingest, TheLedgerSummaryAndOutputHoldNoIdentifiers) {
   const RunResult r = run_cranio(cfg + "--json '" + (dir / "s.json").string() + "' ingest '" +
                                  (dir / "archive").string() + "' --store '" + (dir / "store").string() + "'");
   EXPECT_EQ(r.exit_code, 5) << "a failed study makes exit status 5: " << r.err;
+  const RunResult dry = run_cranio(cfg + "ingest '" + (dir / "archive").string() + "' --store '" +
+                                   (dir / "dry").string() + "' --dry-run");
+  EXPECT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_NE(dry.out.find("take series 3 (CT, 64 slices, 2.5 mm, soft kernel)"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.out.find("not series 1 (CT, 1 slice, soft kernel): a localizer (scout)"), std::string::npos);
+  EXPECT_NE(dry.out.find("a bone kernel; a soft-kernel series is taken"), std::string::npos);
+  EXPECT_NE(dry.out.find("not series 4 (SR): a structured report (dose report)"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "dry")) << "a dry run writes nothing";
   const RunResult status = run_cranio("ingest status '" + (dir / "store").string() + "' --json");
   ASSERT_EQ(status.exit_code, 0) << status.err;
   const nlohmann::json j = nlohmann::json::parse(status.out);
   EXPECT_EQ(j["studies"], 5);
   EXPECT_EQ(j["bins"].size() + 0, nlohmann::json::parse(read_file(dir / "s.json"))["bins"].size());
-  std::string written =
-      read_file(dir / "store" / "catalog.sqlite") + read_file(dir / "s.json") + r.out + r.err + status.out;
+  std::string written = read_file(dir / "store" / "catalog.sqlite") + read_file(dir / "s.json") + r.out + r.err +
+                        status.out + dry.out + dry.err;
   if (fs::exists(dir / "store" / "catalog.sqlite-wal")) written += read_file(dir / "store" / "catalog.sqlite-wal");
   for (const std::string& needle : {std::string("PHANTOM^"), std::string("INFANT0"), std::string("CRANIO-0"),
                                     std::string("ACCCRANIO"), std::string("P0001"), dir.path().string()})
