@@ -181,7 +181,8 @@ nlohmann::json write_study(const fs::path& root, const StudySpec& spec, const Ru
     w.series_number = 2;
     w.series_description = "Head bone";
     w.convolution_kernel = k.bone;
-    add(write_dicom_series(ct_phantom(thin).hu, (dir / "SE02").string(), w));
+    // The same grid (factor 1) needs no second phantom.
+    add(write_dicom_series(thin.slices == ct.slices ? soft.hu : ct_phantom(thin).hu, (dir / "SE02").string(), w));
     w.seed = w.study_seed * 10 + 3;
     w.series_number = 3;
     w.series_description = "Head soft tissue";
