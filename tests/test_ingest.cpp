@@ -241,5 +241,30 @@ TEST(Ingest, TheLedgerSummaryAndOutputHoldNoIdentifiers) {
   }
 }
 
+// At a terminal (util-linux `script` gives the command a pty): one progress
+// line rewritten in place; elsewhere only the finished studies' lines.
+TEST(Ingest, ProgressIsOneLineAtATerminalAndPlainLinesElsewhere) {
+  if (std::system("command -v script > /dev/null") != 0) GTEST_SKIP() << "util-linux `script` is not installed";
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.archive.studies = 3;
+  make_archive(dir / "archive", run);
+  const std::string cmd = std::string(CRANIO_BINARY) + " --config " + (dir / "archive" / "config.toml").string() +
+                          " ingest " + (dir / "archive").string() + " --store ";
+  const std::string typescript = (dir / "tty.log").string();
+  ASSERT_EQ(std::system(("script -qec '" + cmd + (dir / "a").string() + "' " + typescript + " > /dev/null").c_str()),
+            0);
+  const std::string tty = read_file(typescript);
+  EXPECT_NE(tty.find("\r\033[K1/3 studies, "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("/min, ETA "), std::string::npos);
+  EXPECT_NE(tty.find("study 3 of 3 ("), std::string::npos);
+  const RunResult plain = run_cranio("--config '" + (dir / "archive" / "config.toml").string() + "' ingest '" +
+                                     (dir / "archive").string() + "' --store '" + (dir / "b").string() + "'");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("\033[K"), std::string::npos);
+  EXPECT_EQ(plain.out.find("/min"), std::string::npos);
+  EXPECT_NE(plain.out.find("study 1 of 3 ("), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cranio::test

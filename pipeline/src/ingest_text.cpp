@@ -102,7 +102,7 @@ std::string ingest_progress_text(const IngestProgress& p) {
     o << ", " << std::fixed << per_min << "/min, ETA " << std::lround((p.total - p.done) / std::max(per_min, 1e-9))
       << " min";
   }
-  if (!p.current.empty() && p.done < p.total) o << ": " << p.current << ": " << p.stage;
+  if (!p.current.empty() && p.done < p.total && p.stage != "done") o << ": " << p.current << ": " << p.stage;
   return o.str();
 }
 
