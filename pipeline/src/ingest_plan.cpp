@@ -18,15 +18,9 @@ bool store_exists(const std::string& store) {
   return fs::exists(fs::path(store) / "catalog.sqlite", ec);
 }
 
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& s : items) out += (out.empty() ? "" : "\n") + s;
-  return out;
-}
-
 PlannedSeries plan_series(const ArchiveSeries& s, const SeriesVerdict& v, const std::string& salt) {
   PlannedSeries p;
-  p.key = ledger_key(salt, "series\n" + joined(s.sop_instance_uids));
+  p.key = series_ledger_key(salt, s.sop_instance_uids);
   p.series_number = s.series_number;
   p.modality = s.series.modality;
   p.slices = s.series.slices;
@@ -70,7 +64,7 @@ void place_in_bin(PlannedStudy& p, const ArchiveSeries& chosen, const AtlasOptio
 
 PlannedStudy plan_study(const ArchiveStudy& study, const std::string& salt, const Settings& s) {
   PlannedStudy p;
-  p.key = ledger_key(salt, "study\n" + study.study_uid);
+  p.key = study_ledger_key(salt, study.study_uid);
   const StudySelection sel = select_head_ct(study, s.selection);
   for (std::size_t i = 0; i < study.series.size(); ++i)
     p.series.push_back(plan_series(study.series[i], sel.verdicts[i], salt));
@@ -86,6 +80,16 @@ PlannedStudy plan_study(const ArchiveStudy& study, const std::string& salt, cons
 }
 
 }  // namespace
+
+std::string study_ledger_key(const std::string& salt, const std::string& study_uid) {
+  return ledger_key(salt, "study\n" + study_uid);
+}
+
+std::string series_ledger_key(const std::string& salt, const std::vector<std::string>& uids) {
+  std::string text = "series\n";
+  for (std::size_t i = 0; i < uids.size(); ++i) text += (i == 0 ? "" : "\n") + uids[i];
+  return ledger_key(salt, text);
+}
 
 IngestPlan plan_ingest(const IngestRequest& rq, const Run& run) {
   if (rq.roots.empty()) throw InputError("no archive folder given", {}, "give folders or DICOMDIR files to ingest");

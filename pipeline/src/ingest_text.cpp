@@ -20,7 +20,7 @@ std::string series_line(const PlannedSeries& s) {
   return o.str();
 }
 
-std::string study_outcome(const PlannedStudy& p, bool retry_failed) {
+std::string study_outcome(const PlannedStudy& p) {
   if (p.chosen < 0 || p.bin.empty()) return "skipped: " + p.reason;
   switch (p.previous) {
     case LedgerState::Added:
@@ -28,7 +28,7 @@ std::string study_outcome(const PlannedStudy& p, bool retry_failed) {
     case LedgerState::Skipped:
       return "skipped earlier: " + p.reason;
     case LedgerState::Failed:
-      return retry_failed ? "failed earlier, tried again -> " + p.bin : "failed earlier: " + p.reason;
+      return "failed earlier: " + p.reason + " (--retry-failed tries again)";
     case LedgerState::Pending:
       break;
   }
@@ -54,7 +54,7 @@ std::string ingest_plan_text(const IngestRun& run, bool show_paths) {
   std::ostringstream o;
   o << "dry run: " << run.plan.files_scanned << " files, " << run.studies << " studies; nothing is written\n";
   for (const PlannedStudy& p : run.plan.studies) {
-    o << p.label << ": " << study_outcome(p, false) << "\n";
+    o << p.label << ": " << study_outcome(p) << "\n";
     for (std::size_t i = 0; i < p.series.size(); ++i) {
       const PlannedSeries& s = p.series[i];
       if (static_cast<int>(i) == p.chosen)

@@ -15,12 +15,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& s : items) out += (out.empty() ? "" : "\n") + s;
-  return out;
-}
-
 struct Candidate {
   const PacsSeries* series = nullptr;
   std::vector<std::string> instances;  // SOPInstanceUIDs, sorted
@@ -98,7 +92,7 @@ bool fetch_study(const Context& cx, const PacsStudy& st, const std::string& key,
       if (s.modality != "CT" || s.instances == 1) continue;  // not a volume: a scout, a report
       Candidate c{&s, pacs_find_instances(cx.rq.pacs.node, st.study_uid, s.series_uid, cx.run.settings.pacs), {}};
       if (c.instances.size() < 2) continue;
-      c.key = ledger_key(cx.salt, "series\n" + joined(c.instances));
+      c.key = series_ledger_key(cx.salt, c.instances);
       cands.push_back(std::move(c));
     }
     const std::optional<std::size_t> pick = cands.empty() ? std::nullopt : preselect(cx, st, cands, dir);
@@ -137,11 +131,17 @@ void ingest_batch(const Context& cx, std::vector<fs::path>& batch, const IngestP
   batch.clear();
 }
 
-// The chosen row of every study with a final state in the ledger.
+// Per study with a final outcome in the ledger, the row that decides it: the
+// chosen series' row when the study has one (pending: not finished), else
+// its skipped rows (no eligible series).
 std::map<std::string, LedgerEntry> finished_studies(const std::string& store) {
+  std::map<std::string, LedgerEntry> chosen, unchosen;
+  for (LedgerEntry& e : read_ledger(store)) (e.chosen ? chosen : unchosen)[e.study_key] = std::move(e);
   std::map<std::string, LedgerEntry> out;
-  for (LedgerEntry& e : read_ledger(store))
-    if (e.state != LedgerState::Pending && (e.chosen || !out.count(e.study_key))) out[e.study_key] = std::move(e);
+  for (auto& [key, e] : chosen)
+    if (e.state != LedgerState::Pending) out[key] = std::move(e);
+  for (auto& [key, e] : unchosen)
+    if (!chosen.count(key) && e.state == LedgerState::Skipped) out[key] = std::move(e);
   return out;
 }
 
@@ -159,7 +159,7 @@ PacsIngestRun run_pacs_ingest(const PacsIngestRequest& rq, const Run& run, const
   run.info("querying the PACS");
   std::vector<std::pair<std::string, const PacsStudy*>> order;
   const std::vector<PacsStudy> studies = pacs_find(rq.pacs.node, rq.pacs.query, run.settings.pacs);
-  for (const PacsStudy& s : studies) order.push_back({ledger_key(cx.salt, "study\n" + s.study_uid), &s});
+  for (const PacsStudy& s : studies) order.push_back({study_ledger_key(cx.salt, s.study_uid), &s});
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
     return a.second->study_date != b.second->study_date ? a.second->study_date < b.second->study_date
                                                         : a.first < b.first;

@@ -19,16 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string get_string(DcmItem& ds, const DcmTagKey& tag) {
-  OFString s;
-  if (ds.findAndGetOFStringArray(tag, s).good()) {
-    std::string out = s.c_str();
-    while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
-    return out;
-  }
-  return {};
-}
-
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
@@ -58,6 +48,16 @@ bool date_days(const std::string& d, long& days) {
 }
 
 }  // namespace
+
+std::string get_string(DcmItem& ds, const DcmTagKey& tag) {
+  OFString s;
+  if (ds.findAndGetOFStringArray(tag, s).good()) {
+    std::string out = s.c_str();
+    while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
+    return out;
+  }
+  return {};
+}
 
 Demographics read_demographics(DcmItem& ds) {
   Demographics d;
@@ -193,7 +193,9 @@ std::string resolve_component_path(const fs::path& dir, const std::vector<std::s
 std::vector<std::string> dicomdir_files(const std::string& dicomdir) {
   DcmFileFormat ff;
   const OFCondition st = ff.loadFile(OFFilename(dicomdir.c_str()));
-  if (st.bad() || !is_dicomdir(dicomdir))
+  OFString sop;
+  if (st.good()) ff.getMetaInfo()->findAndGetOFString(DCM_MediaStorageSOPClassUID, sop);
+  if (st.bad() || sop != UID_MediaStorageDirectoryStorage)
     throw InputError(std::string("not a readable DICOMDIR") + (st.bad() ? std::string(" (") + st.text() + ")" : ""),
                      ErrorContext(dicomdir), "give the folder instead; cranio searches it file by file");
   const fs::path root = fs::path(dicomdir).parent_path();

@@ -12,8 +12,12 @@
 #include <vector>
 
 class DcmItem;
+class DcmTagKey;
 
 namespace cranio::segmentation_detail {
+
+// A string element with trailing blanks and NULs removed; "" when absent.
+std::string get_string(DcmItem& ds, const DcmTagKey& tag);
 
 // Sex and age in months from a dataset (PatientAge, else StudyDate minus
 // PatientBirthDate; the birth date does not leave this function).

@@ -73,19 +73,6 @@ Discovered discover(const std::string& path, bool is_folder) {
   return discover_files(list_files_recursively(path));
 }
 
-std::vector<std::string> split_modalities(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(' '));
-    item.erase(item.find_last_not_of(' ') + 1);
-    for (char& ch : item) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::string describe(const DicomSeries& s) {
   std::ostringstream o;
   o << s.uid << " (" << s.modality << ", \"" << s.description << "\", " << s.slices << " slices";
@@ -159,6 +146,19 @@ std::vector<std::string> list_files_recursively(const std::string& folder) {
   return files;
 }
 
+std::vector<std::string> split_upper_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    for (char& ch : item) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
 bool has_dicom_preamble(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char buf[132];
@@ -172,7 +172,7 @@ namespace {
 // series of an allowed modality.
 const DicomSeries& choose_series(const Discovered& d, const std::string& path, const ReadOptions& options) {
   const ErrorContext where(path);
-  const std::vector<std::string> allowed = split_modalities(options.allowed_modalities);
+  const std::vector<std::string> allowed = split_upper_list(options.allowed_modalities);
   auto is_allowed = [&](const std::string& m) { return std::find(allowed.begin(), allowed.end(), m) != allowed.end(); };
   auto refuse_modality = [&](const DicomSeries& s) {
     throw InputError("modality " + s.modality + " is not read by default (allowed: " + options.allowed_modalities + ")",

@@ -131,16 +131,8 @@ std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptio
   });
 }
 
-std::string text(DcmItem& ds, const DcmTagKey& tag) {
-  OFString s;
-  ds.findAndGetOFStringArray(tag, s);
-  std::string out = s.c_str();
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
-
 int number(DcmItem& ds, const DcmTagKey& tag) {
-  const std::string s = text(ds, tag);
+  const std::string s = segmentation_detail::get_string(ds, tag);
   return s.empty() ? 0 : std::atoi(s.c_str());
 }
 
@@ -158,7 +150,8 @@ std::vector<PacsSeries> find_series(const PacsNode& n, const PacsOptions& o, con
     keys.insertEmptyElement(t);
   std::vector<PacsSeries> out;
   for (const auto& ds : find(n, o, keys))
-    out.push_back({text(*ds, DCM_SeriesInstanceUID), text(*ds, DCM_Modality), number(*ds, DCM_SeriesNumber),
+    out.push_back({segmentation_detail::get_string(*ds, DCM_SeriesInstanceUID),
+                   segmentation_detail::get_string(*ds, DCM_Modality), number(*ds, DCM_SeriesNumber),
                    number(*ds, DCM_NumberOfSeriesRelatedInstances)});
   std::sort(out.begin(), out.end(), [](const PacsSeries& a, const PacsSeries& b) {
     return a.series_number != b.series_number ? a.series_number < b.series_number : a.series_uid < b.series_uid;
@@ -179,8 +172,8 @@ std::vector<PacsStudy> pacs_find(const PacsNode& n, const PacsQuery& q, const Pa
   std::vector<PacsStudy> out;
   for (const auto& ds : find(n, o, keys)) {
     PacsStudy s;
-    s.study_uid = text(*ds, DCM_StudyInstanceUID);
-    s.study_date = text(*ds, DCM_StudyDate);
+    s.study_uid = segmentation_detail::get_string(*ds, DCM_StudyInstanceUID);
+    s.study_date = segmentation_detail::get_string(*ds, DCM_StudyDate);
     s.demographics = segmentation_detail::read_demographics(*ds);
     if (s.study_uid.empty() || !age_in_range(s.demographics.age_months, q)) continue;
     s.series = find_series(n, o, s.study_uid);
@@ -199,7 +192,7 @@ std::vector<std::string> pacs_find_instances(const PacsNode& n, const std::strin
   keys.putAndInsertString(DCM_SeriesInstanceUID, series_uid.c_str());
   keys.insertEmptyElement(DCM_SOPInstanceUID);
   std::vector<std::string> out;
-  for (const auto& ds : find(n, o, keys)) out.push_back(text(*ds, DCM_SOPInstanceUID));
+  for (const auto& ds : find(n, o, keys)) out.push_back(segmentation_detail::get_string(*ds, DCM_SOPInstanceUID));
   std::sort(out.begin(), out.end());
   return out;
 }

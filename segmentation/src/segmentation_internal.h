@@ -20,6 +20,9 @@ VolumeRead read_dicom_list(const std::vector<std::string>& files, const std::str
 // Every regular file under `folder`, sorted by path.
 std::vector<std::string> list_files_recursively(const std::string& folder);
 
+// "a, b,C" -> {"A", "B", "C"}: modality and kernel lists of the settings.
+std::vector<std::string> split_upper_list(const std::string& list);
+
 // True when the file starts like DICOM: "DICM" at byte 128.
 bool has_dicom_preamble(const std::string& path);
 

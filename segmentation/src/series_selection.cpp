@@ -3,13 +3,14 @@
 // is not taken. Reasons never quote free text (descriptions, kernels) or
 // UIDs: those identify studies.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <tuple>
 
 #include <cranio/segmentation.h>
+
+#include "segmentation_internal.h"
 
 namespace cranio {
 namespace {
@@ -24,21 +25,9 @@ bool has_type(const ArchiveSeries& s, const std::string& value) {
   return std::find(s.image_type.begin(), s.image_type.end(), value) != s.image_type.end();
 }
 
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  for (std::string item; std::getline(ss, item, ',');) {
-    item.erase(0, item.find_first_not_of(' '));
-    item.erase(item.find_last_not_of(' ') + 1);
-    for (char& c : item) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::size_t longest_prefix(const std::string& kernel, const std::string& prefixes) {
   std::size_t best = 0;
-  for (const std::string& p : split_list(prefixes))
+  for (const std::string& p : segmentation_detail::split_upper_list(prefixes))
     if (kernel.rfind(p, 0) == 0) best = std::max(best, p.size());
   return best;
 }
@@ -50,7 +39,7 @@ std::string kernel_class(const std::string& kernel, const SeriesSelectionOptions
 }
 
 bool modality_allowed(const std::string& modality, const std::string& list) {
-  const std::vector<std::string> allowed = split_list(list);
+  const std::vector<std::string> allowed = segmentation_detail::split_upper_list(list);
   return std::find(allowed.begin(), allowed.end(), modality) != allowed.end();
 }
 

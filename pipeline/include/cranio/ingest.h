@@ -57,6 +57,11 @@ struct IngestPlan {
   std::string salt;  // the store's ledger salt ("" for a dry run on a store without one)
 };
 
+// The ledger keys: the folder and the PACS ingest must make them alike, so
+// that a study retrieved from a PACS is known as the same study on disk.
+std::string study_ledger_key(const std::string& salt, const std::string& study_uid);
+std::string series_ledger_key(const std::string& salt, const std::vector<std::string>& sorted_sop_instance_uids);
+
 // Indexes the roots and chooses each study's series and bin; reads the
 // store's ledger (if the store exists) but writes nothing.
 IngestPlan plan_ingest(const IngestRequest& request, const Run& run);
