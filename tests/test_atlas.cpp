@@ -260,6 +260,29 @@ TEST(AtlasStore, KillNineNeverLeavesAHalfWrittenStore) {
   EXPECT_GT(killed, 0);
 }
 
+// An init killed before its catalog was renamed into place leaves empty
+// bins/ and surfaces/ folders and a partial catalog; init must then work on
+// the same folder, while a folder holding anything else is still refused.
+TEST(AtlasStore, InitFinishesWhatAKilledInitLeft) {
+  ScratchDir dir;
+  const fs::path store = dir / "store";
+  fs::create_directories(store / "bins");
+  fs::create_directories(store / "surfaces");
+  write_file(store / "catalog.sqlite.partial", "half a database");
+  write_file(store / "catalog.sqlite.partial-journal", "half a journal");
+  const RunResult init = run_cranio("atlas init " + q(store));
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  EXPECT_FALSE(fs::exists(store / "catalog.sqlite.partial"));
+  EXPECT_EQ(run_cranio("atlas check " + q(store)).exit_code, 0);
+  const fs::path other = dir / "other";
+  fs::create_directories(other / "bins");
+  write_file(other / "bins" / "keep.txt", "a user's file");
+  const RunResult refused = run_cranio("atlas init " + q(other));
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("the folder is not empty"), std::string::npos) << refused.err;
+  EXPECT_TRUE(fs::exists(other / "bins" / "keep.txt"));
+}
+
 TEST(AtlasStore, BadInputChangesNothing) {
   ScratchDir dir;
   const auto heads = write_heads(dir, 2);

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "archive_support.h"
@@ -154,8 +155,8 @@ TEST(Ingest, ARerunSkipsWhatIsDoneAndKeepsFailures) {
 }
 
 // Spawns the binary, kills it with SIGKILL after `delay` unless it ends
-// first; returns true when it ended by itself.
-bool run_and_kill(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
+// first; returns its exit code when it ended by itself, else nullopt.
+std::optional<int> run_and_kill(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -171,12 +172,13 @@ bool run_and_kill(const std::vector<std::string>& args, std::chrono::millisecond
   const auto end = std::chrono::steady_clock::now() + delay;
   int status = 0;
   while (std::chrono::steady_clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status);
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
-  return WIFEXITED(status);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return std::nullopt;
 }
 
 TEST(Ingest, KilledAtAnyMomentAndRerunItEndsWithTheSameAtlas) {
@@ -188,13 +190,19 @@ TEST(Ingest, KilledAtAnyMomentAndRerunItEndsWithTheSameAtlas) {
   const std::string config = (dir / "archive" / "config.toml").string();
   const std::vector<std::string> args{
       "--config", config, "ingest", (dir / "archive").string(), "--store", (dir / "killed").string(), "--workers", "2"};
+  // The first delays fall in start-up and store creation, the later ones in
+  // extraction and merging. A run that ends by itself must end well.
   int kills = 0;
-  for (int ms : {150, 400, 900, 1500, 2200, 3000, 4000, 6000}) {
-    if (run_and_kill(args, std::chrono::milliseconds(ms))) break;
+  for (int ms : {20, 60, 150, 400, 900, 1500, 2200, 3000, 4000, 6000}) {
+    const std::optional<int> code = run_and_kill(args, std::chrono::milliseconds(ms));
+    if (code) {
+      EXPECT_EQ(*code, 0) << "a rerun after a kill at " << ms << " ms failed";
+      break;
+    }
     ++kills;
   }
   EXPECT_GE(kills, 3) << "the runs were too quick to be interrupted";
-  ASSERT_TRUE(run_and_kill(args, std::chrono::minutes(5)));
+  ASSERT_EQ(run_and_kill(args, std::chrono::minutes(5)), std::optional<int>(0));
   EXPECT_TRUE(store_revisions(dir / "killed") == store_revisions(dir / "ref"));
   EXPECT_EQ(list_store((dir / "killed").string()).front().members, 4);
   const CheckReport check = check_store((dir / "killed").string());

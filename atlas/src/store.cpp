@@ -159,13 +159,27 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ec);
 }
 
+// True when the folder holds only what an init that was killed before its
+// catalog was renamed into place leaves: the empty bins/ and surfaces/ folders
+// and a partial catalog with its journal. Such a folder is taken as empty, so a rerun works.
+bool left_by_an_interrupted_init(const fs::path& folder) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool empty_dir = (name == "bins" || name == "surfaces") && e.is_directory(ec) && fs::is_empty(e.path(), ec);
+    const bool partial = name.rfind("catalog.sqlite.partial", 0) == 0 && e.is_regular_file(ec);  // and -journal
+    if (!empty_dir && !partial) return false;
+  }
+  return !ec;
+}
+
 }  // namespace
 
 void init_store(const std::string& folder, const AtlasOptions& options) {
   std::error_code ec;
   if (fs::exists(fs::path(folder) / "catalog.sqlite", ec))
     throw InputError("a store exists here already", ErrorContext(folder), "use it, or choose a new folder");
-  if (fs::exists(folder, ec) && !fs::is_empty(folder, ec))
+  if (fs::exists(folder, ec) && !fs::is_empty(folder, ec) && !left_by_an_interrupted_init(folder))
     throw InputError("the folder is not empty", ErrorContext(folder), "give a new or empty folder for the store");
   (void)bin_for(options.age_edges_months.front(), "F", options);  // validates the age edges
   fs::create_directories(fs::path(folder) / "bins");
@@ -174,6 +188,7 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
   // has a complete catalog or none.
   const fs::path tmp = fs::path(folder) / "catalog.sqlite.partial";
   remove_quietly(tmp);
+  remove_quietly(tmp.string() + "-journal");  // a stale journal must not be replayed onto the new file
   {
     sqlite3* db = nullptr;
     if (sqlite3_open(tmp.string().c_str(), &db) != SQLITE_OK) {
