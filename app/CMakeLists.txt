@@ -8,6 +8,7 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_demo.cpp
   cmd/cmd_features.cpp
   cmd/cmd_ingest.cpp
+  cmd/cmd_ingest_steps.cpp
   cmd/cmd_mesh.cpp
   cmd/cmd_mesh_tools.cpp
   cmd/cmd_mesh_edit.cpp

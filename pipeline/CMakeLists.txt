@@ -24,6 +24,8 @@ add_library(cranio_pipeline
   src/ingest_plan.cpp
   src/ingest_run.cpp
   src/ingest_status.cpp
+  src/ingest_steps.cpp
+  src/ingest_study.cpp
   src/ingest_text.cpp
   src/input_frame.cpp
   src/mesh_tools.cpp

@@ -60,10 +60,13 @@ void add_ingest_command(CLI::App& app, Context& context) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--dry-run", a->request.dry_run, "Print what would be taken, and why each other series is not");
   cmd->add_flag("--retry-failed", a->retry_failed, "Process series that failed in an earlier run again");
-  cmd->add_flag("--show-paths", a->show_paths, "List unreadable files by path (paths may identify patients)");
+  cmd->add_flag(
+      "--show-paths", a->show_paths,
+      "List unreadable files, and in a dry run's --json each series' files, by path (paths may identify patients)");
   add_status(*cmd, context);
+  add_ingest_steps(*cmd, context);
   cmd->callback([&context, cmd, a] {
-    if (cmd->got_subcommand("status")) return;
+    if (!cmd->get_subcommands().empty()) return;  // status, extract, merge
     if (a->request.roots.empty() || a->request.store.empty())
       throw CLI::ValidationError("ingest", "give archive folders and --store STORE (or: cranio ingest status STORE)");
     IngestOptions& o = context.settings().ingest;
@@ -80,7 +83,9 @@ void add_ingest_command(CLI::App& app, Context& context) {
       std::printf("%s", ingest_plan_text(r, a->show_paths).c_str());
     else
       std::printf("%s", ingest_summary_text(r, a->show_paths).c_str());
-    context.write_summary(ingest_run_json(r));
+    nlohmann::json j = ingest_run_json(r);
+    if (a->request.dry_run) j["plan"] = ingest_plan_json(r, a->request, a->show_paths);
+    context.write_summary(j);
     if (r.failed > 0 && !a->request.dry_run) context.set_exit_code(5);
   });
 }

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 bool store_exists(const std::string& store) {
   std::error_code ec;
-  return fs::exists(fs::path(store) / "catalog.sqlite", ec);
+  return !store.empty() && fs::exists(fs::path(store) / "catalog.sqlite", ec);
 }
 
 PlannedSeries plan_series(const ArchiveSeries& s, const SeriesVerdict& v, const std::string& salt) {
@@ -65,6 +65,7 @@ void place_in_bin(PlannedStudy& p, const ArchiveSeries& chosen, const AtlasOptio
 PlannedStudy plan_study(const ArchiveStudy& study, const std::string& salt, const Settings& s) {
   PlannedStudy p;
   p.key = study_ledger_key(salt, study.study_uid);
+  p.order_key = sha256_hex(study.study_uid);
   const StudySelection sel = select_head_ct(study, s.selection);
   for (std::size_t i = 0; i < study.series.size(); ++i)
     p.series.push_back(plan_series(study.series[i], sel.verdicts[i], salt));
@@ -123,9 +124,11 @@ IngestPlan plan_ingest(const IngestRequest& rq, const Run& run) {
     }
     plan.studies.push_back(std::move(p));
   }
-  // Merge order: study date, then key (deterministic, independent of paths).
+  // Merge order: study date, then an unsalted hash of the study UID. It is
+  // independent of paths and of the store's salt, so every store built from
+  // the same archive, and a dry run's plan, merge in the same order.
   std::stable_sort(plan.studies.begin(), plan.studies.end(), [](const PlannedStudy& a, const PlannedStudy& b) {
-    return a.study_date != b.study_date ? a.study_date < b.study_date : a.key < b.key;
+    return a.study_date != b.study_date ? a.study_date < b.study_date : a.order_key < b.order_key;
   });
   for (std::size_t i = 0; i < plan.studies.size(); ++i) {
     std::ostringstream label;

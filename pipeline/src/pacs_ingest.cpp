@@ -160,9 +160,12 @@ PacsIngestRun run_pacs_ingest(const PacsIngestRequest& rq, const Run& run, const
   std::vector<std::pair<std::string, const PacsStudy*>> order;
   const std::vector<PacsStudy> studies = pacs_find(rq.pacs.node, rq.pacs.query, run.settings.pacs);
   for (const PacsStudy& s : studies) order.push_back({study_ledger_key(cx.salt, s.study_uid), &s});
+  // The folder ingest's order (plan_ingest): study date, then the unsalted
+  // hash of the study UID, so that batches merge as the whole folder would.
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
-    return a.second->study_date != b.second->study_date ? a.second->study_date < b.second->study_date
-                                                        : a.first < b.first;
+    return a.second->study_date != b.second->study_date
+               ? a.second->study_date < b.second->study_date
+               : sha256_hex(a.second->study_uid) < sha256_hex(b.second->study_uid);
   });
   const std::map<std::string, LedgerEntry> finished = finished_studies(rq.store);
   const fs::path spool = fs::path(rq.store) / "spool";

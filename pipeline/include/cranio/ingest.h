@@ -46,12 +46,13 @@ struct PlannedStudy {
   double age_months = 0.0;
   std::string sex;
   std::string study_date;                       // ordering only
+  std::string order_key;                        // ordering only: unsalted hash of the StudyInstanceUID
   LedgerState previous = LedgerState::Pending;  // the chosen series' ledger state before this run
   bool in_ledger = false;                       // it has a ledger row already
 };
 
 struct IngestPlan {
-  std::vector<PlannedStudy> studies;  // in merge order: study date, then key
+  std::vector<PlannedStudy> studies;  // in merge order: study date, then order_key (the same for any store)
   std::vector<UnreadableFile> unreadable;
   int files_scanned = 0, non_dicom_files = 0, dicomdirs = 0;
   std::string salt;  // the store's ledger salt ("" for a dry run on a store without one)
@@ -96,6 +97,43 @@ struct IngestRun {
 // twice. A series that fails gets a ledger row with the reason; the run
 // goes on. With dry_run, returns the plan with the counts it would give.
 IngestRun run_ingest(const IngestRequest& request, const Run& run, const IngestProgressSink& progress = {});
+
+// ---------------------------------------------------------------------------
+// The workflow's steps (workflows/Snakefile, docs/scale-out.md): one study
+// of a dry run's plan extracted, or merged, by a process of its own, giving
+// the surfaces, ledger rows and atlas revisions run_ingest gives.
+
+// The dry run's plan as JSON ("plan" in `--json` of `ingest --dry-run`), in
+// merge order: each study's ordinal, bin, what a run would do with it
+// ("todo": process, already_done, skipped, failed) and its series. With
+// show_paths it also holds the roots and each series' files (identifying:
+// the workflow asks for them, and keeps the plan in its work folder).
+nlohmann::json ingest_plan_json(const IngestRun& run, const IngestRequest& request, bool show_paths);
+
+struct IngestStepRequest {
+  std::string plan;     // the `--json` summary of `cranio ingest --dry-run --show-paths`
+  int study = 0;        // the study's ordinal in the plan, from 1
+  std::string surface;  // extract: written (with SURFACE.json beside it); merge: read
+  std::string store;    // merge: the atlas store, which must exist
+};
+
+struct IngestStepRun {
+  std::string label;    // "study 3 of 20 (k1a2b3c4)"
+  std::string outcome;  // extract: extracted, failed; merge: added, failed, skipped, already_done
+  std::string line;     // the log line
+  IngestRun counts;     // merge: this study's counts
+};
+
+// Extracts the study's chosen series to `surface` (PLY, LPS, mm) and writes
+// SURFACE.json (content hash, stage seconds, or the failure's reason). A
+// failed extraction is an outcome, not an error, so that its bin's chain of
+// merges goes on and the merge records it in the ledger.
+IngestStepRun run_ingest_extract(const IngestStepRequest& request, const Run& run);
+
+// Merges an extracted study into its bin (or records its failure), with its
+// ledger rows, as run_ingest's merge does. Merges of one bin must run in plan
+// order; merges of different bins may run at once.
+IngestStepRun run_ingest_merge(const IngestStepRequest& request, const Run& run);
 
 // `cranio ingest status STORE`: the ledger grouped by study.
 struct IngestStatus {

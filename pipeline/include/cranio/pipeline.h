@@ -77,6 +77,12 @@ struct IngestOptions {
   // `cranio pacs ingest`: studies retrieved into the spool, then ingested,
   // per batch (bounds the spool's size on disk).
   int pacs_batch_studies = 10;
+  // OpenMP threads of each merge (registration and averaging). Their sums
+  // are split by thread, so the atlas's bits depend on this count: fixed,
+  // a folder ingest, the workflow's merge steps and any machine give
+  // identical revisions (0: all cores, which differ at round-off between
+  // machines).
+  int merge_threads = 2;
 
   template <class V>
   void visit(V& v) {
@@ -84,6 +90,7 @@ struct IngestOptions {
     v("lookahead", lookahead);
     v("retry_failed", retry_failed);
     v("pacs_batch_studies", pacs_batch_studies);
+    v("merge_threads", merge_threads);
   }
 };
 
