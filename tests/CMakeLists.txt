@@ -29,6 +29,7 @@ add_executable(cranio_tests
   test_ingest.cpp
   test_series_selection.cpp
   test_pacs.cpp
+  test_workflow.cpp
   orthanc_server.cpp
   ct_cases.cpp)
 target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
@@ -36,6 +37,7 @@ target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pi
 target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
+  CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(cranio_tests cranio)
 cranio_target(cranio_tests)

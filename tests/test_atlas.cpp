@@ -232,6 +232,22 @@ TEST(AtlasStore, ConcurrentAddsBothLand) {
   EXPECT_EQ(read_file(dir / "b.rc"), "0\n") << read_file(dir / "b.out");
   EXPECT_EQ(list_json(store, dir)["bins"][0]["members"], 3);
   EXPECT_EQ(run_cranio("atlas check " + q(store)).exit_code, 0);
+  // Both merged from the same state; the one that committed second found
+  // its bin changed and merged again: the bin is exactly one of the two
+  // serial orders.
+  const std::string rev = read_file(store / "bins" / "F_3-6m" / "rev_3.vtp");
+  bool matches_a_serial_order = false;
+  for (const auto& order : {std::vector<int>{0, 1, 2}, std::vector<int>{0, 2, 1}}) {
+    ScratchDir serial;
+    ASSERT_EQ(run_cranio("atlas init " + q(serial / "s")).exit_code, 0);
+    for (int i : order)
+      ASSERT_EQ(run_cranio("atlas add " + q(serial / "s") + " " + q(heads[static_cast<std::size_t>(i)]) +
+                           " --age-months 4 --sex F")
+                    .exit_code,
+                0);
+    matches_a_serial_order |= read_file(serial / "s" / "bins" / "F_3-6m" / "rev_3.vtp") == rev;
+  }
+  EXPECT_TRUE(matches_a_serial_order);
 }
 
 TEST(AtlasStore, KillNineNeverLeavesAHalfWrittenStore) {

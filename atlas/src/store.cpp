@@ -1,13 +1,14 @@
 // The atlas store: a folder with catalog.sqlite (WAL), bins/<bin>/rev_N.vtp
 // and surfaces/<sha256>.ply.
 //
-// Updates are atomic and serialised: new files are written first (temp +
-// rename, never over a referenced file), then one IMMEDIATE transaction
-// switches the catalog to them. A crash before COMMIT leaves only orphan
-// files, which `check` counts and ignores; the catalog still names the old,
-// complete state. A second writer waits on SQLite's lock (busy timeout), so
-// concurrent adds run one after the other and none is lost; readers are not
-// blocked (WAL).
+// Updates are atomic: new files are written first (temp + rename, never
+// over a referenced file), then one IMMEDIATE transaction switches the
+// catalog to them. A crash before COMMIT leaves only orphan files, which
+// `check` counts and ignores; the catalog still names the old, complete
+// state. An add computes its merge outside the write lock and commits only
+// if its bin did not change meanwhile (else it computes again), so adds to
+// different bins run at once and adds to one bin land one after the other;
+// none is lost. Readers are not blocked (WAL).
 #include <cranio/atlas.h>
 #include <cranio/core.h>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -228,64 +230,87 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
   c.exec("PRAGMA journal_mode = WAL");
 }
 
-AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o) {
-  Catalog c(folder, false, true);
-  if (surface.frame == Frame::Head)
-    throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
-                     "add the surface as extracted (cranio surface writes LPS)");
-  const BinKey key = bin_for(req.age_months, req.sex, o);
-  const std::string bin = key.name();
-  const std::string params = parameters_text(o);
+namespace {
 
-  // The member surface, content-addressed. Written before the transaction:
-  // if anything below fails it is an orphan, never a half-referenced file.
+// The member surface, content-addressed. Written before any transaction: if
+// anything after fails it is an orphan, never a half-referenced file.
+// Returns (hash, path relative to the store).
+std::pair<std::string, std::string> stage_surface(const std::string& folder, const Mesh& surface) {
   std::mt19937_64 rng(std::random_device{}());
   const fs::path tmp = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
   write_mesh(surface, tmp);
-  const std::string surface_hash = sha256_hex(read_file_bytes(tmp));
-  const std::string surface_rel = "surfaces/" + surface_hash + ".ply";
+  const std::string hash = sha256_hex(read_file_bytes(tmp));
+  const std::string rel = "surfaces/" + hash + ".ply";
   std::error_code ec;
-  if (fs::exists(fs::path(folder) / surface_rel, ec))
+  if (fs::exists(fs::path(folder) / rel, ec))
     remove_quietly(tmp);
   else
-    fs::rename(tmp, fs::path(folder) / surface_rel);
+    fs::rename(tmp, fs::path(folder) / rel);
+  return {hash, rel};
+}
 
-  Transaction tx(c);  // waits here while another process updates the store
-  {
-    Stmt s = c.stmt("SELECT m.bin, m.position FROM scans s JOIN members m ON m.scan = s.hash WHERE s.hash = ?");
-    s.bind(1, req.content_hash);
-    if (s.step())
-      throw InputError("this scan is in the store already (bin " + s.text(0) + ", member " +
-                           std::to_string(s.integer(1)) + "); nothing was changed",
-                       ErrorContext(req.source), "each scan is merged once; add a different scan");
-  }
-  const BinRow b = read_bin(c, bin);
-  if (b.exists && b.parameters != params)
-    throw InputError("bin " + bin + " was built with other atlas, registration or feature parameters",
-                     ErrorContext(req.source, "", "[atlas]"),
-                     "use the preset and config the bin was built with (cranio atlas show prints them)");
-  AddResult out;
-  out.bin = bin;
+void refuse_if_present(Catalog& c, const AddRequest& req) {
+  Stmt s = c.stmt("SELECT m.bin, m.position FROM scans s JOIN members m ON m.scan = s.hash WHERE s.hash = ?");
+  s.bind(1, req.content_hash);
+  if (s.step())
+    throw InputError("this scan is in the store already (bin " + s.text(0) + ", member " +
+                         std::to_string(s.integer(1)) + "); nothing was changed",
+                     ErrorContext(req.source), "each scan is merged once; add a different scan");
+}
+
+// One merge computed from the bin as it was at `b`, outside any lock; its
+// revision file is staged under a temporary name until the commit.
+struct Merged {
+  BinRow b;  // the state it was computed from
   Atlas atlas;
+  MergeMeasures measures;
+  std::vector<Similarity> poses;
+  int revision = 0;
+  fs::path staged;  // bins/<bin>/.incoming-*.vtp
+  std::string revision_sha;
+};
+
+Merged compute_merge(Catalog& c, const std::string& folder, const std::string& bin, const BinRow& b,
+                     const Mesh& surface, const AtlasOptions& o) {
+  Merged m;
+  m.b = b;
   if (b.exists) {
-    atlas = load_bin_atlas(folder, bin, b);
-    out.measures = merge_into_atlas(atlas, surface, o);
+    m.atlas = load_bin_atlas(folder, bin, b);
+    m.measures = merge_into_atlas(m.atlas, surface, o);
   } else {
-    atlas = start_atlas(surface, o);
-    out.measures.members = 1;
+    m.atlas = start_atlas(surface, o);
+    m.measures.members = 1;
   }
   // The poses of the members, the new one's from its registration.
-  std::vector<Similarity> poses = b.exists ? read_poses(c, bin) : std::vector<Similarity>{};
-  poses.push_back(b.exists ? out.measures.member_pose : Similarity{});
+  m.poses = b.exists ? read_poses(c, bin) : std::vector<Similarity>{};
+  m.poses.push_back(b.exists ? m.measures.member_pose : Similarity{});
   if (o.spread == AtlasSpread::SecondPass) {
     std::vector<Mesh> members = b.exists ? read_members(c, folder, bin) : std::vector<Mesh>{};
     members.push_back(surface);
-    measure_spread(atlas, members, poses, o);
+    measure_spread(m.atlas, members, m.poses, o);
   }
-  out.members = atlas.members;
-  const int revision = b.revision + 1;
-  const auto [mesh_rel, mesh_sha] = write_revision(folder, bin, atlas, revision);
+  m.revision = b.revision + 1;
+  std::mt19937_64 rng(std::random_device{}());
+  m.staged = fs::path(folder) / "bins" / bin / (".incoming-" + std::to_string(rng()) + ".vtp");
+  fs::create_directories(m.staged.parent_path());
+  write_mesh(atlas_to_mesh(m.atlas), m.staged);
+  m.revision_sha = sha256_hex(read_file_bytes(m.staged));
+  return m;
+}
 
+// The bin is where the merge found it: no other process merged into it since.
+bool unchanged(const BinRow& now, const BinRow& then) {
+  return now.exists == then.exists && now.revision == then.revision && now.mesh_sha256 == then.mesh_sha256;
+}
+
+// Inside the write transaction: the staged revision renamed into place and
+// the catalog rows of the new member.
+void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, const BinKey& key,
+                 const std::string& params, const AddRequest& req, const Mesh& surface,
+                 const std::pair<std::string, std::string>& staged_surface, Merged& m) {
+  const std::string mesh_rel = "bins/" + bin + "/rev_" + std::to_string(m.revision) + ".vtp";
+  fs::rename(m.staged, fs::path(folder) / mesh_rel);
+  const auto& [surface_hash, surface_rel] = staged_surface;
   const std::string subject = req.subject.empty() ? "S-" + req.content_hash.substr(0, 12) : req.subject;
   const std::string now = now_utc();
   c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject).bind(2, now).step();
@@ -305,20 +330,20 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
       .step();
   c.stmt("INSERT INTO members(bin, position, scan, surface, added, pose) VALUES (?,?,?,?,?,?)")
       .bind(1, bin)
-      .bind(2, atlas.members)
+      .bind(2, m.atlas.members)
       .bind(3, req.content_hash)
       .bind(4, surface_hash)
       .bind(5, now)
-      .bind(6, pose_text(poses.back()))
+      .bind(6, pose_text(m.poses.back()))
       .step();
-  store_poses(c, bin, poses);
-  store_convergence(c, bin, atlas.members, out.measures);
+  store_poses(c, bin, m.poses);
+  store_convergence(c, bin, m.atlas.members, m.measures);
   if (req.ledger) {
     LedgerEntry e = *req.ledger;
     e.state = LedgerState::Added;
     e.bin = bin;
-    e.seconds.registration = out.measures.registration_seconds;
-    e.seconds.merge = out.measures.seconds - out.measures.registration_seconds;
+    e.seconds.registration = m.measures.registration_seconds;
+    e.seconds.merge = m.measures.seconds - m.measures.registration_seconds;
     atlas_detail::ensure_ledger_schema(c);
     atlas_detail::upsert_ledger(c, e);
   }
@@ -332,18 +357,73 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
       .bind(2, key.sex)
       .bind(3, key.age_lo)
       .bind(4, key.age_hi)
-      .bind(5, atlas.members)
-      .bind(6, revision)
+      .bind(5, m.atlas.members)
+      .bind(6, m.revision)
       .bind(7, mesh_rel)
-      .bind(8, mesh_sha)
+      .bind(8, m.revision_sha)
       .bind(9, params)
       .bind(10, req.software_version)
       .bind(11, now)
-      .bind(12, spread_name(atlas.statistic))
+      .bind(12, spread_name(m.atlas.statistic))
       .step();
-  tx.commit();
-  if (b.exists) remove_quietly(fs::path(folder) / b.mesh_file);  // the old revision, now unreferenced
-  return out;
+}
+
+}  // namespace
+
+// Merges are computed outside the store's write lock, from a snapshot of
+// their bin, so that merges into different bins run at once (the workflow's
+// chains; concurrent `atlas add`s). The commit takes the lock and checks
+// that no one merged into the bin meanwhile; if someone did, the merge is
+// computed again from the new state, so none is lost and the result is as if
+// the merges had run one after the other.
+AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o) {
+  Catalog c(folder, false, true);
+  if (surface.frame == Frame::Head)
+    throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
+                     "add the surface as extracted (cranio surface writes LPS)");
+  const BinKey key = bin_for(req.age_months, req.sex, o);
+  const std::string bin = key.name();
+  const std::string params = parameters_text(o);
+  const auto staged_surface = stage_surface(folder, surface);
+  constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed
+  for (int attempt = 1;; ++attempt) {
+    refuse_if_present(c, req);
+    const BinRow b = read_bin(c, bin);
+    if (b.exists && b.parameters != params)
+      throw InputError("bin " + bin + " was built with other atlas, registration or feature parameters",
+                       ErrorContext(req.source, "", "[atlas]"),
+                       "use the preset and config the bin was built with (cranio atlas show prints them)");
+    std::optional<Merged> m;
+    try {
+      m = compute_merge(c, folder, bin, b, surface, o);
+    } catch (const InputError&) {
+      // A concurrent merge may have replaced the files this one was reading.
+      if (attempt < kAttempts && !unchanged(read_bin(c, bin), b)) continue;
+      throw;
+    }
+    Transaction tx(c);  // waits here while another process commits
+    try {
+      refuse_if_present(c, req);
+    } catch (const InputError&) {
+      remove_quietly(m->staged);  // the same scan landed meanwhile
+      throw;
+    }
+    if (!unchanged(read_bin(c, bin), b)) {
+      remove_quietly(m->staged);
+      if (attempt < kAttempts) continue;
+      throw ComputationError(
+          "bin " + bin + " kept changing while this scan was merged (" + std::to_string(kAttempts) + " attempts)",
+          ErrorContext(req.source), "add it again when the other adds are done");
+    }
+    commit_rows(c, folder, bin, key, params, req, surface, staged_surface, *m);
+    tx.commit();
+    if (b.exists) remove_quietly(fs::path(folder) / b.mesh_file);  // the old revision, now unreferenced
+    AddResult out;
+    out.bin = bin;
+    out.members = m->atlas.members;
+    out.measures = m->measures;
+    return out;
+  }
 }
 
 namespace {
