@@ -7,6 +7,7 @@
 
 #include <cranio/ingest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -93,6 +94,41 @@ TEST(Workflow, SnakemakeOnTwoCoresGivesTheAtlasOfIngest) {
   EXPECT_EQ(again.first, 0) << tail(dir / "again.log");
   EXPECT_NE(read_file(dir / "again.log").find("Nothing to be done"), std::string::npos) << tail(dir / "again.log");
   expect_same_atlas(dir / "store", ref);
+}
+
+// The steps take files other tools may have written: a bad plan or
+// extraction record is exit 3 with one line, and the store is left as it was.
+TEST(Workflow, StepsRefuseABadPlanOrExtractionWithOneLine) {
+  ScratchDir dir;
+  ASSERT_EQ(run_cranio("atlas init '" + (dir / "store").string() + "'").exit_code, 0);
+  const std::string before = read_file(dir / "store" / "catalog.sqlite");
+  const std::string good_plan = R"({"plan": {"studies": [{"series": [{"files": ["/nonexistent/1.dcm"]}]}]}})";
+  const std::vector<std::pair<std::string, std::string>> plans{
+      {"{", "not valid JSON"},
+      {"[]", "no plan.studies"},
+      {R"({"plan": {"studies": [{"series": 5}]}})", "not the JSON of an ingest dry run"},
+      {R"({"plan": {"studies": [{"series": [{"files": [1]}]}]}})", "type must be string"},
+      {R"({"plan": {"studies": [{"series": [{"slices": 3}]}]}})", "--show-paths"},
+      {good_plan, "/nonexistent/1.dcm"}};
+  for (const auto& [text, expected] : plans) {
+    write_file(dir / "plan.json", text);
+    const RunResult r = run_cranio("ingest extract '" + (dir / "plan.json").string() + "' --study 1 -o '" +
+                                   (dir / "s.ply").string() + "'");
+    EXPECT_EQ(r.exit_code, 3) << text << ": " << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << text << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const RunResult no_study = run_cranio("ingest extract '" + (dir / "plan.json").string() + "' --study 7 -o x.ply");
+  EXPECT_EQ(no_study.exit_code, 3);
+  EXPECT_NE(no_study.err.find("the plan has no study 7"), std::string::npos) << no_study.err;
+  write_file(dir / "s.ply.json", R"({"content_hash": 5})");
+  const RunResult merge = run_cranio("ingest merge '" + (dir / "plan.json").string() + "' --study 1 --surface '" +
+                                     (dir / "s.ply").string() + "' --store '" + (dir / "store").string() + "'");
+  EXPECT_EQ(merge.exit_code, 3) << merge.err;
+  EXPECT_NE(merge.err.find("not what ingest extract writes"), std::string::npos) << merge.err;
+  EXPECT_TRUE(read_file(dir / "store" / "catalog.sqlite") == before) << "a refused merge changes nothing";
+  EXPECT_TRUE(read_ledger((dir / "store").string()).empty());
+  EXPECT_TRUE(list_store((dir / "store").string()).empty());
 }
 
 // Stops the daemons a test started, whatever happens in it.

@@ -47,17 +47,26 @@ struct StudyFiles {
 
 StudyFiles study_files(const IngestStepRequest& rq) {
   const nlohmann::json j = read_json(rq.plan, "plan");
-  const nlohmann::json* studies = j.contains("plan") ? &j["plan"]["studies"] : nullptr;
-  if (studies == nullptr || !studies->is_array())
-    throw InputError("not the JSON of an ingest dry run (no plan.studies)", {rq.plan, "", "plan", "plan"},
-                     "make it with: cranio --json PLAN ingest ARCHIVE --store STORE --dry-run --show-paths");
-  if (rq.study < 1 || rq.study > static_cast<int>(studies->size()))
+  const auto not_a_plan = [&](const std::string& why) {
+    return InputError("not the JSON of an ingest dry run (" + why + ")", {rq.plan, "", "plan", "plan"},
+                      "make it with: cranio --json PLAN ingest ARCHIVE --store STORE --dry-run --show-paths");
+  };
+  if (!j.is_object() || !j.contains("plan") || !j["plan"].is_object() || !j["plan"].contains("studies") ||
+      !j["plan"]["studies"].is_array())
+    throw not_a_plan("no plan.studies");
+  const nlohmann::json& studies = j["plan"]["studies"];
+  if (rq.study < 1 || rq.study > static_cast<int>(studies.size()))
     throw InputError("the plan has no study " + std::to_string(rq.study), {rq.plan, "", "--study", "plan"},
-                     "give an ordinal from 1 to " + std::to_string(studies->size()));
+                     "give an ordinal from 1 to " + std::to_string(studies.size()));
   StudyFiles out;
-  out.total = static_cast<int>(studies->size());
-  for (const nlohmann::json& s : (*studies)[static_cast<std::size_t>(rq.study - 1)]["series"])
-    for (const nlohmann::json& f : s.value("files", nlohmann::json::array())) out.files.push_back(f.get<std::string>());
+  out.total = static_cast<int>(studies.size());
+  try {
+    for (const nlohmann::json& s : studies[static_cast<std::size_t>(rq.study - 1)].at("series"))
+      for (const nlohmann::json& f : s.value("files", nlohmann::json::array()))
+        out.files.push_back(f.get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw not_a_plan(std::string("study ") + std::to_string(rq.study) + ": " + e.what());
+  }
   if (out.files.empty())
     throw InputError("the plan lists no files for study " + std::to_string(rq.study), {rq.plan, "", "files", "plan"},
                      "make the plan with --show-paths: the steps need each series' files");
@@ -82,6 +91,29 @@ IngestPlan replan(const IngestStepRequest& rq, const std::string& store, const R
 
 fs::path sidecar(const std::string& surface) {
   return surface + ".json";
+}
+
+// What `ingest extract` wrote beside the surface.
+Extracted read_extraction(const std::string& file) {
+  const nlohmann::json j = read_json(file, "surface");
+  Extracted x;
+  try {
+    x.content_hash = j.at("content_hash").get<std::string>();
+    x.error_code = j.at("error_code").get<std::string>();
+    x.error = j.at("error").get<std::string>();
+    const nlohmann::json& sec = j.at("seconds");
+    x.seconds.read = sec.at("read").get<double>();
+    x.seconds.mask = sec.at("mask").get<double>();
+    x.seconds.surface = sec.at("surface").get<double>();
+    x.seconds.cleanup = sec.at("cleanup").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("not what ingest extract writes (") + e.what() + ")", {file, "", "", "surface"},
+                     "extract the study again with cranio ingest extract");
+  }
+  if (x.error_code.empty() && x.content_hash.size() != 64)
+    throw InputError("no content hash for the surface", {file, "", "content_hash", "surface"},
+                     "extract the study again with cranio ingest extract");
+  return x;
 }
 
 }  // namespace
@@ -140,6 +172,9 @@ IngestStepRun run_ingest_merge(const IngestStepRequest& rq, const Run& run) {
   if (!fs::exists(fs::path(rq.store) / "catalog.sqlite", ec))
     throw InputError("not a cranio atlas store (no catalog.sqlite)", {rq.store, "", "--store", "store"},
                      "create it once before the merges: cranio atlas init " + rq.store);
+  // Both inputs are checked before the store is opened for writing.
+  Extracted x = read_extraction(sidecar(rq.surface).string());
+  study_files(rq);
   const IngestPlan plan = replan(rq, rq.store, run);
   const PlannedStudy& p = plan.studies.front();
   IngestStepRun out;
@@ -153,16 +188,6 @@ IngestStepRun run_ingest_merge(const IngestStepRequest& rq, const Run& run) {
     out.line = p.label + ": " + (t == Todo::AlreadyDone ? "done in an earlier run" : p.reason);
     return out;
   }
-  const nlohmann::json j = read_json(sidecar(rq.surface).string(), "surface");
-  Extracted x;
-  x.content_hash = j.value("content_hash", "");
-  x.error_code = j.value("error_code", "");
-  x.error = j.value("error", "");
-  const nlohmann::json& sec = j["seconds"];
-  x.seconds.read = sec.value("read", 0.0);
-  x.seconds.mask = sec.value("mask", 0.0);
-  x.seconds.surface = sec.value("surface", 0.0);
-  x.seconds.cleanup = sec.value("cleanup", 0.0);
   if (x.error_code.empty()) {
     x.surface = read_mesh(rq.surface);
     x.surface.frame = Frame::Lps;  // as extracted; PLY does not state it
