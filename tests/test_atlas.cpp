@@ -320,8 +320,12 @@ TEST(AtlasStore, BadInputChangesNothing) {
   write_mesh(metres, dir / "metres.ply");
   refused("atlas add " + q(store) + " " + q(dir / "metres.ply") + " --age-months 4 --sex F",
           "not a head in millimetres");
+  // The same scan again, in another frame (other surface bytes, same scan).
+  refused("atlas add " + q(store) + " " + q(heads[0]) + " --age-months 4 --sex F --input-frame RAS",
+          "in the store already");
   EXPECT_EQ(list_json(store, dir)["bins"][0]["members"], 1);
   EXPECT_EQ(run_cranio("atlas check " + q(store)).exit_code, 0);
+  EXPECT_EQ(check_store(store.string()).orphan_files, 0) << "a refused add leaves no file behind";
   // A corrupted catalog is reported, not used.
   ScratchDir other;
   fs::copy(store, other / "store", fs::copy_options::recursive);

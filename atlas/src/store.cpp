@@ -1,11 +1,12 @@
 // The atlas store: a folder with catalog.sqlite (WAL), bins/<bin>/rev_N.vtp
 // and surfaces/<sha256>.ply.
 //
-// Updates are atomic: new files are written first (temp + rename, never
-// over a referenced file), then one IMMEDIATE transaction switches the
-// catalog to them. A crash before COMMIT leaves only orphan files, which
-// `check` counts and ignores; the catalog still names the old, complete
-// state. An add computes its merge outside the write lock and commits only
+// Updates are atomic: new files are written under temporary names first,
+// then one IMMEDIATE transaction renames them into place (never over a
+// referenced file) and switches the catalog to them. A refused or failed
+// add removes its temporary files; a crash before COMMIT leaves only orphan
+// files, which `check` counts and ignores; the catalog still names the old,
+// complete state. An add computes its merge outside the write lock and commits only
 // if its bin did not change meanwhile (else it computes again), so adds to
 // different bins run at once and adds to one bin land one after the other;
 // none is lost. Readers are not blocked (WAL).
@@ -232,21 +233,30 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
 
 namespace {
 
-// The member surface, content-addressed. Written before any transaction: if
-// anything after fails it is an orphan, never a half-referenced file.
-// Returns (hash, path relative to the store).
-std::pair<std::string, std::string> stage_surface(const std::string& folder, const Mesh& surface) {
+// A file removed when it goes out of scope unless it was renamed away:
+// whatever fails before a commit leaves no orphan behind.
+struct TempFile {
+  fs::path path;
+  TempFile() = default;
+  explicit TempFile(fs::path p) : path(std::move(p)) {}
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() { remove_quietly(path); }
+};
+
+// The member surface, written under a temporary name before any
+// transaction and renamed to its content address inside the commit.
+struct StagedSurface {
+  std::string hash, rel;  // sha256 of the PLY bytes; surfaces/<hash>.ply
+  TempFile tmp;
+};
+
+void stage_surface(const std::string& folder, const Mesh& surface, StagedSurface& out) {
   std::mt19937_64 rng(std::random_device{}());
-  const fs::path tmp = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
-  write_mesh(surface, tmp);
-  const std::string hash = sha256_hex(read_file_bytes(tmp));
-  const std::string rel = "surfaces/" + hash + ".ply";
-  std::error_code ec;
-  if (fs::exists(fs::path(folder) / rel, ec))
-    remove_quietly(tmp);
-  else
-    fs::rename(tmp, fs::path(folder) / rel);
-  return {hash, rel};
+  out.tmp.path = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
+  write_mesh(surface, out.tmp.path);
+  out.hash = sha256_hex(read_file_bytes(out.tmp.path));
+  out.rel = "surfaces/" + out.hash + ".ply";
 }
 
 void refuse_if_present(Catalog& c, const AddRequest& req) {
@@ -307,10 +317,15 @@ bool unchanged(const BinRow& now, const BinRow& then) {
 // the catalog rows of the new member.
 void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, const BinKey& key,
                  const std::string& params, const AddRequest& req, const Mesh& surface,
-                 const std::pair<std::string, std::string>& staged_surface, Merged& m) {
+                 const StagedSurface& staged_surface, Merged& m) {
   const std::string mesh_rel = "bins/" + bin + "/rev_" + std::to_string(m.revision) + ".vtp";
   fs::rename(m.staged, fs::path(folder) / mesh_rel);
-  const auto& [surface_hash, surface_rel] = staged_surface;
+  const std::string& surface_hash = staged_surface.hash;
+  const std::string& surface_rel = staged_surface.rel;
+  // Content-addressed: an existing file has the same bytes.
+  std::error_code ec;
+  if (!fs::exists(fs::path(folder) / surface_rel, ec))
+    fs::rename(staged_surface.tmp.path, fs::path(folder) / surface_rel);
   const std::string subject = req.subject.empty() ? "S-" + req.content_hash.substr(0, 12) : req.subject;
   const std::string now = now_utc();
   c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject).bind(2, now).step();
@@ -384,7 +399,9 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   const BinKey key = bin_for(req.age_months, req.sex, o);
   const std::string bin = key.name();
   const std::string params = parameters_text(o);
-  const auto staged_surface = stage_surface(folder, surface);
+  refuse_if_present(c, req);  // before anything is written
+  StagedSurface staged_surface;
+  stage_surface(folder, surface, staged_surface);
   constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed
   for (int attempt = 1;; ++attempt) {
     refuse_if_present(c, req);
@@ -401,15 +418,10 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
       if (attempt < kAttempts && !unchanged(read_bin(c, bin), b)) continue;
       throw;
     }
-    Transaction tx(c);  // waits here while another process commits
-    try {
-      refuse_if_present(c, req);
-    } catch (const InputError&) {
-      remove_quietly(m->staged);  // the same scan landed meanwhile
-      throw;
-    }
+    const TempFile staged_revision(m->staged);
+    Transaction tx(c);          // waits here while another process commits
+    refuse_if_present(c, req);  // the same scan may have landed meanwhile
     if (!unchanged(read_bin(c, bin), b)) {
-      remove_quietly(m->staged);
       if (attempt < kAttempts) continue;
       throw ComputationError(
           "bin " + bin + " kept changing while this scan was merged (" + std::to_string(kAttempts) + " attempts)",
