@@ -21,7 +21,7 @@ void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);
 void add_ingest_command(CLI::App& app, Context& context);               // ingest, ingest status
 void add_phantom_archive_command(CLI::App& phantom, Context& context);  // cmd_ingest.cpp
-void add_ingest_steps(CLI::App& ingest, Context& context);             // ingest extract, merge
+void add_ingest_steps(CLI::App& ingest, Context& context);              // ingest extract, merge
 void add_pacs_commands(CLI::App& app, Context& context);                // pacs find, pacs ingest
 // Ingest progress: one line rewritten at a terminal, finished studies on stdout (cmd_ingest.cpp).
 IngestProgressSink ingest_progress_printer();

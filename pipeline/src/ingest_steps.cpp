@@ -7,7 +7,6 @@
 #include <cranio/ingest.h>
 
 #include <cmath>
-#include <fstream>
 
 #include "ingest_internal.h"
 
@@ -75,8 +74,7 @@ StudyFiles study_files(const IngestStepRequest& rq) {
 
 // The study planned again from its files (one study: its files are all one
 // study's); with a store, keyed by its salt and looked up in its ledger.
-IngestPlan replan(const IngestStepRequest& rq, const std::string& store, const Run& run) {
-  const StudyFiles sf = study_files(rq);
+IngestPlan replan(const IngestStepRequest& rq, const StudyFiles& sf, const std::string& store, const Run& run) {
   Run quiet = run;
   quiet.output = {};
   IngestPlan plan = plan_ingest({sf.files, store, store.empty()}, quiet);
@@ -147,7 +145,7 @@ nlohmann::json ingest_plan_json(const IngestRun& r, const IngestRequest& rq, boo
 }
 
 IngestStepRun run_ingest_extract(const IngestStepRequest& rq, const Run& run) {
-  const IngestPlan plan = replan(rq, "", run);
+  const IngestPlan plan = replan(rq, study_files(rq), "", run);
   const PlannedStudy& p = plan.studies.front();
   IngestStepRun out;
   out.label = p.label;
@@ -174,8 +172,8 @@ IngestStepRun run_ingest_merge(const IngestStepRequest& rq, const Run& run) {
                      "create it once before the merges: cranio atlas init " + rq.store);
   // Both inputs are checked before the store is opened for writing.
   Extracted x = read_extraction(sidecar(rq.surface).string());
-  study_files(rq);
-  const IngestPlan plan = replan(rq, rq.store, run);
+  const StudyFiles sf = study_files(rq);
+  const IngestPlan plan = replan(rq, sf, rq.store, run);
   const PlannedStudy& p = plan.studies.front();
   IngestStepRun out;
   out.label = p.label;
