@@ -3,7 +3,7 @@
 // state (OpenMP threads, VTK and DCMTK logging) is set here, once, from
 // the [runtime] section (docs/architecture.md).
 //   0 ok, 2 usage, 3 bad input, 4 computation failed, 5 finished with some
-//   inputs failed (docs/conventions.md)
+//   inputs failed, 6 the environment failed (docs/conventions.md)
 #include <cranio/core.h>
 
 #include <cstdio>
@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const InputError& e) {
     return report("", e.what(), 3);
+  } catch (const EnvironmentError& e) {
+    return report("environment: ", e.what(), 6);
   } catch (const ComputationError& e) {
     return report("computation failed: ", e.what(), 4);
   } catch (const std::bad_alloc&) {

@@ -14,9 +14,11 @@ configure_file(src/presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.
 
 add_library(cranio_pipeline
   src/atlas_add.cpp
+  src/atlas_report.cpp
   src/compare_metrics.cpp
   src/compare_outputs.cpp
   src/compare_report.cpp
+  src/compare_report_parts.cpp
   src/compare_run.cpp
   src/ct_to_surface.cpp
   src/demo.cpp

@@ -1,10 +1,39 @@
-# cranio_report: pictures of comparison results (VTK private): histogram heat
-# maps without a display, surface renderings offscreen through X (xvfb-run).
-add_library(cranio_report src/histogram_png.cpp src/html_report.cpp src/render_views.cpp src/x_display.cpp)
+# cranio_report: pictures and pages of comparison results (VTK private):
+# histogram heat maps, SVG plots, offscreen surface renderings through X
+# (xvfb-run), the self-contained HTML report with its three.js viewer, and
+# the PDF through headless Chromium.
+#
+# The viewer is bundled from report/web (three.js from npm, installed by
+# scripts/bootstrap with `npm ci`) by esbuild at build time and compiled in:
+# neither the binary nor the page fetches anything at run time.
+set(CRANIO_WEB ${CMAKE_CURRENT_SOURCE_DIR}/web)
+set(CRANIO_ESBUILD ${CRANIO_WEB}/node_modules/.bin/esbuild)
+if(NOT EXISTS ${CRANIO_ESBUILD} OR NOT EXISTS ${CRANIO_WEB}/node_modules/three/package.json)
+  message(FATAL_ERROR "report/web/node_modules is missing (three.js, esbuild): run `npm ci --prefix report/web`, "
+                      "or `bash scripts/bootstrap build`, which does")
+endif()
+set(CRANIO_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/viewer_bundle.js)
+add_custom_command(
+  OUTPUT ${CRANIO_BUNDLE}
+  COMMAND ${CRANIO_ESBUILD} ${CRANIO_WEB}/src/viewer.js --bundle --minify --format=iife --target=es2020
+          --log-level=warning --outfile=${CRANIO_BUNDLE}
+  DEPENDS ${CRANIO_WEB}/src/viewer.js ${CRANIO_WEB}/package-lock.json
+  COMMENT "Bundling the report's 3D viewer (three.js)")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${CRANIO_BUNDLE} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp
+          -DNAME=kViewerScript -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${CRANIO_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake)
+
+add_library(cranio_report
+  src/chromium_pdf.cpp src/histogram_png.cpp src/histogram_svg.cpp src/html_report.cpp src/html_text.cpp
+  src/line_chart_svg.cpp src/palette.cpp src/render_views.cpp src/viewer_data.cpp src/x_display.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp)
 add_library(cranio::report ALIAS cranio_report)
 target_include_directories(cranio_report PUBLIC include PRIVATE src)
 target_link_libraries(cranio_report PUBLIC cranio_compare
-  PRIVATE X11::X11 VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::FiltersCore VTK::RenderingCore
-          VTK::RenderingOpenGL2 VTK::RenderingAnnotation VTK::RenderingFreeType VTK::InteractionStyle)
+  PRIVATE cranio_surface nlohmann_json::nlohmann_json X11::X11 VTK::CommonCore VTK::CommonDataModel VTK::IOImage
+          VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation VTK::RenderingFreeType
+          VTK::InteractionStyle)
 vtk_module_autoinit(TARGETS cranio_report MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 cranio_target(cranio_report)

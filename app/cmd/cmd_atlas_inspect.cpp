@@ -75,6 +75,23 @@ void add_atlas_inspect_commands(CLI::App& atlas, Context& context) {
     context.write_summary({{"bin", b.name}, {"members", b.members}, {"convergence", conv}});
   });
 
+  auto report = std::make_shared<AtlasReportRequest>();
+  auto report_dir = std::make_shared<std::string>();
+  auto* rep =
+      atlas.add_subcommand("report", "Self-contained HTML page per bin: members, mean and spread in 3D, convergence");
+  rep->add_option("store", report->store, "Atlas store")->required();
+  rep->add_option("--bin", report->bin, "One bin, e.g. F_3-6m (default: every bin with members)");
+  rep->add_option("-o,--out", *report_dir, "Output folder (created if missing)")->required();
+  rep->add_flag("--pdf", report->pdf, "Also write each page as PDF (A4, headless Chromium; [report.pdf])");
+  rep->callback([&context, report, report_dir] {
+    report->out_dir = *report_dir;
+    const AtlasReportRun r = run_atlas_report(*report, context.run());
+    for (const auto& p : r.pages) std::printf("%s\n", p.string().c_str());
+    nlohmann::json pages = nlohmann::json::array();
+    for (const auto& p : r.pages) pages.push_back(p.filename().string());
+    context.write_summary({{"bins", r.bins}, {"pages", pages}});
+  });
+
   auto out = std::make_shared<std::string>();
   auto* exp = atlas.add_subcommand("export", "Write a bin's atlas (mean, std, count arrays)");
   exp->add_option("store", *store, "Atlas store")->required();

@@ -42,6 +42,10 @@ void add_compare_command(CLI::App& app, Context& context) {
       ->capture_default_str();
   cmd->add_flag("--accept-low-confidence", rq->accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, printed by headless Chromium; [report.pdf])");
+  cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
+                "Name the input files in the report (by default it says scan a / scan b: file names may identify "
+                "the patient)");
   cmd->add_option("--reference", rq->reference,
                   "Reference head in LPS for --input-frame auto (default: the generated infant head)");
   cmd->callback([&context, rq, out] {
@@ -65,6 +69,8 @@ void add_compare_command(CLI::App& app, Context& context) {
     for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
       std::printf("  DS(t=%.2f): max %.4f  min %.4f  mean %.4f  gaussian %.4f\n", c.changed.thresholds[t],
                   c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
+    std::printf("  report: %s%s\n", (std::filesystem::path(*out) / "report.html").string().c_str(),
+                rq->pdf ? (", " + (std::filesystem::path(*out) / "report.pdf").string()).c_str() : "");
     context.write_summary(r.metrics);
   });
 }

@@ -59,6 +59,7 @@ class Stmt {
     return p ? reinterpret_cast<const char*>(p) : "";
   }
   double real(int c) { return sqlite3_column_double(s_, c); }
+  bool null(int c) { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
   int integer(int c) { return sqlite3_column_int(s_, c); }
 
  private:

@@ -454,6 +454,15 @@ BinSummary summary_of(Catalog& c, const std::string& name) {
     s.updated = q.text(2);
     s.statistic = q.text(3);
   }
+  {
+    Stmt q = c.stmt(
+        "SELECT m.position, s.age_months, s.sex, m.added FROM members m JOIN scans s ON s.hash = m.scan "
+        "WHERE m.bin = ? ORDER BY m.position");
+    q.bind(1, name);
+    while (q.step())
+      s.roster.push_back(
+          {q.integer(0), q.null(1) ? std::numeric_limits<double>::quiet_NaN() : q.real(1), q.text(2), q.text(3)});
+  }
   Stmt q = c.stmt(
       "SELECT position, d_coordinate, d_normal, d_mean, d_gaussian, registration_rms, registration_converged, "
       "registration_iterations, seconds FROM convergence WHERE bin = ? ORDER BY position");

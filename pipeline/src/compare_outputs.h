@@ -17,7 +17,10 @@ void draw_comparison_pictures(CompareRun& run, const std::filesystem::path& dir,
 // metrics.json's content.
 nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& request, const Settings& settings);
 
-// report.html: the same numbers and the pictures.
+// The cephalic index's reference curve: [compare.indices.reference] ci_curve or the built-in one.
+GrowthCurve ci_curve(const GrowthReferenceOptions& options);
+
+// report.html: the same numbers, the plots, the pictures and the 3D view.
 void write_comparison_report(const CompareRun& run, const CompareRequest& request, const Run& settings_run);
 
 }  // namespace cranio::pipeline_detail

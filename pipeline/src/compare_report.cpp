@@ -1,10 +1,11 @@
-// report.html of a comparison: the page surgeons read.
+// report.html of a comparison: the page surgeons read, self-contained.
 #include <cranio/core.h>
 
 #include <cstdio>
 #include <tuple>
 
 #include "compare_outputs.h"
+#include "compare_report_parts.h"
 
 namespace cranio::pipeline_detail {
 namespace {
@@ -50,51 +51,79 @@ HtmlTable deviation_table(const AtlasDeviation& d) {
            {"z-score", num(d.z.minCoeff(), 2), num(d.z.maxCoeff(), 2), ""}}};
 }
 
-}  // namespace
+HtmlTable ci_table(const ReferencePlacement& p) {
+  HtmlTable t{"Cephalic index of a on the reference curve (docs/indices.md)",
+              {"age months", "sex", "CI skin %", "CI bone-equivalent %", "reference mean %", "SD %", "z", "percentile"},
+              {}};
+  if (p.placed)
+    t.rows.push_back({num(p.age_months, 1), p.sex, num(p.measured, 1), num(p.bone_equivalent, 1),
+                      num(p.reference_mean, 1), num(p.reference_sd, 2), num(p.z, 2), num(p.percentile, 0)});
+  return t;
+}
 
-void write_comparison_report(const CompareRun& run, const CompareRequest& rq, const Run& settings_run) {
+// Stated before any number: a wrong orientation invalidates everything
+// below it; then what could not be measured, and why.
+std::vector<std::pair<std::string, std::string>> warnings(const CompareRun& run, const std::string& b_name) {
   const Comparison& c = run.comparison;
-  const RegistrationResult& reg = c.registration;
-  const std::string b_name = run.atlas ? "atlas " + run.atlas->bin : "b";
-  HtmlReport rep;
-  rep.title = "cranio comparison: " + fs::path(rq.a).filename().string() + " vs " +
-              (run.atlas ? rq.atlas_store + " (" + run.atlas->bin + ")" : fs::path(rq.b).filename().string());
-  rep.facts = {{"a", rq.a},
-               {"b", run.atlas ? rq.atlas_store + ", bin " + run.atlas->bin + ", " +
-                                     std::to_string(run.atlas->members) + " members"
-                               : rq.b},
-               {"registration", mode_name(reg.mode) + " CPD, rms " + num(reg.rms) + " mm, " +
-                                    (reg.converged ? "converged" : "NOT converged")},
-               {"settings", settings_run.source},
-               {"cranio", version()}};
-  // The frames first: a wrong orientation invalidates every number below;
-  // then what could not be measured, and why.
   std::vector<std::pair<std::string, std::string>> top;
-  for (const auto& [side, f] : run.frames) top.emplace_back("frame of " + side, input_frame_text(f));
+  for (const auto& [side, f] : run.frames)
+    top.emplace_back("frame of " + side + " (confidence " + f.confidence + ")", input_frame_text(f));
+  if (!c.registration.converged)
+    top.emplace_back("registration", "did not converge: the correspondences behind DC and DS may be wrong");
   for (const auto& [side, ix] : {std::pair{std::string("a"), c.a_indices}, std::pair{b_name, c.b_indices}}) {
     for (const auto& [index, why] : ix.unavailable) top.emplace_back(index + " of " + side + " unavailable", why);
     if (ix.holes_filled > 0)
       top.emplace_back("holes filled in " + side + " before measuring",
                        std::to_string(ix.holes_filled) + ", " + num(ix.filled_area_mm2, 0) + " mm^2");
   }
-  rep.facts.insert(rep.facts.begin(), top.begin(), top.end());
-  rep.tables.push_back(scores_table(c, b_name, settings_run.settings.compare));
-  rep.tables.push_back(changed_area_table(c.changed));
-  if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));
+  if (!run.ci_reference.placed) top.emplace_back("cephalic index not on its reference curve", run.ci_reference.reason);
+  if (!run.pictures_skipped.empty()) top.emplace_back("static pictures", run.pictures_skipped);
+  return top;
+}
+
+std::vector<HtmlFigureGroup> figure_groups(const CompareRun& run, const fs::path& dir) {
+  std::vector<HtmlFigureGroup> out;
   auto group = [&](const std::string& caption, const std::string& prefix) {
     HtmlFigureGroup g{caption, {}};
     for (const auto& p : run.pictures)
-      if (p.rfind(prefix, 0) == 0) g.images.push_back(p);
-    if (!g.images.empty()) rep.figures.push_back(g);
+      if (p.rfind(prefix, 0) == 0) g.images.push_back(dir / p);
+    if (!g.images.empty()) out.push_back(g);
   };
   group("Mean curvature c(H) of a (thesis 3.10, 3.11)", "a_H_");
   group("Curvature difference DC(H) (thesis 3.12)", "dc_H_");
-  group("Signed distance to the atlas mean", "atlas_signed_distance_");
+  group("Signed distance to the atlas mean (mm)", "atlas_signed_distance_");
   group("z-score against the atlas", "atlas_z_");
-  rep.figures.push_back(
-      {"Weighted normal histograms (thesis 3.13)", {"a_normal_histogram.png", "b_normal_histogram.png"}});
-  rep.note = run.pictures_skipped;
-  write_html_report(rep, rq.out_dir / "report.html");
+  return out;
+}
+
+}  // namespace
+
+void write_comparison_report(const CompareRun& run, const CompareRequest& rq, const Run& settings_run) {
+  const Comparison& c = run.comparison;
+  const Settings& s = settings_run.settings;
+  const RegistrationResult& reg = c.registration;
+  const std::string b_name = run.atlas ? "atlas " + run.atlas->bin : "b";
+  // File names may name the patient: only with --keep-identifiers.
+  const std::string a_text = rq.keep_identifiers ? fs::path(rq.a).filename().string() : "scan a";
+  const std::string b_text =
+      run.atlas ? "atlas bin " + run.atlas->bin + ", " + std::to_string(run.atlas->members) + " members"
+                : (rq.keep_identifiers ? fs::path(rq.b).filename().string() : "scan b");
+  HtmlReport rep;
+  rep.title = "cranio comparison: " + a_text + " vs " + b_text;
+  rep.warnings = warnings(run, b_name);
+  rep.facts = {{"a", a_text},
+               {"b", b_text},
+               {"registration", mode_name(reg.mode) + " CPD, rms " + num(reg.rms) + " mm, " +
+                                    (reg.converged ? "converged" : "NOT converged")},
+               {"settings", settings_run.source},
+               {"frame", "head frame: +x the patient's left, +y superior, +z anterior; millimetres"},
+               {"cranio", version()}};
+  rep.tables = {scores_table(c, b_name, s.compare), ci_table(run.ci_reference), changed_area_table(c.changed)};
+  if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));
+  rep.plots = comparison_plots(run, s);
+  rep.surfaces = comparison_surfaces(run, s);
+  rep.figures = figure_groups(run, rq.out_dir);
+  write_html_report(rep, rq.out_dir / "report.html", s.report.html);
 }
 
 }  // namespace cranio::pipeline_detail

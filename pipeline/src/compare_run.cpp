@@ -35,12 +35,12 @@ class Placer {
   std::optional<Mesh> reference_;
 };
 
-GrowthCurve ci_curve(const GrowthReferenceOptions& o) {
+}  // namespace
+
+GrowthCurve pipeline_detail::ci_curve(const GrowthReferenceOptions& o) {
   if (o.ci_curve.empty()) return builtin_ci_curve();
   return parse_growth_curve(read_file_bytes(o.ci_curve), o.ci_curve);
 }
-
-}  // namespace
 
 AtlasComparison compare_with_atlas(const Atlas& atlas, const std::string& bin, const Comparison& c,
                                    const AtlasOptions& options) {
@@ -81,8 +81,9 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
     throw;
   }
   const HeadIndices& ix = out.comparison.a_indices;
-  out.ci_reference = place_cephalic_index(ix.width_mm, ix.length_mm, rq.age_months, rq.sex,
-                                          ci_curve(s.compare.indices.reference), s.compare.indices.reference);
+  out.ci_reference =
+      place_cephalic_index(ix.width_mm, ix.length_mm, rq.age_months, rq.sex,
+                           pipeline_detail::ci_curve(s.compare.indices.reference), s.compare.indices.reference);
   pipeline_detail::make_output_folder(rq.out_dir);
   if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
@@ -91,6 +92,8 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   write_text_atomically(rq.out_dir / "metrics.json", out.metrics.dump(2) + "\n");
   pipeline_detail::write_comparison_report(out, rq, run);
   record_config(run, rq.out_dir);
+  // Last: every other output is written when Chromium is missing or fails.
+  if (rq.pdf) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.pdf);
   return out;
 }
 

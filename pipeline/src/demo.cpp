@@ -178,10 +178,12 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
   fs::remove_all(store, ec);
   init_store(store.string(), s.atlas);
   Mesh patient;
+  Demographics patient_demographics;
   for (int i = 0; i <= s.demo.ct_phantoms; ++i) {
     CtSurface cs = phantom_surface(dir, i, run, summary);
     if (i == s.demo.ct_phantoms) {
       patient = std::move(cs.surface.mesh);  // kept out of the atlas
+      patient_demographics = cs.read.demographics;
       continue;
     }
     AddRequest req;
@@ -204,23 +206,27 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
   flatten_patch(patient, centre, Eigen::Vector3d(-1.0, 1.0, 0.3).normalized(), s.demo.patient_flatten_width_deg,
                 s.demo.flatten_depth_mm);
   write_mesh(patient, dir / "patient_flattened.ply");
-  Atlas at = load_atlas(store.string(), bin.name);
-  at.mesh.frame = Frame::Lps;
-  const Comparison cmp = compare_surfaces(patient, at.mesh, s.compare);
-  const AtlasComparison dev = compare_with_atlas(at, bin.name, cmp, s.atlas);
+  // The patient through `cranio compare --atlas`, with its report.
+  CompareRequest rq;
+  rq.a = (dir / "patient_flattened.ply").string();
+  rq.atlas_store = store.string();
+  rq.bin = bin.name;
+  rq.age_months = patient_demographics.age_months;
+  rq.sex = patient_demographics.sex;
+  rq.out_dir = dir / "patient_report";
+  const CompareRun cmp = run_compare(rq, run);
+  const AtlasComparison& dev = *cmp.atlas;
   const double peak = covered_range(dev.deviation.signed_distance_mm).min;
   const double lowest_z = covered_range(dev.deviation.z).min;
-  Mesh out = atlas_to_mesh(dev.moved);
-  out.arrays["signed_distance_mm"] = dev.deviation.signed_distance_mm;
-  out.arrays["z"] = dev.deviation.z;
-  write_mesh(out, dir / "patient_vs_atlas.vtp");
   run.say(strf(
       "patient (%.0f mm right-posterior flattening) vs atlas: most negative signed distance %.2f mm, lowest z %.1f",
       s.demo.flatten_depth_mm, peak, lowest_z));
+  run.say(strf("patient report: %s", (rq.out_dir / "report.html").string().c_str()));
   summary["atlas"] = {{"bin", bin.name},
                       {"members", bin.members},
                       {"patient_min_signed_distance_mm", peak},
-                      {"patient_min_z", lowest_z}};
+                      {"patient_min_z", lowest_z},
+                      {"patient_report", "patient_report/report.html"}};
 }
 
 }  // namespace

@@ -1,66 +1,143 @@
-// The comparison report as one HTML page (no scripts, no external files
-// beyond the PNGs beside it), readable in any browser and printable.
+// The report as one self-contained HTML page: every picture, plot, datum and
+// script is inline, so the page opens offline from anywhere (a USB stick,
+// an e-mail attachment). It prints on A4 without the interactive view,
+// with the static pictures instead.
 #include <cranio/core/atomic_file.h>
+#include <cranio/core/error.h>
 #include <cranio/report.h>
+
 #include <sstream>
 
+#include "html_text.h"
+#include "viewer_data.h"
+
 namespace cranio {
+namespace report_detail {
+extern const char kViewerScript[];  // the bundled viewer (viewer_script.cpp, generated)
+}  // namespace report_detail
+
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
+namespace fs = std::filesystem;
+using report_detail::html_escape;
+
+constexpr const char* kStyle = R"css(
+body{font-family:"DejaVu Sans",Arial,sans-serif;margin:1.5em auto;max-width:72em;padding:0 1em;color:#111}
+h1{font-size:1.5em}h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid #bbb}
+table{border-collapse:collapse;margin:0.8em 0}td,th{border:1px solid #999;padding:0.2em 0.55em;text-align:right}
+th{background:#eee}td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:bold;padding:0.3em 0}
+.warnings{border:2px solid #b35806;background:#fff4e5;padding:0.5em 1em;margin:1em 0}
+.warnings li{margin:0.2em 0}
+#viewer{border:1px solid #999;margin:1em 0}
+.viewer-tools{display:flex;flex-wrap:wrap;gap:0.6em;align-items:center;padding:0.5em;background:#f4f4f4}
+.viewer-canvas{width:100%;height:520px;position:relative}
+.viewer-canvas canvas{display:block}
+.viewer-labels{display:flex;justify-content:space-around;font-size:0.9em;padding:0.2em}
+.colour-bar{padding:0.4em 0.8em}.colour-bar canvas{width:512px;height:14px;display:block;border:1px solid #777}
+.bar-ends{display:flex;justify-content:space-between;width:514px;font-size:0.85em}
+.viewer-status{color:#b35806;padding:0 0.5em}
+figure{display:inline-block;margin:0.3em;vertical-align:top}figure img{width:15em}
+figcaption{font-size:small;text-align:center}
+.plot svg{max-width:100%;height:auto}@media print{.plot svg{max-width:17cm}}.plot{display:block}
+.palette-cb .pal-thesis,.pal-cb{display:none}.palette-cb .pal-cb{display:inline}
+@page{size:A4;margin:12mm}
+@media print{.viewer-section{display:none}body{margin:0;max-width:none;font-size:10pt}h2{break-after:avoid}
+table,figure,.plot{break-inside:avoid}figure img{width:5.6cm}.print-break{break-before:page}}
+)css";
+
+void write_warnings(std::ostringstream& h, const HtmlReport& r) {
+  if (r.warnings.empty()) return;
+  h << "<div class=\"warnings\"><strong>Read first</strong><ul>\n";
+  for (const auto& [k, v] : r.warnings)
+    h << "<li><strong>" << html_escape(k) << ":</strong> " << html_escape(v) << "</li>\n";
+  h << "</ul></div>\n";
+}
+
+void write_table(std::ostringstream& h, const HtmlTable& t) {
+  h << "<table><caption>" << html_escape(t.caption) << "</caption>\n<tr>";
+  for (const auto& c : t.header) h << "<th>" << html_escape(c) << "</th>";
+  h << "</tr>\n";
+  for (const auto& row : t.rows) {
+    h << "<tr>";
+    for (const auto& c : row) h << "<td>" << html_escape(c) << "</td>";
+    h << "</tr>\n";
   }
-  return out;
+  h << "</table>\n";
+}
+
+void write_viewer(std::ostringstream& h, const HtmlReport& r, const HtmlOptions& o) {
+  if (r.surfaces.empty()) return;
+  h << R"(<section class="viewer-section"><h2>3D view</h2>
+<div id="viewer" data-ready="false">
+<div class="viewer-tools">
+<label>surface <select class="mode"></select></label>
+<label>colour map <select class="map"></select></label>
+<label>palette <select class="palette"><option value="thesis">thesis (3.10) / blue-white-red</option>)"
+       R"(<option value="colour_blind_safe">colour-blind safe (viridis / purple-orange)</option></select></label>
+<span>view <button data-view="front">front</button><button data-view="back">back</button>)"
+       R"(<button data-view="left">left</button><button data-view="right">right</button>)"
+       R"(<button data-view="top">top</button></span>
+<span>L / R: the patient's left and right. Drag to rotate, wheel to zoom, right-drag to pan.</span>
+</div>
+<div class="viewer-status">The 3D view needs JavaScript and WebGL; the static pictures below show the same maps.</div>
+<div class="viewer-canvas"></div>
+<div class="viewer-labels"></div>
+<div class="colour-bar"><div class="bar-title"></div><canvas width="512" height="14"></canvas>)"
+       R"(<div class="bar-ends"><span class="bar-lo"></span><span class="bar-hi"></span></div></div>
+</div></section>
+)";
+  std::string data = report_detail::viewer_data(r.surfaces, o).dump();
+  // No "<" inside the script element: nothing in the data can end it or
+  // open another (JSON reads \u003c as "<").
+  for (std::size_t at = data.find('<'); at != std::string::npos; at = data.find('<', at))
+    data.replace(at, 1, "\\u003c");
+  h << "<script type=\"application/json\" id=\"cranio-data\">" << data << "</script>\n";
+  h << "<script>" << report_detail::kViewerScript << "</script>\n";
+}
+
+void write_figures(std::ostringstream& h, const HtmlReport& r) {
+  bool first = true;
+  for (const HtmlFigureGroup& g : r.figures) {
+    h << "<h2" << (first ? " class=\"print-break\"" : "") << ">" << html_escape(g.caption) << "</h2>\n<div>";
+    first = false;
+    for (const fs::path& img : g.images) {
+      const std::string png = read_file_bytes(img.string());
+      h << "<figure><img src=\"data:image/png;base64,"
+        << report_detail::base64(reinterpret_cast<const std::uint8_t*>(png.data()), png.size()) << "\" alt=\""
+        << html_escape(img.stem().string()) << "\"><figcaption>" << html_escape(img.stem().string())
+        << "</figcaption></figure>";
+    }
+    h << "</div>\n";
+  }
 }
 
 }  // namespace
 
-void write_html_report(const HtmlReport& r, const std::filesystem::path& path) {
+void write_html_report(const HtmlReport& r, const fs::path& path, const HtmlOptions& o) {
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(r.title)
-    << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:70em}table{border-collapse:collapse;"
-       "margin:1em 0}td,th{border:1px solid #999;padding:0.25em 0.6em;text-align:right}th{background:#eee}"
-       "td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:0.3em}"
-       "img{width:15em}figcaption{font-size:small;text-align:center}</style></head><body>\n";
-  h << "<h1>" << escape(r.title) << "</h1>\n<table>\n";
-  for (const auto& [k, v] : r.facts) h << "<tr><th>" << escape(k) << "</th><td>" << escape(v) << "</td></tr>\n";
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(r.title)
+    << "</title>\n<meta name=\"viewport\" content=\"width=device-width\">\n<style>" << kStyle
+    << "</style></head>\n<body" << (o.palette == Palette::ColourBlindSafe ? " class=\"palette-cb\"" : "") << ">\n";
+  h << "<h1>" << html_escape(r.title) << "</h1>\n";
+  write_warnings(h, r);
+  h << "<table class=\"facts\">\n";
+  for (const auto& [k, v] : r.facts)
+    h << "<tr><th>" << html_escape(k) << "</th><td>" << html_escape(v) << "</td></tr>\n";
   h << "</table>\n";
-  for (const HtmlTable& t : r.tables) {
-    h << "<table><caption>" << escape(t.caption) << "</caption>\n<tr>";
-    for (const auto& c : t.header) h << "<th>" << escape(c) << "</th>";
-    h << "</tr>\n";
-    for (const auto& row : t.rows) {
-      h << "<tr>";
-      for (const auto& c : row) h << "<td>" << escape(c) << "</td>";
-      h << "</tr>\n";
+  for (const HtmlTable& t : r.tables) write_table(h, t);
+  write_viewer(h, r, o);
+  for (const HtmlPlot& p : r.plots) {
+    h << "<h2>" << html_escape(p.caption) << "</h2>\n<div class=\"plot\">";
+    if (p.svg_colour_blind_safe.empty()) {
+      h << p.svg;
+    } else {
+      h << "<span class=\"pal-thesis\">" << p.svg << "</span><span class=\"pal-cb\">" << p.svg_colour_blind_safe
+        << "</span>";
     }
-    h << "</table>\n";
-  }
-  for (const HtmlFigureGroup& g : r.figures) {
-    h << "<h2>" << escape(g.caption) << "</h2>\n<div>";
-    for (const auto& img : g.images)
-      h << "<figure><img src=\"" << escape(img) << "\" alt=\"" << escape(img) << "\"><figcaption>" << escape(img)
-        << "</figcaption></figure>";
     h << "</div>\n";
   }
-  if (!r.note.empty()) h << "<p><em>" << escape(r.note) << "</em></p>\n";
+  write_figures(h, r);
+  if (!r.note.empty()) h << "<p><em>" << html_escape(r.note) << "</em></p>\n";
   h << "</body></html>\n";
   write_text_atomically(path, h.str());
 }

@@ -45,13 +45,8 @@ Ptr<vtkLookupTable> lookup_table(const RenderOptions& o, double lo, double hi) {
   lut->SetRange(lo, hi);
   for (int i = 0; i < kColours; ++i) {
     const double t = i / (kColours - 1.0);
-    Eigen::Vector3d rgb;
-    if (o.colours == ColourMap::ThesisFalseColour) {
-      rgb = false_color(t);
-    } else {
-      // Blue (inside / below the norm) - white - red (outside / above).
-      rgb = t < 0.5 ? Eigen::Vector3d(2 * t, 2 * t, 1.0) : Eigen::Vector3d(1.0, 2 * (1 - t), 2 * (1 - t));
-    }
+    const Eigen::Vector3d rgb = palette_colour(
+        o.palette, o.colours == ColourMap::ThesisFalseColour ? MapKind::Sequential : MapKind::Diverging, t);
     lut->SetTableValue(i, rgb.x(), rgb.y(), rgb.z(), 1.0);
   }
   lut->SetNanColor(0.63, 0.63, 0.63, 1.0);  // values not measured (NaN): neutral grey

@@ -224,6 +224,14 @@ BinKey parse_bin(const std::string& name, const AtlasOptions& options = {});
 // ---------------------------------------------------------------------------
 // The store: a folder with catalog.sqlite, bins/, surfaces/.
 
+// One member of a bin as the catalog records it (no identifier).
+struct BinMember {
+  int position = 0;  // merge order, 1 = the template
+  double age_months = std::numeric_limits<double>::quiet_NaN();
+  std::string sex;
+  std::string added;  // UTC ISO 8601
+};
+
 struct BinSummary {
   std::string name;
   int members = 0;
@@ -231,6 +239,7 @@ struct BinSummary {
   std::string updated;                     // UTC ISO 8601
   std::string statistic;                   // the spread this revision holds: "streaming" | "second_pass"
   std::vector<MergeMeasures> convergence;  // one row per merge, in merge order
+  std::vector<BinMember> roster;           // every member, in merge order
 };
 
 // ---------------------------------------------------------------------------

@@ -384,6 +384,8 @@ struct CompareRequest {
   std::string reference;               // LPS reference head for auto; empty: the generated infant head
   bool accept_low_confidence = false;  // go on when the automatic frame's confidence is low
   std::filesystem::path out_dir;
+  bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.pdf])
+  bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
 };
 
 // The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
@@ -439,6 +441,22 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& request, const Run& run);
 // A scan's identity in the store: SHA-256 over the contents of its files
 // (a DICOM series: each file's hash in slice order; otherwise the file).
 std::string scan_content_hash(const std::string& input, const VolumeRead* read);
+
+// `cranio atlas report STORE [--bin B] -o DIR`: one self-contained page per
+// bin, DIR/atlas_<bin>.html: members by age and sex, the mean with its
+// spread in 3D, and the convergence of thesis Table 4.1 (4.6-4.9) against
+// the member count; with pdf, DIR/atlas_<bin>.pdf as well.
+struct AtlasReportRequest {
+  std::string store;
+  std::string bin;  // empty: every bin with members
+  std::filesystem::path out_dir;
+  bool pdf = false;
+};
+struct AtlasReportRun {
+  std::vector<std::string> bins;
+  std::vector<std::filesystem::path> pages;  // and PDFs, in bin order
+};
+AtlasReportRun run_atlas_report(const AtlasReportRequest& request, const Run& run);
 
 // ---------------------------------------------------------------------------
 // CT phantom (`cranio phantom ct`): settings from [fixtures.ct]

@@ -55,6 +55,13 @@ class ComputationError : public Error {
   using Error::Error;
 };
 
+// The machine, not the input: a tool cranio runs is missing or failed, a
+// disk is full, a folder cannot be written. Exit 6.
+class EnvironmentError : public Error {
+ public:
+  using Error::Error;
+};
+
 // The same error of the same type with `file` set, e.g. once the caller has
 // mapped the error's role onto the file it read for that role.
 InputError with_file(const InputError& e, const std::string& file);

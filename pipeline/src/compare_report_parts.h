@@ -1,0 +1,18 @@
+// The parts of a comparison's report.html besides its tables (private to
+// pipeline/): the plots and the 3D viewer's surfaces.
+#pragma once
+
+#include <cranio/pipeline.h>
+
+namespace cranio::pipeline_detail {
+
+// The weighted normal histograms with their bands, the DS chart, and the
+// cephalic index on its reference curve.
+std::vector<HtmlPlot> comparison_plots(const CompareRun& run, const Settings& settings);
+
+// Scan a with c(H), DC of k1, k2, H, K and its texture; b (or the atlas
+// mean placed on a) with c(H), and against an atlas the signed distance and
+// the z-score. Labels name no file.
+std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Settings& settings);
+
+}  // namespace cranio::pipeline_detail

@@ -1,0 +1,14 @@
+// The viewer's data block: surfaces decimated for display, their maps
+// quantised, and the palettes, as the JSON the bundled viewer reads.
+#pragma once
+
+#include <cranio/report.h>
+#include <nlohmann/json.hpp>
+
+namespace cranio::report_detail {
+
+// Throws InputError for a map whose length is not the surface's vertex
+// count or for display_vertices below 1000.
+nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& options);
+
+}  // namespace cranio::report_detail
