@@ -18,6 +18,7 @@ add_executable(cranio_tests
   test_features.cpp
   test_compare.cpp
   test_report.cpp
+  test_html_report.cpp
   test_ct_surface.cpp
   test_segmentation.cpp
   test_surface_ops.cpp

@@ -1,0 +1,183 @@
+// Browser tests of cranio's HTML reports, in Debian's headless Chromium
+// driven by playwright-core (report/web/node_modules). Run by ctest:
+//   node report_test.mjs --case compare|atlas --html REPORT.html [--pdf REPORT.pdf] [--screenshots DIR]
+// Exit 0: every check held; 1: a check failed (each failure is printed);
+// 77: Chromium is not installed (ctest shows the test as skipped, with why).
+import { existsSync, readFileSync, mkdirSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const args = Object.fromEntries(
+  process.argv.slice(2).reduce((pairs, a, i, all) => (a.startsWith('--') ? [...pairs, [a.slice(2), all[i + 1]]] : pairs), []),
+);
+const chromiumPath = process.env.CRANIO_CHROMIUM || '/usr/bin/chromium';
+if (!existsSync(chromiumPath)) {
+  console.log(`SKIPPED: ${chromiumPath} is missing; bash scripts/bootstrap installs Debian's chromium`);
+  process.exit(77);
+}
+const { chromium } = await import(join(here, '../../report/web/node_modules/playwright-core/index.mjs'));
+
+const failures = [];
+function check(ok, what, detail = '') {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? ': ' + detail : ''}`);
+  if (!ok) failures.push(what);
+}
+
+// The head's extents (mm) from the page's own data block: what the
+// silhouette must look like.
+function extents(html, key) {
+  const m = html.match(/<script type="application\/json" id="cranio-data">([\s\S]*?)<\/script>/);
+  const data = JSON.parse(m[1]);
+  const s = data.surfaces.find((x) => x.key === key);
+  const b = Buffer.from(s.positions, 'base64');
+  const p = new Float32Array(b.buffer, b.byteOffset, b.length / 4);
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < p.length; ++i) {
+    lo[i % 3] = Math.min(lo[i % 3], p[i]);
+    hi[i % 3] = Math.max(hi[i % 3], p[i]);
+  }
+  return { data, size: hi.map((h, k) => h - lo[k]) };
+}
+
+const html = readFileSync(args.html, 'utf8');
+const sizeMb = Buffer.byteLength(html) / 1e6;
+check(!/(src|href)\s*=\s*["']?(https?:|\/\/)/i.test(html), 'the page references nothing outside itself');
+console.log(`     report.html ${sizeMb.toFixed(2)} MB`);
+
+const browser = await chromium.launch({
+  executablePath: chromiumPath,
+  // Software WebGL (SwiftShader): this machine has no GPU. No background
+  // networking: the page must work with none.
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--no-first-run'],
+});
+try {
+  const context = await browser.newContext({ viewport: { width: 1200, height: 1000 }, offline: true });
+  const page = await context.newPage();
+  const errors = [], requests = [];
+  page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  page.on('pageerror', (e) => errors.push(e.message));
+  const url = 'file://' + resolve(args.html);
+  await context.route('**/*', (route) => {
+    if (route.request().url() !== url) requests.push(route.request().url());
+    return route.request().url() === url ? route.continue() : route.abort();
+  });
+  await page.goto(url);
+  const ready = await page.waitForSelector('#viewer[data-ready="true"]', { timeout: 60000 }).then(() => true, () => false);
+  check(ready, 'the 3D viewer starts offline');
+  check(requests.length === 0, 'no request leaves the page', requests.slice(0, 3).join(' '));
+
+  const snap = (opts) => page.evaluate((o) => window.cranioViewer.snapshot(o), opts);
+  const key = args.case === 'atlas' ? 'mean' : 'a';
+  const { data, size } = extents(html, key);
+  await page.evaluate((k) => window.cranioViewer.setMode(k), key);
+
+  // The silhouette: an orthographic view shows the head's extents, so the
+  // box of drawn pixels has their aspect ratio (front: width / height,
+  // left: length / height).
+  await page.evaluate(() => window.cranioViewer.setView('front'));
+  const front = await snap({ labels: false });
+  const frontAspect = (front.box[2] - front.box[0]) / (front.box[3] - front.box[1]);
+  check(front.covered > 0.05 && front.covered < 0.9, 'the canvas draws the head', `covered ${front.covered.toFixed(3)}`);
+  check(Math.abs(frontAspect / (size[0] / size[1]) - 1) < 0.08, 'front silhouette has the head\'s width / height',
+    `${frontAspect.toFixed(3)} drawn, ${(size[0] / size[1]).toFixed(3)} expected`);
+  const cx = (front.box[0] + front.box[2]) / 2 / front.width, cy = (front.box[1] + front.box[3]) / 2 / front.height;
+  check(Math.abs(cx - 0.5) < 0.1 && Math.abs(cy - 0.5) < 0.1, 'the head is centred', `${cx.toFixed(2)}, ${cy.toFixed(2)}`);
+  await page.evaluate(() => window.cranioViewer.setView('left'));
+  const left = await snap({ labels: false });
+  const leftAspect = (left.box[2] - left.box[0]) / (left.box[3] - left.box[1]);
+  check(Math.abs(leftAspect / (size[2] / size[1]) - 1) < 0.08, 'left silhouette has the head\'s length / height',
+    `${leftAspect.toFixed(3)} drawn, ${(size[2] / size[1]).toFixed(3)} expected`);
+  check(left.hash !== front.hash, 'the front and left views differ');
+  // The buttons, as a user clicks them.
+  await page.click('button[data-view="front"]');
+  const clicked = await snap({ labels: false });
+  check(clicked.hash === front.hash, 'the front button gives the front view again');
+  await page.click('button[data-view="left"]');
+  check((await snap({ labels: false })).hash === left.hash, 'the left button gives the left view');
+
+  // Colour maps and palettes change the pixels.
+  const maps = await page.$$eval('select.map option', (o) => o.map((x) => x.value));
+  check(maps.length >= 2, 'several colour maps', maps.join(', '));
+  await page.click('button[data-view="front"]');
+  const first = await snap({ labels: false });
+  await page.selectOption('select.map', maps[1]);
+  const second = await snap({ labels: false });
+  check(second.hash !== first.hash && Math.abs(second.mean - first.mean) > 0.5, 'switching the colour map changes the pixels',
+    `${maps[0]} mean ${first.mean.toFixed(1)}, ${maps[1]} mean ${second.mean.toFixed(1)}`);
+  check(Math.abs(second.covered - first.covered) < 0.01, 'the silhouette stays when the map changes');
+  await page.selectOption('select.palette', 'colour_blind_safe');
+  const cb = await snap({ labels: false });
+  check(cb.hash !== second.hash, 'the colour-blind-safe palette changes the pixels');
+  const barTitle = await page.textContent('.colour-bar .bar-title');
+  check(/\(.+\)/.test(barTitle), 'the colour bar states its unit', barTitle);
+  await page.selectOption('select.palette', 'thesis');
+  if (data.surfaces.length > 1) {
+    await page.selectOption('select.mode', 'side');
+    const side = await snap({ labels: false });
+    check(side.box[2] - side.box[0] > 1.5 * (first.box[2] - first.box[0]), 'side by side shows both surfaces');
+  }
+  await page.evaluate(() => window.cranioViewer.setView('front'));
+  const withLabels = await snap({ labels: true });
+  check(withLabels.hash !== (await snap({ labels: false })).hash, 'the patient\'s L and R are drawn');
+
+  // The plots render: each SVG drawn into a canvas has ink.
+  const plots = await page.$$eval('.plot svg', async (svgs) => {
+    const out = [];
+    for (const svg of svgs) {
+      if (!svg.getBoundingClientRect().width) continue; // the other palette's copy
+      const img = new Image();
+      img.src = 'data:image/svg+xml;charset=utf-8,' + encodeURIComponent(new XMLSerializer().serializeToString(svg));
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width;
+      c.height = img.height;
+      const g = c.getContext('2d');
+      g.drawImage(img, 0, 0);
+      const px = g.getImageData(0, 0, c.width, c.height).data;
+      let ink = 0;
+      for (let i = 3; i < px.length; i += 4) if (px[i] > 0) ++ink;
+      out.push({ cls: svg.getAttribute('class'), ink: ink / (c.width * c.height), bins: svg.querySelectorAll('rect.bin').length,
+        bands: svg.querySelectorAll('rect.band').length, lines: svg.querySelectorAll('path.line').length });
+    }
+    return out;
+  });
+  const expected = args.case === 'atlas' ? { chart: 4 } : { histogram: 2, chart: 2 };
+  for (const [cls, n] of Object.entries(expected))
+    check(plots.filter((p) => p.cls === cls && p.ink > 0.02).length === n, `${n} ${cls} plots render`,
+      plots.filter((p) => p.cls === cls).map((p) => p.ink.toFixed(3)).join(' '));
+  for (const h of plots.filter((p) => p.cls === 'histogram'))
+    check(h.bins === 144 && h.bands === 4, 'the histogram has 12 x 12 bins and the four bands outlined', `${h.bins} bins, ${h.bands} bands`);
+  check(errors.length === 0, 'no console errors', errors.slice(0, 3).join(' | '));
+
+  if (args.screenshots) {
+    mkdirSync(args.screenshots, { recursive: true });
+    await page.selectOption('select.mode', data.surfaces.length > 1 ? 'side' : key);
+    await page.selectOption('select.map', maps[args.case === 'atlas' ? 1 : 0]);
+    await (await page.$('#viewer')).screenshot({ path: join(args.screenshots, `${args.case}_viewer.png`) });
+    await (await page.$('.plot')).screenshot({ path: join(args.screenshots, `${args.case}_plot.png`) });
+    await page.screenshot({ path: join(args.screenshots, `${args.case}_page.png`) });
+  }
+} finally {
+  await browser.close();
+}
+
+if (args.pdf) {
+  const text = execFileSync('pdftotext', ['-layout', args.pdf, '-'], { encoding: 'utf8' });
+  const info = execFileSync('pdfinfo', [args.pdf], { encoding: 'utf8' });
+  const pages = +(info.match(/Pages:\s+(\d+)/) || [0, 0])[1];
+  const size = (info.match(/Page size:\s+([\d.]+) x ([\d.]+)/) || [0, 0, 0]).slice(1).map(Number);
+  const a4 = Math.abs(size[0] - 595.3) < 1.5 && Math.abs(size[1] - 841.9) < 1.5;
+  check(pages >= 2, 'the PDF has pages', `${pages}`);
+  check(a4, 'the PDF is A4', (info.match(/Page size:.*/) || [''])[0]);
+  const wanted = args.case === 'atlas'
+    ? ['Members by age and sex', 'Convergence', 'coordinate change']
+    : ['Flatness', 'LAFS', 'Relative changed surface area DS', 'Cephalic index'];
+  for (const w of wanted) check(text.includes(w), `the PDF's text has "${w}"`);
+  check(!text.includes('Drag to rotate'), 'the PDF leaves out the interactive view');
+}
+
+console.log(failures.length ? `${failures.length} check(s) failed` : 'all checks held');
+process.exit(failures.length ? 1 : 0);
