@@ -1,6 +1,7 @@
 // Browser tests of cranio's HTML reports, in Debian's headless Chromium
 // driven by playwright-core (report/web/node_modules). Run by ctest:
-//   node report_test.mjs --case compare|atlas --html REPORT.html [--pdf REPORT.pdf] [--screenshots DIR]
+//   node report_test.mjs --case compare|atlas --html REPORT.html [--pdf REPORT.pdf]
+//                        [--screenshots DIR [--map KEY] [--view front|back|left|right|top]]
 // Exit 0: every check held; 1: a check failed (each failure is printed);
 // 77: Chromium is not installed (ctest shows the test as skipped, with why).
 import { existsSync, readFileSync, mkdirSync } from 'node:fs';
@@ -155,7 +156,8 @@ try {
   if (args.screenshots) {
     mkdirSync(args.screenshots, { recursive: true });
     await page.selectOption('select.mode', data.surfaces.length > 1 ? 'side' : key);
-    await page.selectOption('select.map', maps[args.case === 'atlas' ? 1 : 0]);
+    await page.selectOption('select.map', args.map || maps[0]);
+    if (args.view) await page.click(`button[data-view="${args.view}"]`);
     await (await page.$('#viewer')).screenshot({ path: join(args.screenshots, `${args.case}_viewer.png`) });
     await (await page.$('.plot')).screenshot({ path: join(args.screenshots, `${args.case}_plot.png`) });
     await page.screenshot({ path: join(args.screenshots, `${args.case}_page.png`) });
