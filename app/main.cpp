@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
     return report("", e.what(), 3);
   } catch (const EnvironmentError& e) {
     return report("environment: ", e.what(), 6);
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A file operation no cranio check caught first: the machine (exit 6) or the path (exit 3).
+    const std::string what = e.path1().string() + ": " + e.code().message();
+    return environment_errno(e.code().value()) ? report("environment: ", what, 6) : report("", what, 3);
   } catch (const ComputationError& e) {
     return report("computation failed: ", e.what(), 4);
   } catch (const std::bad_alloc&) {

@@ -19,6 +19,7 @@ add_executable(cranio_tests
   test_compare.cpp
   test_report.cpp
   test_html_report.cpp
+  test_environment_errors.cpp
   test_ct_surface.cpp
   test_segmentation.cpp
   test_surface_ops.cpp

@@ -85,6 +85,7 @@ TEST(HtmlReport, An80kComparisonIsOnePageUnder15MbWithEverythingInline) {
   }
   write_html_report(r, dir / "report.html");
   const std::string html = read_file(dir / "report.html");
+  std::printf("report.html for an 80k-vertex comparison with 20 pictures: %.2f MB\n", html.size() / 1e6);
   EXPECT_LT(html.size(), 15u * 1000 * 1000) << html.size() << " bytes";
   // Nothing outside the page: every image inline, no external script, style or link.
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);

@@ -26,6 +26,25 @@ inline std::string now_utc() {
   return buf;
 }
 
+// A failed SQLite call: EnvironmentError (exit 6) when the machine is to
+// blame (the store busy past the lock timeout, a full disk, no permission,
+// a read-only or failing file system), else InputError (a damaged store).
+[[noreturn]] inline void throw_catalog_failure(sqlite3* db, int rc, const std::string& what, const fs::path& file) {
+  const int primary = rc & 0xff;
+  const std::string detail = what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
+    throw EnvironmentError("the store is busy: another cranio process has held its write lock for more than " +
+                               std::to_string(kBusyTimeoutMs / 60000) + " minutes (" + detail + ")",
+                           ErrorContext(file.string()), "wait for it to finish, or look for a hung cranio process");
+  if (primary == SQLITE_FULL)
+    throw EnvironmentError("the disk is full (" + detail + ")", ErrorContext(file.string()), "free disk space");
+  if (primary == SQLITE_READONLY || primary == SQLITE_PERM || primary == SQLITE_CANTOPEN || primary == SQLITE_IOERR)
+    throw EnvironmentError("the catalog cannot be written (" + detail + ")", ErrorContext(file.string()),
+                           "check the store's permissions, its file system and free disk space");
+  throw InputError("the catalog cannot be used (" + detail + ")", ErrorContext(file.string()),
+                   "the store is damaged; restore it from a backup or rebuild it with cranio atlas init and add");
+}
+
 // RAII statement with typed binding.
 class Stmt {
  public:
@@ -64,9 +83,7 @@ class Stmt {
 
  private:
   [[noreturn]] void fail(const char* what) {
-    throw InputError(std::string("the catalog cannot be used (") + what + ": " + sqlite3_errmsg(db_) + ")",
-                     ErrorContext((fs::path(store_) / "catalog.sqlite").string()),
-                     "the store is damaged; restore it from a backup or rebuild it with cranio atlas init and add");
+    throw_catalog_failure(db_, sqlite3_errcode(db_), what, fs::path(store_) / "catalog.sqlite");
   }
   sqlite3* db_;
   sqlite3_stmt* s_ = nullptr;
@@ -103,14 +120,8 @@ class Catalog {
   Catalog(const Catalog&) = delete;
   Catalog& operator=(const Catalog&) = delete;
   void exec(const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string msg = err ? err : "?";
-      sqlite3_free(err);
-      throw InputError("the catalog cannot be updated (" + msg + ")",
-                       ErrorContext((fs::path(folder_) / "catalog.sqlite").string()),
-                       "check the store's permissions and free disk space");
-    }
+    const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK) throw_catalog_failure(db_, rc, "update", fs::path(folder_) / "catalog.sqlite");
   }
   Stmt stmt(const std::string& sql) { return Stmt(db_, sql, folder_); }
   [[nodiscard]] const std::string& folder() const { return folder_; }

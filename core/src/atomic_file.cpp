@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 #include <atomic>
+#include <cerrno>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -36,18 +37,20 @@ void write_atomically(const fs::path& target, const std::function<void(const fs:
   }
   fs::rename(tmp, target, ec);
   if (ec) {
+    const int e = ec.value();
     fs::remove(tmp, ec);
-    throw InputError("cannot move the finished file into place: " + ec.message(), {target.string()},
-                     "check that the folder is writable");
+    throw_io_failure("cannot move the finished file into place", target.string(), e);
   }
 }
 
 void write_text_atomically(const fs::path& target, std::string_view contents) {
   write_atomically(target, [&](const fs::path& tmp) {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw_io_failure("cannot write the file", target.string(), errno);
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.close();
-    if (!out) throw InputError("cannot write file", {target.string()}, "check free space and permissions");
+    if (!out) throw_io_failure("cannot write the file", target.string(), errno);
   });
 }
 

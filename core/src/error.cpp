@@ -1,6 +1,9 @@
 #include <cranio/core/assert.h>
 #include <cranio/core/error.h>
 
+#include <cerrno>
+#include <system_error>
+
 #include <cstdio>
 #include <cstdlib>
 
@@ -36,5 +39,29 @@ void assertion_failed(const char* expr, const char* file, int line, const char* 
   std::abort();
 }
 }  // namespace detail
+
+bool environment_errno(int e) {
+  switch (e) {
+    case ENOENT:
+    case ENOTDIR:
+    case EISDIR:
+    case ENAMETOOLONG:
+    case EINVAL:
+    case EEXIST:
+      return false;
+    default:
+      return true;
+  }
+}
+
+void throw_io_failure(const std::string& what, const std::string& path, int e) {
+  const std::string cause = e != 0 ? std::generic_category().message(e) : "unknown cause";
+  std::string hint = "check the path";
+  if (e == ENOSPC || e == EDQUOT) hint = "free disk space, or write the output elsewhere";
+  if (e == EACCES || e == EPERM) hint = "write where you have permission, or ask for it";
+  if (e == EROFS) hint = "the file system is read-only: write the output elsewhere";
+  if (environment_errno(e)) throw EnvironmentError(what + ": " + cause, ErrorContext(path), hint);
+  throw InputError(what + ": " + cause, ErrorContext(path), hint);
+}
 
 }  // namespace cranio

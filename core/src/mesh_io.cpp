@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <fstream>
 #include <system_error>
 
@@ -32,10 +33,11 @@ std::string read_bytes(const fs::path& path) {
 }
 
 void write_bytes(const fs::path& path, std::string_view bytes, const fs::path& target) {
+  errno = 0;
   std::ofstream out(path, std::ios::binary);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();
-  if (!out) throw InputError("cannot write file", {target.string()}, "check free space and permissions");
+  if (!out) throw_io_failure("cannot write the file", target.string(), errno ? errno : EIO);
 }
 
 MatrixX3i to_faces(const std::vector<int>& flat) {

@@ -6,6 +6,7 @@
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 
 #include "io_common.h"
 #include "vtk_legacy_check.h"
@@ -230,6 +232,8 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
 
   vtkNew<EventCatcher> catcher;
   int ok = 0;
+  unsigned long error_code = vtkErrorCode::NoError;
+  errno = 0;
   if (is_vtp(target)) {
     vtkNew<vtkXMLPolyDataWriter> writer;
     writer->AddObserver(vtkCommand::ErrorEvent, catcher);
@@ -238,6 +242,7 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
     writer->SetDataModeToAppended();
     writer->EncodeAppendedDataOff();
     ok = writer->Write();
+    error_code = writer->GetErrorCode();
   } else {
     vtkNew<vtkPolyDataWriter> writer;
     writer->AddObserver(vtkCommand::ErrorEvent, catcher);
@@ -245,10 +250,15 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
     writer->SetInputData(pd);
     writer->SetFileTypeToBinary();
     ok = writer->Write();
+    error_code = writer->GetErrorCode();
   }
-  if (!ok || catcher->failed)
-    throw InputError("cannot write file (" + catcher->message + ")", {target.string()},
-                     "check free space and permissions");
+  // VTK's writers can return success on a full disk; their error code tells.
+  if (error_code == vtkErrorCode::OutOfDiskSpaceError)
+    throw_io_failure("cannot write the file", target.string(), ENOSPC);
+  if (!ok || catcher->failed || error_code != vtkErrorCode::NoError)
+    throw_io_failure(
+        catcher->message.empty() ? "cannot write the file" : "cannot write the file (" + catcher->message + ")",
+        target.string(), errno ? errno : EIO);
 }
 
 }  // namespace cranio::io

@@ -96,6 +96,7 @@ void draw_comparison_pictures(CompareRun& run, const fs::path& dir, const Settin
   auto render = [&](const Mesh& m, const Eigen::VectorXd& values, const std::string& name, ColourMap colours, double lo,
                     double hi, const std::string& title) {
     RenderOptions ro = s.report.render;
+    ro.palette = s.report.html.palette;
     ro.colours = colours;
     ro.range_min = lo;
     ro.range_max = hi;

@@ -35,8 +35,8 @@ std::string strf(const char* format, ...) {
 void make_output_folder(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir, ec))
-    throw InputError("cannot create output folder", {dir.string()}, "check the path and its permissions");
+  const int e = ec.value();
+  if (!std::filesystem::is_directory(dir, ec)) throw_io_failure("cannot create the output folder", dir.string(), e);
 }
 
 }  // namespace cranio::pipeline_detail

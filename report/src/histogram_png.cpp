@@ -1,12 +1,13 @@
 // Histogram heat maps through VTK's PNG writer (no rendering, no display).
 #include <cranio/core/atomic_file.h>
 #include <cranio/core/error.h>
-#include <cranio/report.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 
+#include <cranio/report.h>
 #include <algorithm>
+
+#include "png_file.h"
 
 namespace cranio {
 
@@ -33,14 +34,7 @@ std::pair<int, int> write_histogram_png(const NormalHistogram& h, const std::fil
           for (int c = 0; c < 3; ++c) px[i + static_cast<std::size_t>(c)] = static_cast<unsigned char>(rgb[c] + 0.5);
         }
     }
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(tmp.c_str());
-    writer->SetInputData(image);
-    writer->Write();
-    if (writer->GetErrorCode() != 0)
-      throw InputError("cannot write PNG", {path.string()}, "check free space and permissions");
-  });
+  report_detail::write_png(image, path);
   return {width, height};
 }
 

@@ -6,7 +6,6 @@
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
-#include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -24,6 +23,7 @@
 #include <cranio/report.h>
 #include <cstdlib>
 
+#include "png_file.h"
 #include "x_display.h"
 
 namespace cranio {
@@ -165,11 +165,7 @@ RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const
     grab->ReadFrontBufferOff();
     grab->Update();
     const std::filesystem::path file = prefix.string() + "_" + view + ".png";
-    auto png = Ptr<vtkPNGWriter>::New();
-    png->SetFileName(file.string().c_str());
-    png->SetInputConnection(grab->GetOutputPort());
-    png->Write();
-    if (png->GetErrorCode() != 0) throw InputError("cannot write the picture", {file.string()});
+    report_detail::write_png(grab->GetOutputPort(), file);
     result.files.push_back(file);
   }
   result.rendered = true;

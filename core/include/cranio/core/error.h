@@ -62,6 +62,17 @@ class EnvironmentError : public Error {
   using Error::Error;
 };
 
+// Whether a failed file operation's errno is the machine's fault (a full
+// disk, a denied permission, a read-only or failing file system: exit 6)
+// rather than a wrong path (missing folder, a file where a folder should be:
+// exit 3).
+bool environment_errno(int error_number);
+
+// Throws the error for a failed write, rename or folder creation of `path`:
+// EnvironmentError when environment_errno, else InputError; the message
+// names the cause ("no space left on device") and the fix.
+[[noreturn]] void throw_io_failure(const std::string& what, const std::string& path, int error_number);
+
 // The same error of the same type with `file` set, e.g. once the caller has
 // mapped the error's role onto the file it read for that role.
 InputError with_file(const InputError& e, const std::string& file);
