@@ -386,7 +386,10 @@ TEST(AtlasStore, FlatteningShowsAsTheMostNegativeDeviation) {
   if (display != nullptr && *display != '\0') {
     for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"}) {
       EXPECT_TRUE(fs::exists(dir / "out" / png)) << png;
-      EXPECT_NE(html.find(png), std::string::npos) << png << " not in the report";
+      // Embedded in the page (which must open without the files beside it).
+      const std::string stem = fs::path(png).stem().string();
+      EXPECT_NE(html.find("<img src=\"data:image/png;base64,"), std::string::npos);
+      EXPECT_NE(html.find("alt=\"" + stem + "\""), std::string::npos) << png << " not in the report";
     }
   } else {
     EXPECT_TRUE(m.contains("pictures_skipped"));
