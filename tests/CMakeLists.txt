@@ -43,4 +43,6 @@ target_compile_definitions(cranio_tests PRIVATE
   CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(cranio_tests cranio)
 cranio_target(cranio_tests)
-gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# A GTEST_SKIP (a missing tool, with its reason) shows as "Skipped" in
+# ctest's list and summary, never as "Passed".
+gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

@@ -61,7 +61,13 @@ Mesh display_mesh(const ViewerSurface& s, const HtmlOptions& o) {
   if (m.V.rows() <= o.display_vertices) return m;
   DecimationOptions d;
   d.target_vertices = o.display_vertices;
-  return decimate_mesh(m, d);
+  try {
+    return decimate_mesh(m, d);
+  } catch (const Error&) {
+    // A surface the decimation cannot take is shown whole: a larger page
+    // rather than none.
+    return m;
+  }
 }
 
 nlohmann::json surface_json(const ViewerSurface& s, const HtmlOptions& o) {
