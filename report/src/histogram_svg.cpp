@@ -55,7 +55,7 @@ std::string histogram_svg(const NormalHistogram& h, const std::vector<HistogramB
   s << "<text x=\"" << kLeft + kW / 2 << "\" y=\"" << kTop + kH + 32
     << "\" text-anchor=\"middle\" font-size=\"12\">azimuth (degrees, thesis frame)</text>";
   s << "<text transform=\"translate(12 " << kTop + kH / 2
-    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">elevation (degrees)</text>";
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">elevation (degrees; negative: superior)</text>";
   // Colour bar: bin weight over the largest bin's.
   const double bx = kLeft + kW + 16;
   for (int i = 0; i < 32; ++i)
