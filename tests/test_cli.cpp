@@ -148,6 +148,18 @@ TEST(Cli, DemoRunsOnGeneratedHeads) {
   EXPECT_TRUE(fs::exists(dir / "out" / "config.toml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
   EXPECT_NE(r.out.find("left_anterior_flat"), std::string::npos);
+  // The CT patient is a normal head with a 5 mm right-posterior flattening:
+  // its deviation from the demo atlas is deepest there (head frame: x left,
+  // y superior, z anterior), close to the depth put on it.
+  const auto& atlas = j["atlas"];
+  const double deepest = atlas["patient_min_signed_distance_mm"].get<double>();
+  EXPECT_LT(deepest, -3.5);
+  EXPECT_GT(deepest, -6.0);
+  const auto& at = atlas["patient_most_inside_head_frame_mm"];
+  ASSERT_EQ(at.size(), 3u);
+  EXPECT_LT(at[0].get<double>(), -15.0) << at.dump();  // right
+  EXPECT_LT(at[2].get<double>(), -25.0) << at.dump();  // posterior
+  EXPECT_LT(atlas["patient_min_z"].get<double>(), -2.0);
 }
 
 TEST(Cli, ThesisPresetRuns) {

@@ -124,6 +124,11 @@ void compare_heads(const DemoHeads& h, const Run& run, nlohmann::json& summary) 
   summary["comparison"] = {{"AS_a", c.a_scores.AS}, {"AS_b", c.b_scores.AS}, {"DS_mean_0.25", c.changed.ds[0][2]}};
 }
 
+// Phantom i of the demo. The atlas members (i < ct_phantoms) spread in
+// length and width about the configured head; the patient (i ==
+// ct_phantoms) is that centre shape, so that its only abnormality is the
+// flattening put on it and the deviation map shows the flattening, not a
+// head shape outside the population.
 CtPhantomOptions phantom_options(const Settings& s, int i) {
   CtPhantomOptions po = s.ct_phantom;
   po.columns = po.rows = 160;
@@ -131,8 +136,10 @@ CtPhantomOptions phantom_options(const Settings& s, int i) {
   po.spacing_mm = {1.1, 1.1, 1.6};
   po.tilt_deg = i == 1 ? 15.0 : 0.0;
   po.seed = s.demo.seed + i;
-  po.head_length_mm *= 1.0 + 0.03 * (i - 1.5);  // a few sizes and shapes
-  po.head_width_mm *= 1.0 - 0.015 * (i - 1.5);
+  const double centre = 0.5 * (s.demo.ct_phantoms - 1);
+  const double step = i < s.demo.ct_phantoms ? i - centre : 0.0;
+  po.head_length_mm *= 1.0 + 0.03 * step;  // a few sizes and shapes (fractions)
+  po.head_width_mm *= 1.0 - 0.015 * step;
   return po;
 }
 
@@ -226,6 +233,8 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
                       {"members", bin.members},
                       {"patient_min_signed_distance_mm", peak},
                       {"patient_min_z", lowest_z},
+                      // head frame: x left, y superior, z anterior (mm)
+                      {"patient_most_inside_head_frame_mm", cmp.metrics["atlas"]["most_inside_head_frame_mm"]},
                       {"patient_report", "patient_report/report.html"}};
 }
 
