@@ -319,9 +319,10 @@ TEST(CliCompare, FlatteningShowsAndSurvivesASimilarityMove) {
   write_mesh(transformed(flat, random_similarity({25.0, 20.0, 0.9, 1.1}, 4)), dir / "b_moved.ply");
   const auto m = compare_metrics(dir, "a.ply", "b.ply", "out");
   // The left is flatter: the default's sector volumes (the left forehead
-  // sector holds 4-5 % less volume) and the thesis's 3.14 beside them.
+  // sector, which reaches over the whole quadrant, holds about 3 % less
+  // volume) and the thesis's 3.14 beside them.
   EXPECT_EQ(m["b"]["flatness_measure"], "sector_volume");
-  EXPECT_LT(m["b"]["AS"].get<double>(), -0.03);
+  EXPECT_LT(m["b"]["AS"].get<double>(), -0.025);
   EXPECT_LT(m["b"]["thesis_3_14"]["AS"].get<double>(), -0.05);
   EXPECT_LT(std::abs(m["a"]["AS"].get<double>()), 0.03);  // 6k-vertex sampling; 0.01 at 20k in test_compare
   EXPECT_GT(m["DS"]["0.25"]["mean"].get<double>(), 0.0);

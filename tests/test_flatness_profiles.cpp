@@ -58,13 +58,15 @@ std::vector<std::pair<std::string, Mesh>> shapes() {
   Mesh e = ellipsoid({56.0, 70.0, 60.0}, 40).mesh;
   out.emplace_back("ellipsoid", e);
   if (has_shared_data()) {
-    // The template is not in LPS: its landmarks put the glabella at +y
-    // (52.7 mm) and the opisthion at -y (-63.7 mm), so +y is anterior. Read
-    // as RAS and turned into LPS (x and y negated).
-    Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
-    t.V.col(0) *= -1.0;
-    t.V.col(1) *= -1.0;
-    out.emplace_back("infant template", t);
+    // The template is not in LPS (its glabella is at +y): it is put into
+    // its anatomical frame by its own landmark file (tragia, glabella,
+    // opisthocranion), so that "left of the midline" means the anatomical
+    // mid-sagittal plane, not its file's axes, which are turned a few
+    // degrees from it.
+    const auto dir = shared_data() / "infant-template";
+    const Mesh raw = read_mesh(dir / "CutExternalHeadSurface.vtp");
+    const LandmarkFrame f = landmark_head_frame(read_landmarks(dir / "landmarks_3dphoto_registration.vtp"), &raw);
+    out.emplace_back("infant template", transformed(raw, f.to_lps));
   } else
     std::printf("SKIPPED part: ../shared/data missing, the infant template is not tested\n");
   return out;
@@ -72,13 +74,13 @@ std::vector<std::pair<std::string, Mesh>> shapes() {
 
 TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
   const std::vector<double> depths{1.0, 2.0, 4.0, 8.0};
-  int cases = 0, template_wrong = 0, template_cases = 0;
+  int cases = 0;
   double weakest = 1e9;
   for (const auto& [name, base] : shapes()) {
     const FlatnessScores b0 = sectors(base);
     for (int side : {+1, -1})
       for (int front : {+1, -1})
-        for (double from_midline : {20.0, 45.0, 70.0})
+        for (double from_midline : {10.0, 20.0, 45.0, 70.0, 80.0})
           for (int profile = 0; profile < 4; ++profile) {  // planar, gentle 20 / 40 / 60 mm
             const Eigen::Vector3d d = direction(side, front, from_midline, front > 0 ? 30.0 : 15.0);
             double previous = 0.0;
@@ -92,19 +94,18 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
                                        (front > 0 ? "anterior" : "posterior") + " at " +
                                        std::to_string(static_cast<int>(from_midline)) + " deg, profile " +
                                        std::to_string(profile) + ", depth " + std::to_string(depth);
-              // KNOWN LIMITATION (issue 14 open): the bundled template is an
-              // open cap cut at the brow; patches far to the side of the
-              // forehead reach its cut edge, and some shallow ones there
-              // change AS by 1e-4 the wrong way. Counted and printed, not
-              // asserted, until that is understood.
-              if (name == "infant template") {
-                ++template_cases;
-                if (side * change >= 0.0 || std::abs(change) <= previous) ++template_wrong;
-                previous = std::abs(change);
-                continue;
-              }
               EXPECT_LT(side * change, 0.0) << what;
-              EXPECT_GT(std::abs(change), previous) << what;
+              // A 60 mm patch centred 10 degrees from the midline reaches
+              // well over it: its asymmetry is the small difference of the
+              // two sides' losses, so only its sign is asserted (on the
+              // template it reads 1 mm deeper than 2 mm; docs/comparison.md).
+              const bool straddles = profile == 3 && from_midline < 15.0;
+              if (!straddles) {
+                EXPECT_GT(std::abs(change), previous) << what;
+              }
+              if (straddles && std::abs(change) <= previous)
+                std::printf("not growing (straddles the midline): %s, |dAS| %.5f after %.5f\n", what.c_str(),
+                            std::abs(change), previous);
               previous = std::abs(change);
               weakest = std::min(weakest, std::abs(change));
               ++cases;
@@ -112,8 +113,6 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
           }
   }
   std::printf("sector-volume flattening matrix: %d cases asserted, smallest |dAS| %.5f\n", cases, weakest);
-  std::printf("KNOWN LIMITATION: infant template: %d of %d cases wrong in sign or growth\n", template_wrong,
-              template_cases);
 }
 
 // The thesis's formula 3.14 (the thesis preset) on the same profiles: the
@@ -133,10 +132,14 @@ TEST(FlatnessProfiles, ThesisMeasureFlipsWithThePlanarProfile) {
   const double a0 = thesis_as(base);
   const Eigen::Vector3d d = direction(+1, +1, 45.0, 30.0);
   int planar_wrong = 0, gentle_wrong = 0;
-  std::printf("thesis 3.14, left anterior at 45 deg: depth, AS planar, AS gentle 40 mm (expected < 0)\n");
+  const double s0 = sectors(base).AS;
+  std::printf(
+      "left anterior at 45 deg, change of AS: depth, thesis 3.14 planar, gentle 40 mm; sector volumes planar, gentle "
+      "40 mm (expected < 0)\n");
   for (double depth : {1.0, 2.0, 4.0, 8.0}) {
-    const double p = thesis_as(planar_cut(base, d, depth)) - a0, g = thesis_as(gentle(base, d, depth, 40.0)) - a0;
-    std::printf("  %.0f mm: %+.4f %+.4f\n", depth, p, g);
+    const Mesh planar = planar_cut(base, d, depth), soft = gentle(base, d, depth, 40.0);
+    const double p = thesis_as(planar) - a0, g = thesis_as(soft) - a0;
+    std::printf("  %.0f mm: %+.4f %+.4f; %+.4f %+.4f\n", depth, p, g, sectors(planar).AS - s0, sectors(soft).AS - s0);
     planar_wrong += p >= 0.0;
     gentle_wrong += g >= 0.0;
   }

@@ -29,15 +29,16 @@ double soft_box(double u, double lo, double hi, double ramp) {
 // Shares of a direction (thesis frame) in the four sectors: LA, RA, LP, RP.
 // psi is the angle from the anterior (z > 0) or posterior midline towards
 // the patient's right (thesis +x), computed as an odd function of x so that
-// mirror images get exactly mirrored shares; the sectors reach 60 degrees
-// from the midline (the thesis's bands) in the options' elevation bands.
+// mirror images get exactly mirrored shares; the sectors reach
+// sector_reach_deg from the midline in the options' elevation bands.
 std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
   const double r = std::hypot(d.x(), d.z());
   if (r == 0.0) return {0, 0, 0, 0};
   const double psi = std::copysign(std::asin(std::min(1.0, std::abs(d.x()) / r)) * kDeg, d.x());
   const double el = std::atan(d.y() / r) * kDeg;
   const double ramp_az = 360.0 / o.azimuth_bins, ramp_el = 180.0 / o.elevation_bins;
-  const double right = soft_box(psi, 0.0, 60.0, ramp_az), left = soft_box(-psi, 0.0, 60.0, ramp_az);
+  const double reach = o.sector_reach_deg;
+  const double right = soft_box(psi, 0.0, reach, ramp_az), left = soft_box(-psi, 0.0, reach, ramp_az);
   if (d.z() >= 0.0) {
     const double band = soft_box(el, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg, ramp_el);
     return {left * band, right * band, 0.0, 0.0};
@@ -50,6 +51,8 @@ std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptio
 
 FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
   check_bins(o);
+  if (!(o.sector_reach_deg > 0.0 && o.sector_reach_deg <= 90.0))
+    throw InputError("sector_reach_deg must be in (0, 90]", {{}, {}, "[compare] sector_reach_deg"});
   if (head.F.rows() == 0) throw InputError("the surface has no faces", {{}, {}, "flatness sectors"});
   // Area-weighted centroid: the same point for any sampling of the surface.
   double area = 0.0;

@@ -108,6 +108,10 @@ struct CompareOptions {
   double anterior_elevation_max_deg = -15.0;
   double posterior_elevation_min_deg = -30.0;
   double posterior_elevation_max_deg = 0.0;
+  // How far the sector measure's sectors reach from the anterior (posterior)
+  // midline towards the side, degrees: 90 covers the whole quadrant, so a
+  // flattening anywhere in it counts fully (the thesis bands stop at 60).
+  double sector_reach_deg = 90.0;
   bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
   FlatnessMeasure flatness_measure = FlatnessMeasure::SectorVolume;
   // The stages the comparison runs, each its own config section:
@@ -137,6 +141,7 @@ struct CompareOptions {
     v("anterior_elevation_max_deg", anterior_elevation_max_deg);
     v("posterior_elevation_min_deg", posterior_elevation_min_deg);
     v("posterior_elevation_max_deg", posterior_elevation_max_deg);
+    v("sector_reach_deg", sector_reach_deg);
     v("area_weighted_histogram", area_weighted_histogram);
     v.choice(
         "flatness_measure", flatness_measure,
