@@ -147,6 +147,47 @@ TEST(FlatnessProfiles, ThesisMeasureFlipsWithThePlanarProfile) {
   EXPECT_GT(planar_wrong, 0);  // the flip the default measure removes
 }
 
+// The thesis's 3.14 over the matrix (head generator, 10k vertices): which
+// profiles flip its sign or fail to grow, for the table in
+// docs/comparison.md. Characterisation: only the known planar flip is
+// asserted.
+TEST(FlatnessProfiles, ThesisMeasureMatrix) {
+  const Settings s = resolve_settings("thesis", std::nullopt);
+  HeadOptions o;
+  o.vertices = 10000;
+  const Mesh base = infant_head(o).clean;
+  auto thesis = [&](const Mesh& m) {
+    const Mesh head = transformed(m, lps_to_head(m.V.colwise().mean()));
+    const MeshFeatures f = compute_features(head, s.compare.features);
+    return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare);
+  };
+  const FlatnessScores b0 = thesis(base);
+  const char* names[4] = {"planar cut", "gentle 20 mm", "gentle 40 mm", "gentle 60 mm"};
+  int planar_wrong = 0;
+  std::printf("thesis 3.14 matrix (12 places x 4 depths per profile): wrong sign, not growing\n");
+  for (int profile = 0; profile < 4; ++profile) {
+    int wrong = 0, flat = 0, cases = 0;
+    for (int side : {+1, -1})
+      for (int front : {+1, -1})
+        for (double from_midline : {20.0, 45.0, 70.0}) {
+          const Eigen::Vector3d d = direction(side, front, from_midline, front > 0 ? 30.0 : 15.0);
+          double previous = 0.0;
+          for (double depth : {1.0, 2.0, 4.0, 8.0}) {
+            const double width = profile == 1 ? 20.0 : profile == 2 ? 40.0 : 60.0;
+            const FlatnessScores t = thesis(profile == 0 ? planar_cut(base, d, depth) : gentle(base, d, depth, width));
+            const double change = front > 0 ? t.AS - b0.AS : t.PAS - b0.PAS;
+            wrong += side * change >= 0.0;
+            flat += std::abs(change) <= previous;
+            previous = std::abs(change);
+            ++cases;
+          }
+        }
+    std::printf("  %-13s %2d of %d, %2d of %d\n", names[profile], wrong, cases, flat, cases);
+    if (profile == 0) planar_wrong = wrong;
+  }
+  EXPECT_GT(planar_wrong, 0);  // the flip the default measure removes
+}
+
 TEST(FlatnessProfiles, SymmetricShapesScoreSymmetric) {
   HeadOptions o;
   o.vertices = 20000;
