@@ -5,6 +5,7 @@
 #include <cranio/core.h>
 
 #include <cstdio>
+#include <filesystem>
 
 namespace cranio::app {
 
@@ -22,7 +23,9 @@ Run Context::run(bool progress_at_terminal) {
   Run r;
   r.settings = settings();
   r.source = "preset " + options_.preset;
-  if (!options_.config_file.empty()) r.source += " + " + options_.config_file;
+  // The config's file name only: its folder is nobody's business in a report.
+  if (!options_.config_file.empty())
+    r.source += " + " + std::filesystem::path(options_.config_file).filename().string();
   if (!flags_.empty()) {
     r.source += " + flags";
     for (const std::string& f : flags_) r.source += " " + f;

@@ -12,6 +12,7 @@ add_executable(cranio_tests
   test_cli.cpp
   test_recorded_config.cpp
   test_pipeline.cpp
+  test_privacy.cpp
   test_mirror_symmetry.cpp
   test_flatness_profiles.cpp
   test_registration.cpp
@@ -34,7 +35,7 @@ add_executable(cranio_tests
   test_workflow.cpp
   orthanc_server.cpp
   ct_cases.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel GTest::gtest)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel SQLite::SQLite3 GTest::gtest)
 # White-box tests of registration internals (the E-step's radius grid).
 target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)
 target_compile_definitions(cranio_tests PRIVATE

@@ -31,6 +31,8 @@ void add_atlas_commands(CLI::App& app, Context& context) {
   add->add_option("--age-months", a->rq.age_months, "Age at the scan in months (default: from DICOM)");
   add->add_option("--sex", a->rq.sex, "F or M (default: from DICOM)")->check(CLI::IsMember({"F", "M"}));
   add->add_option("--subject", a->rq.subject, "Pseudonymous subject key (never a name or patient ID)");
+  add->add_flag("--keep-identifiers", a->rq.keep_identifiers,
+                "Store --subject as given (default: as a hash keyed with the store's secret)");
   add->add_option("--series", a->rq.series_uid, "SeriesInstanceUID, when the folder holds several");
   add->add_option("--allow-modality", a->modalities, "Also read this modality");
   add->add_option("--threshold", a->threshold, "Lower threshold in the volume's units, for volumes not in HU");

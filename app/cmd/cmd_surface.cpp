@@ -33,6 +33,8 @@ void add_surface_command(CLI::App& app, Context& context) {
       ->required();
   cmd->add_option("-o,--output", a->output, "Surface mesh (.ply, .vtp, .stl, .obj, .off)")->required();
   cmd->add_option("--series", a->rq.series_uid, "SeriesInstanceUID to read when the folder holds several");
+  cmd->add_flag("--keep-identifiers", a->rq.keep_identifiers,
+                "Name the input path, series UID and output path in the --json summary");
   cmd->add_option("--allow-modality", a->modalities, "Also read this modality (e.g. MR); repeatable");
   cmd->add_option("--threshold", a->threshold,
                   "Lower threshold in the volume's units (default -500 HU); for volumes not in HU");

@@ -12,6 +12,7 @@
 // none is lost. Readers are not blocked (WAL).
 #include <cranio/atlas.h>
 #include <cranio/core.h>
+#include <cranio/core/privacy.h>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -308,6 +309,16 @@ Merged compute_merge(Catalog& c, const std::string& folder, const std::string& b
   return m;
 }
 
+// The subjects table holds no key as given: "S-" and 16 hex digits of a
+// hash keyed with the store's secret (the same person gives the same key in
+// this store and an unrelated one elsewhere), or, without a key, of the
+// scan's content hash. --keep-identifiers stores the key as given.
+std::string stored_subject_key(const std::string& folder, const AddRequest& req) {
+  if (req.subject.empty()) return "S-" + req.content_hash.substr(0, 12);
+  if (req.keep_identifiers) return req.subject;
+  return "S-" + ledger_key(ledger_salt(folder, true), "subject\n" + req.subject).substr(0, 16);
+}
+
 // The bin is where the merge found it: no other process merged into it since.
 bool unchanged(const BinRow& now, const BinRow& then) {
   return now.exists == then.exists && now.revision == then.revision && now.mesh_sha256 == then.mesh_sha256;
@@ -316,7 +327,7 @@ bool unchanged(const BinRow& now, const BinRow& then) {
 // Inside the write transaction: the staged revision renamed into place and
 // the catalog rows of the new member.
 void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, const BinKey& key,
-                 const std::string& params, const AddRequest& req, const Mesh& surface,
+                 const std::string& params, const AddRequest& req, const std::string& subject_key, const Mesh& surface,
                  const StagedSurface& staged_surface, Merged& m) {
   const std::string mesh_rel = "bins/" + bin + "/rev_" + std::to_string(m.revision) + ".vtp";
   fs::rename(m.staged, fs::path(folder) / mesh_rel);
@@ -326,13 +337,13 @@ void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, 
   std::error_code ec;
   if (!fs::exists(fs::path(folder) / surface_rel, ec))
     fs::rename(staged_surface.tmp.path, fs::path(folder) / surface_rel);
-  const std::string subject = req.subject.empty() ? "S-" + req.content_hash.substr(0, 12) : req.subject;
+  const std::string& subject = subject_key;
   const std::string now = now_utc();
   c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject).bind(2, now).step();
   c.stmt("INSERT INTO scans(hash, subject, age_months, sex, added) VALUES (?,?,?,?,?)")
       .bind(1, req.content_hash)
       .bind(2, subject)
-      .bind(3, req.age_months)
+      .bind(3, completed_tenth_months(req.age_months))
       .bind(4, req.sex)
       .bind(5, now)
       .step();
@@ -396,10 +407,13 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   if (surface.frame == Frame::Head)
     throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
                      "add the surface as extracted (cranio surface writes LPS)");
-  const BinKey key = bin_for(req.age_months, req.sex, o);
+  // The bin from the age as stored (completed tenths of a month), so that a
+  // rebuild from the catalog puts every member where it is.
+  const BinKey key = bin_for(completed_tenth_months(req.age_months), req.sex, o);
   const std::string bin = key.name();
   const std::string params = parameters_text(o);
   refuse_if_present(c, req);  // before anything is written
+  const std::string subject_key = stored_subject_key(folder, req);
   StagedSurface staged_surface;
   stage_surface(folder, surface, staged_surface);
   constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed
@@ -427,7 +441,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
           "bin " + bin + " kept changing while this scan was merged (" + std::to_string(kAttempts) + " attempts)",
           ErrorContext(req.source), "add it again when the other adds are done");
     }
-    commit_rows(c, folder, bin, key, params, req, surface, staged_surface, *m);
+    commit_rows(c, folder, bin, key, params, req, subject_key, surface, staged_surface, *m);
     tx.commit();
     if (b.exists) remove_quietly(fs::path(folder) / b.mesh_file);  // the old revision, now unreferenced
     AddResult out;

@@ -22,6 +22,7 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
   AddRequest req;
   req.source = rq.input;
   req.subject = rq.subject;
+  req.keep_identifiers = rq.keep_identifiers;
   req.software_version = version();
   Mesh surface;
   InputFrame frame;

@@ -47,15 +47,17 @@ nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const st
   };
   auto number = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
   const auto nv = static_cast<double>(a.deviation.signed_distance_mm.size());
-  return {{"store", store},
-          {"bin", a.bin},
-          {"members", a.members},
-          {"statistic", spread_name(a.moved.statistic)},
-          {"covered_fraction", nv > 0 ? static_cast<double>(sd.count) / nv : 0.0},
-          {"signed_distance_mm", {{"min", number(sd.min)}, {"max", number(sd.max)}, {"mean", number(sd.mean)}}},
-          {"z", {{"min", number(z.min)}, {"max", number(z.max)}}},
-          {"most_inside_head_frame_mm", at(sd.argmin)},
-          {"lowest_z_head_frame_mm", at(z.argmin)}};
+  nlohmann::json j = {
+      {"bin", a.bin},
+      {"members", a.members},
+      {"statistic", spread_name(a.moved.statistic)},
+      {"covered_fraction", nv > 0 ? static_cast<double>(sd.count) / nv : 0.0},
+      {"signed_distance_mm", {{"min", number(sd.min)}, {"max", number(sd.max)}, {"mean", number(sd.mean)}}},
+      {"z", {{"min", number(z.min)}, {"max", number(z.max)}}},
+      {"most_inside_head_frame_mm", at(sd.argmin)},
+      {"lowest_z_head_frame_mm", at(z.argmin)}};
+  if (!store.empty()) j["store"] = store;  // a path: only with --keep-identifiers
+  return j;
 }
 
 nlohmann::json reference_json(const ReferencePlacement& p, const GrowthReferenceOptions& o) {
@@ -97,14 +99,21 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
     std::snprintf(key, sizeof key, "%g", ds.thresholds[t]);
     metrics["DS"][key] = {{"max", ds.ds[t][0]}, {"min", ds.ds[t][1]}, {"mean", ds.ds[t][2]}, {"gaussian", ds.ds[t][3]}};
   }
-  if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, rq.atlas_store);
+  if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, rq.keep_identifiers ? rq.atlas_store : "");
   metrics["pictures"] = run.pictures;
   for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;
   metrics["registration"] = registration_json(c.registration);
   metrics["parameters"] = config_json(to_document(s, "resolved"));
-  metrics["inputs"] = {{"a", rq.a},
-                       {"b", run.atlas ? rq.atlas_store + " (" + run.atlas->bin + ")" : rq.b},
+  // Input paths may name the patient: by default each input is named by
+  // the start of its content's SHA-256 (the same file gives the same key).
+  auto input = [&](const std::string& path) {
+    return rq.keep_identifiers ? path : "sha256:" + sha256_hex(read_file_bytes(path)).substr(0, 16);
+  };
+  metrics["inputs"] = {{"a", input(rq.a)},
+                       {"b", run.atlas ? (rq.keep_identifiers ? rq.atlas_store + " " : std::string("atlas ")) + "(" +
+                                             run.atlas->bin + ")"
+                                       : input(rq.b)},
                        {"input_frame", rq.input_frame}};
   return metrics;
 }

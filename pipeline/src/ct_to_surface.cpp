@@ -18,14 +18,13 @@ double peak_rss_mib() {
 
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run) {
   const auto t0 = std::chrono::steady_clock::now();
-  run.info("reading " + input);
+  run.info("reading the volume");  // no path: logs name no patient
   ReadOptions read_options = run.settings.dicom;
   read_options.series_uid = series_uid;
-  return surface_from_volume(read_volume(input, read_options), input, run, t0);
+  return surface_from_volume(read_volume(input, read_options), run, t0);
 }
 
-CtSurface surface_from_volume(VolumeRead read, const std::string& input, const Run& run,
-                              std::chrono::steady_clock::time_point t0) {
+CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::steady_clock::time_point t0) {
   const Settings& s = run.settings;
   const auto progress = [&](const std::string& line) { run.info(line); };
   CtSurface out;
@@ -65,47 +64,49 @@ CtSurface surface_from_volume(VolumeRead read, const std::string& input, const R
         {{"stage", r.stage}, {"faces", r.faces_after}, {"faces_removed", r.faces_removed}, {"seconds", r.seconds}});
   const CleanupReport& c = out.surface.cleanup;
   const OuterShellReport& o = out.surface.outer_shell;
-  out.summary = {{"input", input},
-                 {"source", out.read.source},
-                 {"series_uid", out.read.series.uid},
-                 {"modality", out.read.modality},
-                 {"slices", out.read.series.slices},
-                 {"volume", vol},
-                 {"thresholds",
-                  {{"lower", mask.lower},
-                   {"upper", mask.upper},
-                   {"method", mask.threshold_method},
-                   {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
-                 {"iso_value", out.surface.iso_value},
-                 {"structuring_element",
-                  {{"shape", "ellipsoid"},
-                   {"radii_mm", s.segmentation.closing_radii_mm},
-                   {"radii_voxels", mask.closing_radii_voxels}}},
-                 {"mask",
-                  {{"voxels_thresholded", mask.voxels_thresholded},
-                   {"voxels", mask.voxels_in_mask},
-                   {"components_found", mask.components_found},
-                   {"components_removed", mask.components_removed},
-                   {"voxels_removed", mask.voxels_removed},
-                   {"voxels_filled", mask.voxels_filled}}},
-                 {"cleanup",
-                  {{"degenerate_faces_removed", c.degenerate_faces_removed},
-                   {"non_manifold_vertices_split", c.non_manifold_vertices_split},
-                   {"non_manifold_faces_removed", c.non_manifold_faces_removed},
-                   {"components_removed", c.components_removed},
-                   {"component_faces_removed", c.component_faces_removed},
-                   {"isolated_vertices_removed", c.isolated_vertices_removed}}},
-                 {"outer_shell",
-                  {{"faces_rejected", o.faces_rejected},
-                   {"faces_readmitted", o.faces_readmitted},
-                   {"faces_disconnected", o.faces_disconnected},
-                   {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
-                   {"rays", o.rays}}},
-                 {"stages", stages},
-                 {"vertices", out.surface.mesh.V.rows()},
-                 {"faces", out.surface.mesh.F.rows()},
-                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-                 {"peak_rss_mib", peak_rss_mib()}};
+  // No path or UID by default (run_surface adds them on request): the
+  // series is named by a hash of its UID.
+  out.summary = {
+      {"source", out.read.source},
+      {"series_key", out.read.series.uid.empty() ? std::string() : sha256_hex(out.read.series.uid).substr(0, 16)},
+      {"modality", out.read.modality},
+      {"slices", out.read.series.slices},
+      {"volume", vol},
+      {"thresholds",
+       {{"lower", mask.lower},
+        {"upper", mask.upper},
+        {"method", mask.threshold_method},
+        {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
+      {"iso_value", out.surface.iso_value},
+      {"structuring_element",
+       {{"shape", "ellipsoid"},
+        {"radii_mm", s.segmentation.closing_radii_mm},
+        {"radii_voxels", mask.closing_radii_voxels}}},
+      {"mask",
+       {{"voxels_thresholded", mask.voxels_thresholded},
+        {"voxels", mask.voxels_in_mask},
+        {"components_found", mask.components_found},
+        {"components_removed", mask.components_removed},
+        {"voxels_removed", mask.voxels_removed},
+        {"voxels_filled", mask.voxels_filled}}},
+      {"cleanup",
+       {{"degenerate_faces_removed", c.degenerate_faces_removed},
+        {"non_manifold_vertices_split", c.non_manifold_vertices_split},
+        {"non_manifold_faces_removed", c.non_manifold_faces_removed},
+        {"components_removed", c.components_removed},
+        {"component_faces_removed", c.component_faces_removed},
+        {"isolated_vertices_removed", c.isolated_vertices_removed}}},
+      {"outer_shell",
+       {{"faces_rejected", o.faces_rejected},
+        {"faces_readmitted", o.faces_readmitted},
+        {"faces_disconnected", o.faces_disconnected},
+        {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
+        {"rays", o.rays}}},
+      {"stages", stages},
+      {"vertices", out.surface.mesh.V.rows()},
+      {"faces", out.surface.mesh.F.rows()},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+      {"peak_rss_mib", peak_rss_mib()}};
   return out;
 }
 
@@ -113,7 +114,12 @@ CtSurface run_surface(const SurfaceRequest& request, const Run& run) {
   CtSurface r = ct_to_surface(request.input, request.series_uid, run);
   write_mesh(r.surface.mesh, request.output);
   record_config(run, request.output);
-  r.summary["output"] = request.output.string();
+  r.summary["output"] = request.output.filename().string();
+  if (request.keep_identifiers) {
+    r.summary["output"] = request.output.string();
+    r.summary["input"] = request.input;
+    r.summary["series_uid"] = r.read.series.uid;
+  }
   return r;
 }
 

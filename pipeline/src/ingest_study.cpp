@@ -122,7 +122,7 @@ Extracted extract(const PlannedSeries& s, const std::string& label, const Run& r
     VolumeRead read = read_dicom_series(s.files, label, run.settings.dicom);
     out.seconds.read = read.seconds;
     out.content_hash = scan_content_hash("", &read);
-    CtSurface cs = surface_from_volume(std::move(read), label, run, t0);
+    CtSurface cs = surface_from_volume(std::move(read), run, t0);
     out.seconds.mask = cs.seconds_mask;
     for (const StageReport& r : cs.surface.stages)
       (r.stage == "iso_surface" ? out.seconds.surface : out.seconds.cleanup) += r.seconds;

@@ -3,6 +3,7 @@
 #include "dicom_header.h"
 
 #include <cranio/core/error.h>
+#include <cranio/core/privacy.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -90,6 +91,7 @@ Demographics read_demographics(DcmItem& ds) {
         study >= birth)
       d.age_months = static_cast<double>(study - birth) / 30.4375;
   }
+  d.age_months = completed_tenth_months(d.age_months);
   return d;
 }
 

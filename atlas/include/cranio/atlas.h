@@ -294,7 +294,10 @@ std::vector<LedgerEntry> read_ledger(const std::string& folder);
 struct AddRequest {
   std::string source;        // the input path, for messages
   std::string content_hash;  // SHA-256 of the input (scan identity)
-  std::string subject;       // pseudonymous key; empty: derived from the hash
+  // Stored as "S-" and a keyed hash with the store's secret (ledger_salt),
+  // unless keep_identifiers; empty: derived from the content hash.
+  std::string subject;
+  bool keep_identifiers = false;
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
   std::string software_version;

@@ -228,9 +228,8 @@ struct CtSurface {
 // `series_uid`: the series to read when the input holds several (empty: the one).
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run);
 // The same from a volume read already (ingest reads a chosen series by its
-// files); `input` names it in the summary, `t0` starts its clock.
-CtSurface surface_from_volume(VolumeRead read, const std::string& input, const Run& run,
-                              std::chrono::steady_clock::time_point t0);
+// files); `t0` starts its clock.
+CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::steady_clock::time_point t0);
 
 // Peak resident memory of this process so far, MiB.
 double peak_rss_mib();
@@ -239,8 +238,10 @@ struct SurfaceRequest {
   std::string input;       // DICOM folder or file, or a volume file
   std::string series_uid;  // input selection, not a setting (never recorded)
   std::filesystem::path output;
+  bool keep_identifiers = false;  // the summary names the input, series UID and output path
 };
-// Writes the surface and its config record; summary["output"] is set.
+// Writes the surface and its config record; summary["output"] is the output
+// file's name (its path, the input and the series UID with keep_identifiers).
 CtSurface run_surface(const SurfaceRequest& request, const Run& run);
 
 // ---------------------------------------------------------------------------
@@ -429,7 +430,8 @@ struct AtlasAddRequest {
   std::string sex;                                               // empty: from DICOM
   std::string subject;                                           // pseudonymous key
   std::string series_uid;                                        // input selection
-  FrameRequest frame;  // a surface's frame; a CT is placed by its headers (LPS only)
+  FrameRequest frame;             // a surface's frame; a CT is placed by its headers (LPS only)
+  bool keep_identifiers = false;  // store --subject as given, not as the store's keyed hash
 };
 struct AtlasAddRun {
   AddResult result;

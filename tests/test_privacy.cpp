@@ -1,0 +1,134 @@
+// Issue 18, item 6 (privacy by default): subject keys are stored only as a
+// hash keyed with the store's secret, ages in completed tenths of a month,
+// and the birth-date path to an age leaves no date behind.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cranio/core/privacy.h>
+#include <cranio/pipeline.h>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+// Column 0 of every row of `sql` in the store's catalog, as text.
+std::vector<std::string> catalog_column(const fs::path& store, const std::string& sql) {
+  sqlite3* db = nullptr;
+  std::vector<std::string> out;
+  if (sqlite3_open_v2((store / "catalog.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    ADD_FAILURE() << "cannot open the catalog of " << store;
+    return out;
+  }
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  while (st != nullptr && sqlite3_step(st) == SQLITE_ROW) {
+    const unsigned char* t = sqlite3_column_text(st, 0);
+    out.emplace_back(t != nullptr ? reinterpret_cast<const char*>(t) : "");
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return out;
+}
+
+// Every byte of every file under `folder` (catalog, its journal, surfaces).
+bool folder_contains(const fs::path& folder, const std::string& text) {
+  for (fs::recursive_directory_iterator it(folder), end; it != end; ++it)
+    if (it->is_regular_file() && read_file(it->path()).find(text) != std::string::npos) return true;
+  return false;
+}
+
+fs::path write_head(const ScratchDir& dir, int seed) {
+  HeadOptions o;
+  o.vertices = 3000;
+  o.seed = seed;
+  o.noise_mm = 0.2;
+  const fs::path f = dir / ("head_" + std::to_string(seed) + ".ply");
+  write_mesh(infant_head(o).mesh, f);
+  return f;
+}
+
+TEST(Privacy, AgesAreCompletedTenthsOfAMonth) {
+  EXPECT_DOUBLE_EQ(completed_tenth_months(3.0), 3.0);  // "003M" stays 3.0
+  EXPECT_DOUBLE_EQ(completed_tenth_months(90.0 / 30.4375), 2.9);
+  EXPECT_DOUBLE_EQ(completed_tenth_months(4.37), 4.3);
+  EXPECT_TRUE(std::isnan(completed_tenth_months(std::numeric_limits<double>::quiet_NaN())));
+}
+
+// A subject key such as an MRN never reaches the store: the subjects and
+// scans tables hold "S-" and a keyed hash; the same key in the same store
+// gives the same pseudonym, and another store's secret another one.
+TEST(Privacy, SubjectKeysAreStoredAsKeyedHashes) {
+  ScratchDir dir;
+  const fs::path a = write_head(dir, 1), b = write_head(dir, 2);
+  const std::string mrn = "MRN0042917";
+  for (const char* s : {"s1", "s2"}) ASSERT_EQ(run_cranio("atlas init " + q(dir / s)).exit_code, 0);
+  for (const fs::path& head : {a, b}) {
+    const RunResult r =
+        run_cranio("atlas add " + q(dir / "s1") + " " + q(head) + " --age-months 4.37 --sex F --subject " + mrn);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find(mrn), std::string::npos) << r.out;
+  }
+  ASSERT_EQ(
+      run_cranio("atlas add " + q(dir / "s2") + " " + q(a) + " --age-months 4 --sex F --subject " + mrn).exit_code, 0);
+  EXPECT_FALSE(folder_contains(dir / "s1", mrn));
+  EXPECT_FALSE(folder_contains(dir / "s2", mrn));
+  const std::vector<std::string> k1 = catalog_column(dir / "s1", "SELECT DISTINCT subject FROM scans");
+  const std::vector<std::string> k2 = catalog_column(dir / "s2", "SELECT DISTINCT subject FROM scans");
+  ASSERT_EQ(k1.size(), 1u);  // both scans of the one subject under one pseudonym
+  ASSERT_EQ(k2.size(), 1u);
+  EXPECT_EQ(k1[0].rfind("S-", 0), 0u) << k1[0];
+  EXPECT_EQ(k1[0].size(), 18u) << k1[0];
+  EXPECT_NE(k1[0], k2[0]) << "the keyed hash must depend on the store's secret";
+  // Ages as stored: completed tenths (4.37 -> 4.3).
+  for (const std::string& age : catalog_column(dir / "s1", "SELECT age_months FROM scans"))
+    EXPECT_DOUBLE_EQ(std::stod(age), 4.3);
+  // --keep-identifiers stores the key as given.
+  ASSERT_EQ(run_cranio("atlas init " + q(dir / "s3")).exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas add " + q(dir / "s3") + " " + q(a) +
+                       " --age-months 4 --sex F --keep-identifiers "
+                       "--subject " +
+                       mrn)
+                .exit_code,
+            0);
+  EXPECT_EQ(catalog_column(dir / "s3", "SELECT subject FROM scans"), std::vector<std::string>{mrn});
+}
+
+// A CT without PatientAge: the age comes from StudyDate - PatientBirthDate
+// (90 days: 2.957 months, stored as 2.9, so bin 0-3 months), and neither
+// date is kept anywhere in the store or printed.
+TEST(Privacy, BirthDatePathGivesTheAgeAndKeepsNoDate) {
+  ScratchDir dir;
+  CtPhantomOptions o;
+  o.columns = o.rows = 96;
+  o.slices = 60;
+  o.spacing_mm = {1.9, 1.9, 2.6};
+  DicomWriteOptions w;
+  w.patient_age = "";
+  w.patient_birth_date = "20260101";
+  w.study_date = "20260401";
+  write_dicom_series(ct_phantom(o).hu, (dir / "ct").string(), w);
+  const VolumeRead read = read_volume((dir / "ct").string());
+  EXPECT_DOUBLE_EQ(read.demographics.age_months, 2.9);
+  const fs::path store = dir / "store";
+  ASSERT_EQ(run_cranio("atlas init " + q(store)).exit_code, 0);
+  const RunResult r = run_cranio("--json " + q(dir / "add.json") + " atlas add " + q(store) + " " + q(dir / "ct"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("F_0-3m"), std::string::npos) << r.out;
+  for (const std::string& date : {w.patient_birth_date, w.study_date, std::string("2026-01-01")}) {
+    EXPECT_FALSE(folder_contains(store, date)) << date;
+    EXPECT_EQ(r.out.find(date), std::string::npos) << date;
+    EXPECT_EQ(read_file(dir / "add.json").find(date), std::string::npos) << date;
+  }
+  for (const std::string& age : catalog_column(store, "SELECT age_months FROM scans"))
+    EXPECT_DOUBLE_EQ(std::stod(age), 2.9);
+}
+
+}  // namespace
+}  // namespace cranio::test
