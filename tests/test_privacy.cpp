@@ -130,5 +130,39 @@ TEST(Privacy, BirthDatePathGivesTheAgeAndKeepsNoDate) {
     EXPECT_DOUBLE_EQ(std::stod(age), 2.9);
 }
 
+// metrics.json names its inputs by content hash, not path; the surface
+// summary names no input path or series UID; both only with
+// --keep-identifiers.
+TEST(Privacy, SummariesAndMetricsNameNoPathOrUid) {
+  ScratchDir dir;
+  fs::create_directories(dir / "smith_john");
+  const fs::path a = dir / "smith_john" / "smith_pre.ply", b = dir / "smith_john" / "smith_post.ply";
+  fs::copy_file(write_head(dir, 1), a);
+  fs::copy_file(write_head(dir, 2), b);
+  ASSERT_EQ(run_cranio("compare " + q(a) + " " + q(b) + " -o " + q(dir / "out")).exit_code, 0);
+  const std::string metrics = read_file(dir / "out" / "metrics.json");
+  EXPECT_EQ(metrics.find("smith"), std::string::npos);
+  const auto m = nlohmann::json::parse(metrics);
+  EXPECT_EQ(m["inputs"]["a"], "sha256:" + sha256_hex(read_file(a)).substr(0, 16));
+  ASSERT_EQ(run_cranio("compare " + q(a) + " " + q(b) + " --keep-identifiers -o " + q(dir / "named")).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "named" / "metrics.json"))["inputs"]["a"], a.string());
+
+  CtPhantomOptions o;
+  o.columns = o.rows = 64;
+  o.slices = 40;
+  o.spacing_mm = {2.8, 2.8, 3.9};
+  write_dicom_series(ct_phantom(o).hu, (dir / "smith_john" / "ct").string());
+  const std::string uid = read_volume((dir / "smith_john" / "ct").string()).series.uid;
+  ASSERT_FALSE(uid.empty());
+  const std::string cmd = "surface " + q(dir / "smith_john" / "ct") + " -o " + q(dir / "smith_skin.ply");
+  ASSERT_EQ(run_cranio("--json " + q(dir / "s.json") + " " + cmd).exit_code, 0);
+  const std::string summary = read_file(dir / "s.json");
+  EXPECT_EQ(summary.find("smith_john"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find(uid), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(summary)["output"], "smith_skin.ply");
+  ASSERT_EQ(run_cranio("--json " + q(dir / "k.json") + " " + cmd + " --keep-identifiers").exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "k.json"))["series_uid"], uid);
+}
+
 }  // namespace
 }  // namespace cranio::test
