@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cranio/core/privacy.h>
 #include <cranio/ingest.h>
 
 #include <chrono>
@@ -61,7 +62,8 @@ TEST(Ingest, ChoosesTheSeriesAndBinsTheTruthNames) {
       ASSERT_GE(p.chosen, 0);
       EXPECT_EQ(series_folder(p.series[static_cast<std::size_t>(p.chosen)]), (*t)["expected"]);
       EXPECT_EQ(p.bin, (*t)["bin"]) << (*t)["folder"] << " age " << (*t)["age_months"];
-      EXPECT_NEAR(p.age_months, (*t)["age_months"].get<double>(), 1e-9);
+      // The exact age, as kept: completed tenths of a month (privacy).
+      EXPECT_NEAR(p.age_months, completed_tenth_months((*t)["age_months"].get<double>()), 1e-9);
     }
     for (const PlannedSeries& s : p.series) {
       const std::string expect = (*t)["series"][series_folder(s)];

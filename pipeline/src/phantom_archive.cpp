@@ -8,6 +8,7 @@
 // real archives have them, so that tests can check they never leak.
 #include <cranio/core.h>
 #include <cranio/core/hash.h>
+#include <cranio/core/privacy.h>
 #include <cranio/ingest.h>
 
 #include <cmath>
@@ -206,7 +207,8 @@ nlohmann::json write_study(const fs::path& root, const StudySpec& spec, const Ru
   nlohmann::json t = {{"folder", spec.folder}, {"age_months", spec.age_months},
                       {"sex", spec.sex},       {"study_date", spec.study_date},
                       {"series", series},      {"head_scale", scale}};
-  t["bin"] = bin_for(spec.age_months, spec.sex, run.settings.atlas).name();
+  // The bin of the age as cranio keeps it (completed tenths of a month).
+  t["bin"] = bin_for(completed_tenth_months(spec.age_months), spec.sex, run.settings.atlas).name();
   t["age_source"] = spec.patient_age.empty() ? "birth_date" : "patient_age";
   t["birth_date"] = spec.birth_date;  // identifying in a real archive: tests check it never leaks
   if (spec.no_eligible) {
