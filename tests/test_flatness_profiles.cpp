@@ -50,6 +50,13 @@ FlatnessScores sectors(const Mesh& lps, const CompareOptions& o = {}) {
   return sector_scores(transformed(lps, lps_to_head(lps.V.colwise().mean())), o);
 }
 
+// Formula 3.13/3.14 as the thesis preset computes it, on an LPS surface.
+FlatnessScores thesis_scores(const Mesh& lps, const Settings& s) {
+  const Mesh head = transformed(lps, lps_to_head(lps.V.colwise().mean()));
+  const MeshFeatures f = compute_features(head, s.compare.features);
+  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare);
+}
+
 std::vector<std::pair<std::string, Mesh>> shapes() {
   std::vector<std::pair<std::string, Mesh>> out;
   HeadOptions o;
@@ -124,11 +131,7 @@ TEST(FlatnessProfiles, ThesisMeasureFlipsWithThePlanarProfile) {
   HeadOptions o;
   o.vertices = 20000;
   const Mesh base = infant_head(o).clean;
-  auto thesis_as = [&](const Mesh& m) {
-    const Mesh head = transformed(m, lps_to_head(m.V.colwise().mean()));
-    const MeshFeatures f = compute_features(head, s.compare.features);
-    return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare).AS;
-  };
+  auto thesis_as = [&](const Mesh& m) { return thesis_scores(m, s).AS; };
   const double a0 = thesis_as(base);
   const Eigen::Vector3d d = direction(+1, +1, 45.0, 30.0);
   int planar_wrong = 0, gentle_wrong = 0;
@@ -156,11 +159,7 @@ TEST(FlatnessProfiles, ThesisMeasureMatrix) {
   HeadOptions o;
   o.vertices = 10000;
   const Mesh base = infant_head(o).clean;
-  auto thesis = [&](const Mesh& m) {
-    const Mesh head = transformed(m, lps_to_head(m.V.colwise().mean()));
-    const MeshFeatures f = compute_features(head, s.compare.features);
-    return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare);
-  };
+  auto thesis = [&](const Mesh& m) { return thesis_scores(m, s); };
   const FlatnessScores b0 = thesis(base);
   const char* names[4] = {"planar cut", "gentle 20 mm", "gentle 40 mm", "gentle 60 mm"};
   int planar_wrong = 0;

@@ -155,7 +155,10 @@ TEST(Privacy, SummariesAndMetricsNameNoPathOrUid) {
   const std::string uid = read_volume((dir / "smith_john" / "ct").string()).series.uid;
   ASSERT_FALSE(uid.empty());
   const std::string cmd = "surface " + q(dir / "smith_john" / "ct") + " -o " + q(dir / "smith_skin.ply");
-  ASSERT_EQ(run_cranio("--json " + q(dir / "s.json") + " " + cmd).exit_code, 0);
+  const RunResult sr = run_cranio("-v --json " + q(dir / "s.json") + " " + cmd);
+  ASSERT_EQ(sr.exit_code, 0) << sr.err;
+  EXPECT_NE(sr.err.find("reading the volume"), std::string::npos) << sr.err;  // the log is on
+  EXPECT_EQ(sr.err.find("smith_john"), std::string::npos) << sr.err;          // and names no input path
   const std::string summary = read_file(dir / "s.json");
   EXPECT_EQ(summary.find("smith_john"), std::string::npos) << summary;
   EXPECT_EQ(summary.find(uid), std::string::npos);

@@ -337,12 +337,11 @@ void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, 
   std::error_code ec;
   if (!fs::exists(fs::path(folder) / surface_rel, ec))
     fs::rename(staged_surface.tmp.path, fs::path(folder) / surface_rel);
-  const std::string& subject = subject_key;
   const std::string now = now_utc();
-  c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject).bind(2, now).step();
+  c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject_key).bind(2, now).step();
   c.stmt("INSERT INTO scans(hash, subject, age_months, sex, added) VALUES (?,?,?,?,?)")
       .bind(1, req.content_hash)
-      .bind(2, subject)
+      .bind(2, subject_key)
       .bind(3, completed_tenth_months(req.age_months))
       .bind(4, req.sex)
       .bind(5, now)
