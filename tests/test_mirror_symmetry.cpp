@@ -7,6 +7,8 @@
 
 #include <cranio/pipeline.h>
 
+#include <numbers>
+
 #include "test_support.h"
 
 namespace cranio::test {
@@ -18,8 +20,10 @@ Mesh mirrored(Mesh m) {
   return m;
 }
 
+// The preset's measure: the default's sector volumes, the thesis's 3.14.
 FlatnessScores scores(const Mesh& lps, const CompareOptions& o) {
   const Mesh head = transformed(lps, lps_to_head(lps.V.colwise().mean()));
+  if (o.flatness_measure == FlatnessMeasure::SectorVolume) return sector_scores(head, o);
   const MeshFeatures f = compute_features(head, o.features);
   return flatness_scores(f.vertex_normals, f.H, f.vertex_area, o);
 }
@@ -83,6 +87,29 @@ TEST(MirrorSymmetry, SymmetricHeadScoresSymmetric) {
     const FlatnessScores f = scores(infant_head(o).clean, s.compare);
     EXPECT_LE(std::abs(f.AS), 0.005) << preset;
     EXPECT_LE(std::abs(f.PAS), 0.005) << preset;
+  }
+}
+
+// The scores are read in the head frame, so a frame turned about the
+// vertical axis (yaw) reads as asymmetry: on a symmetric head, AS and PAS
+// move oppositely by about 0.005 per degree (docs/comparison.md, "Which
+// frame the scores need").
+TEST(MirrorSymmetry, FrameYawReadsAsSmallAsymmetry) {
+  HeadOptions o;
+  o.vertices = 20000;
+  const Mesh head = infant_head(o).clean;
+  const Settings s = resolve_settings("default", std::nullopt);
+  double previous = 0.0;
+  for (double deg : {0.5, 1.0, 2.0, 5.0}) {
+    Similarity T;
+    T.R = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const FlatnessScores f = scores(transformed(head, T), s.compare);
+    std::printf("yaw %.1f deg: AS %+.4f, PAS %+.4f\n", deg, f.AS, f.PAS);
+    EXPECT_LT(f.AS * f.PAS, 0.0) << deg;  // front and back turn to opposite sides
+    EXPECT_GT(std::abs(f.AS), previous) << deg;
+    EXPECT_LE(std::abs(f.AS), 0.0065 * deg) << deg;
+    EXPECT_LE(std::abs(f.PAS), 0.0065 * deg) << deg;
+    previous = std::abs(f.AS);
   }
 }
 
