@@ -22,7 +22,8 @@ add_library(cranio_core
   src/ply_io.cpp
   src/stl_io.cpp
   src/vtk_io.cpp
-  src/vtk_legacy_check.cpp)
+  src/vtk_legacy_check.cpp
+  src/vtp_check.cpp)
 add_library(cranio::core ALIAS cranio_core)
 target_include_directories(cranio_core
   PUBLIC include

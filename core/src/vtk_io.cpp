@@ -26,6 +26,7 @@
 
 #include "io_common.h"
 #include "vtk_legacy_check.h"
+#include "vtp_check.h"
 
 namespace cranio::io {
 namespace fs = std::filesystem;
@@ -143,6 +144,7 @@ vtkSmartPointer<vtkPolyData> read_polydata(const fs::path& path) {
     if (bytes.find("<VTKFile") == std::string::npos) fail(path, "header", "not a VTK XML file");
     if (bytes.find("type=\"PolyData\"") == std::string::npos)
       fail(path, "header", "VTK XML file does not hold PolyData", "convert it to a surface (.vtp) first");
+    check_vtp_sizes(bytes, path);
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->AddObserver(vtkCommand::ErrorEvent, catcher);
     reader->AddObserver(vtkCommand::WarningEvent, catcher);

@@ -3,7 +3,9 @@
 // such as "POLYGONS 1 4" followed by "100000 0 1 2" (a segmentation fault).
 // Checked: the POINTS block fits the file; each cell block (format 3: one
 // count then the indices; format 5: OFFSETS and CONNECTIVITY) is consistent
-// and its indices lie within the points. Attribute data is left to VTK.
+// and its indices lie within the points; every FIELD and attribute block
+// (SCALARS, VECTORS, NORMALS, ...) has a known type and fits the file (VTK
+// crashed on a FIELD array of an unknown type); any other block is refused.
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
@@ -70,7 +72,34 @@ class Scanner {
         fail(path_, what, "file is truncated (too few values)");
     }
   }
+  // n strings of a string array: one per line (ASCII), or each with
+  // VTK's length prefix (binary: the top two bits of the first byte give
+  // the prefix's size, 1, 2, 4 or 8 bytes, big-endian).
+  void strings(long long n, const std::string& what) {
+    if (n < 0 || static_cast<unsigned long long>(n) > b_.size() - pos_) fail(path_, what, "file is truncated");
+    end_line();
+    for (long long i = 0; i < n; ++i) {
+      if (pos_ >= b_.size()) fail(path_, what, "file is truncated (too few strings)");
+      if (!binary_) {
+        end_line();
+        continue;
+      }
+      const auto first = static_cast<unsigned char>(b_[pos_]);
+      const std::size_t prefix = first >= 0xC0 ? 1 : first >= 0x80 ? 2 : first >= 0x40 ? 4 : 8;
+      if (prefix > b_.size() - pos_) fail(path_, what, "file is truncated (string length)");
+      std::uint64_t len = first & 0x3F;
+      for (std::size_t k = 1; k < prefix; ++k) len = (len << 8) | static_cast<unsigned char>(b_[pos_ + k]);
+      pos_ += prefix;
+      if (len > b_.size() - pos_) fail(path_, what, "file is truncated (a string runs past the end)");
+      pos_ += static_cast<std::size_t>(len);
+    }
+  }
+  // The rest of the current line, as one string (block names may hold spaces).
+  void skip_line() { end_line(); }
   void seek(std::size_t pos) { pos_ = pos; }
+  [[nodiscard]] std::size_t position() const { return pos_; }
+  [[nodiscard]] bool at_end() const { return pos_ >= b_.size(); }
+  [[nodiscard]] bool peek_binary() const { return binary_; }
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -81,12 +110,107 @@ class Scanner {
 };
 
 int type_size(const std::string& type) {
-  if (type == "float" || type == "int" || type == "unsigned_int" || type == "vtktypeint32") return 4;
-  if (type == "double" || type == "long" || type == "unsigned_long" || type == "vtktypeint64" || type == "vtkIdType")
+  if (type == "float" || type == "int" || type == "unsigned_int" || type == "vtktypeint32" || type == "vtktypeuint32")
+    return 4;
+  if (type == "double" || type == "long" || type == "unsigned_long" || type == "long_long" ||
+      type == "unsigned_long_long" || type == "vtktypeint64" || type == "vtktypeuint64" || type == "vtkIdType")
     return 8;
   if (type == "short" || type == "unsigned_short") return 2;
-  if (type == "char" || type == "unsigned_char" || type == "bit") return 1;
+  if (type == "char" || type == "signed_char" || type == "unsigned_char" || type == "bit") return 1;
   return 0;
+}
+
+// n values of the named type: numbers, or strings.
+void check_typed_values(Scanner& s, long long n, const std::string& type, const std::string& what) {
+  if (type == "string" || type == "utf8_string") {
+    s.strings(n, what);
+    return;
+  }
+  const int ts = type_size(type);
+  if (ts == 0) fail(s.path(), what, "unknown data type '" + type + "'");
+  s.values(n, ts, what, nullptr);
+}
+
+long long count_word(Scanner& s, const std::string& what) {
+  const long long n = s.integer(what);
+  if (n < 0) fail(s.path(), what, "negative count");
+  return n;
+}
+
+// "FIELD name k", then k arrays of "name components tuples type" and values.
+void check_field(Scanner& s, const std::string& where) {
+  (void)s.word();  // the field's name
+  const long long arrays = count_word(s, where + " FIELD");
+  for (long long a = 0; a < arrays; ++a) {
+    const std::string name = s.word();
+    if (name.empty()) fail(s.path(), where + " FIELD", "file is truncated (fewer arrays than announced)");
+    const std::string what = where + " FIELD array " + name;
+    const long long components = count_word(s, what), tuples = count_word(s, what);
+    if (components == 0 || (tuples > 0 && components > (1LL << 40) / tuples)) fail(s.path(), what, "implausible size");
+    check_typed_values(s, components * tuples, s.word(), what);
+  }
+}
+
+// One attribute block of POINT_DATA / CELL_DATA with n tuples; the keyword
+// is read. Returns false for a keyword that is not an attribute block.
+bool check_attribute(Scanner& s, const std::string& w, long long n, const std::string& where) {
+  const std::string what = where + " " + w;
+  if (w == "FIELD") {
+    check_field(s, where);
+  } else if (w == "SCALARS") {
+    (void)s.word();
+    const std::string type = s.word();
+    // An optional component count, then an optional LOOKUP_TABLE line.
+    const std::size_t back = s.position();
+    long long components = 1;
+    if (std::string c = s.word(); !c.empty() && std::isdigit(static_cast<unsigned char>(c[0])))
+      components = std::atoll(c.c_str());
+    else
+      s.seek(back);
+    if (components < 1 || components > 4) fail(s.path(), what, "components must be 1 to 4");
+    const std::size_t before_table = s.position();
+    if (s.word() == "LOOKUP_TABLE")
+      (void)s.word();
+    else
+      s.seek(before_table);
+    check_typed_values(s, n * components, type, what);
+  } else if (w == "COLOR_SCALARS") {
+    (void)s.word();
+    const long long k = count_word(s, what);
+    if (k < 1 || k > 4) fail(s.path(), what, "components must be 1 to 4");
+    check_typed_values(s, n * k, s.peek_binary() ? "unsigned_char" : "float", what);
+  } else if (w == "LOOKUP_TABLE") {
+    (void)s.word();
+    const long long k = count_word(s, what);
+    check_typed_values(s, 4 * k, s.peek_binary() ? "unsigned_char" : "float", what);
+  } else if (w == "VECTORS" || w == "NORMALS" || w == "TENSORS" || w == "TENSORS6") {
+    (void)s.word();
+    const long long per = w == "TENSORS" ? 9 : w == "TENSORS6" ? 6 : 3;
+    check_typed_values(s, n * per, s.word(), what);
+  } else if (w == "TEXTURE_COORDINATES") {
+    (void)s.word();
+    const long long dim = count_word(s, what);
+    if (dim < 1 || dim > 3) fail(s.path(), what, "dimension must be 1 to 3");
+    check_typed_values(s, n * dim, s.word(), what);
+  } else if (w == "GLOBAL_IDS" || w == "PEDIGREE_IDS") {
+    (void)s.word();
+    check_typed_values(s, n, s.word(), what);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// METADATA (format 4.1 and later): lines up to a blank line.
+void skip_metadata(Scanner& s) {
+  s.skip_line();
+  std::size_t p = s.position();
+  while (!s.at_end()) {
+    s.skip_line();
+    const std::size_t q = s.position();
+    if (q == p + 1) return;  // an empty line ends the block
+    p = q;
+  }
 }
 
 void check_index(long long idx, long long points, const Scanner& s, const std::string& what) {
@@ -143,17 +267,24 @@ void check_legacy_polydata(const std::string& bytes, const std::filesystem::path
   head >> mode;
   const bool binary = mode == "BINARY";
   if (!binary && mode != "ASCII") fail(path, "header", "third line must be ASCII or BINARY");
-  if (bytes.find("DATASET POLYDATA") == std::string::npos)
+  const std::size_t dataset = bytes.find("DATASET POLYDATA");
+  if (dataset == std::string::npos)
     fail(path, "header", "legacy VTK file does not hold POLYDATA", "convert it to a surface first");
-  // Dataset-level FIELD data (VTK writes the frame there) may precede the
-  // points: start at the POINTS keyword.
-  const std::size_t at = bytes.find("\nPOINTS ");
-  if (at == std::string::npos) fail(path, "POINTS", "no POINTS block");
   Scanner s(bytes, path, binary);
-  s.seek(at + 1);
-  long long points = -1;
+  s.seek(dataset + 16);
+  long long points = -1, tuples = -1;
+  std::string where = "dataset";
   for (std::string w = s.word(); !w.empty(); w = s.word()) {
-    if (w == "POINTS") {
+    if (w == "POINT_DATA" || w == "CELL_DATA") {
+      tuples = count_word(s, w);
+      where = w;
+    } else if (w == "METADATA") {
+      skip_metadata(s);
+    } else if (where == "dataset" && w == "FIELD") {
+      check_field(s, where);  // dataset-level FIELD data (VTK writes the frame there)
+    } else if (where != "dataset") {
+      if (!check_attribute(s, w, tuples, where)) fail(path, where, "unsupported block '" + w.substr(0, 40) + "'");
+    } else if (w == "POINTS") {
       points = s.integer("POINTS");
       const int ts = type_size(s.word());
       if (ts == 0) fail(path, "POINTS", "unknown coordinate type");
@@ -166,10 +297,11 @@ void check_legacy_polydata(const std::string& bytes, const std::filesystem::path
         check_offset_cells(s, w, n, size, points);
       else
         check_counted_cells(s, w, n, size, points);
-    } else if (w == "POINT_DATA" || w == "CELL_DATA" || w == "FIELD" || w == "METADATA") {
-      return;  // attributes: VTK checks them against the counts above
+    } else {
+      fail(path, "dataset", "unsupported block '" + w.substr(0, 40) + "'");
     }
   }
+  if (points < 0) fail(path, "POINTS", "no POINTS block");
 }
 
 }  // namespace cranio::io
