@@ -7,6 +7,7 @@
 #include <cranio/core.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "cmd/commands.h"
 
@@ -21,6 +22,9 @@ int report(const char* kind, const std::string& message, int code) {
 
 int main(int argc, char** argv) {
   using namespace cranio;
+  // Fault injection for the store's crash test (tests/test_store_durability.cpp):
+  // the process ends right after its N-th durable step (core/durable.h).
+  if (const char* at = std::getenv("CRANIO_TEST_CRASH_AT")) set_crash_point(std::atoi(at));
   CLI::App app{"cranio: head surfaces from CT, normative atlases, and shape comparison for craniofacial teams"};
   app.set_version_flag("--version", std::string("cranio ") + version());
   app.require_subcommand(1);

@@ -4,6 +4,7 @@ configure_file(src/cranio_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cra
 add_library(cranio_core
   src/area_centroid.cpp
   src/completed_tenth_months.cpp
+  src/durable.cpp
   src/atomic_file.cpp
   src/closest_point.cpp
   src/config.cpp

@@ -13,6 +13,7 @@ add_executable(cranio_tests
   test_recorded_config.cpp
   test_pipeline.cpp
   test_privacy.cpp
+  test_store_durability.cpp
   test_reliability.cpp
   test_mirror_symmetry.cpp
   test_flatness_profiles.cpp

@@ -38,18 +38,28 @@ std::string read_file(const fs::path& path) {
   return fs::exists(path, ec) ? read_file_bytes(path) : std::string();
 }
 
-RunResult run_cranio(const std::string& args, const fs::path& cwd) {
+namespace {
+RunResult run_with(const std::string& prefix, const std::string& args, const fs::path& cwd) {
   ScratchDir capture;
   const fs::path out = capture / "stdout", err = capture / "stderr";
   std::string cmd;
   if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && ";
-  cmd += std::string("'") + CRANIO_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  cmd += prefix + std::string("'") + CRANIO_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(out);
   r.err = read_file(err);
   return r;
+}
+}  // namespace
+
+RunResult run_cranio(const std::string& args, const fs::path& cwd) {
+  return run_with("", args, cwd);
+}
+
+RunResult run_cranio_env(const std::string& env, const std::string& args) {
+  return run_with(env + " ", args, {});
 }
 
 fs::path shared_data() {

@@ -32,6 +32,8 @@ struct RunResult {
 };
 // Runs the cranio binary with `args` (a shell-quoted argument string).
 RunResult run_cranio(const std::string& args, const std::filesystem::path& cwd = {});
+// The same with environment assignments ("NAME=value ...") for the process.
+RunResult run_cranio_env(const std::string& env, const std::string& args);
 
 std::filesystem::path shared_data();  // ../shared/data of the checkout
 bool has_shared_data();

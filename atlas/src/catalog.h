@@ -4,7 +4,10 @@
 
 #include <sqlite3.h>
 
+#include <cranio/atlas.h>
 #include <cranio/core/error.h>
+
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <string>
@@ -15,7 +18,6 @@ namespace fs = std::filesystem;
 
 // Format 2 added bins.statistic (which spread each revision holds).
 inline constexpr int kFormat = 2;
-inline constexpr int kBusyTimeoutMs = 600000;  // a writer waits up to 10 minutes for another
 
 inline std::string now_utc() {
   const std::time_t t = std::time(nullptr);
@@ -33,9 +35,11 @@ inline std::string now_utc() {
   const int primary = rc & 0xff;
   const std::string detail = what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
   if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
-    throw EnvironmentError("the store is busy: another cranio process has held its write lock for more than " +
-                               std::to_string(kBusyTimeoutMs / 60000) + " minutes (" + detail + ")",
-                           ErrorContext(file.string()), "wait for it to finish, or look for a hung cranio process");
+    throw EnvironmentError(
+        "the store is busy: another cranio process has held its write lock past the timeout (" + detail + ")",
+        ErrorContext(file.string()),
+        "wait for it to finish, look for a hung cranio process, or raise [atlas.store] "
+        "busy_timeout_s");
   if (primary == SQLITE_FULL)
     throw EnvironmentError("the disk is full (" + detail + ")", ErrorContext(file.string()), "free disk space");
   if (primary == SQLITE_READONLY || primary == SQLITE_PERM || primary == SQLITE_CANTOPEN || primary == SQLITE_IOERR)
@@ -92,7 +96,9 @@ class Stmt {
 
 class Catalog {
  public:
-  Catalog(const std::string& folder, bool create, bool write) : folder_(folder) {
+  // Writers pass the store options: how long to wait for another writer,
+  // and whether commits are synced (PRAGMA synchronous = FULL).
+  Catalog(const std::string& folder, bool create, bool write, const StoreOptions& store = {}) : folder_(folder) {
     const fs::path file = fs::path(folder) / "catalog.sqlite";
     std::error_code ec;
     if (!create && !fs::exists(file, ec))
@@ -102,7 +108,7 @@ class Catalog {
     if (sqlite3_open_v2(file.string().c_str(), &db_, flags, nullptr) != SQLITE_OK)
       throw InputError(std::string("cannot open the catalog (") + sqlite3_errmsg(db_) + ")",
                        ErrorContext(file.string()));
-    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    sqlite3_busy_timeout(db_, static_cast<int>(std::clamp(store.busy_timeout_s, 0.0, 86400.0) * 1000.0));
     if (!create) {
       // A damaged or foreign file fails here with a clear message.
       Stmt s(db_, "SELECT value FROM meta WHERE key = 'format'", folder_);
@@ -115,6 +121,7 @@ class Catalog {
       if (s.text(0) != std::to_string(kFormat))
         throw InputError("the catalog has an unknown format", ErrorContext(file.string()));
     }
+    if (write) exec(store.fsync ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = OFF");
   }
   ~Catalog() { sqlite3_close(db_); }
   Catalog(const Catalog&) = delete;
@@ -156,12 +163,6 @@ class Transaction {
   Catalog& c_;
   bool done_ = false;
 };
-
-}  // namespace cranio::atlas_detail
-
-#include <cranio/atlas.h>
-
-namespace cranio::atlas_detail {
 
 // The ledger's table, made on first use (stores made before it have none).
 void ensure_ledger_schema(Catalog& c);

@@ -12,6 +12,7 @@
 // none is lost. Readers are not blocked (WAL).
 #include <cranio/atlas.h>
 #include <cranio/core.h>
+#include <cranio/core/durable.h>
 #include <cranio/core/privacy.h>
 #include <chrono>
 #include <ctime>
@@ -34,11 +35,27 @@ using atlas_detail::kFormat;
 using atlas_detail::now_utc;
 using atlas_detail::Stmt;
 using atlas_detail::Transaction;
-// Every parameter that changes a merge: [atlas] and its nested sections.
+// Every parameter that changes a merge: [atlas] and its nested sections,
+// except how the store writes ([atlas.store]).
 std::string parameters_text(const AtlasOptions& o) {
   ConfigDocument doc;
   write_tree(doc, "atlas", o);
+  doc.sections.erase("atlas.store");
   return to_toml(doc);
+}
+
+// One step of a durable update done: the file's data or the folder's
+// entries synced (when the store is durable), then a crash point for the
+// fault-injection test (core/durable.h).
+void durable_step(const fs::path& path, const StoreOptions& s) {
+  if (s.fsync) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+      sync_folder(path);
+    else
+      sync_file(path);
+  }
+  crash_point();
 }
 
 struct BinRow {
@@ -133,11 +150,13 @@ void store_poses(Catalog& c, const std::string& bin, const std::vector<Similarit
 
 // Writes an atlas revision; returns (relative path, sha256).
 std::pair<std::string, std::string> write_revision(const std::string& folder, const std::string& bin,
-                                                   const Atlas& atlas, int revision) {
+                                                   const Atlas& atlas, int revision, const StoreOptions& s) {
   const std::string rel = "bins/" + bin + "/rev_" + std::to_string(revision) + ".vtp";
   const fs::path file = fs::path(folder) / rel;
   fs::create_directories(file.parent_path());
   write_mesh(atlas_to_mesh(atlas), file);
+  durable_step(file, s);
+  durable_step(file.parent_path(), s);
   return {rel, sha256_hex(read_file_bytes(file))};
 }
 
@@ -227,8 +246,10 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
     sqlite3_close(db);
     if (!ok2) throw InputError("cannot create the catalog", ErrorContext(tmp.string()));
   }
+  durable_step(tmp, options.store);
   fs::rename(tmp, fs::path(folder) / "catalog.sqlite");
-  Catalog c(folder, false, true);
+  durable_step(folder, options.store);
+  Catalog c(folder, false, true, options.store);
   c.exec("PRAGMA journal_mode = WAL");
 }
 
@@ -252,10 +273,11 @@ struct StagedSurface {
   TempFile tmp;
 };
 
-void stage_surface(const std::string& folder, const Mesh& surface, StagedSurface& out) {
+void stage_surface(const std::string& folder, const Mesh& surface, StagedSurface& out, const StoreOptions& s) {
   std::mt19937_64 rng(std::random_device{}());
   out.tmp.path = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
   write_mesh(surface, out.tmp.path);
+  durable_step(out.tmp.path, s);
   out.hash = sha256_hex(read_file_bytes(out.tmp.path));
   out.rel = "surfaces/" + out.hash + ".ply";
 }
@@ -305,6 +327,7 @@ Merged compute_merge(Catalog& c, const std::string& folder, const std::string& b
   m.staged = fs::path(folder) / "bins" / bin / (".incoming-" + std::to_string(rng()) + ".vtp");
   fs::create_directories(m.staged.parent_path());
   write_mesh(atlas_to_mesh(m.atlas), m.staged);
+  durable_step(m.staged, o.store);
   m.revision_sha = sha256_hex(read_file_bytes(m.staged));
   return m;
 }
@@ -328,15 +351,19 @@ bool unchanged(const BinRow& now, const BinRow& then) {
 // the catalog rows of the new member.
 void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, const BinKey& key,
                  const std::string& params, const AddRequest& req, const std::string& subject_key, const Mesh& surface,
-                 const StagedSurface& staged_surface, Merged& m) {
+                 const StagedSurface& staged_surface, Merged& m, const StoreOptions& store) {
   const std::string mesh_rel = "bins/" + bin + "/rev_" + std::to_string(m.revision) + ".vtp";
   fs::rename(m.staged, fs::path(folder) / mesh_rel);
+  durable_step(fs::path(folder) / "bins" / bin, store);
+  if (!m.b.exists) durable_step(fs::path(folder) / "bins", store);  // the bin's new folder
   const std::string& surface_hash = staged_surface.hash;
   const std::string& surface_rel = staged_surface.rel;
   // Content-addressed: an existing file has the same bytes.
   std::error_code ec;
-  if (!fs::exists(fs::path(folder) / surface_rel, ec))
+  if (!fs::exists(fs::path(folder) / surface_rel, ec)) {
     fs::rename(staged_surface.tmp.path, fs::path(folder) / surface_rel);
+    durable_step(fs::path(folder) / "surfaces", store);
+  }
   const std::string now = now_utc();
   c.stmt("INSERT OR IGNORE INTO subjects(key, created) VALUES (?, ?)").bind(1, subject_key).bind(2, now).step();
   c.stmt("INSERT INTO scans(hash, subject, age_months, sex, added) VALUES (?,?,?,?,?)")
@@ -402,7 +429,7 @@ void commit_rows(Catalog& c, const std::string& folder, const std::string& bin, 
 // computed again from the new state, so none is lost and the result is as if
 // the merges had run one after the other.
 AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& req, const AtlasOptions& o) {
-  Catalog c(folder, false, true);
+  Catalog c(folder, false, true, o.store);
   if (surface.frame == Frame::Head)
     throw InputError("the surface is in cranio's head frame; the atlas stores patient LPS", ErrorContext(req.source),
                      "add the surface as extracted (cranio surface writes LPS)");
@@ -414,7 +441,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   refuse_if_present(c, req);  // before anything is written
   const std::string subject_key = stored_subject_key(folder, req);
   StagedSurface staged_surface;
-  stage_surface(folder, surface, staged_surface);
+  stage_surface(folder, surface, staged_surface, o.store);
   constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed
   for (int attempt = 1;; ++attempt) {
     refuse_if_present(c, req);
@@ -440,9 +467,12 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
           "bin " + bin + " kept changing while this scan was merged (" + std::to_string(kAttempts) + " attempts)",
           ErrorContext(req.source), "add it again when the other adds are done");
     }
-    commit_rows(c, folder, bin, key, params, req, subject_key, surface, staged_surface, *m);
+    commit_rows(c, folder, bin, key, params, req, subject_key, surface, staged_surface, *m, o.store);
+    crash_point();  // every row written, not committed
     tx.commit();
+    crash_point();
     if (b.exists) remove_quietly(fs::path(folder) / b.mesh_file);  // the old revision, now unreferenced
+    crash_point();
     AddResult out;
     out.bin = bin;
     out.members = m->atlas.members;
@@ -515,13 +545,25 @@ BinSummary show_bin(const std::string& folder, const std::string& bin) {
   return summary_of(c, bin);
 }
 
+// A writer removes the revision it replaced right after its commit, so a
+// reader that read the row just before may find its file gone: it reads the
+// row again and loads the revision now committed. A failure with the row
+// unchanged is real damage and is reported.
 Atlas load_atlas(const std::string& folder, const std::string& bin) {
   Catalog c(folder, false, false);
-  const BinRow b = read_bin(c, bin);
-  if (!b.exists)
-    throw InputError("bin " + bin + " has no members", ErrorContext(folder, "", "--bin"),
-                     "cranio atlas list shows the bins that have members");
-  return load_bin_atlas(folder, bin, b);
+  constexpr int kAttempts = 20;  // each retry means another revision landed meanwhile
+  for (int attempt = 1;; ++attempt) {
+    const BinRow b = read_bin(c, bin);
+    if (!b.exists)
+      throw InputError("bin " + bin + " has no members", ErrorContext(folder, "", "--bin"),
+                       "cranio atlas list shows the bins that have members");
+    try {
+      return load_bin_atlas(folder, bin, b);
+    } catch (const InputError&) {
+      if (attempt < kAttempts && !unchanged(read_bin(c, bin), b)) continue;
+      throw;
+    }
+  }
 }
 
 CheckReport check_store(const std::string& folder) {
@@ -598,7 +640,7 @@ CheckReport check_store(const std::string& folder) {
 }
 
 double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& o) {
-  Catalog c(folder, false, true);
+  Catalog c(folder, false, true, o.store);
   Transaction tx(c);
   const BinRow b = read_bin(c, bin);
   if (!b.exists)
@@ -630,7 +672,7 @@ double rebuild_bin(const std::string& folder, const std::string& bin, const Atla
     const Mesh previous = read_mesh(fs::path(folder) / b.mesh_file);
     if (previous.V.rows() == atlas.mesh.V.rows()) diff = (previous.V - atlas.mesh.V).rowwise().norm().maxCoeff();
   }
-  const auto [mesh_rel, mesh_sha] = write_revision(folder, bin, atlas, b.revision + 1);
+  const auto [mesh_rel, mesh_sha] = write_revision(folder, bin, atlas, b.revision + 1, o.store);
   for (std::size_t i = 0; i < measures.size(); ++i) store_convergence(c, bin, static_cast<int>(i + 1), measures[i]);
   c.stmt("UPDATE bins SET revision = ?, mesh_file = ?, mesh_sha256 = ?, updated = ?, statistic = ? WHERE name = ?")
       .bind(1, b.revision + 1)

@@ -38,6 +38,24 @@ enum class AtlasSpread {
   SecondPass,
 };
 
+// How the store writes (section [atlas.store]). Not a merge parameter: a
+// bin's recorded parameters leave it out.
+struct StoreOptions {
+  // Finished files and the folders they are renamed into are fsynced before
+  // the catalog commits to them, and the catalog's commit is synced, so that
+  // a committed add survives a power loss. false: scratch stores only.
+  bool fsync = true;
+  // A writer waits this long (s) for another process's write lock, then
+  // gives up with exit 6 (the store is busy).
+  double busy_timeout_s = 600.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("fsync", fsync);
+    v("busy_timeout_s", busy_timeout_s);
+  }
+};
+
 struct AtlasOptions {
   // theta = exp(-alpha * d) / n, d in mm between the atlas vertex and its
   // match, n the member count including the new one (docs/atlas.md).
@@ -79,6 +97,7 @@ struct AtlasOptions {
   // surface it is measured against (members, patients) is refined point to
   // plane, so that the measurement does not depend on the scan's pose.
   SurfaceRefineOptions refine;
+  StoreOptions store;  // [atlas.store]
 
   // The keys of [atlas] itself; the nested sections are visited by the
   // settings tree.
@@ -103,6 +122,7 @@ struct AtlasOptions {
   void subsections(S& s) {
     s.section("smoothing", smoothing);
     s.section("refine", refine);
+    s.section("store", store);
     s.shared("registration", registration);
     s.shared("features", features);
   }

@@ -4,6 +4,7 @@
 #include <cranio/core/assert.h>
 #include <cranio/core/atomic_file.h>
 #include <cranio/core/config.h>
+#include <cranio/core/durable.h>
 #include <cranio/core/error.h>
 #include <cranio/core/landmarks.h>
 #include <cranio/core/mesh.h>

@@ -1,0 +1,143 @@
+// Issue 18, item 5: a durable store. An `atlas add` is ended, as a power
+// loss would end it, right after each of its write and fsync steps in turn
+// (CRANIO_TEST_CRASH_AT, core/durable.h); after each, the store opens
+// consistent and holds the old state or the new one, never a mix, and the
+// same add can be run again to completion. A writer that waits for the
+// write lock past [atlas.store] busy_timeout_s exits 6.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cranio/atlas.h>
+#include <cranio/fixtures.h>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+fs::path small_head(const ScratchDir& dir, int seed) {
+  HeadOptions o;
+  o.vertices = 2000;
+  o.seed = seed;
+  o.length_mm = 134.0 + seed;
+  const fs::path f = dir / ("head_" + std::to_string(seed) + ".ply");
+  write_mesh(infant_head(o).mesh, f);
+  return f;
+}
+
+int members_of(const fs::path& store) {
+  for (const BinSummary& b : list_store(store.string()))
+    if (b.name == "F_3-6m") return b.members;
+  return 0;
+}
+
+// Crashes the add of `head` into a copy of `base` at every step in turn;
+// returns how many steps the add has. `before`: members in `base`.
+int crash_at_every_step(const ScratchDir& dir, const fs::path& base, const fs::path& head, int before) {
+  const std::string add = "atlas add " + q(dir / "store") + " " + q(head) + " --age-months 4 --sex F";
+  for (int step = 1; step < 100; ++step) {
+    const fs::path store = dir / "store";
+    fs::remove_all(store);
+    fs::copy(base, store, fs::copy_options::recursive);
+    const RunResult r = run_cranio_env("CRANIO_TEST_CRASH_AT=" + std::to_string(step), add);
+    if (r.exit_code == 0) return step - 1;  // the add has fewer steps: it finished
+    EXPECT_EQ(r.exit_code, kCrashPointExitCode) << "step " << step << ": " << r.err;
+    const CheckReport check = check_store(store.string());
+    EXPECT_TRUE(check.consistent) << "step " << step << ": " << (check.problems.empty() ? "" : check.problems[0]);
+    const int now = members_of(store);
+    EXPECT_TRUE(now == before || now == before + 1) << "step " << step << ": " << now << " members";
+    if (now > 0) {
+      EXPECT_NO_THROW(load_atlas(store.string(), "F_3-6m")) << "step " << step;
+    }
+    // The same add again: it completes, or says the scan has landed.
+    const RunResult again = run_cranio(add);
+    EXPECT_EQ(again.exit_code, now == before ? 0 : 3) << "step " << step << ": " << again.err;
+    EXPECT_EQ(members_of(store), before + 1) << "step " << step;
+    EXPECT_TRUE(check_store(store.string()).consistent) << "step " << step;
+  }
+  ADD_FAILURE() << "the add never finished";
+  return 0;
+}
+
+TEST(StoreDurability, AnAddEndedAtAnyStepLeavesTheOldOrTheNewState) {
+  ScratchDir dir;
+  const fs::path first = small_head(dir, 1), second = small_head(dir, 2);
+  const fs::path empty = dir / "empty", one = dir / "one";
+  ASSERT_EQ(run_cranio("atlas init " + q(empty)).exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas init " + q(one)).exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas add " + q(one) + " " + q(first) + " --age-months 4 --sex F").exit_code, 0);
+  // The first member makes the bin; the second merges into it and replaces
+  // its revision file.
+  const int steps_new_bin = crash_at_every_step(dir, empty, first, 0);
+  const int steps_merge = crash_at_every_step(dir, one, second, 1);
+  std::printf("crash points: %d steps in the first add, %d in the second\n", steps_new_bin, steps_merge);
+  // Steps: the staged surface synced; the staged revision synced; the
+  // revision renamed into place and its folder synced; (a new bin: bins/
+  // synced); the surface renamed and surfaces/ synced; the rows written;
+  // COMMIT; the replaced revision removed.
+  EXPECT_EQ(steps_new_bin, 8);
+  EXPECT_EQ(steps_merge, 7);
+}
+
+// A writer removes the revision it replaced right after its commit; a
+// reader that read the old row meanwhile loads the new revision instead of
+// failing on the missing file.
+TEST(StoreDurability, ReadersSeeOneWholeRevisionWhileAddsLand) {
+  ScratchDir dir;
+  const fs::path store = dir / "store";
+  ASSERT_EQ(run_cranio("atlas init " + q(store)).exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas add " + q(store) + " " + q(small_head(dir, 1)) + " --age-months 4 --sex F").exit_code, 0);
+  std::string adds;
+  for (int seed = 2; seed <= 5; ++seed)
+    adds += "'" + std::string(CRANIO_BINARY) + "' atlas add " + q(store) + " " + q(small_head(dir, seed)) +
+            " --age-months 4 --sex F > /dev/null 2>&1; ";
+  const std::string done = (dir / "done").string();
+  ASSERT_EQ(std::system(("(" + adds + "touch '" + done + "') &").c_str()), 0);
+  int loads = 0, failures = 0, last_members = 1;
+  std::string first_failure;
+  while (!fs::exists(done)) {
+    try {
+      const Atlas a = load_atlas(store.string(), "F_3-6m");
+      EXPECT_GE(a.members, last_members);  // never an older revision after a newer one
+      last_members = a.members;
+      ++loads;
+    } catch (const InputError& e) {
+      if (failures++ == 0) first_failure = e.what();
+    }
+  }
+  std::printf("%d loads while 4 adds landed, %d failed\n", loads, failures);
+  EXPECT_EQ(failures, 0) << first_failure;
+  EXPECT_GT(loads, 10);
+  EXPECT_EQ(load_atlas(store.string(), "F_3-6m").members, 5);
+}
+
+TEST(StoreDurability, AWriterWaitingPastTheBusyTimeoutExits6) {
+  ScratchDir dir;
+  const fs::path head = small_head(dir, 1), store = dir / "store";
+  ASSERT_EQ(run_cranio("atlas init " + q(store)).exit_code, 0);
+  write_file(dir / "short.toml", "[atlas.store]\nbusy_timeout_s = 1.0\n");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((store / "catalog.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);  // another writer
+  const RunResult r = run_cranio("--config " + q(dir / "short.toml") + " atlas add " + q(store) + " " + q(head) +
+                                 " --age-months 4 --sex F");
+  sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.err.find("the store is busy"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("busy_timeout_s"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Nothing half-written: the store is as it was, and the add now succeeds.
+  EXPECT_EQ(check_store(store.string()).orphan_files, 0);
+  EXPECT_EQ(members_of(store), 0);
+  EXPECT_EQ(run_cranio("atlas add " + q(store) + " " + q(head) + " --age-months 4 --sex F").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace cranio::test
