@@ -21,6 +21,7 @@ option(CRANIO_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CranioWarnings)
+include(CranioSanitizers)
 include(CranioDependencies)
 
 # Shared data (real scans and references) sits beside the checkout.
@@ -44,4 +45,7 @@ if(CRANIO_BUILD_TESTS)
 endif()
 if(CRANIO_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CRANIO_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -3,7 +3,10 @@ add_library(cranio_warnings INTERFACE)
 target_compile_options(cranio_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
   -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough
-  -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
+  -Wmisleading-indentation)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(cranio_warnings INTERFACE -Wduplicated-cond -Wlogical-op)
+endif()
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string code
 # at -O2 (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
