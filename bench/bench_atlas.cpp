@@ -1,6 +1,7 @@
 // Atlas benchmarks (issue 6 targets on the 2-core reference machine):
 //   adding the 30th surface to a 10k-vertex atlas     <= 3 s
 //   building a 30-member bin from surfaces            <= 60 s
+//   StoreAddFsync: the cost of [atlas.store] fsync (reported, no target)
 // Members are generated heads of 20k vertices with their own shape and pose.
 // Run: build/bench/bench_atlas
 #include <benchmark/benchmark.h>
@@ -65,6 +66,38 @@ void StoreAdd30th(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(StoreAdd30th)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+
+// The cost of durability: the same 4th add with [atlas.store] fsync off (0)
+// and on (1), through the store. Members as above; the difference is the
+// files' and folders' fsyncs and SQLite's synced commit.
+void StoreAddFsync(benchmark::State& state) {
+  const std::vector<Mesh> m = members(4);
+  AtlasOptions o;
+  o.store.fsync = state.range(0) != 0;
+  const std::string dir = (std::filesystem::temp_directory_path() / "cranio_bench_fsync").string();
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(dir);
+    init_store(dir, o);
+    for (std::size_t i = 0; i + 1 < m.size(); ++i) {
+      AddRequest r;
+      r.content_hash = "bench-" + std::to_string(i);
+      r.age_months = 4;
+      r.sex = "F";
+      add_to_store(dir, m[i], r, o);
+    }
+    AddRequest r;
+    r.content_hash = "bench-last";
+    r.age_months = 4;
+    r.sex = "F";
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)add_to_store(dir, m.back(), r, o);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(StoreAddFsync)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 
