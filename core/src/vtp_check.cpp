@@ -145,8 +145,12 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
   auto arrays = tags(b, "<DataArray", xml_end);
   for (auto& t : tags(b, "<Array", xml_end)) arrays.push_back(std::move(t));
   for (const auto& [tag_end, tag] : arrays) {
-    const std::string format = attribute(tag, "format").value_or("ascii");
     const std::string what = "DataArray " + attribute(tag, "Name").value_or("?");
+    // VTK's writers always name it; VTK's reader leaks on the arrays it then
+    // fails to parse (VTK 9.1).
+    const std::optional<std::string> named = attribute(tag, "format");
+    if (!named) fail(path, what, "no format attribute (ascii, binary or appended)");
+    const std::string& format = *named;
     if (format == "binary") {
       const std::size_t close = b.find('<', tag_end);
       const std::size_t stored = (close == std::string::npos ? b.size() : close) - tag_end;

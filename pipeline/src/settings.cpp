@@ -41,7 +41,10 @@ ConfigDocument to_document(const Settings& settings, const std::string& source) 
 nlohmann::json config_json(const ConfigDocument& doc) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [section, values] : doc.sections)
-    for (const auto& [key, value] : values) std::visit([&](const auto& v) { j[section][key] = v; }, value);
+    for (const auto& [key, value] : values) {
+      nlohmann::json& slot = j[section][key];  // a named reference: clang 14 captures no structured binding
+      std::visit([&slot](const auto& v) { slot = v; }, value);
+    }
   return j;
 }
 
