@@ -46,6 +46,6 @@ endif()
 if(CRANIO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-if(CRANIO_BUILD_FUZZ)
-  add_subdirectory(fuzz)
-endif()
+# The fuzz targets: libFuzzer binaries with CRANIO_BUILD_FUZZ (clang),
+# seed replayers otherwise.
+add_subdirectory(fuzz)

@@ -9,6 +9,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nanoflann 1.4 REQUIRED)
+find_package(ZLIB REQUIRED)  # string arrays of .vtp files are inflated before VTK reads them
 
 # VTK 9.1: polydata I/O now; flying edges and offscreen rendering later.
 # FiltersSources must be named explicitly or the link misses a DSO.

@@ -24,7 +24,8 @@ add_library(cranio_core
   src/stl_io.cpp
   src/vtk_io.cpp
   src/vtk_legacy_check.cpp
-  src/vtp_check.cpp)
+  src/vtp_check.cpp
+  src/vtp_strings.cpp)
 add_library(cranio::core ALIAS cranio_core)
 target_include_directories(cranio_core
   PUBLIC include
@@ -32,5 +33,5 @@ target_include_directories(cranio_core
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
   PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOImage)
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOImage ZLIB::ZLIB)
 cranio_target(cranio_core)

@@ -15,6 +15,7 @@ add_executable(cranio_tests
   test_privacy.cpp
   test_store_durability.cpp
   test_reliability.cpp
+  test_fuzz_targets.cpp
   test_mirror_symmetry.cpp
   test_flatness_profiles.cpp
   test_registration.cpp
@@ -43,8 +44,9 @@ target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registrati
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  CRANIO_BINARY="$<TARGET_FILE:cranio>")
-add_dependencies(cranio_tests cranio)
+  CRANIO_BINARY="$<TARGET_FILE:cranio>"
+  CRANIO_FUZZ_DIR="$<TARGET_FILE_DIR:fuzz_mesh_readers>")
+add_dependencies(cranio_tests cranio fuzz_mesh_readers fuzz_landmarks fuzz_config fuzz_dicom_series)
 cranio_target(cranio_tests)
 # A GTEST_SKIP (a missing tool, with its reason) shows as "Skipped" in
 # ctest's list and summary, never as "Passed".

@@ -57,6 +57,10 @@ LandmarkSet read_markups_json(const fs::path& path, const std::string& text) {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     io::fail(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  } catch (const nlohmann::json::exception& e) {
+    // Valid syntax the parser still refuses (a number out of range, nesting
+    // too deep): found by fuzz_landmarks, which saw it escape.
+    io::fail(path, "JSON", std::string("cannot be read (") + e.what() + ")");
   }
   if (!j.is_object() || !j.contains("markups") || !j["markups"].is_array())
     io::fail(path, "markups", "no \"markups\" list: not a 3D Slicer markups file");

@@ -1,6 +1,7 @@
 // PLY (Turk 1994): ASCII and binary, any element layout. Extra vertex
 // properties become per-vertex arrays; red/green/blue become colors.
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "io_common.h"
@@ -187,6 +188,14 @@ VertexLayout vertex_layout(const Element& el, const fs::path& path) {
   return l;
 }
 
+// A list's length as the file gives it: a whole number up to 1e6 (how many
+// values follow); a negative, fractional or NaN count is a damaged file.
+std::size_t list_length(double count, const fs::path& path, const std::string& where) {
+  if (!(count >= 0.0 && count <= 1e6) || count != std::floor(count))
+    fail(path, where, "implausible list length", "the file is damaged; re-export it");
+  return static_cast<std::size_t>(count);
+}
+
 template <class Cursor>
 void read_vertices(Cursor& cur, const Element& el, const fs::path& path, Mesh& mesh) {
   const VertexLayout l = vertex_layout(el, path);
@@ -204,7 +213,7 @@ void read_vertices(Cursor& cur, const Element& el, const fs::path& path, Mesh& m
     for (std::size_t k = 0; k < el.properties.size(); ++k) {
       const Property& p = el.properties[k];
       if (p.is_list) {
-        const auto n = static_cast<std::size_t>(cur.read(p.count_type, "vertex", i));
+        const std::size_t n = list_length(cur.read(p.count_type, "vertex", i), path, "vertex " + std::to_string(i));
         for (std::size_t j = 0; j < n; ++j) cur.read(p.type, "vertex", i);
         continue;
       }
@@ -252,9 +261,7 @@ void read_faces(Cursor& cur, const Element& el, const fs::path& path, std::vecto
         cur.read(p.type, "face", i);
         continue;
       }
-      const double count = cur.read(p.count_type, "face", i);
-      if (count < 0 || count > 1e6) fail(path, where(), "implausible polygon size");
-      const auto n = static_cast<std::size_t>(count);
+      const std::size_t n = list_length(cur.read(p.count_type, "face", i), path, where());
       poly.clear();
       for (std::size_t j = 0; j < n; ++j) {
         const double idx = cur.read(p.type, "face", i);
@@ -272,11 +279,12 @@ void read_faces(Cursor& cur, const Element& el, const fs::path& path, std::vecto
 }
 
 template <class Cursor>
-void skip_element(Cursor& cur, const Element& el) {
+void skip_element(Cursor& cur, const Element& el, const fs::path& path) {
   for (std::size_t i = 0; i < el.count; ++i)
     for (const Property& p : el.properties) {
       if (p.is_list) {
-        const auto n = static_cast<std::size_t>(cur.read(p.count_type, el.name.c_str(), i));
+        const std::size_t n =
+            list_length(cur.read(p.count_type, el.name.c_str(), i), path, el.name + " " + std::to_string(i));
         for (std::size_t j = 0; j < n; ++j) cur.read(p.type, el.name.c_str(), i);
       } else {
         cur.read(p.type, el.name.c_str(), i);
@@ -303,7 +311,7 @@ void read_body(Cursor& cur, const std::vector<Element>& elements, const fs::path
     else if (el.name == "face")
       read_faces(cur, el, path, faces);
     else
-      skip_element(cur, el);
+      skip_element(cur, el, path);
   }
   mesh.F = to_faces(faces);
 }
