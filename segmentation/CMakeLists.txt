@@ -23,7 +23,10 @@ target_link_libraries(cranio_segmentation PUBLIC cranio_core
   PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmnet DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
 cranio_target(cranio_segmentation)
 target_include_directories(cranio_segmentation SYSTEM PRIVATE ${CRANIO_ITK_INCLUDE_DIRS})
+# Clang (the asan preset): ITK's detection shim (cmake/clang_itk_compat.h);
+# UBSan's pointer-overflow check is off in these two files, where ITK's
+# neighborhood iterator offsets a null pointer in its own header code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set_source_files_properties(src/connected_components.cpp src/volume_file.cpp PROPERTIES COMPILE_OPTIONS
-    "-fgnuc-version=7.5.0;-Wno-builtin-macro-redefined;-include;${PROJECT_SOURCE_DIR}/cmake/clang_itk_compat.h")
+    "-fgnuc-version=7.5.0;-Wno-builtin-macro-redefined;-include;${PROJECT_SOURCE_DIR}/cmake/clang_itk_compat.h;-fno-sanitize=pointer-overflow")
 endif()
