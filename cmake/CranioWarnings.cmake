@@ -7,12 +7,6 @@ target_compile_options(cranio_warnings INTERFACE
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(cranio_warnings INTERFACE -Wduplicated-cond -Wlogical-op)
 endif()
-# No fused multiply-add contraction, as GCC in ISO mode: mirror-exact
-# scores need x and -x to round alike (clang contracts by default, and the
-# thesis histogram's mirror test then fails under the asan preset).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  target_compile_options(cranio_warnings INTERFACE -ffp-contract=off)
-endif()
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string code
 # at -O2 (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
