@@ -21,9 +21,9 @@ TEST(FuzzTargets, ReplayTheirSeeds) {
                            seeds.string() + "' > /dev/null 2>&1";
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   for (const auto& [target, kind] : std::vector<std::pair<std::string, std::string>>{{"fuzz_mesh_readers", "mesh"},
-                                                                                       {"fuzz_landmarks", "landmarks"},
-                                                                                       {"fuzz_config", "config"},
-                                                                                       {"fuzz_dicom_series", "dicom"}}) {
+                                                                                     {"fuzz_landmarks", "landmarks"},
+                                                                                     {"fuzz_config", "config"},
+                                                                                     {"fuzz_dicom_series", "dicom"}}) {
     std::string files;
     int n = 0;
     for (const auto& e : fs::directory_iterator(seeds / kind)) {
