@@ -94,8 +94,6 @@ class Scanner {
       pos_ += static_cast<std::size_t>(len);
     }
   }
-  // The rest of the current line, as one string (block names may hold spaces).
-  void skip_line() { end_line(); }
   void seek(std::size_t pos) { pos_ = pos; }
   [[nodiscard]] std::size_t position() const { return pos_; }
   [[nodiscard]] bool at_end() const { return pos_ >= b_.size(); }
@@ -203,10 +201,10 @@ bool check_attribute(Scanner& s, const std::string& w, long long n, const std::s
 
 // METADATA (format 4.1 and later): lines up to a blank line.
 void skip_metadata(Scanner& s) {
-  s.skip_line();
+  s.end_line();
   std::size_t p = s.position();
   while (!s.at_end()) {
-    s.skip_line();
+    s.end_line();
     const std::size_t q = s.position();
     if (q == p + 1) return;  // an empty line ends the block
     p = q;
