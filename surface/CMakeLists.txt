@@ -16,6 +16,7 @@ add_library(cranio_surface
   src/orient_outward.cpp
   src/outer_shell.cpp
   src/plane_crop.cpp
+  src/face_cut.cpp
   src/quadric_decimation.cpp
   src/vertex_attributes.cpp
   src/windowed_sinc_smoothing.cpp)

@@ -274,6 +274,43 @@ Mesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options = {}, HoleFi
 // crossing the plane cut exactly at it (new vertices on the cut edges).
 Mesh crop_by_plane(const Mesh& mesh, const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
 
+// The face cut of stored surfaces (privacy: docs/conventions.md, "Privacy"). A head in LPS
+// (+x left, +y posterior, +z up; mm) loses everything below a plane
+// through its nasion that descends posteriorly by tilt_deg, so that the
+// eyes, nose, mouth and chin go while the forehead and the occiput stay.
+// The nasion is found on the mid-sagittal profile (the mesh cut by the
+// plane x = centre of its bounding box): scanning down from the
+// vertex, the most anterior point of the forehead (glabella), then the
+// deepest point before the profile rises again to the nose. A head with no
+// such profile (a vault already cut, a phantom without a face) is returned
+// whole. Section [face_cut].
+struct FaceCutOptions {
+  double bin_mm = 2.0;                       // profile step, top down
+  double dip_mm = 2.0;                       // the profile must fall this far below the glabella ...
+  double rise_mm = 4.0;                      // ... and rise this far again (the nose) to be a face
+  double offset_mm = 0.0;                    // the plane passes this far above the nasion
+  double tilt_deg = 5.0;                     // descent of the plane towards the back
+  double max_glabella_depth_fraction = 0.6;  // the glabella is searched in the top fraction of the height
+
+  template <class V>
+  void visit(V& v) {
+    v("bin_mm", bin_mm);
+    v("dip_mm", dip_mm);
+    v("rise_mm", rise_mm);
+    v("offset_mm", offset_mm);
+    v("tilt_deg", tilt_deg);
+    v("max_glabella_depth_fraction", max_glabella_depth_fraction);
+  }
+};
+struct FaceCut {
+  Mesh mesh;                // the cut head (the input when no face was found)
+  bool face_found = false;  // false: nothing was cut
+  Eigen::Vector3d glabella = Eigen::Vector3d::Zero(), nasion = Eigen::Vector3d::Zero();           // LPS mm
+  Eigen::Vector3d plane_point = Eigen::Vector3d::Zero(), plane_normal = Eigen::Vector3d::Zero();  // kept side: +normal
+  double removed_area_mm2 = 0.0;
+};
+FaceCut face_cut(const Mesh& head_lps, const FaceCutOptions& options = {});
+
 // Boundary loops of an edge-manifold mesh, as vertex cycles in the faces'
 // orientation, and their lengths in mm.
 struct BoundaryLoop {
