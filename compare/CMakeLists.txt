@@ -3,8 +3,15 @@
 file(READ ${PROJECT_SOURCE_DIR}/data/normative-growth/CI.csv CRANIO_CI_CSV)
 configure_file(src/builtin_curves.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_curves.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/normative-growth/CI.csv)
+# So is the bundled template's vault, a reference of the automatic frame
+# (data/infant-template/, MIT).
+file(READ ${PROJECT_SOURCE_DIR}/data/infant-template/vault_reference.off CRANIO_TEMPLATE_OFF)
+configure_file(src/bundled_reference.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_reference.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/data/infant-template/vault_reference.off)
 add_library(cranio_compare
   src/auto_frame.cpp
+  src/mid_sagittal.cpp
   src/compare_surfaces.cpp
   src/curvature_difference.cpp
   src/false_color.cpp
@@ -14,7 +21,8 @@ add_library(cranio_compare
   src/normal_histogram.cpp
   src/growth_reference.cpp
   src/sector_volumes.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_curves.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_curves.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_reference.cpp)
 add_library(cranio::compare ALIAS cranio_compare)
 target_include_directories(cranio_compare PUBLIC include PRIVATE src)
 target_link_libraries(cranio_compare PUBLIC cranio_core cranio_surface cranio_registration)

@@ -123,6 +123,8 @@ void write_obj(const Mesh& mesh, const std::filesystem::path& tmp, const std::fi
 Mesh read_stl(const std::filesystem::path& path);
 void write_stl(const Mesh& mesh, const std::filesystem::path& tmp, bool ascii, const std::filesystem::path& target);
 Mesh read_off(const std::filesystem::path& path);
+// `path` names the source in errors.
+Mesh parse_off(const std::string& bytes, const std::filesystem::path& path);
 Mesh read_vtk(const std::filesystem::path& path);  // .vtp and legacy .vtk
 // Points of a .vtp/.vtk file and their labels (a string array of the point
 // data; empty when it has none).

@@ -1,12 +1,17 @@
 // Object File Format (OFF, COFF, NOFF): header, counts, vertices, polygons.
 // Parsed line by line so that optional per-face colours are skipped safely.
+#include <cranio/core/mesh_io.h>
+
 #include "io_common.h"
 
 namespace cranio::io {
 namespace fs = std::filesystem;
 
 Mesh read_off(const fs::path& path) {
-  const std::string bytes = read_bytes(path);
+  return parse_off(read_bytes(path), path);
+}
+
+Mesh parse_off(const std::string& bytes, const fs::path& path) {
   std::vector<std::string_view> lines;  // non-empty lines without comments
   {
     LineReader reader(bytes);
@@ -69,3 +74,9 @@ Mesh read_off(const fs::path& path) {
 }
 
 }  // namespace cranio::io
+
+namespace cranio {
+Mesh read_off_text(const std::string& text, const std::string& name) {
+  return io::parse_off(text, name);
+}
+}  // namespace cranio

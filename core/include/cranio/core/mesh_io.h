@@ -22,6 +22,7 @@
 #include <cranio/core/mesh.h>
 
 #include <filesystem>
+#include <string>
 
 namespace cranio {
 
@@ -36,6 +37,9 @@ struct MeshWriteOptions {
 
 Mesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& options = {});
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path, const MeshWriteOptions& options = {});
+// An OFF mesh held in memory (meshes compiled into the program); `name`
+// stands for the file in error messages.
+Mesh read_off_text(const std::string& text, const std::string& name);
 
 // True when the extension (case-insensitive) is one read_mesh understands.
 bool is_mesh_file(const std::filesystem::path& path);
