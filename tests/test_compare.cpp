@@ -238,13 +238,13 @@ TEST(Compare, ChangedAreaOfAKnownBump) {
 namespace cranio::test {
 namespace {
 
-// --input-frame auto on a real surface: the bundled infant template (RAS,
-// turned into LPS), cut at the brow and open at the base, against the
-// generated head as reference. Measured (session 8): the estimate is 96
-// degrees from LPS, the same for rotated copies, with confidence low and a
-// fit median of 7.2 mm, in 46 s. The estimate is wrong (issue 15, item 2,
-// not done); what must hold meanwhile is that it never claims high
-// confidence when it is wrong, so that compare stops with exit 3.
+// --input-frame auto with only the generated faceless head as reference:
+// on the bundled infant template (RAS, turned into LPS), a real vault cut
+// at the brow, the vault alone cannot be told front from back by the
+// generated shape (session 8: 96 degrees off; now about 20). What must hold
+// is that it never claims high confidence when it is wrong, so that compare
+// stops with exit 3. The default references include the template itself
+// (test_auto_frame.cpp).
 TEST(AutoFrame, NeverClaimsHighConfidenceWhenWrongOnTheInfantTemplate) {
   if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the template is not tested";
   Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
@@ -259,8 +259,11 @@ TEST(AutoFrame, NeverClaimsHighConfidenceWhenWrongOnTheInfantTemplate) {
   }
 }
 
-// --input-frame auto: a generated head under a random rotation of up to 180
-// degrees is put back into LPS by the reference head.
+// --input-frame auto: a generated faceless head under a random rotation of
+// up to 180 degrees is put back into LPS by the same generator's head. Its
+// reversed pose fits almost as well (only the egg shape tells front from
+// back), so the confidence is not high; heads with a face are in
+// test_auto_frame.cpp.
 TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   HeadOptions ref_options;
   const Mesh reference = infant_head(ref_options).clean;
@@ -280,10 +283,11 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   const Eigen::Matrix3d R = e.to_lps.R * h.pose.R;
   const double angle = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   std::printf(
-      "auto frame: orientation error %.2f deg, confidence %s, fit %.2f mm, symmetry %.2f mm (%.2f deg), %.2f s\n",
-      angle, e.confidence.c_str(), e.fit_median_mm, e.symmetry_rms_mm, e.symmetry_correction_deg, seconds);
+      "auto frame: orientation error %.2f deg, confidence %s (margin %.3f), fit %.2f mm, symmetry %.2f mm "
+      "(%.2f deg), %.2f s\n",
+      angle, e.confidence.c_str(), e.margin, e.fit_median_mm, e.symmetry_rms_mm, e.symmetry_correction_deg, seconds);
   EXPECT_LE(angle, 3.0);
-  EXPECT_EQ(e.confidence, "high");
+  EXPECT_NE(e.confidence, "high");
 }
 
 // Open and partial surfaces (issue 15, item 3): small holes are filled

@@ -1,15 +1,19 @@
-// Automatic head frame (issue 5, section 2): principal axes -> the proper
-// axis assignment that best matches a reference head -> refined rigid CPD
-// -> mid-sagittal plane from the scan's mirror symmetry.
+// Automatic head frame (issue 15, item 2): 48 starting rotations -> coarse
+// rigid CPD of each reference onto the scan -> poses ranked by overlap ->
+// the best few refined point-to-surface -> mid-sagittal plane from the
+// scan's mirror symmetry. Scan frame: unknown; reference frame: LPS, mm.
 #include <cranio/compare.h>
+#include <cranio/core/closest_point.h>
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <numbers>
 #include <vector>
+
+#include "mid_sagittal.h"
 
 namespace cranio {
 namespace {
@@ -22,102 +26,226 @@ MatrixX3d subsample(const MatrixX3d& V, int n) {
   return out;
 }
 
+// Vertices that belong to a face: isolated scan points are not surface.
+MatrixX3d surface_points(const Mesh& m) {
+  std::vector<char> used(static_cast<std::size_t>(m.V.rows()), 0);
+  for (Eigen::Index i = 0; i < m.F.size(); ++i) used[static_cast<std::size_t>(m.F.data()[i])] = 1;
+  MatrixX3d out(std::count(used.begin(), used.end(), 1), 3);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (used[static_cast<std::size_t>(i)]) out.row(k++) = m.V.row(i);
+  return out;
+}
+
+double rotation_angle_deg(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+double angle_to_x_deg(const Eigen::Vector3d& n) {
+  return std::acos(std::clamp(std::abs(n.normalized().x()), 0.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+// One side of a head pair: its points, a sample of them and its surface.
+struct Side {
+  const Mesh* mesh;
+  MatrixX3d points, coarse, overlap;
+  ClosestPoint closest;
+  Eigen::Vector3d centre;
+  Eigen::Matrix3d axes;
+  Side(const Mesh& m, const AutoFrameOptions& o) : mesh(&m), points(surface_points(m)), closest(m, 6) {
+    coarse = subsample(points, o.coarse_points);
+    overlap = subsample(points, o.overlap_points);
+    axes = principal_axes(points, &centre);
+  }
+};
+
+// The rotations to start from, scan -> reference: the 24 proper axis
+// assignments of the principal axes (right for whole heads), then the 24
+// rotations of a cube in the scan's own axes (partial scans, whose
+// principal axes are not the reference's).
+std::vector<Similarity> starting_poses(const Side& scan, const Side& ref) {
+  std::vector<Similarity> out;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& p : perms)
+      for (int signs = 0; signs < 8; ++signs) {
+        Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+        for (int k = 0; k < 3; ++k) P(p[k], k) = (signs >> k & 1) ? -1.0 : 1.0;
+        const Eigen::Matrix3d R = pass == 0 ? Eigen::Matrix3d(ref.axes * P.transpose() * scan.axes.transpose()) : P;
+        if (R.determinant() < 0) continue;
+        Similarity s;
+        s.R = R;
+        s.t = ref.centre - R * scan.centre;
+        out.push_back(s);
+      }
+  return out;
+}
+
+struct Overlap {
+  double scan = 0.0, reference = 0.0, scan_median_mm = 0.0;
+  [[nodiscard]] double score() const { return 0.5 * (scan + reference); }
+};
+
+// Distances of `from` (moved by T) to `to`'s surface; points beyond an open
+// rim of `to` are never within reach. `unit` turns them into reference mm.
+std::vector<double> surface_distances(const MatrixX3d& from, const Similarity& T, const ClosestPoint& to, double unit) {
+  std::vector<double> d(static_cast<std::size_t>(from.rows()));
+  for (Eigen::Index i = 0; i < from.rows(); ++i) {
+    const Eigen::Vector3d p = T.apply(Eigen::Vector3d(from.row(i).transpose()));
+    const ClosestPoint::Hit h = to.nearest(p);
+    d[static_cast<std::size_t>(i)] = h.on_boundary ? 1e9 : unit * (h.point - p).norm();
+  }
+  return d;
+}
+
+double share_within(const std::vector<double>& d, double limit) {
+  return static_cast<double>(std::count_if(d.begin(), d.end(), [&](double x) { return x <= limit; })) /
+         static_cast<double>(d.size());
+}
+
+// T: scan -> reference (with scale).
+Overlap overlap(const Side& scan, const Side& ref, const Similarity& T, double limit_mm) {
+  Overlap o;
+  std::vector<double> ds = surface_distances(scan.overlap, T, ref.closest, 1.0);
+  std::vector<double> dr = surface_distances(ref.overlap, T.inverse(), scan.closest, T.scale);
+  o.scan = share_within(ds, limit_mm);
+  o.reference = share_within(dr, limit_mm);
+  std::nth_element(ds.begin(), ds.begin() + static_cast<long>(ds.size() / 2), ds.end());
+  o.scan_median_mm = ds[ds.size() / 2];
+  return o;
+}
+
+struct Pose {
+  Similarity T;  // scan -> reference, with scale
+  Overlap fit;
+  int reference = 0;
+};
+
+// Coarse rigid CPD of the reference onto the scan from `start` (scan ->
+// reference); returns the fitted scan -> reference similarity.
+Similarity coarse_fit(const Side& scan, const Side& ref, const Similarity& start, const AutoFrameOptions& o) {
+  CpdOptions c;
+  c.estimate_scale = true;
+  c.max_iterations = o.coarse_max_iterations;
+  c.tolerance = o.coarse_tolerance;
+  c.outlier_weight = o.coarse_outlier_weight;
+  c.anneal = false;
+  const Similarity back = start.inverse();
+  const RegistrationResult rr = register_cpd(back.apply(ref.coarse), scan.coarse, c);
+  return (rr.similarity * back).inverse();
+}
+
+// The best `count` poses at least distinct_deg apart, best first.
+std::vector<Pose> distinct_best(std::vector<Pose> poses, int count, double distinct_deg) {
+  std::sort(poses.begin(), poses.end(), [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); });
+  std::vector<Pose> out;
+  for (const Pose& p : poses) {
+    if (static_cast<int>(out.size()) >= count) break;
+    const bool near = std::any_of(out.begin(), out.end(), [&](const Pose& q) {
+      return q.reference == p.reference && rotation_angle_deg(q.T.R * p.T.R.transpose()) < distinct_deg;
+    });
+    if (!near) out.push_back(p);
+  }
+  return out;
+}
+
+Pose refined(const Side& scan, const Side& ref, const Pose& p, const AutoFrameOptions& o) {
+  SurfaceRefineOptions r;
+  r.estimate_scale = true;
+  const SurfaceRefineResult rr =
+      refine_onto_surface(p.T.apply(subsample(scan.points, o.refine_points)), *ref.mesh, ref.closest, r);
+  Pose out = p;
+  out.T = rr.similarity * p.T;
+  out.fit = overlap(scan, ref, out.T, o.overlap_distance_mm);
+  return out;
+}
+
+std::string confidence(const FrameEstimate& e, const AutoFrameOptions& o) {
+  // A real reference fitted this closely defines the frame itself.
+  const double symmetry = e.symmetry_applied ? e.symmetry_correction_deg : 0.0;
+  if (e.fit_median_mm < o.high_fit_median_mm && symmetry < o.high_symmetry_deg && e.margin >= o.high_margin &&
+      e.scan_overlap >= o.high_scan_overlap)
+    return "high";
+  if (e.fit_median_mm < o.medium_fit_median_mm && symmetry < o.medium_symmetry_deg && e.margin >= o.medium_margin)
+    return "medium";
+  return "low";
+}
+
+// Best pose and its best distinct rival over every reference.
+std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs, const AutoFrameOptions& o,
+                                 int& starts) {
+  std::vector<Pose> finals;
+  for (std::size_t r = 0; r < refs.size(); ++r) {
+    std::vector<Pose> coarse;
+    for (const Similarity& start : starting_poses(scan, refs[r])) {
+      Pose p;
+      p.reference = static_cast<int>(r);
+      p.T = coarse_fit(scan, refs[r], start, o);
+      p.fit = overlap(scan, refs[r], p.T, o.overlap_distance_mm);
+      coarse.push_back(p);
+      ++starts;
+    }
+    for (const Pose& p : distinct_best(coarse, o.refine_candidates, o.distinct_deg))
+      finals.push_back(refined(scan, refs[r], p, o));
+  }
+  std::sort(finals.begin(), finals.end(), [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); });
+  Pose rival;  // score 0 when every candidate agrees with the best
+  for (std::size_t i = 1; i < finals.size(); ++i)
+    if (rotation_angle_deg(finals[i].T.R * finals[0].T.R.transpose()) >= o.distinct_deg) {
+      rival = finals[i];
+      break;
+    }
+  return {finals[0], rival};
+}
+
 }  // namespace
 
-FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const AutoFrameOptions& o) {
-  if (scan.V.rows() < 100 || reference.V.rows() < 100)
-    throw InputError("automatic alignment needs meshes with at least 100 vertices");
-  Eigen::Vector3d cs, cr;
-  const Eigen::Matrix3d As = principal_axes(scan.V, &cs);
-  const Eigen::Matrix3d Ar = principal_axes(reference.V, &cr);
-  const MatrixX3d ref_coarse = subsample(reference.V, o.coarse_points);
-  const MatrixX3d scan_coarse = subsample(scan.V, o.coarse_points);
-
-  // The 24 proper rotations taking the scan's axes onto the reference's:
-  // axis permutations and sign flips with determinant +1.
-  std::vector<std::pair<double, Similarity>> scored;
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  CpdOptions coarse;
-  coarse.estimate_scale = true;
-  coarse.max_iterations = o.coarse_max_iterations;
-  coarse.tolerance = o.coarse_tolerance;
-  coarse.anneal = false;
-  for (const auto& p : perms)
-    for (int signs = 0; signs < 8; ++signs) {
-      Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
-      for (int k = 0; k < 3; ++k) P(p[k], k) = (signs >> k & 1) ? -1.0 : 1.0;
-      const Eigen::Matrix3d R = Ar * P.transpose() * As.transpose();
-      if (R.determinant() < 0) continue;
-      Similarity start;
-      start.R = R;
-      start.t = cr - R * cs;
-      const MatrixX3d moved = start.apply(scan_coarse);
-      const RegistrationResult rr = register_cpd(moved, ref_coarse, coarse);
-      const Similarity reg = rr.similarity;
-      scored.emplace_back(rr.rms, reg * start);
-    }
-  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
+                                  const AutoFrameOptions& o) {
+  if (references.empty()) throw InputError("the automatic frame needs a reference head", {{}, {}, "--input-frame"});
+  for (const Mesh* r : references)
+    if (scan_mesh.V.rows() < 100 || scan_mesh.F.rows() < 100 || r->V.rows() < 100 || r->F.rows() < 100)
+      throw InputError("automatic alignment needs surfaces with at least 100 vertices and faces");
+  const Side scan(scan_mesh, o);
+  std::deque<Side> refs;  // in place: a Side holds a search structure that does not move
+  for (const Mesh* r : references) refs.emplace_back(*r, o);
   FrameEstimate out;
-  out.best_coarse_rms = scored[0].first;
-  out.second_coarse_rms = scored.size() > 1 ? scored[1].first : scored[0].first;
-
-  CpdOptions fine;
-  fine.estimate_scale = true;
-  const MatrixX3d start_pts = scored[0].second.apply(scan.V);
-  const RegistrationResult rr = register_cpd(start_pts, subsample(reference.V, o.fine_points), fine);
-  Similarity T = rr.similarity * scored[0].second;
-  {
-    // Median match distance: robust to parts one surface has and the other
-    // lacks (an open scan against a closed reference).
-    std::vector<double> d(rr.match_distance.data(), rr.match_distance.data() + rr.match_distance.size());
-    std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-    out.fit_median_mm = d[d.size() / 2];
-  }
+  const auto [best, rival] = best_poses(scan, refs, o, out.starts);
+  out.reference = best.reference;
+  out.scan_overlap = best.fit.scan;
+  out.reference_overlap = best.fit.reference;
+  out.score = best.fit.score();
+  out.margin = best.fit.score() - rival.fit.score();
+  out.alternative_deg = rival.fit.score() > 0 ? rotation_angle_deg(rival.T.R * best.T.R.transpose()) : 0.0;
+  out.fit_median_mm = best.fit.scan_median_mm;
   // Keep the scan's own size: only orientation and position come from the
   // reference (the centroid lands where the scaled fit put it).
-  const Eigen::Vector3d c_lps = T.apply(cs);
+  Similarity T = best.T;
+  const Eigen::Vector3d c_lps = T.apply(scan.centre);
   T.scale = 1.0;
-  T.t = c_lps - T.R * cs;
-
+  T.t = c_lps - T.R * scan.centre;
   if (o.refine_symmetry) {
-    // Mirror about the current sagittal plane (x = centre) and register onto
-    // the unmirrored scan: R_m * S is then a reflection whose -1 eigenvector
-    // is the true plane normal.
-    const MatrixX3d P = T.apply(subsample(scan.V, o.symmetry_points));
-    const Eigen::Vector3d c = P.colwise().mean().transpose();
-    MatrixX3d M = P;
-    M.col(0) = 2.0 * c.x() - M.col(0).array();
-    CpdOptions sym;
-    sym.estimate_scale = false;
-    const RegistrationResult mr = register_cpd(M, P, sym);
-    out.symmetry_rms_mm = mr.rms;
-    Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
-    S(0, 0) = -1.0;
-    const Eigen::Matrix3d reflection = mr.similarity.R * S;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (reflection + reflection.transpose()));
-    Eigen::Vector3d n = es.eigenvectors().col(0);  // eigenvalue -1
-    if (n.x() < 0) n = -n;
-    const double angle = std::acos(std::clamp(n.x(), -1.0, 1.0));
-    out.symmetry_correction_deg = angle * 180.0 / std::numbers::pi;
-    // Rotate n onto +x about the centre, when the correction is plausible.
-    if (out.symmetry_correction_deg < o.max_symmetry_correction_deg) {
-      const Eigen::Matrix3d Q = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitX()).toRotationMatrix();
-      Similarity fix;
-      fix.R = Q;
-      fix.t = c - Q * c;
-      T = fix * T;
-    }
+    // The scan's symmetry plane is turned onto x = const, when the
+    // reference's own plane is that (a generated head). A real reference's
+    // lies off its axes (the bundled template's by 3-8 degrees, depending on
+    // the sampling): the frame is then the reference's, as fitted.
+    using namespace compare_detail;
+    const MidSagittal ms = mid_sagittal_plane(T.apply(subsample(scan.points, o.symmetry_points)));
+    const MidSagittal mr =
+        mid_sagittal_plane(subsample(refs[static_cast<std::size_t>(best.reference)].points, o.symmetry_points));
+    out.symmetry_rms_mm = ms.rms_mm;
+    out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
+    out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&
+                           out.symmetry_correction_deg < o.max_symmetry_correction_deg;
+    if (out.symmetry_applied) T = turn_about(ms.centre, ms.normal, Eigen::Vector3d::UnitX()) * T;
   }
   out.to_lps = T;
-  // The fit to the reference says whether the assignment is right; the
-  // symmetry correction whether the mid-sagittal plane agrees with it.
-  if (out.fit_median_mm < o.high_fit_median_mm && out.symmetry_correction_deg < o.high_symmetry_deg)
-    out.confidence = "high";
-  else if (out.fit_median_mm < o.medium_fit_median_mm && out.symmetry_correction_deg < o.medium_symmetry_deg)
-    out.confidence = "medium";
-  else
-    out.confidence = "low";
+  out.confidence = confidence(out, o);
   return out;
+}
+
+FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const AutoFrameOptions& o) {
+  return estimate_head_frame(scan, std::vector<const Mesh*>{&reference}, o);
 }
 
 }  // namespace cranio

@@ -32,7 +32,7 @@ class Placer {
   const CompareRequest& rq_;
   const Run& run_;
   CompareRun& out_;
-  std::optional<Mesh> reference_;
+  std::vector<Mesh> reference_;
 };
 
 }  // namespace

@@ -44,15 +44,27 @@ Mesh moved(const Mesh& input, const Similarity& T) {
 
 }  // namespace
 
-PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const Mesh* reference_lps,
+std::vector<Mesh> default_frame_references(const HeadOptions& head, const FaceCutOptions& cut) {
+  HeadOptions o = head;
+  o.face = true;
+  std::vector<Mesh> out;
+  out.push_back(infant_head(o).clean);
+  out.push_back(face_cut(out.front(), cut).mesh);
+  out.push_back(bundled_template_vault());
+  return out;
+}
+
+PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const std::vector<Mesh>* references_lps,
                            const AutoFrameOptions& options) {
   PlacedSurface out;
   InputFrame& f = out.frame;
   if (frame == "auto") {
-    if (reference_lps == nullptr)
+    if (references_lps == nullptr || references_lps->empty())
       throw InputError("the automatic frame needs a reference head", {{}, {}, "--input-frame"});
     f.method = "auto";
-    f.estimate = estimate_head_frame(input, *reference_lps, options);
+    std::vector<const Mesh*> refs;
+    for (const Mesh& r : *references_lps) refs.push_back(&r);
+    f.estimate = estimate_head_frame(input, refs, options);
     f.to_lps = f.estimate->to_lps;
     f.confidence = f.estimate->confidence;
   } else if (frame.rfind(kLandmarksPrefix, 0) == 0) {
@@ -92,19 +104,23 @@ void require_confident_frame(const InputFrame& frame, bool accept, const std::st
 }
 
 PlacedSurface read_in_lps(const std::string& file, const FrameRequest& rq, const Run& run,
-                          std::optional<Mesh>* reference_cache) {
+                          std::vector<Mesh>* reference_cache) {
   return place_input(read_mesh(file), file, rq, run, reference_cache);
 }
 
 PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& rq, const Run& run,
-                          std::optional<Mesh>* reference_cache) {
-  std::optional<Mesh> local;
-  std::optional<Mesh>& reference = reference_cache != nullptr ? *reference_cache : local;
-  if (rq.frame == "auto" && !reference)
-    reference = rq.reference.empty() ? infant_head(run.settings.head).clean : read_mesh(rq.reference);
+                          std::vector<Mesh>* reference_cache) {
+  std::vector<Mesh> local;
+  std::vector<Mesh>& references = reference_cache != nullptr ? *reference_cache : local;
+  if (rq.frame == "auto" && references.empty()) {
+    if (rq.reference.empty())
+      references = default_frame_references(run.settings.head, run.settings.atlas.face_cut);
+    else
+      references.push_back(read_mesh(rq.reference));
+  }
   PlacedSurface p;
   try {
-    p = place_in_lps(input, rq.frame, reference ? &*reference : nullptr, run.settings.frame);
+    p = place_in_lps(input, rq.frame, &references, run.settings.frame);
   } catch (const InputError& e) {
     if (e.context().file.empty()) throw with_file(e, file);
     throw;

@@ -144,9 +144,18 @@ std::string input_frame_text(const InputFrame& f) {
 }
 
 nlohmann::json frame_estimate_json(const FrameEstimate& e) {
-  return {{"confidence", e.confidence},           {"fit_median_mm", e.fit_median_mm},
-          {"coarse_rms_best", e.best_coarse_rms}, {"coarse_rms_second", e.second_coarse_rms},
-          {"symmetry_rms_mm", e.symmetry_rms_mm}, {"symmetry_correction_deg", e.symmetry_correction_deg},
+  return {{"confidence", e.confidence},
+          {"fit_median_mm", e.fit_median_mm},
+          {"reference", e.reference},
+          {"scan_overlap", e.scan_overlap},
+          {"reference_overlap", e.reference_overlap},
+          {"score", e.score},
+          {"margin", e.margin},
+          {"alternative_deg", e.alternative_deg},
+          {"starts", e.starts},
+          {"symmetry_rms_mm", e.symmetry_rms_mm},
+          {"symmetry_correction_deg", e.symmetry_correction_deg},
+          {"symmetry_applied", e.symmetry_applied},
           {"to_lps", similarity_json(e.to_lps)}};
 }
 

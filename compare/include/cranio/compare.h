@@ -195,24 +195,46 @@ struct LandmarkFrame {
 LandmarkFrame landmark_head_frame(const LandmarkSet& landmarks, const Mesh* surface,
                                   const LandmarkFrameOptions& options = {});
 
-// Automatic frame for a scan with no known orientation (3dMD): principal
-// axes, every proper axis assignment scored by a coarse rigid CPD against a
-// reference head in LPS (such as the infant template), the best refined,
-// then the mid-sagittal plane estimated from the scan's own mirror symmetry.
-// Section [frame].
+// Automatic frame for a scan with no known orientation (3dMD), open or
+// partial: from 48 starting rotations (the 24 axis assignments of the
+// principal axes, and the 24 rotations of a cube) a coarse rigid CPD moves
+// each reference onto the scan; poses are ranked by how much of each
+// surface lies on the other, the best few are refined point-to-surface,
+// and the mid-sagittal plane comes from the scan's own mirror symmetry
+// (docs/comparison.md). Section [frame].
 struct AutoFrameOptions {
-  int coarse_points = 400;                    // points per side when scoring the 24 axis assignments (dense CPD)
-  int coarse_max_iterations = 60;             // EM iterations per assignment: enough to rank them, not to refine
-  double coarse_tolerance = 1e-6;             // relative likelihood change ending an assignment's EM
-  int fine_points = 20000;                    // reference points for the refining rigid CPD
+  int coarse_points = 400;         // points per side in the coarse rigid CPD from each start
+  int coarse_max_iterations = 40;  // EM iterations per start: enough to rank them, not to refine
+  double coarse_tolerance = 1e-6;  // relative likelihood change ending a start's EM
+  // Outlier weight of the coarse CPD, which moves the reference onto the
+  // scan: scan parts the reference lacks (shoulders, hair) go to the outlier
+  // term, reference parts the scan lacks (an open vault, no face) cost nothing.
+  double coarse_outlier_weight = 0.2;
+  int refine_candidates = 4;   // best distinct coarse poses refined onto the reference surface
+  double distinct_deg = 20.0;  // poses closer than this are the same candidate
+  int refine_points = 3000;    // scan points in the point-to-surface refinement
+  int overlap_points = 1500;   // points per side when scoring a pose's overlap
+  // A point overlaps when it lies within this distance of the other surface
+  // (reference mm, after the fitted scale).
+  double overlap_distance_mm = 4.0;
   bool refine_symmetry = true;                // mid-sagittal plane from the scan's mirror symmetry
   int symmetry_points = 8000;                 // scan points mirrored onto themselves
   double max_symmetry_correction_deg = 15.0;  // larger corrections are implausible and not applied
-  // Confidence: "high" below both high_* limits, "medium" below both medium_*.
+  // The correction is applied only when the fitted reference's own plane
+  // lies within this of x = const (the generated heads, not a real one).
+  double symmetric_reference_deg = 1.0;
+  // Confidence: "high" when every high_* limit holds, "medium" for the
+  // medium_* ones, else "low". The margin is the overlap score of the best
+  // pose minus that of the best pose more than distinct_deg away from it:
+  // a small margin means the surface fits two ways (a vault without a face
+  // looks much the same reversed).
   double high_fit_median_mm = 2.5;
   double high_symmetry_deg = 5.0;
+  double high_margin = 0.03;
+  double high_scan_overlap = 0.7;  // share of the scan lying on the reference
   double medium_fit_median_mm = 5.0;
   double medium_symmetry_deg = 15.0;
+  double medium_margin = 0.015;
   LandmarkFrameOptions landmarks;  // --input-frame landmarks:FILE
 
   template <class S>
@@ -224,27 +246,53 @@ struct AutoFrameOptions {
     v("coarse_points", coarse_points);
     v("coarse_max_iterations", coarse_max_iterations);
     v("coarse_tolerance", coarse_tolerance);
-    v("fine_points", fine_points);
+    v("coarse_outlier_weight", coarse_outlier_weight);
+    v("refine_candidates", refine_candidates);
+    v("distinct_deg", distinct_deg);
+    v("refine_points", refine_points);
+    v("overlap_points", overlap_points);
+    v("overlap_distance_mm", overlap_distance_mm);
     v("refine_symmetry", refine_symmetry);
     v("symmetry_points", symmetry_points);
     v("max_symmetry_correction_deg", max_symmetry_correction_deg);
+    v("symmetric_reference_deg", symmetric_reference_deg);
     v("high_fit_median_mm", high_fit_median_mm);
     v("high_symmetry_deg", high_symmetry_deg);
+    v("high_margin", high_margin);
+    v("high_scan_overlap", high_scan_overlap);
     v("medium_fit_median_mm", medium_fit_median_mm);
     v("medium_symmetry_deg", medium_symmetry_deg);
+    v("medium_margin", medium_margin);
   }
 };
 struct FrameEstimate {
-  Similarity to_lps;             // maps the scan into the reference's LPS frame (scale 1)
-  double fit_median_mm = 0.0;    // median match distance of the refined fit to the reference
-  double best_coarse_rms = 0.0;  // best and runner-up of the 24 assignments (normalised units)
-  double second_coarse_rms = 0.0;
+  Similarity to_lps;                     // maps the scan into the reference's LPS frame (scale 1)
+  int reference = 0;                     // index of the reference that fitted best
+  double fit_median_mm = 0.0;            // median distance of the scan to that reference after the refined fit
+  double scan_overlap = 0.0;             // share of the scan within overlap_distance_mm of the reference
+  double reference_overlap = 0.0;        // share of the reference within it of the scan
+  double score = 0.0;                    // mean of the two overlaps
+  double margin = 0.0;                   // score minus the best distinct alternative's
+  double alternative_deg = 0.0;          // how far that alternative is turned from the chosen pose
+  int starts = 0;                        // coarse poses tried
   double symmetry_rms_mm = 0.0;          // mirrored scan onto itself
-  double symmetry_correction_deg = 0.0;  // rotation the symmetry plane added
+  double symmetry_correction_deg = 0.0;  // angle of the scan's symmetry plane from x = const after the fit
+  bool symmetry_applied = false;         // whether the frame was turned by it (AutoFrameOptions)
   // "high", "medium" or "low" (check the orientation by eye), by the
-  // AutoFrameOptions limits on the fit median and the symmetry correction.
+  // AutoFrameOptions limits (the symmetry limit on an applied correction).
   std::string confidence;
 };
+// The bundled infant template's vault (data/infant-template, MIT; a real
+// vault cut at the brow, open at the base), decimated to 4128 vertices and
+// in LPS (its own RAS axes, x and y negated). A reference of the automatic
+// frame: a vault without a face cannot be told front from back by a
+// generated head alone (docs/comparison.md).
+Mesh bundled_template_vault();
+
+// References are heads in LPS (a head with a face, a vault cut at the brow,
+// ...); the one the scan fits best is used.
+FrameEstimate estimate_head_frame(const Mesh& scan, const std::vector<const Mesh*>& references_lps,
+                                  const AutoFrameOptions& options = {});
 FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference_lps, const AutoFrameOptions& options = {});
 
 // Formula 3.10: c in [0, 1] -> RGB in [0, 1]; blue (0), green (0.5), red (1).

@@ -279,30 +279,36 @@ struct InputFrame {
 };
 
 // Moves a surface into LPS. `frame`: an orientation code (above), "auto"
-// (orientation estimated against `reference_lps`), or "landmarks:FILE"
+// (orientation estimated against the heads `references_lps`, the best
+// fitting one used), or "landmarks:FILE"
 // (docs/comparison.md, "Landmark frames").
 struct PlacedSurface {
   Mesh mesh;  // LPS
   InputFrame frame;
 };
-PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const Mesh* reference_lps,
+PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const std::vector<Mesh>* references_lps,
                            const AutoFrameOptions& options);
+// The automatic frame's references when none is given: the generated head
+// of `head` with a face and neck, the same cut below the brow as stored
+// surfaces are (face_cut), and the bundled template's vault (a real one),
+// for scans of the vault alone.
+std::vector<Mesh> default_frame_references(const HeadOptions& head, const FaceCutOptions& cut);
 // Throws InputError (exit 3) for an automatic frame of low confidence,
 // unless `accept` (--accept-low-confidence). `file` names the input.
 void require_confident_frame(const InputFrame& frame, bool accept, const std::string& file);
 // What a command was told about its input's frame.
 struct FrameRequest {
   std::string frame = "lps";           // --input-frame
-  std::string reference;               // auto: LPS reference head file; empty: the generated infant head
+  std::string reference;               // auto: LPS reference head file; empty: default_frame_references
   bool accept_low_confidence = false;  // --accept-low-confidence
 };
 // Reads the surface `file` and places it (errors name the file). With auto,
-// the reference head is made once and kept in `reference_cache` when given.
+// the reference heads are made once and kept in `reference_cache` when given.
 PlacedSurface read_in_lps(const std::string& file, const FrameRequest& request, const Run& run,
-                          std::optional<Mesh>* reference_cache = nullptr);
+                          std::vector<Mesh>* reference_cache = nullptr);
 // The same for a surface already read from `file`.
 PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& request, const Run& run,
-                          std::optional<Mesh>* reference_cache = nullptr);
+                          std::vector<Mesh>* reference_cache = nullptr);
 nlohmann::json frame_estimate_json(const FrameEstimate& estimate);
 // {"method", "confidence", "to_lps": {"rotation", "translation"}, ...}.
 nlohmann::json input_frame_json(const InputFrame& frame);

@@ -1,0 +1,205 @@
+// --input-frame auto on heads the generator's reference does not match
+// exactly (issue 15, item 2): heads with a face and neck in other sizes and
+// proportions, partial scans (the face and the front of the head), an open
+// base, and the bundled infant template (a real vault cut at the brow);
+// rotated by up to 180 degrees about random axes. Also the face cut that
+// stored surfaces get, and that gives the vault reference.
+#include <gtest/gtest.h>
+
+#include <cranio/compare.h>
+#include <cranio/fixtures.h>
+#include <cranio/pipeline.h>
+#include <cranio/surface.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+
+double angle_deg(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+// A rotation of up to max_deg about a uniform random axis, and a shift.
+Similarity pose(std::uint32_t seed, double max_deg) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d axis(n(rng), n(rng), n(rng));
+  Similarity T;
+  T.R = Eigen::AngleAxisd(max_deg * u(rng) * std::numbers::pi / 180.0, axis.normalized()).toRotationMatrix();
+  T.t = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 60.0;
+  return T;
+}
+
+const std::vector<Mesh>& references() {
+  static const std::vector<Mesh> refs = default_frame_references(HeadOptions{}, FaceCutOptions{});
+  return refs;
+}
+
+struct Outcome {
+  double error_deg;
+  FrameEstimate e;
+  double seconds;
+};
+
+// The scan is `lps` moved by T; the estimate should undo T's rotation.
+Outcome run(const Mesh& lps, const Similarity& T) {
+  std::vector<const Mesh*> refs;
+  for (const Mesh& r : references()) refs.push_back(&r);
+  const auto t0 = std::chrono::steady_clock::now();
+  const FrameEstimate e = estimate_head_frame(transformed(lps, T), refs);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {angle_deg(e.to_lps.R * T.R), e, s};
+}
+
+void print(const char* what, int i, const Outcome& o) {
+  std::printf(
+      "%s %d: error %.2f deg, %s (reference %d, fit %.2f mm, overlap scan %.2f ref %.2f, margin %.3f vs %.0f deg, "
+      "symmetry %.1f deg), %.1f s\n",
+      what, i, o.error_deg, o.e.confidence.c_str(), o.e.reference, o.e.fit_median_mm, o.e.scan_overlap,
+      o.e.reference_overlap, o.e.margin, o.e.alternative_deg, o.e.symmetry_correction_deg, o.seconds);
+}
+
+HeadOptions face_head(int seed) {
+  HeadOptions o;
+  o.face = true;
+  o.vertices = 12000;
+  o.seed = seed;
+  o.length_mm = 128.0 + 4.0 * seed;
+  o.width_mm = 104.0 + 3.0 * seed;
+  o.height_mm = 110.0 + 2.0 * seed;
+  o.egg = 0.05 + 0.01 * seed;
+  o.noise_mm = 0.3;
+  return o;
+}
+
+TEST(AutoFrame, AHeadWithAFaceComesBackFromAnyRotation) {
+  int i = 0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed, ++i) {
+    const Mesh head = infant_head(face_head(static_cast<int>(seed))).mesh;
+    const Outcome o = run(head, pose(seed, 180.0));
+    print("face head", i, o);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
+}
+
+TEST(AutoFrame, AHeadAlreadyInLpsStaysThere) {
+  const Mesh head = infant_head(face_head(2)).mesh;
+  const Outcome o = run(head, Similarity{});
+  print("face head in LPS", 0, o);
+  EXPECT_LE(o.error_deg, 3.0);
+  EXPECT_EQ(o.e.confidence, "high");
+}
+
+// Adult proportions: a larger head, a relatively taller face and a longer
+// neck, open at the base, with holes.
+TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {
+  HeadOptions a;
+  a.face = true;
+  a.face_scale = 1.3;
+  a.length_mm = 195.0;
+  a.width_mm = 152.0;
+  a.height_mm = 170.0;
+  a.neck_length_mm = 60.0;
+  a.open_base = true;
+  a.holes = 3;
+  a.noise_mm = 0.5;
+  a.vertices = 15000;
+  const Mesh head = infant_head(a).mesh;
+  for (std::uint32_t seed = 11; seed <= 14; ++seed) {
+    const Outcome o = run(head, pose(seed, 180.0));
+    print("adult head", static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
+}
+
+// A 3dMD-like partial scan: the face and the front of the head only.
+TEST(AutoFrame, APartialScanOfTheFaceAndForehead) {
+  const Mesh head = infant_head(face_head(3)).mesh;
+  const Mesh front = crop_by_plane(head, Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(0, -1, 0));
+  for (std::uint32_t seed = 21; seed <= 24; ++seed) {
+    const Outcome o = run(front, pose(seed, 180.0));
+    print("face and front", static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
+}
+
+// The bundled template: a real infant vault cut at the brow, open at the
+// base, in RAS (turned into LPS here).
+TEST(AutoFrame, TheBundledTemplateFromAnyRotation) {
+  if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the template is not tested";
+  Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+  t.V.col(0) *= -1.0;
+  t.V.col(1) *= -1.0;
+  const Outcome in_lps = run(t, Similarity{});
+  print("template in LPS", 0, in_lps);
+  EXPECT_LE(in_lps.error_deg, 3.0);
+  for (std::uint32_t seed = 31; seed <= 34; ++seed) {
+    const Outcome o = run(t, pose(seed, 180.0));
+    print("template", static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    if (o.error_deg > 5.0) {
+      EXPECT_NE(o.e.confidence, "high") << seed;
+    }
+  }
+}
+
+// A vault alone, as stored surfaces are: a generated head with a face in
+// other proportions, cut below the brow (face_cut), then rotated. It comes
+// back, but its reversed pose fits almost as well (margin about 0.03), so
+// the confidence is medium: compare goes on, and says so.
+TEST(AutoFrame, AVaultCutBelowTheBrow) {
+  HeadOptions h = face_head(5);
+  h.egg = 0.03;
+  const Mesh vault = face_cut(infant_head(h).mesh).mesh;
+  for (std::uint32_t seed = 41; seed <= 44; ++seed) {
+    const Outcome o = run(vault, pose(seed, 180.0));
+    print("vault", static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_NE(o.e.confidence, "low") << seed;
+  }
+}
+
+// The face cut: the generated head's nasion is found, the face below it
+// goes (nose tip, chin, orbitale more than 5 mm from what is left), the
+// vault stays; heads without a face are left whole.
+TEST(FaceCut, RemovesTheFaceBelowTheBrowAndKeepsTheVault) {
+  const HeadResult h = infant_head(face_head(2));
+  const FaceCut cut = face_cut(h.clean);
+  ASSERT_TRUE(cut.face_found);
+  auto landmark = [&](const std::string& name) {
+    for (const Landmark& l : h.landmarks)
+      if (l.name == name) return l.position;
+    ADD_FAILURE() << name;
+    return Eigen::Vector3d(Eigen::Vector3d::Zero());
+  };
+  std::printf("face cut: nasion found %.2f mm from the generator's, %.0f mm^2 removed of %.0f\n",
+              (cut.nasion - landmark("nasion")).norm(), cut.removed_area_mm2, surface_area(h.clean));
+  EXPECT_LT((cut.nasion - landmark("nasion")).norm(), 4.0);
+  auto distance_to_cut = [&](const Eigen::Vector3d& p) {
+    return std::sqrt((cut.mesh.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff());
+  };
+  for (const char* gone : {"pronasale", "subnasale", "gnathion", "orbitale_left", "orbitale_right"})
+    EXPECT_GT(distance_to_cut(landmark(gone)), 5.0) << gone;
+  EXPECT_NEAR(cut.mesh.V.col(2).maxCoeff(), h.clean.V.col(2).maxCoeff(), 1e-9);  // the vertex stays
+  EXPECT_GT(cut.mesh.V.col(1).maxCoeff(), h.clean.V.col(1).maxCoeff() - 1e-9);   // and the occiput
+  // No face: the faceless head and a sphere come back whole.
+  const Mesh faceless = infant_head(HeadOptions{}).clean;
+  EXPECT_FALSE(face_cut(faceless).face_found);
+  EXPECT_EQ(face_cut(faceless).mesh.F.rows(), faceless.F.rows());
+  EXPECT_FALSE(face_cut(icosphere(70.0, 20).mesh).face_found);
+}
+
+}  // namespace
+}  // namespace cranio::test
