@@ -9,6 +9,7 @@ add_library(cranio_atlas
   src/second_pass_spread.cpp
   src/sha256.cpp
   src/store.cpp
+  src/stored_face.cpp
   src/streaming_average.cpp)
 add_library(cranio::atlas ALIAS cranio_atlas)
 target_include_directories(cranio_atlas PUBLIC include PRIVATE src)

@@ -30,6 +30,8 @@ add_executable(cranio_tests
   test_mesh_tools.cpp
   test_obj_texture.cpp
   test_landmark_frame.cpp
+  test_auto_frame.cpp
+  test_store_face.cpp
   test_atlas.cpp
   test_atlas_spread.cpp
   test_ingest.cpp

@@ -14,9 +14,14 @@ void add_atlas_commands(CLI::App& app, Context& context) {
 
   auto* init = atlas->add_subcommand("init", "Create an empty atlas store");
   init->add_option("store", *store, "Folder to create")->required();
-  init->callback([&context, store] {
-    init_store(*store, context.settings().atlas);
-    std::printf("created atlas store %s\n", store->c_str());
+  auto keep_face = std::make_shared<bool>(false);
+  init->add_flag("--keep-face", *keep_face,
+                 "Store and merge surfaces with their faces (default: cut below the brow; docs/conventions.md)");
+  init->callback([&context, store, keep_face] {
+    init_store(*store, context.settings().atlas, *keep_face);
+    std::printf("created atlas store %s (%s)\n", store->c_str(),
+                *keep_face ? "faces kept" : "faces cut below the brow");
+    context.write_summary({{"store", std::filesystem::path(*store).filename().string()}, {"keep_face", *keep_face}});
   });
 
   struct AddArgs {
@@ -40,7 +45,8 @@ void add_atlas_commands(CLI::App& app, Context& context) {
                   "Frame of a surface input: an orientation code (lps, ras, ...), landmarks:FILE or auto")
       ->capture_default_str();
   add->add_option("--reference", a->rq.frame.reference,
-                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
+                  "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
+                  "the bundled template vault)");
   add->add_flag("--accept-low-confidence", a->rq.frame.accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   add->callback([&context, a] {
@@ -48,6 +54,10 @@ void add_atlas_commands(CLI::App& app, Context& context) {
     const AtlasAddRun run = run_atlas_add(a->rq, context.run());
     const AddResult& r = run.result;
     if (run.frame.method != "code") std::printf("frame: %s\n", input_frame_text(run.frame).c_str());
+    if (r.face.cut)
+      std::printf(r.face.found ? "face: cut below the brow (%.0f mm^2 removed)\n"
+                               : "face: none found, stored whole (%.0f mm^2 removed)\n",
+                  r.face.removed_area_mm2);
     if (r.members == 1) {
       std::printf("bin %s: started with this surface as its template (%lld vertices)\n", r.bin.c_str(),
                   static_cast<long long>(run.vertices));
@@ -59,10 +69,12 @@ void add_atlas_commands(CLI::App& app, Context& context) {
           r.measures.registration_converged ? "converged" : "NOT converged", r.measures.d_coordinate,
           r.measures.d_normal);
     }
-    context.write_summary({{"bin", r.bin},
-                           {"members", r.members},
-                           {"frame", input_frame_json(run.frame)},
-                           {"measures", merge_measures_json(r.measures)}});
+    context.write_summary(
+        {{"bin", r.bin},
+         {"members", r.members},
+         {"frame", input_frame_json(run.frame)},
+         {"measures", merge_measures_json(r.measures)},
+         {"face", {{"cut", r.face.cut}, {"found", r.face.found}, {"removed_area_mm2", r.face.removed_area_mm2}}}});
   });
 
   auto bin = std::make_shared<std::string>();

@@ -47,7 +47,8 @@ void add_compare_command(CLI::App& app, Context& context) {
                 "Name the input files in the report (by default it says scan a / scan b: file names may identify "
                 "the patient)");
   cmd->add_option("--reference", rq->reference,
-                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
+                  "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
+                  "the bundled template vault)");
   cmd->callback([&context, rq, out] {
     rq->out_dir = *out;
     const CompareRun r = run_compare(*rq, context.run());

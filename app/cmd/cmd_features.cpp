@@ -23,7 +23,8 @@ void add_features_command(CLI::App& app, Context& context) {
                   "landmarks:FILE or auto; outputs are in LPS")
       ->capture_default_str();
   cmd->add_option("--reference", a->frame.reference,
-                  "Reference head in LPS for --input-frame auto (default: the generated infant head)");
+                  "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
+                  "the bundled template vault)");
   cmd->add_flag("--accept-low-confidence", a->frame.accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   cmd->callback([&context, a] {

@@ -25,6 +25,7 @@
 #include <sstream>
 
 #include "catalog.h"
+#include "stored_face.h"
 
 namespace cranio {
 namespace {
@@ -36,11 +37,12 @@ using atlas_detail::now_utc;
 using atlas_detail::Stmt;
 using atlas_detail::Transaction;
 // Every parameter that changes a merge: [atlas] and its nested sections,
-// except how the store writes ([atlas.store]).
+// except how the store writes ([atlas.store]) and its face cut.
 std::string parameters_text(const AtlasOptions& o) {
   ConfigDocument doc;
   write_tree(doc, "atlas", o);
   doc.sections.erase("atlas.store");
+  doc.sections.erase("atlas.face_cut");  // a property of the store (meta), not of a bin
   return to_toml(doc);
 }
 
@@ -198,7 +200,7 @@ bool left_by_an_interrupted_init(const fs::path& folder) {
 
 }  // namespace
 
-void init_store(const std::string& folder, const AtlasOptions& options) {
+void init_store(const std::string& folder, const AtlasOptions& options, bool keep_face) {
   std::error_code ec;
   if (fs::exists(fs::path(folder) / "catalog.sqlite", ec))
     throw InputError("a store exists here already", ErrorContext(folder), "use it, or choose a new folder");
@@ -242,7 +244,8 @@ void init_store(const std::string& folder, const AtlasOptions& options) {
     sqlite3_free(err);
     const std::string meta = "INSERT INTO meta VALUES ('format', '" + std::to_string(kFormat) + "'), ('created', '" +
                              now_utc() + "'), ('software_version', '" + version() + "');";
-    const bool ok2 = ok && sqlite3_exec(db, meta.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK;
+    const bool ok2 = ok && sqlite3_exec(db, meta.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK &&
+                     atlas_detail::record_face_policy(db, keep_face, options);
     sqlite3_close(db);
     if (!ok2) throw InputError("cannot create the catalog", ErrorContext(tmp.string()));
   }
@@ -439,9 +442,11 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   const std::string bin = key.name();
   const std::string params = parameters_text(o);
   refuse_if_present(c, req);  // before anything is written
+  StoredFace face;
+  const Mesh stored = atlas_detail::surface_to_store(c, surface, o, req.source, face);
   const std::string subject_key = stored_subject_key(folder, req);
   StagedSurface staged_surface;
-  stage_surface(folder, surface, staged_surface, o.store);
+  stage_surface(folder, stored, staged_surface, o.store);
   constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed
   for (int attempt = 1;; ++attempt) {
     refuse_if_present(c, req);
@@ -452,7 +457,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
                        "use the preset and config the bin was built with (cranio atlas show prints them)");
     std::optional<Merged> m;
     try {
-      m = compute_merge(c, folder, bin, b, surface, o);
+      m = compute_merge(c, folder, bin, b, stored, o);
     } catch (const InputError&) {
       // A concurrent merge may have replaced the files this one was reading.
       if (attempt < kAttempts && !unchanged(read_bin(c, bin), b)) continue;
@@ -467,7 +472,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
           "bin " + bin + " kept changing while this scan was merged (" + std::to_string(kAttempts) + " attempts)",
           ErrorContext(req.source), "add it again when the other adds are done");
     }
-    commit_rows(c, folder, bin, key, params, req, subject_key, surface, staged_surface, *m, o.store);
+    commit_rows(c, folder, bin, key, params, req, subject_key, stored, staged_surface, *m, o.store);
     crash_point();  // every row written, not committed
     tx.commit();
     crash_point();
@@ -477,6 +482,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
     out.bin = bin;
     out.members = m->atlas.members;
     out.measures = m->measures;
+    out.face = face;
     return out;
   }
 }

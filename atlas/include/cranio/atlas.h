@@ -98,6 +98,11 @@ struct AtlasOptions {
   // plane, so that the measurement does not depend on the scan's pose.
   SurfaceRefineOptions refine;
   StoreOptions store;  // [atlas.store]
+  // [atlas.face_cut]: stored surfaces leave out the face below the brow
+  // (docs/conventions.md, "Privacy"), unless the store was made with `atlas init
+  // --keep-face`. Fixed when the store is made: a store refuses adds under
+  // other face-cut parameters.
+  FaceCutOptions face_cut;
 
   // The keys of [atlas] itself; the nested sections are visited by the
   // settings tree.
@@ -123,6 +128,7 @@ struct AtlasOptions {
     s.section("smoothing", smoothing);
     s.section("refine", refine);
     s.section("store", store);
+    s.section("face_cut", face_cut);
     s.shared("registration", registration);
     s.shared("features", features);
   }
@@ -326,10 +332,18 @@ struct AddRequest {
   std::optional<LedgerEntry> ledger;
 };
 
+// What happened to the face of an added surface.
+struct StoredFace {
+  bool cut = false;    // the store cuts faces (made without --keep-face)
+  bool found = false;  // a face was found and cut off (face_cut)
+  double removed_area_mm2 = 0.0;
+};
+
 struct AddResult {
   std::string bin;
   int members = 0;
   MergeMeasures measures;  // members == 1: the template, measures zero
+  StoredFace face;
 };
 
 struct CheckReport {
@@ -339,8 +353,12 @@ struct CheckReport {
 };
 
 // Creates an empty store. Throws InputError if the folder holds a store or
-// other files already.
-void init_store(const std::string& folder, const AtlasOptions& options = {});
+// other files already. Without keep_face, every surface is stored and
+// merged without its face (options.face_cut); stores made before faces
+// were cut keep them.
+void init_store(const std::string& folder, const AtlasOptions& options = {}, bool keep_face = false);
+// Whether the store keeps faces, and the face-cut parameters it was made with.
+bool store_keeps_face(const std::string& folder);
 
 // Adds one surface to its bin. Serialised across processes (SQLite write
 // lock); atomic (new files, then one transaction). Throws InputError for a

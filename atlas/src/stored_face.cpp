@@ -1,0 +1,65 @@
+// Faces are cut from stored surfaces unless the store keeps them (privacy,
+// docs/conventions.md, "Privacy"). The policy is fixed when the store is made.
+#include "stored_face.h"
+
+#include <cranio/core/config.h>
+#include <cranio/core/error.h>
+
+#include <optional>
+
+namespace cranio::atlas_detail {
+namespace {
+
+std::string face_cut_text(const AtlasOptions& o) {
+  ConfigDocument doc;
+  write_tree(doc, "atlas.face_cut", o.face_cut);
+  return to_toml(doc);
+}
+
+std::optional<std::string> meta_value(Catalog& c, const char* key) {
+  Stmt q = c.stmt("SELECT value FROM meta WHERE key = ?");
+  q.bind(1, std::string(key));
+  if (q.step()) return q.text(0);
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool record_face_policy(sqlite3* db, bool keep_face, const AtlasOptions& o) {
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, "INSERT INTO meta VALUES ('face', ?), ('face_cut', ?)", -1, &s, nullptr) != SQLITE_OK)
+    return false;
+  const std::string policy = keep_face ? "kept" : "cut", text = face_cut_text(o);
+  sqlite3_bind_text(s, 1, policy.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(s, 2, text.c_str(), -1, SQLITE_TRANSIENT);
+  const bool ok = sqlite3_step(s) == SQLITE_DONE;
+  sqlite3_finalize(s);
+  return ok;
+}
+
+Mesh surface_to_store(Catalog& c, const Mesh& surface, const AtlasOptions& o, const std::string& source,
+                      StoredFace& report) {
+  // Stores made before faces were cut have no policy row: they keep faces,
+  // so that their members stay alike.
+  if (meta_value(c, "face").value_or("kept") == "kept") return surface;
+  if (meta_value(c, "face_cut").value_or("") != face_cut_text(o))
+    throw InputError("the store was made with other [atlas.face_cut] parameters", ErrorContext(source, "", "[atlas]"),
+                     "use the preset and config the store was made with");
+  report.cut = true;
+  FaceCut cut = face_cut(surface, o.face_cut);
+  report.found = cut.face_found;
+  report.removed_area_mm2 = cut.removed_area_mm2;
+  return std::move(cut.mesh);
+}
+
+}  // namespace cranio::atlas_detail
+
+namespace cranio {
+
+bool store_keeps_face(const std::string& folder) {
+  atlas_detail::Catalog c(folder, false, false);
+  atlas_detail::Stmt q = c.stmt("SELECT value FROM meta WHERE key = 'face'");
+  return !q.step() || q.text(0) == "kept";
+}
+
+}  // namespace cranio

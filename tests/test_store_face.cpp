@@ -1,0 +1,127 @@
+// Stored surfaces leave out the face (issue 18, item 6): a store made by
+// `atlas init` cuts every added head below the brow before it is stored
+// and merged; `atlas init --keep-face` keeps it; the policy is the store's,
+// fixed when it is made.
+#include <gtest/gtest.h>
+
+#include <cranio/atlas.h>
+#include <cranio/fixtures.h>
+#include <cranio/surface.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace cranio::test {
+namespace {
+
+HeadResult head_with_face() {
+  HeadOptions o;
+  o.face = true;
+  o.vertices = 8000;
+  return infant_head(o);
+}
+
+Eigen::Vector3d landmark(const HeadResult& h, const std::string& name) {
+  for (const Landmark& l : h.landmarks)
+    if (l.name == name) return l.position;
+  ADD_FAILURE() << name;
+  return Eigen::Vector3d::Zero();
+}
+
+double nearest_mm(const Mesh& m, const Eigen::Vector3d& p) {
+  return std::sqrt((m.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff());
+}
+
+// Every surface file the store holds, read back.
+std::vector<Mesh> stored_surfaces(const std::filesystem::path& store) {
+  std::vector<Mesh> out;
+  for (const auto& e : std::filesystem::directory_iterator(store / "surfaces")) out.push_back(read_mesh(e.path()));
+  return out;
+}
+
+AddRequest request(const std::string& hash) {
+  AddRequest r;
+  r.source = "head.ply";
+  r.content_hash = hash;
+  r.age_months = 6.0;
+  r.sex = "F";
+  return r;
+}
+
+TEST(StoreFace, ADefaultStoreCutsTheFaceBeforeStoringAndMerging) {
+  ScratchDir dir;
+  const std::string store = (dir / "store").string();
+  AtlasOptions o;
+  o.store.fsync = false;
+  init_store(store, o);
+  EXPECT_FALSE(store_keeps_face(store));
+  const HeadResult h = head_with_face();
+  const AddResult r = add_to_store(store, h.clean, request("a"), o);
+  EXPECT_TRUE(r.face.cut);
+  EXPECT_TRUE(r.face.found);
+  EXPECT_GT(r.face.removed_area_mm2, 5000.0);
+  const std::vector<Mesh> stored = stored_surfaces(store);
+  ASSERT_EQ(stored.size(), 1u);
+  const Atlas atlas = load_atlas(store, r.bin);
+  for (const char* gone : {"pronasale", "subnasale", "gnathion", "orbitale_left"}) {
+    EXPECT_GT(nearest_mm(stored[0], landmark(h, gone)), 5.0) << gone;
+    EXPECT_GT(nearest_mm(atlas.mesh, landmark(h, gone)), 5.0) << gone;
+  }
+  // The vault is there: its top, within the template's decimation.
+  const Eigen::Index top = [&] {
+    Eigen::Index i = 0;
+    h.clean.V.col(2).maxCoeff(&i);
+    return i;
+  }();
+  EXPECT_LT(nearest_mm(stored[0], h.clean.V.row(top).transpose()), 1e-9);
+}
+
+TEST(StoreFace, KeepFaceKeepsItAndTheCliSaysWhich) {
+  ScratchDir dir;
+  const HeadResult h = head_with_face();
+  write_mesh(h.clean, dir / "head.ply");
+  const RunResult init = run_cranio("atlas init " + (dir / "kept").string() + " --keep-face");
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  EXPECT_NE(init.out.find("faces kept"), std::string::npos) << init.out;
+  EXPECT_TRUE(store_keeps_face((dir / "kept").string()));
+  const RunResult add = run_cranio("--json " + (dir / "add.json").string() + " atlas add " + (dir / "kept").string() +
+                                   " " + (dir / "head.ply").string() + " --age-months 6 --sex F");
+  ASSERT_EQ(add.exit_code, 0) << add.err;
+  const std::vector<Mesh> stored = stored_surfaces(dir / "kept");
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_LT(nearest_mm(stored[0], landmark(h, "pronasale")), 1e-6);
+  std::ifstream in(dir / "add.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["face"]["cut"].get<bool>());
+  // The default store, through the CLI: the face is cut, and stdout says so.
+  ASSERT_EQ(run_cranio("atlas init " + (dir / "cut").string()).exit_code, 0);
+  const RunResult add2 =
+      run_cranio("atlas add " + (dir / "cut").string() + " " + (dir / "head.ply").string() + " --age-months 6 --sex F");
+  ASSERT_EQ(add2.exit_code, 0) << add2.err;
+  EXPECT_NE(add2.out.find("face: cut below the brow"), std::string::npos) << add2.out;
+  EXPECT_GT(nearest_mm(stored_surfaces(dir / "cut")[0], landmark(h, "pronasale")), 5.0);
+}
+
+TEST(StoreFace, AStoreRefusesOtherFaceCutParametersAndLeavesNothingBehind) {
+  ScratchDir dir;
+  const std::string store = (dir / "store").string();
+  AtlasOptions o;
+  o.store.fsync = false;
+  init_store(store, o);
+  AtlasOptions other = o;
+  other.face_cut.tilt_deg = 15.0;
+  try {
+    (void)add_to_store(store, head_with_face().clean, request("b"), other);
+    FAIL() << "added under other face-cut parameters";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("face_cut"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(stored_surfaces(store).empty());
+  EXPECT_TRUE(check_store(store).consistent);
+}
+
+}  // namespace
+}  // namespace cranio::test
