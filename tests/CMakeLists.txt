@@ -52,4 +52,8 @@ add_dependencies(cranio_tests cranio fuzz_mesh_readers fuzz_landmarks fuzz_confi
 cranio_target(cranio_tests)
 # A GTEST_SKIP (a missing tool, with its reason) shows as "Skipped" in
 # ctest's list and summary, never as "Passed".
-gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# ctest -j runs two OpenMP processes on two cores: libgomp's default spin-wait
+# then burns each other's time slices (a 5 s frame fit took 22 s beside a
+# twin); passive waiting keeps it at 7 s. The CLI's children inherit it.
+gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
