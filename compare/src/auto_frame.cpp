@@ -52,26 +52,34 @@ struct Side {
   ClosestPoint closest;
   Eigen::Vector3d centre;
   Eigen::Matrix3d axes;
+  int closest_pair_normal = 2;  // the principal axis about which the other two spreads are nearest alike
   Side(const Mesh& m, const AutoFrameOptions& o) : mesh(&m), points(surface_points(m)), closest(m, 6) {
     coarse = subsample(points, o.coarse_points);
     overlap = subsample(points, o.overlap_points);
     axes = principal_axes(points, &centre);
+    const Eigen::Vector3d spread = ((points.rowwise() - centre.transpose()) * axes).colwise().squaredNorm();
+    closest_pair_normal = spread(1) / spread(0) > spread(2) / spread(1) ? 2 : 0;
   }
 };
 
 // The rotations to start from, scan -> reference: the 24 proper axis
-// assignments of the principal axes (right for whole heads), then the 24
-// rotations of a cube in the scan's own axes (partial scans, whose
-// principal axes are not the reference's).
+// assignments of the principal axes (right for whole heads), then the same
+// with the scan's axes turned 45 degrees about the axis whose other two
+// spreads are nearest alike. Those two axes are then ill-defined: a long
+// neck or a partial scan turns them anywhere in their plane, and the two
+// sets together leave no start more than 22.5 degrees from it there.
 std::vector<Similarity> starting_poses(const Side& scan, const Side& ref) {
   std::vector<Similarity> out;
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  const Eigen::Matrix3d turned =
+      scan.axes *
+      Eigen::AngleAxisd(std::numbers::pi / 4.0, Eigen::Vector3d::Unit(scan.closest_pair_normal)).toRotationMatrix();
   for (int pass = 0; pass < 2; ++pass)
     for (const auto& p : perms)
       for (int signs = 0; signs < 8; ++signs) {
         Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
         for (int k = 0; k < 3; ++k) P(p[k], k) = (signs >> k & 1) ? -1.0 : 1.0;
-        const Eigen::Matrix3d R = pass == 0 ? Eigen::Matrix3d(ref.axes * P.transpose() * scan.axes.transpose()) : P;
+        const Eigen::Matrix3d R = ref.axes * P.transpose() * (pass == 0 ? scan.axes : turned).transpose();
         if (R.determinant() < 0) continue;
         Similarity s;
         s.R = R;
@@ -119,6 +127,7 @@ struct Pose {
   Similarity T;  // scan -> reference, with scale
   Overlap fit;
   int reference = 0;
+  Eigen::Vector3d stretch = Eigen::Vector3d::Ones();  // of the reference along x, y, z (LPS) about its centre
 };
 
 // Coarse rigid CPD of the reference onto the scan from `start` (scan ->
@@ -149,14 +158,63 @@ std::vector<Pose> distinct_best(std::vector<Pose> poses, int count, double disti
   return out;
 }
 
+Mesh stretched(const Mesh& m, const Eigen::Vector3d& centre, const Eigen::Vector3d& s) {
+  Mesh out = m;
+  out.V = ((m.V.rowwise() - centre.transpose()) * s.asDiagonal()).rowwise() + centre.transpose();
+  return out;
+}
+
+// The stretch of the reference along its own axes (about `centre`) that
+// best carries its surface onto the scan points `y` (already in its frame),
+// by least squares per axis on the closest points of the current stretch
+// `s`. Far points (over 3 median distances: another part of the body) are
+// left out. The product is 1, as the similarity's scale keeps the size.
+Eigen::Vector3d fitted_stretch(const MatrixX3d& y, const Side& current, const Eigen::Vector3d& centre,
+                               const Eigen::Vector3d& s, double max_stretch) {
+  std::vector<Eigen::Vector3d> g, q;
+  std::vector<double> d;
+  for (Eigen::Index i = 0; i < y.rows(); ++i) {
+    const Eigen::Vector3d p = y.row(i).transpose();
+    const ClosestPoint::Hit h = current.closest.nearest(p);
+    if (h.on_boundary) continue;
+    g.push_back((h.point - centre).cwiseQuotient(s));  // on the unstretched reference
+    q.push_back(p - centre);
+    d.push_back((h.point - p).norm());
+  }
+  if (g.size() < 100) return s;
+  std::vector<double> sorted = d;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double far = 3.0 * std::max(sorted[sorted.size() / 2], 0.1);
+  Eigen::Vector3d num = Eigen::Vector3d::Zero(), den = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (d[i] > far) continue;
+    num += g[i].cwiseProduct(q[i]);
+    den += g[i].cwiseProduct(g[i]);
+  }
+  Eigen::Vector3d out = num.cwiseQuotient(den.cwiseMax(1e-9));
+  out /= std::cbrt(std::max(out.prod(), 1e-9));
+  return out.cwiseMax(1.0 / (1.0 + max_stretch)).cwiseMin(1.0 + max_stretch);
+}
+
+// Point-to-surface refinement, alternated with the reference's stretch so
+// that a head of other proportions (a longer, wider or taller vault, another
+// face) still lies on it.
 Pose refined(const Side& scan, const Side& ref, const Pose& p, const AutoFrameOptions& o) {
+  const MatrixX3d points = subsample(scan.points, o.refine_points);
   SurfaceRefineOptions r;
   r.estimate_scale = true;
-  const SurfaceRefineResult rr =
-      refine_onto_surface(p.T.apply(subsample(scan.points, o.refine_points)), *ref.mesh, ref.closest, r);
   Pose out = p;
-  out.T = rr.similarity * p.T;
-  out.fit = overlap(scan, ref, out.T, o.overlap_distance_mm);
+  std::deque<Mesh> meshes;  // the stretched references; a Side points into its mesh
+  std::deque<Side> sides;
+  const Side* target = &ref;
+  for (int round = 0;; ++round) {
+    out.T = refine_onto_surface(out.T.apply(points), *target->mesh, target->closest, r).similarity * out.T;
+    if (round >= o.stretch_rounds) break;
+    out.stretch = fitted_stretch(out.T.apply(points), *target, ref.centre, out.stretch, o.max_stretch);
+    meshes.push_back(stretched(*ref.mesh, ref.centre, out.stretch));
+    target = &sides.emplace_back(meshes.back(), o);
+  }
+  out.fit = overlap(scan, *target, out.T, o.overlap_distance_mm);
   return out;
 }
 
@@ -181,7 +239,7 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
       Pose p;
       p.reference = static_cast<int>(r);
       p.T = coarse_fit(scan, refs[r], start, o);
-      p.fit = overlap(scan, refs[r], p.T, o.overlap_distance_mm);
+      p.fit = overlap(scan, refs[r], p.T, o.coarse_overlap_distance_mm);
       coarse.push_back(p);
       ++starts;
     }
@@ -218,6 +276,7 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   out.margin = best.fit.score() - rival.fit.score();
   out.alternative_deg = rival.fit.score() > 0 ? rotation_angle_deg(rival.T.R * best.T.R.transpose()) : 0.0;
   out.fit_median_mm = best.fit.scan_median_mm;
+  out.reference_stretch = best.stretch;
   // Keep the scan's own size: only orientation and position come from the
   // reference (the centroid lands where the scaled fit put it).
   Similarity T = best.T;

@@ -147,6 +147,7 @@ nlohmann::json frame_estimate_json(const FrameEstimate& e) {
   return {{"confidence", e.confidence},
           {"fit_median_mm", e.fit_median_mm},
           {"reference", e.reference},
+          {"reference_stretch", {e.reference_stretch.x(), e.reference_stretch.y(), e.reference_stretch.z()}},
           {"scan_overlap", e.scan_overlap},
           {"reference_overlap", e.reference_overlap},
           {"score", e.score},

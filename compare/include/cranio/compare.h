@@ -213,10 +213,21 @@ struct AutoFrameOptions {
   int refine_candidates = 4;   // best distinct coarse poses refined onto the reference surface
   double distinct_deg = 20.0;  // poses closer than this are the same candidate
   int refine_points = 3000;    // scan points in the point-to-surface refinement
-  int overlap_points = 1500;   // points per side when scoring a pose's overlap
+  // The refinement alternates with stretching the reference along its own
+  // axes (product 1, each factor within 1 +/- max_stretch), so that heads
+  // of other proportions fit: another cephalic index, vault height, face.
+  int stretch_rounds = 2;
+  double max_stretch = 0.2;
+  int overlap_points = 1500;  // points per side when scoring a pose's overlap
   // A point overlaps when it lies within this distance of the other surface
   // (reference mm, after the fitted scale).
   double overlap_distance_mm = 4.0;
+  // Coarse poses are ranked with a looser reach: before the reference is
+  // stretched, a head of other proportions lies a few mm off it even where
+  // the pose is right (a CT infant head with a long neck: at 4 mm the right
+  // pose ranked 8th of 48 and was never refined; at 6, 8 and 12 mm the
+  // frame came out right from every pose tried).
+  double coarse_overlap_distance_mm = 8.0;
   bool refine_symmetry = true;                // mid-sagittal plane from the scan's mirror symmetry
   int symmetry_points = 8000;                 // scan points mirrored onto themselves
   double max_symmetry_correction_deg = 15.0;  // larger corrections are implausible and not applied
@@ -250,8 +261,11 @@ struct AutoFrameOptions {
     v("refine_candidates", refine_candidates);
     v("distinct_deg", distinct_deg);
     v("refine_points", refine_points);
+    v("stretch_rounds", stretch_rounds);
+    v("max_stretch", max_stretch);
     v("overlap_points", overlap_points);
     v("overlap_distance_mm", overlap_distance_mm);
+    v("coarse_overlap_distance_mm", coarse_overlap_distance_mm);
     v("refine_symmetry", refine_symmetry);
     v("symmetry_points", symmetry_points);
     v("max_symmetry_correction_deg", max_symmetry_correction_deg);
@@ -266,9 +280,10 @@ struct AutoFrameOptions {
   }
 };
 struct FrameEstimate {
-  Similarity to_lps;                     // maps the scan into the reference's LPS frame (scale 1)
-  int reference = 0;                     // index of the reference that fitted best
-  double fit_median_mm = 0.0;            // median distance of the scan to that reference after the refined fit
+  Similarity to_lps;           // maps the scan into the reference's LPS frame (scale 1)
+  int reference = 0;           // index of the reference that fitted best
+  double fit_median_mm = 0.0;  // median distance of the scan to that reference after the refined fit
+  Eigen::Vector3d reference_stretch = Eigen::Vector3d::Ones();  // of the reference along LPS x, y, z to fit
   double scan_overlap = 0.0;             // share of the scan within overlap_distance_mm of the reference
   double reference_overlap = 0.0;        // share of the reference within it of the scan
   double score = 0.0;                    // mean of the two overlaps
