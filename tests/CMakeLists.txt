@@ -25,6 +25,7 @@ add_executable(cranio_tests
   test_html_report.cpp
   test_environment_errors.cpp
   test_ct_surface.cpp
+  test_ct_face.cpp
   test_segmentation.cpp
   test_surface_ops.cpp
   test_mesh_tools.cpp

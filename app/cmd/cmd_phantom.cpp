@@ -18,7 +18,7 @@ void add_phantom_command(CLI::App& app, Context& context) {
     std::vector<double> spacing;
     double tilt = std::numeric_limits<double>::quiet_NaN(), noise = std::numeric_limits<double>::quiet_NaN();
     int seed = -1;
-    bool reverse = false, ordered_names = false, no_table = false;
+    bool reverse = false, ordered_names = false, no_table = false, face = false;
     std::string encoding = "none";
   };
   auto a = std::make_shared<Args>();
@@ -31,6 +31,7 @@ void add_phantom_command(CLI::App& app, Context& context) {
   cmd->add_flag("--reverse-instance-numbers", a->reverse, "InstanceNumber runs against the slice order");
   cmd->add_flag("--ordered-names", a->ordered_names, "slice_0000.dcm ... instead of random names");
   cmd->add_flag("--no-table", a->no_table, "Leave out the CT table");
+  cmd->add_flag("--face", a->face, "A head with a face, ears and a long neck (the skin is written as skin.ply)");
   cmd->add_option("--compress", a->encoding, "Pixel encoding: none, jpeg-lossless, jpeg-ls, rle")
       ->check(CLI::IsMember({"none", "jpeg-lossless", "jpeg-ls", "rle"}));
   cmd->callback([&context, a] {
@@ -45,6 +46,7 @@ void add_phantom_command(CLI::App& app, Context& context) {
     if (!std::isnan(a->noise)) o.noise_hu = a->noise;
     if (a->seed >= 0) o.seed = a->seed;
     if (a->no_table) o.table = false;
+    if (a->face) o.face = true;
     PhantomRequest rq;
     rq.output = a->output;
     rq.reverse_instance_numbers = a->reverse;

@@ -1,5 +1,6 @@
 // `cranio phantom ct`: the infant CT phantom written as a DICOM series,
-// with its analytic skin in truth.json.
+// with its analytic skin in truth.json (with a face: skin.ply and its
+// landmarks).
 #include <cranio/core.h>
 #include <cranio/pipeline.h>
 
@@ -26,15 +27,21 @@ DicomWriteResult run_phantom_ct(const PhantomRequest& rq, const Run& run) {
   const CtPhantomTruth& t = p.truth;
   ConfigDocument options;
   write_section(options, "options", o);
-  const nlohmann::json truth = {
+  nlohmann::json truth = {
       {"frame", "LPS mm; the head centre is the origin"},
-      {"outer_skin", "boundary of (ellipsoid U neck cylinder about z for z <= 0)"},
+      {"outer_skin", t.skin ? "skin.ply (the generated head with a face; the vault's ellipsoid below is nominal)"
+                            : "boundary of (ellipsoid U neck cylinder about z for z <= 0)"},
       {"ellipsoid_semi_axes_mm", {t.semi_axes_mm.x(), t.semi_axes_mm.y(), t.semi_axes_mm.z()}},
       {"neck_radius_mm", t.neck_radius_mm},
       {"table", t.table},
       {"table_y_range_mm", {t.table_front_y_mm, t.table_back_y_mm}},
       {"series_uid", r.series_uid},
       {"options", config_json(options)["options"]}};
+  if (t.skin) {
+    write_mesh(*t.skin, tmp / "skin.ply");
+    for (const auto* set : {&t.landmarks, &t.openings})
+      for (const Landmark& l : *set) truth["landmarks"][l.name] = {l.position.x(), l.position.y(), l.position.z()};
+  }
   write_text_atomically((tmp / "truth.json").string(), truth.dump(2) + "\n");
   record_config(run, tmp);
   fs::rename(tmp, rq.output, ec);
