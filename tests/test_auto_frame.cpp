@@ -1,7 +1,7 @@
 // --input-frame auto on heads the generator's reference does not match
 // exactly (issue 15, item 2): heads with a face and neck in other sizes and
 // proportions, partial scans (the face and the front of the head), an open
-// base, and the bundled infant template (a real vault cut at the brow);
+// base, shoulders and a hair cap, and the bundled infant template (a real vault cut at the brow);
 // rotated by up to 180 degrees about random axes. Also the face cut that
 // stored surfaces get, and that gives the vault reference.
 #include <gtest/gtest.h>
@@ -120,6 +120,38 @@ TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {
     print("adult head", static_cast<int>(seed), o);
     EXPECT_LE(o.error_deg, 5.0) << seed;
     EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
+}
+
+// What a head scan also catches: shoulders below the neck (a separate
+// ellipsoid, 190 x 90 x 60 mm, about as much surface as the head) and a
+// hair cap (the vault pushed out by up to 5 mm towards the vertex, 1 mm
+// rough). A known miss (issue 15): two of three poses come back reversed.
+// What must hold meanwhile is that a wrong frame is never "high", so that
+// compare stops (exit 3) and asks for --input-frame or landmarks.
+TEST(AutoFrame, AHeadWithShouldersAndAHairCapIsNeverWronglyConfident) {
+  Mesh head = infant_head(face_head(4)).mesh;
+  const double top = head.V.col(2).maxCoeff(), bottom = head.V.col(2).minCoeff();
+  std::mt19937 rng(4);
+  std::normal_distribution<double> rough(0.0, 1.0);
+  for (Eigen::Index i = 0; i < head.V.rows(); ++i) {
+    const double z = head.V(i, 2);
+    if (z <= 0.25 * top) continue;
+    const Eigen::Vector3d u = head.V.row(i).normalized().transpose();
+    head.V.row(i) += ((5.0 * (z - 0.25 * top) / (0.75 * top) + std::abs(rough(rng))) * u).transpose();
+  }
+  const Mesh shoulders = ellipsoid(Eigen::Vector3d(95.0, 45.0, 30.0), 30).mesh;
+  const Eigen::Index nv = head.V.rows(), nf = head.F.rows();
+  head.V.conservativeResize(nv + shoulders.V.rows(), 3);
+  head.F.conservativeResize(nf + shoulders.F.rows(), 3);
+  head.V.bottomRows(shoulders.V.rows()) = shoulders.V.rowwise() + Eigen::RowVector3d(0.0, 15.0, bottom - 20.0);
+  head.F.bottomRows(shoulders.F.rows()) = shoulders.F.array() + static_cast<int>(nv);
+  for (std::uint32_t seed = 51; seed <= 53; ++seed) {
+    const Outcome o = run(head, pose(seed, 180.0));
+    print("shoulders and hair", static_cast<int>(seed), o);
+    if (o.error_deg > 5.0) {
+      EXPECT_EQ(o.e.confidence, "low") << seed;
+    }
   }
 }
 
