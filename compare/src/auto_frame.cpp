@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -101,7 +102,8 @@ std::vector<double> surface_distances(const MatrixX3d& from, const Similarity& T
   for (Eigen::Index i = 0; i < from.rows(); ++i) {
     const Eigen::Vector3d p = T.apply(Eigen::Vector3d(from.row(i).transpose()));
     const ClosestPoint::Hit h = to.nearest(p);
-    d[static_cast<std::size_t>(i)] = h.on_boundary ? 1e9 : unit * (h.point - p).norm();
+    d[static_cast<std::size_t>(i)] =
+        h.on_boundary ? std::numeric_limits<double>::infinity() : unit * (h.point - p).norm();
   }
   return d;
 }

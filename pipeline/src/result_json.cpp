@@ -127,11 +127,18 @@ nlohmann::json input_frame_json(const InputFrame& f) {
   return j;
 }
 
+std::string frame_fit_text(const FrameEstimate& e) {
+  if (!std::isfinite(e.fit_median_mm)) return "most of the scan lies off the reference";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "fit median %.1f mm", e.fit_median_mm);
+  return buf;
+}
+
 std::string input_frame_text(const InputFrame& f) {
   char buf[160];
   if (f.method == "auto") {
-    std::snprintf(buf, sizeof buf, "auto, confidence %s (fit median %.1f mm, symmetry correction %.1f deg)",
-                  f.confidence.c_str(), f.estimate->fit_median_mm, f.estimate->symmetry_correction_deg);
+    std::snprintf(buf, sizeof buf, "auto, confidence %s (%s, symmetry correction %.1f deg)", f.confidence.c_str(),
+                  frame_fit_text(*f.estimate).c_str(), f.estimate->symmetry_correction_deg);
     return buf;
   }
   if (f.method == "landmarks") {

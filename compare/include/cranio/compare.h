@@ -280,9 +280,11 @@ struct AutoFrameOptions {
   }
 };
 struct FrameEstimate {
-  Similarity to_lps;           // maps the scan into the reference's LPS frame (scale 1)
-  int reference = 0;           // index of the reference that fitted best
-  double fit_median_mm = 0.0;  // median distance of the scan to that reference after the refined fit
+  Similarity to_lps;  // maps the scan into the reference's LPS frame (scale 1)
+  int reference = 0;  // index of the reference that fitted best
+  // Median distance of the scan to that reference after the refined fit;
+  // infinite when more than half the scan lies beyond the reference's open rim.
+  double fit_median_mm = 0.0;
   Eigen::Vector3d reference_stretch = Eigen::Vector3d::Ones();  // of the reference along LPS x, y, z to fit
   double scan_overlap = 0.0;             // share of the scan within overlap_distance_mm of the reference
   double reference_overlap = 0.0;        // share of the reference within it of the scan

@@ -314,6 +314,8 @@ nlohmann::json frame_estimate_json(const FrameEstimate& estimate);
 nlohmann::json input_frame_json(const InputFrame& frame);
 // One line for people: "auto, confidence high (fit median 1.2 mm)".
 std::string input_frame_text(const InputFrame& frame);
+// "fit median X mm", or that most of the scan lies off the reference.
+std::string frame_fit_text(const FrameEstimate& estimate);
 
 // ---------------------------------------------------------------------------
 // Mesh tools (`cranio mesh clean|fill-holes|decimate|smooth|outer-shell|crop|
