@@ -17,6 +17,7 @@
 #include <numbers>
 
 #include "ct_cases.h"
+#include "registration_cases.h"
 #include "test_support.h"
 
 namespace cranio::test {
@@ -136,8 +137,7 @@ TEST(CtFace, TheOuterSkinKeepsConchaOrbitsAndNoseAndDropsCanalsAndAirway) {
   T.t = Eigen::Vector3d(40.0, -25.0, 70.0);
   const std::vector<Mesh> refs = default_frame_references(HeadOptions{}, FaceCutOptions{});
   const FrameEstimate e = estimate_head_frame(transformed(m, T), {&refs[0], &refs[1], &refs[2]});
-  const Eigen::Matrix3d err = e.to_lps.R * T.R;
-  const double error_deg = std::acos(std::clamp((err.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  const double error_deg = rotation_error_deg(T.R.transpose(), e.to_lps.R);  // the angle of to_lps.R * T.R
   std::printf("automatic frame: error %.2f deg, confidence %s, margin %.3f\n", error_deg, e.confidence.c_str(),
               e.margin);
   EXPECT_LE(error_deg, 5.0);
