@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <sstream>
+
 #include <cranio/atlas.h>
 #include <cranio/fixtures.h>
 
@@ -137,6 +139,42 @@ TEST(StoreDurability, AWriterWaitingPastTheBusyTimeoutExits6) {
   EXPECT_EQ(check_store(store.string()).orphan_files, 0);
   EXPECT_EQ(members_of(store), 0);
   EXPECT_EQ(run_cranio("atlas add " + q(store) + " " + q(head) + " --age-months 4 --sex F").exit_code, 0);
+}
+
+// How many fsync and fdatasync calls the process made, from strace's log.
+int sync_calls(const fs::path& log) {
+  std::istringstream in(read_file(log));
+  int n = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("fsync(") != std::string::npos || line.find("fdatasync(") != std::string::npos) ++n;
+  return n;
+}
+
+// [atlas.store] fsync is what the kernel sees: the durable add syncs its
+// files, their folders and SQLite's commit; a scratch store (fsync = false)
+// syncs nothing at all. Counted with strace.
+TEST(StoreDurability, FsyncOnSyncsEveryStepAndFsyncOffSyncsNothing) {
+  if (std::system("strace -f -qq -e trace=fsync -o /dev/null true > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "SKIPPED: strace missing or not allowed to trace here (bootstrap installs it)";
+  ScratchDir dir;
+  const fs::path on = dir / "on", off = dir / "off";
+  write_file(dir / "off.toml", "[atlas.store]\nfsync = false\n");
+  const std::string scratch = "--config " + q(dir / "off.toml") + " ";
+  ASSERT_EQ(run_cranio("atlas init " + q(on)).exit_code, 0);
+  ASSERT_EQ(run_cranio(scratch + "atlas init " + q(off)).exit_code, 0);
+  const std::string trace = "strace -f -qq -e trace=fsync,fdatasync -o ";
+  for (int seed = 1; seed <= 2; ++seed) {  // a new bin, then a merge
+    const std::string head = " " + q(small_head(dir, seed)) + " --age-months 4 --sex F";
+    const fs::path on_log = dir / ("on" + std::to_string(seed)), off_log = dir / ("off" + std::to_string(seed));
+    ASSERT_EQ(run_cranio_env(trace + q(on_log), "atlas add " + q(on) + head).exit_code, 0);
+    ASSERT_EQ(run_cranio_env(trace + q(off_log), scratch + "atlas add " + q(off) + head).exit_code, 0);
+    // At least the surface, the revision, their folders and the commit.
+    EXPECT_GE(sync_calls(on_log), 5) << "add " << seed;
+    EXPECT_EQ(sync_calls(off_log), 0) << "add " << seed << ": " << read_file(off_log);
+  }
+  EXPECT_EQ(members_of(on), 2);
+  EXPECT_EQ(members_of(off), 2);
+  EXPECT_TRUE(check_store(off.string()).consistent);
 }
 
 }  // namespace

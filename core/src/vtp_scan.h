@@ -49,23 +49,31 @@ inline int base64_value(char c) {
   return -1;
 }
 
+// Turns base64 digits (values 0..63) into bytes, 6 bits in, 8 bits out.
+struct Base64Bits {
+  unsigned bits = 0;
+  int nbits = 0;
+  void push(int value, std::string& out) {
+    bits = (bits << 6) | static_cast<unsigned>(value);
+    nbits += 6;
+    if (nbits >= 8) {
+      nbits -= 8;
+      out.push_back(static_cast<char>((bits >> nbits) & 0xFF));
+    }
+  }
+};
+
 // Decodes base64 from `at` (whitespace skipped) until `want` bytes or the end.
 inline std::string base64_prefix(const std::string& b, std::size_t at, std::size_t want) {
   std::string out;
-  unsigned bits = 0;
-  int nbits = 0;
+  Base64Bits d;
   for (std::size_t i = at; i < b.size() && out.size() < want; ++i) {
     const int v = base64_value(b[i]);
     if (v < 0) {
       if (b[i] == '=' || b[i] == '<') break;
       continue;
     }
-    bits = (bits << 6) | static_cast<unsigned>(v);
-    nbits += 6;
-    if (nbits >= 8) {
-      nbits -= 8;
-      out.push_back(static_cast<char>((bits >> nbits) & 0xFF));
-    }
+    d.push(v, out);
   }
   return out;
 }

@@ -36,8 +36,7 @@ class Stored {
       return b_.substr(at_ - n, n);
     }
     std::string out;
-    unsigned bits = 0;
-    int nbits = 0;
+    vtp::Base64Bits d;
     std::uint64_t chars = 4 * ((n + 2) / 3);
     while (chars > 0) {
       if (at_ >= b_.size()) fail(path_, what_, "file is truncated (string array)");
@@ -45,13 +44,7 @@ class Stored {
       if (std::isspace(static_cast<unsigned char>(c))) continue;
       --chars;
       const int v = vtp::base64_value(c);
-      if (v < 0) continue;  // '=' padding
-      bits = (bits << 6) | static_cast<unsigned>(v);
-      nbits += 6;
-      if (nbits >= 8) {
-        nbits -= 8;
-        out.push_back(static_cast<char>((bits >> nbits) & 0xFF));
-      }
+      if (v >= 0) d.push(v, out);  // v < 0: '=' padding
     }
     out.resize(std::min<std::uint64_t>(out.size(), n));
     if (out.size() < n) fail(path_, what_, "file is truncated (string array)");
