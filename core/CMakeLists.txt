@@ -18,6 +18,7 @@ add_library(cranio_core
   src/obj_io.cpp
   src/obj_texture.cpp
   src/off_io.cpp
+  src/parallel_for.cpp
   src/principal_axes.cpp
   src/similarity_fit.cpp
   src/ply_io.cpp
@@ -32,6 +33,6 @@ target_include_directories(cranio_core
   PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
+  PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOImage ZLIB::ZLIB)
 cranio_target(cranio_core)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/core/kd_tree.h>
+#include <cranio/core/parallel_for.h>
 #include <cranio/registration.h>
 
 #include <random>
@@ -205,6 +206,32 @@ TEST(Registration, AcceleratedMatchesExactDenseEStep) {
   EXPECT_LE(rel, 1e-4);
   EXPECT_LE(rotation_error_deg(a.similarity.R, T.R), 0.5);
   EXPECT_LE(rotation_error_deg(b.similarity.R, T.R), 0.5) << b.iterations << " " << b.stop_reason;
+}
+
+// CPD inside another parallel loop (the automatic frame runs its starts so):
+// its own regions then get one thread, and every per-thread slot they did
+// not fill must stay out of the sums. Before, the dense E-step crashed on
+// an empty slot and the nonrigid Gram matrix summed half its rows.
+TEST(Registration, InsideAParallelLoopGivesTheSameResult) {
+  HeadOptions o;
+  o.vertices = 1500;
+  o.noise_mm = 0.5;
+  const MatrixX3d moving = infant_head(o).mesh.V;
+  o.seed = 2;
+  const MatrixX3d fixed = random_similarity({20.0, 10.0, 0.95, 1.05}, 4).apply(infant_head(o).mesh.V);
+  std::vector<CpdOptions> runs(3);
+  runs[0].accelerate = false;   // dense E-step
+  runs[1].coarse_points = 400;  // truncated E-step on the finest level
+  runs[2].mode = CpdMode::Nonrigid;
+  runs[2].control_points = 100;
+  std::vector<RegistrationResult> inside(runs.size());
+  parallel_for(runs.size(), [&](std::size_t i) { inside[i] = register_cpd(moving, fixed, runs[i]); });
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RegistrationResult outside = register_cpd(moving, fixed, runs[i]);
+    // Sums split over other threads: equal to rounding, not to the bit.
+    EXPECT_LE((inside[i].moved - outside.moved).cwiseAbs().maxCoeff(), 1e-4) << "run " << i;
+    EXPECT_EQ(inside[i].converged, outside.converged) << "run " << i;
+  }
 }
 
 TEST(Registration, AffineRecoversKnownAffineMap) {

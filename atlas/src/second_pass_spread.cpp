@@ -3,9 +3,9 @@
 // (docs/atlas.md, "Why the streaming spread is low").
 #include <cranio/atlas.h>
 #include <cranio/core/error.h>
+#include <cranio/core/parallel_for.h>
 
 #include <cmath>
-#include <exception>
 
 #include "deviation.h"
 #include "member.h"
@@ -44,21 +44,12 @@ void measure_spread(Atlas& atlas, const std::vector<Mesh>& members, std::vector<
                                 ? atlas.features.vertex_normals
                                 : compute_features(atlas.mesh, o.features).vertex_normals;
   // Members are independent: one per thread (the loops inside run serially
-  // there), errors kept and rethrown after the region, sums in member order.
+  // there), sums in member order.
   const auto n = static_cast<long>(members.size());
   Eigen::MatrixXd D(nv, n);
-  std::vector<std::exception_ptr> errors(members.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < n; ++i) {
-    try {
-      D.col(i) =
-          member_deviation(atlas, members[static_cast<std::size_t>(i)], poses[static_cast<std::size_t>(i)], normals, o);
-    } catch (const std::exception&) {
-      errors[static_cast<std::size_t>(i)] = std::current_exception();
-    }
-  }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  parallel_for(members.size(), [&](std::size_t i) {
+    D.col(static_cast<Eigen::Index>(i)) = member_deviation(atlas, members[i], poses[i], normals, o);
+  });
   for (long i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < nv; ++j) {
       const double d = D(j, i);

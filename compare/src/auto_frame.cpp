@@ -6,10 +6,12 @@
 #include <cranio/core/closest_point.h>
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
+#include <cranio/core/parallel_for.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -234,20 +236,34 @@ std::string confidence(const FrameEstimate& e, const AutoFrameOptions& o) {
 // Best pose and its best distinct rival over every reference.
 std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs, const AutoFrameOptions& o,
                                  int& starts) {
-  std::vector<Pose> finals;
-  for (std::size_t r = 0; r < refs.size(); ++r) {
-    std::vector<Pose> coarse;
+  // Every start of every reference is independent: one per thread (the
+  // fits inside run on one thread each), so the result does not depend on
+  // the number of threads.
+  std::vector<Pose> coarse;
+  for (std::size_t r = 0; r < refs.size(); ++r)
     for (const Similarity& start : starting_poses(scan, refs[r])) {
       Pose p;
       p.reference = static_cast<int>(r);
-      p.T = coarse_fit(scan, refs[r], start, o);
-      p.fit = overlap(scan, refs[r], p.T, o.coarse_overlap_distance_mm);
+      p.T = start;
       coarse.push_back(p);
-      ++starts;
     }
-    for (const Pose& p : distinct_best(coarse, o.refine_candidates, o.distinct_deg))
-      finals.push_back(refined(scan, refs[r], p, o));
+  starts = static_cast<int>(coarse.size());
+  parallel_for(coarse.size(), [&](std::size_t i) {
+    Pose& p = coarse[i];
+    const Side& ref = refs[static_cast<std::size_t>(p.reference)];
+    p.T = coarse_fit(scan, ref, p.T, o);
+    p.fit = overlap(scan, ref, p.T, o.coarse_overlap_distance_mm);
+  });
+  std::vector<Pose> finals;
+  for (std::size_t r = 0; r < refs.size(); ++r) {
+    std::vector<Pose> own;
+    std::copy_if(coarse.begin(), coarse.end(), std::back_inserter(own),
+                 [&](const Pose& p) { return p.reference == static_cast<int>(r); });
+    for (const Pose& p : distinct_best(own, o.refine_candidates, o.distinct_deg)) finals.push_back(p);
   }
+  parallel_for(finals.size(), [&](std::size_t i) {
+    finals[i] = refined(scan, refs[static_cast<std::size_t>(finals[i].reference)], finals[i], o);
+  });
   std::sort(finals.begin(), finals.end(), [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); });
   Pose rival;  // score 0 when every candidate agrees with the best
   for (std::size_t i = 1; i < finals.size(); ++i)

@@ -79,8 +79,11 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
       }
     }
   }
+  // Inside another parallel region the team can be smaller than asked for:
+  // unused slots stay empty.
   Eigen::MatrixXd total = acc[0];
-  for (std::size_t t = 1; t < acc.size(); ++t) total += acc[t];
+  for (std::size_t t = 1; t < acc.size(); ++t)
+    if (acc[t].size() > 0) total += acc[t];
   out.P1 = total.row(0).transpose();
   out.PX = total.bottomRows(3).transpose();
   out.Np = out.P1.sum();
@@ -116,11 +119,12 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
     PairList& L = lists[static_cast<std::size_t>(tid)];
     // Growing these vectors dominated the profile; size them from the
     // expected neighbour count (plus slack) instead.
-    const auto expected = static_cast<std::size_t>(1.25 * expected_pairs / threads) + 1024;
+    const int team = omp_get_num_threads();  // fewer than asked for when nested
+    const auto expected = static_cast<std::size_t>(1.25 * expected_pairs / team) + 1024;
     L.n.reserve(expected);
     L.g.reserve(expected);
-    L.m.reserve(static_cast<std::size_t>(M / threads + 16));
-    L.start.reserve(static_cast<std::size_t>(M / threads + 17));
+    L.m.reserve(static_cast<std::size_t>(M / team + 16));
+    L.start.reserve(static_cast<std::size_t>(M / team + 17));
     Eigen::VectorXd& den = den_t[static_cast<std::size_t>(tid)];
     den.setZero(N);
     std::vector<std::pair<unsigned, double>> found;
@@ -151,7 +155,8 @@ Eigen::VectorXd gather_pairs(const MatrixX3d& X, const KdTree& tree_x, const Mat
     L.start.push_back(static_cast<unsigned>(L.n.size()));
   }
   Eigen::VectorXd den = Eigen::VectorXd::Constant(N, c);
-  for (const auto& d : den_t) den += d;
+  for (const auto& d : den_t)
+    if (d.size() > 0) den += d;  // empty: a slot of a smaller (nested) team
   return den;
 }
 

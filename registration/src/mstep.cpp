@@ -69,8 +69,9 @@ Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
   std::vector<Eigen::MatrixXd> part(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
   {
-    const int t = omp_get_thread_num();
-    const Eigen::Index begin = M * t / threads, end = M * (t + 1) / threads;
+    // The team, not the request: nested in another region it may be 1.
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    const Eigen::Index begin = M * t / team, end = M * (t + 1) / team;
     Eigen::MatrixXd& g = part[static_cast<std::size_t>(t)];
     g.setZero(K, K);
     Eigen::MatrixXd block(kBlock, K);
@@ -80,7 +81,8 @@ Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
       g.selfadjointView<Eigen::Lower>().rankUpdate(block.topRows(n).transpose());
     }
   }
-  for (std::size_t t = 1; t < part.size(); ++t) part[0] += part[t];
+  for (std::size_t t = 1; t < part.size(); ++t)
+    if (part[t].size() > 0) part[0] += part[t];
   return part[0];
 }
 }  // namespace

@@ -8,6 +8,7 @@
 // volume is the actual step direction, so a gantry-tilted series is
 // represented exactly as a sheared grid instead of being resampled.
 #include <cranio/core/error.h>
+#include <cranio/core/parallel_for.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -276,30 +277,21 @@ Eigen::Vector3d sort_on_uniform_grid(std::vector<SliceHeader>& hs, const std::st
   return step;
 }
 
-// Decodes every slice into v.voxels in parallel. An error in a slice is
-// kept and rethrown after the parallel region (exceptions cannot leave it),
-// with the slice's file as context when it is an InputError.
+// Decodes every slice into v.voxels in parallel; an InputError gains the
+// slice's file as context.
 void read_slices(const std::vector<SliceHeader>& hs, const std::string& uid, Volume& v) {
-  const std::size_t n = hs.size();
   const std::size_t per_slice =
       static_cast<std::size_t>(hs.front().rows) * static_cast<std::size_t>(hs.front().columns);
-  std::vector<std::exception_ptr> errors(n);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (long k = 0; k < static_cast<long>(n); ++k) {
-    try {
-      read_pixels(hs[static_cast<std::size_t>(k)], uid, v.voxels.data() + static_cast<std::size_t>(k) * per_slice);
-    } catch (const std::exception&) {
-      errors[static_cast<std::size_t>(k)] = std::current_exception();
-    }
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!errors[k]) continue;
-    try {
-      std::rethrow_exception(errors[k]);
-    } catch (const InputError& e) {
-      throw InputError(e.problem(), ErrorContext(hs[k].path, uid, "PixelData"), e.hint());
-    }
-  }
+  parallel_for(
+      hs.size(),
+      [&](std::size_t k) {
+        try {
+          read_pixels(hs[k], uid, v.voxels.data() + k * per_slice);
+        } catch (const InputError& e) {
+          throw InputError(e.problem(), ErrorContext(hs[k].path, uid, "PixelData"), e.hint());
+        }
+      },
+      4);
 }
 
 }  // namespace
