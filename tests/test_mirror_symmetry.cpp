@@ -128,6 +128,28 @@ TEST(MirrorSymmetry, MidlineNormalsSplitBetweenTheSides) {
   EXPECT_DOUBLE_EQ(f.LAFS, f.RAFS);
 }
 
+TEST(MirrorSymmetry, EquatorNormalsLandAlikeWhateverTheSignOfTheRounding) {
+  // A normal on the head's equator (elevation 0, the posterior band's upper
+  // edge) comes out a few ulp above or below it depending on the arithmetic
+  // (the mirror image's normal, another compiler's contraction). Both give
+  // half their weight to the band; before, one counted whole and one not.
+  CompareOptions o;
+  const Eigen::VectorXd H = Eigen::VectorXd::Constant(1, 0.02), area = Eigen::VectorXd::Ones(1);
+  const double w = normalised_curvature(0.02, o.alpha_principal, NegativeCurvature::Clamp);
+  std::vector<double> lpfs;
+  for (double y : {1e-17, 0.0, -1e-17}) {
+    MatrixX3d n(1, 3);
+    n << -std::sqrt(0.5), y, -std::sqrt(0.5);  // posterior, 45 degrees to one side (head frame)
+    const FlatnessScores f = flatness_scores(n, H, area, o);
+    EXPECT_DOUBLE_EQ(f.histogram.weight.sum(), w) << y;
+    EXPECT_EQ(f.RPFS, 0.0) << y;
+    lpfs.push_back(f.LPFS);
+  }
+  EXPECT_DOUBLE_EQ(lpfs[0], 0.5 * w);
+  EXPECT_EQ(lpfs[0], lpfs[1]);
+  EXPECT_EQ(lpfs[1], lpfs[2]);
+}
+
 TEST(MirrorSymmetry, OddAzimuthBinsAreRefused) {
   CompareOptions o;
   o.azimuth_bins = 11;

@@ -92,15 +92,41 @@ AzimuthBins azimuth_bins(const Eigen::Vector3d& n, int bins) {
   return out;
 }
 
+// Elevation bins of a normal with their shares. A normal on an edge between
+// two elevation bins (within kEdgeTolerance, as for azimuth) gives half to
+// each: a normal whose elevation is 0 to rounding (a head's equator), computed
+// for a surface and for its mirror image, then lands alike on both, whatever
+// the sign of the rounding error.
+struct ElevationBins {
+  int first = 0, second = 0;
+  double first_share = 1.0;
+};
+
+ElevationBins elevation_bins(const Eigen::Vector3d& n, int bins) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const double q = (azimuth_elevation(n).second * kDeg + 90.0) / 180.0 * bins;
+  const double edge = std::round(q);
+  ElevationBins out;
+  if (std::abs(q - edge) < kEdgeTolerance && edge > 0.0 && edge < bins) {
+    out.first = static_cast<int>(edge) - 1;
+    out.second = static_cast<int>(edge);
+    out.first_share = 0.5;
+    return out;
+  }
+  out.first = out.second = std::clamp(static_cast<int>(std::floor(q)), 0, bins - 1);
+  return out;
+}
+
 }  // namespace
 
 void add_to_histogram(NormalHistogram& h, const Eigen::Vector3d& dir_thesis, double w) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
-  const double el = azimuth_elevation(dir_thesis).second;
+  const ElevationBins e = elevation_bins(dir_thesis, h.elevation_bins);
   const AzimuthBins a = azimuth_bins(dir_thesis, h.azimuth_bins);
-  const int e = std::clamp(static_cast<int>((el * kDeg + 90.0) / 180.0 * h.elevation_bins), 0, h.elevation_bins - 1);
-  h.weight(e, a.first) += a.first_share * w;
-  if (a.first_share < 1.0) h.weight(e, a.second) += (1.0 - a.first_share) * w;
+  for (const auto& [row, row_share] : {std::pair{e.first, e.first_share}, std::pair{e.second, 1.0 - e.first_share}}) {
+    if (row_share <= 0.0) continue;
+    h.weight(row, a.first) += row_share * a.first_share * w;
+    if (a.first_share < 1.0) h.weight(row, a.second) += row_share * (1.0 - a.first_share) * w;
+  }
 }
 
 void check_bins(const CompareOptions& o) {
