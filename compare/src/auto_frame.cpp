@@ -14,6 +14,7 @@
 #include <iterator>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 #include "mid_sagittal.h"
@@ -203,7 +204,8 @@ Eigen::Vector3d fitted_stretch(const MatrixX3d& y, const Side& current, const Ei
 // Point-to-surface refinement, alternated with the reference's stretch so
 // that a head of other proportions (a longer, wider or taller vault, another
 // face) still lies on it.
-Pose refined(const Side& scan, const Side& ref, const Pose& p, const AutoFrameOptions& o) {
+Pose refined(const Side& scan, const Side& ref, const Pose& p, int stretch_rounds, double reach_mm,
+             const AutoFrameOptions& o) {
   const MatrixX3d points = subsample(scan.points, o.refine_points);
   SurfaceRefineOptions r;
   r.estimate_scale = true;
@@ -213,12 +215,12 @@ Pose refined(const Side& scan, const Side& ref, const Pose& p, const AutoFrameOp
   const Side* target = &ref;
   for (int round = 0;; ++round) {
     out.T = refine_onto_surface(out.T.apply(points), *target->mesh, target->closest, r).similarity * out.T;
-    if (round >= o.stretch_rounds) break;
+    if (round >= stretch_rounds) break;
     out.stretch = fitted_stretch(out.T.apply(points), *target, ref.centre, out.stretch, o.max_stretch);
     meshes.push_back(stretched(*ref.mesh, ref.centre, out.stretch));
     target = &sides.emplace_back(meshes.back(), o);
   }
-  out.fit = overlap(scan, *target, out.T, o.overlap_distance_mm);
+  out.fit = overlap(scan, *target, out.T, reach_mm);
   return out;
 }
 
@@ -231,6 +233,14 @@ std::string confidence(const FrameEstimate& e, const AutoFrameOptions& o) {
   if (e.fit_median_mm < o.medium_fit_median_mm && symmetry < o.medium_symmetry_deg && e.margin >= o.medium_margin)
     return "medium";
   return "low";
+}
+
+// The index of the best pose at least distinct_deg from poses[0] (sorted,
+// best first); poses.size() when there is none.
+std::size_t rival_of_best(const std::vector<Pose>& poses, double distinct_deg) {
+  for (std::size_t i = 1; i < poses.size(); ++i)
+    if (rotation_angle_deg(poses[i].T.R * poses[0].T.R.transpose()) >= distinct_deg) return i;
+  return poses.size();
 }
 
 // Best pose and its best distinct rival over every reference.
@@ -261,17 +271,27 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
                  [&](const Pose& p) { return p.reference == static_cast<int>(r); });
     for (const Pose& p : distinct_best(own, o.refine_candidates, o.distinct_deg)) finals.push_back(p);
   }
+  const auto by_score = [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); };
+  // One plain refinement each, ranked at the coarse reach: before the
+  // stretch, a head of other proportions lies a few mm off even where the
+  // pose is right (the CT phantom's long neck).
   parallel_for(finals.size(), [&](std::size_t i) {
-    finals[i] = refined(scan, refs[static_cast<std::size_t>(finals[i].reference)], finals[i], o);
+    Pose& p = finals[i];
+    p = refined(scan, refs[static_cast<std::size_t>(p.reference)], p, 0, o.coarse_overlap_distance_mm, o);
   });
-  std::sort(finals.begin(), finals.end(), [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); });
-  Pose rival;  // score 0 when every candidate agrees with the best
-  for (std::size_t i = 1; i < finals.size(); ++i)
-    if (rotation_angle_deg(finals[i].T.R * finals[0].T.R.transpose()) >= o.distinct_deg) {
-      rival = finals[i];
-      break;
-    }
-  return {finals[0], rival};
+  std::sort(finals.begin(), finals.end(), by_score);
+  const std::size_t plain_rival = rival_of_best(finals, o.distinct_deg);
+  parallel_for(finals.size(), [&](std::size_t i) {
+    Pose& p = finals[i];
+    const Side& ref = refs[static_cast<std::size_t>(p.reference)];
+    if (static_cast<int>(i) < o.stretch_candidates || i == plain_rival)
+      p = refined(scan, ref, p, o.stretch_rounds, o.overlap_distance_mm, o);
+    else
+      p.fit = overlap(scan, ref, p.T, o.overlap_distance_mm);
+  });
+  std::sort(finals.begin(), finals.end(), by_score);
+  const std::size_t r = rival_of_best(finals, o.distinct_deg);
+  return {finals[0], r < finals.size() ? finals[r] : Pose{}};  // score 0 when every candidate agrees with the best
 }
 
 }  // namespace

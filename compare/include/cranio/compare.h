@@ -218,6 +218,10 @@ struct AutoFrameOptions {
   // of other proportions fit: another cephalic index, vault height, face.
   int stretch_rounds = 2;
   double max_stretch = 0.2;
+  // Every candidate is first refined once without stretch; only this many
+  // of the best, and the best pose distinct from the first, go on to the
+  // stretch rounds (the others' plain fits already rank them far below).
+  int stretch_candidates = 3;
   int overlap_points = 1500;  // points per side when scoring a pose's overlap
   // A point overlaps when it lies within this distance of the other surface
   // (reference mm, after the fitted scale).
@@ -263,6 +267,7 @@ struct AutoFrameOptions {
     v("refine_points", refine_points);
     v("stretch_rounds", stretch_rounds);
     v("max_stretch", max_stretch);
+    v("stretch_candidates", stretch_candidates);
     v("overlap_points", overlap_points);
     v("overlap_distance_mm", overlap_distance_mm);
     v("coarse_overlap_distance_mm", coarse_overlap_distance_mm);
