@@ -186,16 +186,28 @@ TEST(Registration, RadiusGridFindsExactlyThePointsWithinTheRadius) {
   EXPECT_EQ(found, 0);
 }
 
-TEST(Registration, AcceleratedMatchesExactDenseEStep) {
-  // 1.5k x 1.5k: the coarse-to-fine, KD-tree-truncated run against the exact
-  // dense E-step on the full sets, noisy so that sigma stays finite.
+// Two noisy 1.5k-point heads of other seeds (so that sigma stays finite),
+// the second moved by T.
+struct NoisyPair {
+  MatrixX3d moving, fixed;
+  Similarity T;
+};
+NoisyPair noisy_pair() {
   HeadOptions o;
   o.vertices = 1500;
   o.noise_mm = 0.5;
-  const MatrixX3d moving = infant_head(o).mesh.V;
+  NoisyPair p;
+  p.moving = infant_head(o).mesh.V;
   o.seed = 2;
-  const Similarity T = random_similarity({20.0, 10.0, 0.95, 1.05}, 4);
-  const MatrixX3d fixed = T.apply(infant_head(o).mesh.V);
+  p.T = random_similarity({20.0, 10.0, 0.95, 1.05}, 4);
+  p.fixed = p.T.apply(infant_head(o).mesh.V);
+  return p;
+}
+
+TEST(Registration, AcceleratedMatchesExactDenseEStep) {
+  // The coarse-to-fine, KD-tree-truncated run against the exact dense E-step
+  // on the full sets.
+  const auto [moving, fixed, T] = noisy_pair();
   CpdOptions fast;
   fast.coarse_points = 400;  // two levels, the finest one truncated
   CpdOptions exact;
@@ -213,12 +225,7 @@ TEST(Registration, AcceleratedMatchesExactDenseEStep) {
 // not fill must stay out of the sums. Before, the dense E-step crashed on
 // an empty slot and the nonrigid Gram matrix summed half its rows.
 TEST(Registration, InsideAParallelLoopGivesTheSameResult) {
-  HeadOptions o;
-  o.vertices = 1500;
-  o.noise_mm = 0.5;
-  const MatrixX3d moving = infant_head(o).mesh.V;
-  o.seed = 2;
-  const MatrixX3d fixed = random_similarity({20.0, 10.0, 0.95, 1.05}, 4).apply(infant_head(o).mesh.V);
+  const auto [moving, fixed, T] = noisy_pair();
   std::vector<CpdOptions> runs(3);
   runs[0].accelerate = false;   // dense E-step
   runs[1].coarse_points = 400;  // truncated E-step on the finest level
