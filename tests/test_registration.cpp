@@ -225,16 +225,16 @@ TEST(Registration, AcceleratedMatchesExactDenseEStep) {
 // not fill must stay out of the sums. Before, the dense E-step crashed on
 // an empty slot and the nonrigid Gram matrix summed half its rows.
 TEST(Registration, InsideAParallelLoopGivesTheSameResult) {
-  const auto [moving, fixed, T] = noisy_pair();
+  const NoisyPair p = noisy_pair();  // no structured binding: clang 14 cannot capture one
   std::vector<CpdOptions> runs(3);
   runs[0].accelerate = false;   // dense E-step
   runs[1].coarse_points = 400;  // truncated E-step on the finest level
   runs[2].mode = CpdMode::Nonrigid;
   runs[2].control_points = 100;
   std::vector<RegistrationResult> inside(runs.size());
-  parallel_for(runs.size(), [&](std::size_t i) { inside[i] = register_cpd(moving, fixed, runs[i]); });
+  parallel_for(runs.size(), [&](std::size_t i) { inside[i] = register_cpd(p.moving, p.fixed, runs[i]); });
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RegistrationResult outside = register_cpd(moving, fixed, runs[i]);
+    const RegistrationResult outside = register_cpd(p.moving, p.fixed, runs[i]);
     // Sums split over other threads: equal to rounding, not to the bit.
     EXPECT_LE((inside[i].moved - outside.moved).cwiseAbs().maxCoeff(), 1e-4) << "run " << i;
     EXPECT_EQ(inside[i].converged, outside.converged) << "run " << i;
