@@ -162,7 +162,9 @@ TEST(StoreDurability, FsyncOnSyncsEveryStepAndFsyncOffSyncsNothing) {
   const std::string scratch = "--config " + q(dir / "off.toml") + " ";
   ASSERT_EQ(run_cranio("atlas init " + q(on)).exit_code, 0);
   ASSERT_EQ(run_cranio(scratch + "atlas init " + q(off)).exit_code, 0);
-  const std::string trace = "strace -f -qq -e trace=fsync,fdatasync -o ";
+  // LeakSanitizer cannot run under ptrace: off for the traced add in the
+  // sanitizer build (an unknown variable elsewhere).
+  const std::string trace = "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" strace -f -qq -e trace=fsync,fdatasync -o ";
   for (int seed = 1; seed <= 2; ++seed) {  // a new bin, then a merge
     const std::string head = " " + q(small_head(dir, seed)) + " --age-months 4 --sex F";
     const fs::path on_log = dir / ("on" + std::to_string(seed)), off_log = dir / ("off" + std::to_string(seed));
