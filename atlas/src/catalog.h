@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 namespace cranio::atlas_detail {
@@ -105,7 +106,11 @@ class Catalog {
       throw InputError("not a cranio atlas store (no catalog.sqlite)", ErrorContext(folder),
                        "create one with: cranio atlas init " + folder);
     const int flags = write ? (SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0)) : SQLITE_OPEN_READONLY;
-    if (sqlite3_open_v2(file.string().c_str(), &db_, flags, nullptr) != SQLITE_OK)
+    sqlite3* opened = nullptr;
+    const int rc = sqlite3_open_v2(file.string().c_str(), &opened, flags, nullptr);
+    handle_.reset(opened);  // owned at once: closed when this constructor throws, even after a failed open
+    db_ = opened;
+    if (rc != SQLITE_OK)
       throw InputError(std::string("cannot open the catalog (") + sqlite3_errmsg(db_) + ")",
                        ErrorContext(file.string()));
     sqlite3_busy_timeout(db_, static_cast<int>(std::clamp(store.busy_timeout_s, 0.0, 86400.0) * 1000.0));
@@ -123,7 +128,6 @@ class Catalog {
     }
     if (write) exec(store.fsync ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = OFF");
   }
-  ~Catalog() { sqlite3_close(db_); }
   Catalog(const Catalog&) = delete;
   Catalog& operator=(const Catalog&) = delete;
   void exec(const std::string& sql) {
@@ -134,7 +138,11 @@ class Catalog {
   [[nodiscard]] const std::string& folder() const { return folder_; }
 
  private:
-  sqlite3* db_ = nullptr;
+  struct Close {
+    void operator()(sqlite3* db) const { sqlite3_close_v2(db); }  // v2: also with statements still open
+  };
+  std::unique_ptr<sqlite3, Close> handle_;
+  sqlite3* db_ = nullptr;  // handle_.get()
   std::string folder_;
 };
 
@@ -156,8 +164,9 @@ class Transaction {
   void rollback() {
     try {
       c_.exec("ROLLBACK");
-    } catch (const InputError&) {
-      // The connection closes next; SQLite rolls back an open transaction itself.
+    } catch (const Error&) {
+      // A bad or failing disk (EnvironmentError) included: the connection
+      // closes next, and SQLite rolls back an open transaction itself.
     }
   }
   Catalog& c_;
