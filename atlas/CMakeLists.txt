@@ -7,7 +7,6 @@ add_library(cranio_atlas
   src/ledger.cpp
   src/member.cpp
   src/second_pass_spread.cpp
-  src/sha256.cpp
   src/store.cpp
   src/stored_face.cpp
   src/streaming_average.cpp)

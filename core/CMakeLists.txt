@@ -20,6 +20,8 @@ add_library(cranio_core
   src/off_io.cpp
   src/parallel_for.cpp
   src/principal_axes.cpp
+  src/series_key.cpp
+  src/sha256.cpp
   src/similarity_fit.cpp
   src/ply_io.cpp
   src/stl_io.cpp

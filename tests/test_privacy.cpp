@@ -167,5 +167,43 @@ TEST(Privacy, SummariesAndMetricsNameNoPathOrUid) {
   EXPECT_EQ(nlohmann::json::parse(read_file(dir / "k.json"))["series_uid"], uid);
 }
 
+// Errors about DICOM series name them by key: no UID, and no free text
+// (SeriesDescription can hold a name). The key is what --series takes.
+TEST(Privacy, SeriesErrorsNameNoUidAndNoDescription) {
+  ScratchDir dir;
+  CtPhantomOptions o;
+  o.columns = o.rows = 48;
+  o.slices = 24;
+  o.spacing_mm = {3.5, 3.5, 5.0};
+  const CtPhantom p = ct_phantom(o);
+  DicomWriteOptions wa, wb;
+  wa.seed = 1;
+  wb.seed = 2;
+  wa.series_description = wb.series_description = "SMITH JOHN head";
+  const DicomWriteResult a = write_dicom_series(p.hu, (dir / "study" / "a").string(), wa);
+  const DicomWriteResult b = write_dicom_series(p.hu, (dir / "study" / "b").string(), wb);
+  const std::string surface = "surface " + q(dir / "study") + " -o " + q(dir / "skin.ply");
+  const RunResult two = run_cranio(surface);
+  EXPECT_EQ(two.exit_code, 3);
+  EXPECT_NE(two.err.find("2 series qualify"), std::string::npos) << two.err;
+  EXPECT_NE(two.err.find(series_key(a.series_uid)), std::string::npos) << two.err;
+  EXPECT_NE(two.err.find(series_key(b.series_uid)), std::string::npos) << two.err;
+  for (const RunResult& r : {two, run_cranio(surface + " --series 1.2.3.4")}) {
+    EXPECT_EQ(r.err.find("SMITH"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(a.series_uid), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(b.series_uid), std::string::npos) << r.err;
+  }
+  // The key the message gave selects the series.
+  const RunResult chosen = run_cranio(surface + " --series " + series_key(b.series_uid));
+  EXPECT_EQ(chosen.exit_code, 0) << chosen.err;
+  EXPECT_TRUE(fs::exists(dir / "skin.ply"));
+  // A slice cut short: no UID in that message either.
+  const std::string bytes = read_file(a.files[3]);
+  write_file(a.files[3], bytes.substr(0, bytes.size() * 6 / 10));
+  const RunResult cut = run_cranio(surface + " --series " + series_key(a.series_uid));
+  EXPECT_EQ(cut.exit_code, 3) << cut.err;
+  EXPECT_EQ(cut.err.find(a.series_uid), std::string::npos) << cut.err;
+}
+
 }  // namespace
 }  // namespace cranio::test

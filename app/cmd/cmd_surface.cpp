@@ -32,7 +32,8 @@ void add_surface_command(CLI::App& app, Context& context) {
   cmd->add_option("input", a->rq.input, "DICOM folder (searched recursively), DICOM file, or .nii/.nrrd/.nhdr/.mha")
       ->required();
   cmd->add_option("-o,--output", a->output, "Surface mesh (.ply, .vtp, .stl, .obj, .off)")->required();
-  cmd->add_option("--series", a->rq.series_uid, "SeriesInstanceUID to read when the folder holds several");
+  cmd->add_option("--series", a->rq.series_uid,
+                  "The series to read when the folder holds several: its key (as the error lists it) or its UID");
   cmd->add_flag("--keep-identifiers", a->rq.keep_identifiers,
                 "Name the input path, series UID and output path in the --json summary");
   cmd->add_option("--allow-modality", a->modalities, "Also read this modality (e.g. MR); repeatable");

@@ -1,5 +1,6 @@
 #include <cranio/core/assert.h>
 #include <cranio/core/error.h>
+#include <cranio/core/privacy.h>
 
 #include <cerrno>
 #include <system_error>
@@ -12,7 +13,8 @@ namespace cranio {
 std::string format_message(const ErrorContext& context, const std::string& problem, const std::string& hint) {
   std::string out;
   if (!context.file.empty()) out += context.file + ": ";
-  if (!context.series.empty()) out += "series " + context.series + ": ";
+  // The series by its key, never its UID (docs/conventions.md, "Privacy").
+  if (!context.series.empty()) out += "series " + series_key(context.series) + ": ";
   if (!context.field.empty()) out += context.field + ": ";
   out += problem;
   if (!hint.empty()) out += ". Hint: " + hint;

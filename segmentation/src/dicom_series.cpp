@@ -9,6 +9,7 @@
 // represented exactly as a sheared grid instead of being resampled.
 #include <cranio/core/error.h>
 #include <cranio/core/parallel_for.h>
+#include <cranio/core/privacy.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -74,9 +75,11 @@ Discovered discover(const std::string& path, bool is_folder) {
   return discover_files(list_files_recursively(path));
 }
 
+// A series as messages list it: its key (no UID) and what tells series
+// apart without free text (SeriesDescription can name the patient).
 std::string describe(const DicomSeries& s) {
   std::ostringstream o;
-  o << s.uid << " (" << s.modality << ", \"" << s.description << "\", " << s.slices << " slices";
+  o << series_key(s.uid) << " (" << s.modality << ", " << s.slices << " slices";
   if (!std::isnan(s.slice_thickness_mm)) o << ", " << s.slice_thickness_mm << " mm";
   o << ")";
   return o.str();
@@ -183,12 +186,12 @@ const DicomSeries& choose_series(const Discovered& d, const std::string& path, c
   const DicomSeries* chosen = nullptr;
   if (!options.series_uid.empty()) {
     for (const DicomSeries& s : d.summary.series)
-      if (s.uid == options.series_uid) chosen = &s;
+      if (s.uid == options.series_uid || series_key(s.uid) == options.series_uid) chosen = &s;
     if (chosen == nullptr) {
       std::string list;
       for (const DicomSeries& s : d.summary.series) list += (list.empty() ? "" : "; ") + describe(s);
-      throw InputError("series not found; the folder holds: " + list, ErrorContext(path, options.series_uid),
-                       "pass one of the listed UIDs to --series");
+      throw InputError("the series given to --series is not in the folder, which holds: " + list, where,
+                       "pass one of the listed series keys (or a series UID) to --series");
     }
   } else {
     std::vector<const DicomSeries*> qualifying;
@@ -199,7 +202,7 @@ const DicomSeries& choose_series(const Discovered& d, const std::string& path, c
       std::string list;
       for (const DicomSeries* s : qualifying) list += (list.empty() ? "" : "; ") + describe(*s);
       throw InputError(std::to_string(qualifying.size()) + " series qualify: " + list, where,
-                       "pick one with --series UID");
+                       "pick one with --series KEY (a key listed here, or the series' UID)");
     }
     chosen = qualifying.front();
   }

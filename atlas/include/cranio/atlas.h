@@ -7,6 +7,7 @@
 // with scale as in the thesis). SQLite is private to this stage.
 #pragma once
 
+#include <cranio/core/hash.h>
 #include <cranio/core/mesh.h>
 #include <cranio/registration.h>
 #include <cranio/surface.h>
@@ -375,8 +376,5 @@ CheckReport check_store(const std::string& folder);
 // the result as a new revision. Returns the largest vertex difference to the
 // previous revision, mm (0 when the store is reproducible).
 double rebuild_bin(const std::string& folder, const std::string& bin, const AtlasOptions& options = {});
-
-// SHA-256 of bytes, lowercase hex.
-std::string sha256_hex(const std::string& bytes);
 
 }  // namespace cranio

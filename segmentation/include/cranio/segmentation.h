@@ -49,7 +49,7 @@ struct SeriesDiscovery {
 SeriesDiscovery discover_series(const std::string& folder);
 
 struct ReadOptions {
-  std::string series_uid;                 // empty: the single qualifying series
+  std::string series_uid;                 // a UID or its series_key; empty: the single qualifying series
   std::string allowed_modalities = "CT";  // comma-separated; the CLI's --allow-modality adds to it
   // Largest allowed deviation of a slice from the uniform grid through the
   // first and last slice, as a fraction of the slice spacing: beyond it the

@@ -1,11 +1,16 @@
-// Splitmix64 (Steele, Lea & Flood 2014): a fast 64-bit mixing function for
-// deterministic, seed-derived values (phantom noise, DICOM UIDs) that do not
-// depend on the order or thread count in which they are drawn.
+// Hashes: SHA-256 for content keys and pseudonyms, and Splitmix64 (Steele,
+// Lea & Flood 2014), a fast 64-bit mixing function for deterministic,
+// seed-derived values (phantom noise, DICOM UIDs) that do not depend on the
+// order or thread count in which they are drawn.
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace cranio {
+
+// SHA-256 of bytes, lowercase hex.
+std::string sha256_hex(const std::string& bytes);
 
 constexpr std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9E3779B97F4A7C15ULL;

@@ -1,6 +1,6 @@
 // SHA-256 (FIPS 180-4): content hashes identify scans and verify the
 // store's files.
-#include <cranio/atlas.h>
+#include <cranio/core/hash.h>
 #include <array>
 #include <cstdint>
 #include <cstdio>
