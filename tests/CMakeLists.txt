@@ -38,6 +38,7 @@ add_executable(cranio_tests
   test_ingest.cpp
   test_series_selection.cpp
   test_pacs.cpp
+  test_parallel_for.cpp
   test_workflow.cpp
   orthanc_server.cpp
   ct_cases.cpp)
