@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <optional>
 #include <set>
 #include <utility>
@@ -26,20 +27,29 @@ using vtp::Layout;
 using vtp::tags;
 using vtp::word;
 
-// An array's header, decoded: the bytes after it must hold what it declares.
-void check_header(const std::string& head, std::size_t available, const Layout& l, const std::filesystem::path& path,
-                  const std::string& what) {
+// An array's header, decoded (`head(n)`: its first n bytes, or fewer at the
+// end of the file): the bytes after it must hold what it declares, the
+// compressed size of every block included (VTK allocates each block by it).
+void check_header(const std::function<std::string(std::size_t)>& head, std::size_t available, const Layout& l,
+                  const std::filesystem::path& path, const std::string& what) {
   const auto h = static_cast<std::size_t>(l.header_bytes);
-  if (head.size() < (l.compressed ? 3 : 1) * h) fail(path, what, "file is truncated (array header)");
+  const std::string first = head((l.compressed ? 3 : 1) * h);
+  if (first.size() < (l.compressed ? 3 : 1) * h) fail(path, what, "file is truncated (array header)");
   if (!l.compressed) {
-    if (word(head, 0, l) > available) fail(path, what, "array declares more bytes than the file holds");
+    if (word(first, 0, l) > available) fail(path, what, "array declares more bytes than the file holds");
     return;
   }
-  const std::uint64_t blocks = word(head, 0, l), block = word(head, h, l), last = word(head, 2 * h, l);
+  const std::uint64_t blocks = word(first, 0, l), block = word(first, h, l), last = word(first, 2 * h, l);
   if (blocks > available / h) fail(path, what, "array declares more compressed blocks than the file holds");
   const double uncompressed = static_cast<double>(block) * static_cast<double>(blocks) + static_cast<double>(last);
   if (uncompressed > l.max_ratio * static_cast<double>(available) + 4096.0)
     fail(path, what, "array declares more data than its compressed bytes can hold");
+  const std::string all = head((3 + blocks) * h);
+  if (all.size() < (3 + blocks) * h) fail(path, what, "file is truncated (array header)");
+  double compressed = 0.0;
+  for (std::uint64_t k = 0; k < blocks; ++k) compressed += static_cast<double>(word(all, (3 + k) * h, l));
+  if (compressed > static_cast<double>(available))
+    fail(path, what, "array's compressed blocks are larger than the file holds");
 }
 
 }  // namespace
@@ -93,7 +103,7 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
     if (format == "binary") {
       const std::size_t close = b.find('<', tag_end);
       const std::size_t stored = (close == std::string::npos ? b.size() : close) - tag_end;
-      check_header(base64_prefix(b, tag_end, head_bytes), stored * 3 / 4, l, path, what);
+      check_header([&](std::size_t n) { return base64_prefix(b, tag_end, n); }, stored * 3 / 4, l, path, what);
     } else if (format == "appended") {
       if (!appended) fail(path, what, "appended array without AppendedData");
       const double offset = std::strtod(attribute(tag, "offset").value_or("0").c_str(), nullptr);
@@ -101,10 +111,11 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
         fail(path, what, "offset beyond the appended data");
       const std::size_t at = *appended + static_cast<std::size_t>(offset);
       if (appended_base64) {
-        check_header(base64_prefix(b, at, head_bytes), (b.size() - at) * 3 / 4, l, path, what);
+        check_header([&](std::size_t n) { return base64_prefix(b, at, n); }, (b.size() - at) * 3 / 4, l, path, what);
       } else {
-        const std::string head = b.substr(at, head_bytes);
-        check_header(head, b.size() - at - std::min(head.size(), h), l, path, what);
+        const std::size_t header = std::min(b.size() - at, head_bytes);
+        check_header([&](std::size_t n) { return b.substr(at, n); }, b.size() - at - std::min(header, h), l, path,
+                     what);
       }
     }
   }
