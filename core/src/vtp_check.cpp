@@ -103,7 +103,8 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
     if (format == "binary") {
       const std::size_t close = b.find('<', tag_end);
       const std::size_t stored = (close == std::string::npos ? b.size() : close) - tag_end;
-      check_header([&](std::size_t n) { return base64_prefix(b, tag_end, n); }, stored * 3 / 4, l, path, what);
+      const std::size_t start = tag_end;  // a structured binding cannot be captured (clang 14)
+      check_header([&](std::size_t n) { return base64_prefix(b, start, n); }, stored * 3 / 4, l, path, what);
     } else if (format == "appended") {
       if (!appended) fail(path, what, "appended array without AppendedData");
       const double offset = std::strtod(attribute(tag, "offset").value_or("0").c_str(), nullptr);
