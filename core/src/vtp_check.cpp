@@ -52,6 +52,28 @@ void check_header(const std::function<std::string(std::size_t)>& head, std::size
     fail(path, what, "array's compressed blocks are larger than the file holds");
 }
 
+// Inside FieldData, PointData and CellData VTK makes an array of every
+// element, and dereferences a null one for an element it cannot make
+// (VTK 9.1, found by fuzz_mesh_readers): only arrays, and the information
+// keys VTK nests in them, may appear there.
+void check_data_sections(const std::string& b, std::size_t xml_end, const std::filesystem::path& path) {
+  static const std::set<std::string> kAllowed{"DataArray", "Array", "InformationKey", "Value"};
+  for (const std::string section : {"FieldData", "PointData", "CellData"}) {
+    for (std::size_t at = b.find("<" + section); at < xml_end; at = b.find("<" + section, at + 1)) {
+      const std::size_t open_end = b.find('>', at);
+      if (open_end == std::string::npos || b[open_end - 1] == '/') continue;  // <PointData/>
+      const std::size_t close = std::min(b.find("</" + section, open_end), xml_end);
+      for (std::size_t t = b.find('<', open_end); t < close; t = b.find('<', t + 1)) {
+        std::size_t e = t + 1;
+        while (e < close && std::isalnum(static_cast<unsigned char>(b[e]))) ++e;
+        const std::string name = b.substr(t + 1, e - t - 1);
+        if (!name.empty() && !kAllowed.count(name))
+          fail(path, section, "element <" + name.substr(0, 40) + "> is not a data array");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
@@ -120,6 +142,7 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
       }
     }
   }
+  check_data_sections(b, xml_end, path);
   check_vtp_strings(b, xml_end, appended, appended_base64, l, path);
 }
 
