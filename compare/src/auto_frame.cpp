@@ -14,7 +14,6 @@
 #include <iterator>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <vector>
 
 #include "mid_sagittal.h"
