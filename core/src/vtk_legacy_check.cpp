@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <string_view>
 
 #include "io_common.h"
 #include "vtk_legacy_check.h"
@@ -99,6 +100,7 @@ class Scanner {
   [[nodiscard]] bool at_end() const { return pos_ >= b_.size(); }
   [[nodiscard]] bool peek_binary() const { return binary_; }
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::string_view bytes() const { return b_; }
 
  private:
   const std::string& b_;
@@ -135,6 +137,17 @@ long long count_word(Scanner& s, const std::string& what) {
   return n;
 }
 
+void skip_metadata(Scanner& s);
+
+// VTK reads an optional METADATA block after every array.
+void skip_array_metadata(Scanner& s) {
+  const std::size_t back = s.position();
+  if (s.word() == "METADATA")
+    skip_metadata(s);
+  else
+    s.seek(back);
+}
+
 // "FIELD name k", then k arrays of "name components tuples type" and values.
 void check_field(Scanner& s, const std::string& where) {
   (void)s.word();  // the field's name
@@ -146,6 +159,7 @@ void check_field(Scanner& s, const std::string& where) {
     const long long components = count_word(s, what), tuples = count_word(s, what);
     if (components == 0 || (tuples > 0 && components > (1LL << 40) / tuples)) fail(s.path(), what, "implausible size");
     check_typed_values(s, components * tuples, s.word(), what);
+    skip_array_metadata(s);
   }
 }
 
@@ -199,16 +213,23 @@ bool check_attribute(Scanner& s, const std::string& w, long long n, const std::s
   return true;
 }
 
-// METADATA (format 4.1 and later): lines up to a blank line.
+// METADATA (format 4.1 and later): text lines (COMPONENT_NAMES, INFORMATION,
+// NAME, DATA, ...) up to a blank line. VTK takes a line that starts with a
+// NUL byte for the blank one, so a block running into binary data would put
+// VTK and this check out of step: control bytes and a missing end refuse it.
 void skip_metadata(Scanner& s) {
   s.end_line();
-  std::size_t p = s.position();
   while (!s.at_end()) {
+    const std::size_t p = s.position();
     s.end_line();
     const std::size_t q = s.position();
-    if (q == p + 1) return;  // an empty line ends the block
-    p = q;
+    const std::string_view line = s.bytes().substr(p, q - p);
+    if (line == "\n") return;  // the blank line that ends the block
+    for (const char ch : line.substr(0, line.size() - 1))
+      if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\r')
+        fail(s.path(), "METADATA", "block holds binary data (it is not closed by a blank line)");
   }
+  fail(s.path(), "METADATA", "file is truncated (the block is not closed by a blank line)");
 }
 
 void check_index(long long idx, long long points, const Scanner& s, const std::string& what) {
