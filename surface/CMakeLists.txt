@@ -10,6 +10,7 @@ add_library(cranio_surface
   src/jet_curvature.cpp
   src/laplacian_smoothing.cpp
   src/mesh_cleanup.cpp
+  src/manifold_check.cpp
   src/mesh_topology.cpp
   src/normals_and_areas.cpp
   src/one_ring_curvature.cpp

@@ -1,6 +1,8 @@
 // The surface stage's mesh operations on shapes with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <numbers>
 
 #include <cranio/core.h>
@@ -55,7 +57,77 @@ TEST(Cleanup, SplitsANonManifoldVertex) {
   const Mesh out = cleanup_mesh(m, o, &r);
   EXPECT_EQ(test::non_manifold_vertices(out), 0);
   EXPECT_EQ(r.non_manifold_vertices_split, 1);
+  EXPECT_TRUE(r.repaired);
   EXPECT_EQ(out.F.rows(), 8);
+}
+
+// The faces of a mesh as sorted coordinate triples: equal whatever the
+// vertex numbering.
+std::vector<std::array<double, 9>> face_set(const Mesh& m) {
+  std::vector<std::array<double, 9>> out;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    std::array<std::array<double, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = {m.V(m.F(f, k), 0), m.V(m.F(f, k), 1), m.V(m.F(f, k), 2)};
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());  // keeps the orientation
+    out.push_back({c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2]});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// An already clean manifold skips CGAL's soup repair; the result is the one
+// the repair gives (forced here by a reversed duplicate face, which it drops).
+TEST(Cleanup, ACleanManifoldSkipsTheRepairAndEndsAsTheRepairWould) {
+  Mesh small = icosphere(5.0, 2).mesh;
+  small.V.rowwise() += Eigen::RowVector3d(200, 0, 0);
+  Mesh clean = concat(icosphere(50.0, 8).mesh, small);
+  clean.V.conservativeResize(clean.V.rows() + 1, 3);  // an isolated vertex
+  clean.V.row(clean.V.rows() - 1) = Eigen::RowVector3d(0, 0, 500);
+  Mesh forced = clean;
+  forced.F.conservativeResize(forced.F.rows() + 1, 3);
+  forced.F.row(forced.F.rows() - 1) = clean.F.row(3).reverse();
+  CleanupReport fast, repaired;
+  const Mesh a = cleanup_mesh(clean, {}, &fast);
+  const Mesh b = cleanup_mesh(forced, {}, &repaired);
+  EXPECT_FALSE(fast.repaired);
+  EXPECT_TRUE(repaired.repaired);
+  EXPECT_EQ(face_set(a), face_set(b));
+  EXPECT_EQ(a.V.rows(), b.V.rows());
+  EXPECT_EQ(fast.components_removed, 1);
+  EXPECT_EQ(fast.component_faces_removed, small.F.rows());
+  EXPECT_EQ(fast.isolated_vertices_removed, 1);
+  EXPECT_EQ(repaired.components_removed, 1);
+  // Kept vertices keep their order.
+  EXPECT_TRUE(a.V.isApprox(clean.V.topRows(a.V.rows())));
+}
+
+// Anything the repair might change sends the mesh to it.
+TEST(Cleanup, EveryDefectTheRepairFixesIsNotTakenForClean) {
+  const Mesh sphere = icosphere(50.0, 6).mesh;
+  std::vector<std::pair<std::string, Mesh>> cases;
+  Mesh m = sphere;
+  m.V.row(m.F(0, 2)) = 0.5 * (m.V.row(m.F(0, 0)) + m.V.row(m.F(0, 1)));  // a zero-area face
+  cases.emplace_back("collinear face", m);
+  m = sphere;
+  m.F.row(5) = sphere.F.row(5).reverse().eval();  // one face turned over
+  cases.emplace_back("flipped face", m);
+  m = sphere;
+  m.V.conservativeResize(m.V.rows() + 1, 3);
+  m.V.row(m.V.rows() - 1) = m.V.row(0);  // two vertices at one point
+  m.F(0, 0) = static_cast<int>(m.V.rows() - 1);
+  cases.emplace_back("duplicate point", m);
+  m = sphere;
+  m.V.conservativeResize(m.V.rows() + 1, 3);
+  m.V.row(m.V.rows() - 1) = Eigen::RowVector3d(0, 0, 0);
+  m.F.conservativeResize(m.F.rows() + 1, 3);
+  m.F.row(m.F.rows() - 1) << sphere.F(0, 0), sphere.F(0, 1),
+      static_cast<int>(m.V.rows() - 1);  // a third face on an edge
+  cases.emplace_back("edge in three faces", m);
+  for (const auto& [name, mesh] : cases) {
+    CleanupReport r;
+    (void)cleanup_mesh(mesh, {}, &r);
+    EXPECT_TRUE(r.repaired) << name;
+  }
 }
 
 // Inner layers go, the outer skin stays whole.

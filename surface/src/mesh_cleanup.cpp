@@ -11,8 +11,12 @@
 #include <CGAL/Surface_mesh.h>
 #include <cranio/core/error.h>
 #include <cranio/surface.h>
+#include <algorithm>
 #include <array>
+#include <numeric>
 #include <vector>
+
+#include "mesh_topology.h"
 
 namespace cranio {
 namespace {
@@ -22,10 +26,74 @@ using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
+// Faces whose squared area is within this share of |e1|^2 |e2|^2 may be
+// exactly degenerate: CGAL's exact predicates decide them.
+constexpr double kNearZeroArea2 = 1e-20;
+
+// The faces to keep: the largest component, or those of at least
+// min_component_fraction of the faces (CGAL's rules, counted in faces).
+std::vector<char> kept_components(const std::vector<std::array<int, 3>>& nb, const std::vector<char>& usable,
+                                  const CleanupOptions& options, CleanupReport& r) {
+  int count = 0;
+  const std::vector<int> label = surface_detail::face_components(nb, usable, count);
+  std::vector<long long> size(static_cast<std::size_t>(count), 0);
+  for (int l : label)
+    if (l >= 0) ++size[static_cast<std::size_t>(l)];
+  const long long total = std::accumulate(size.begin(), size.end(), 0LL);
+  std::vector<char> keep_label(size.size(), 1);
+  if (options.keep_largest_component && count > 0) {
+    const auto largest = std::max_element(size.begin(), size.end()) - size.begin();
+    std::fill(keep_label.begin(), keep_label.end(), 0);
+    keep_label[static_cast<std::size_t>(largest)] = 1;
+  } else if (!options.keep_largest_component && options.min_component_fraction > 0.0) {
+    const auto threshold = static_cast<long long>(options.min_component_fraction * static_cast<double>(total));
+    for (std::size_t l = 0; l < size.size(); ++l) keep_label[l] = size[l] >= threshold ? 1 : 0;
+  }
+  std::vector<char> keep(label.size(), 0);
+  for (std::size_t f = 0; f < label.size(); ++f)
+    keep[f] = label[f] >= 0 && keep_label[static_cast<std::size_t>(label[f])];
+  for (std::size_t l = 0; l < size.size(); ++l)
+    if (!keep_label[l]) {
+      ++r.components_removed;
+      r.component_faces_removed += size[l];
+    }
+  return keep;
+}
+
 }  // namespace
 
 Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport* report) {
   CleanupReport r;
+  {
+    // A mesh that is already a clean oriented manifold (iso-surfaces of a
+    // mask usually are) needs only the component rule and the isolated
+    // vertices: done here in O(F log F), CGAL's soup repair being ~10x slower.
+    std::vector<char> usable(static_cast<std::size_t>(mesh.F.rows()), 1);
+    long long repeated = 0;
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+      const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+      if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
+        throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
+      if (a == b || b == c || a == c) {
+        usable[static_cast<std::size_t>(f)] = 0;
+        ++repeated;
+      }
+    }
+    std::vector<std::array<int, 3>> nb;
+    if ((repeated == 0 || options.remove_degenerate_faces) &&
+        surface_detail::is_clean_manifold(mesh.V, mesh.F, usable, nb, kNearZeroArea2)) {
+      r.degenerate_faces_removed = repeated;
+      Mesh out = surface_detail::submesh(mesh, kept_components(nb, usable, options, r));
+      std::vector<char> used(static_cast<std::size_t>(mesh.V.rows()), 0);
+      for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+        if (usable[static_cast<std::size_t>(f)])
+          for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(mesh.F(f, k))] = 1;
+      r.isolated_vertices_removed = std::count(used.begin(), used.end(), 0);
+      r.repaired = false;
+      if (report != nullptr) *report = r;
+      return out;
+    }
+  }
   std::vector<Point> points(static_cast<std::size_t>(mesh.V.rows()));
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
     points[static_cast<std::size_t>(i)] = Point(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
@@ -33,8 +101,6 @@ Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport
   polygons.reserve(static_cast<std::size_t>(mesh.F.rows()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
-      throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
     // Repeated vertices: counted and dropped here, before the soup repair.
     if (options.remove_degenerate_faces && (a == b || b == c || a == c)) {
       ++r.degenerate_faces_removed;

@@ -1,40 +1,27 @@
 #include "mesh_topology.h"
 
 #include <algorithm>
-#include <numeric>
 
 namespace cranio::surface_detail {
-namespace {
 
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-      x = parent[static_cast<std::size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-};
-
-}  // namespace
-
-std::vector<std::array<int, 3>> face_neighbours(const MatrixX3i& F) {
+std::vector<std::pair<long long, int>> sorted_edge_uses(const MatrixX3i& F, const std::vector<char>* usable) {
   const auto nf = static_cast<std::size_t>(F.rows());
-  std::vector<std::pair<long long, int>> edges;  // (edge key, 3 * face + k)
+  std::vector<std::pair<long long, int>> edges;
   edges.reserve(3 * nf);
-  for (std::size_t f = 0; f < nf; ++f)
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (usable != nullptr && !(*usable)[f]) continue;
     for (int k = 0; k < 3; ++k) {
       const long long a = F(static_cast<Eigen::Index>(f), k), b = F(static_cast<Eigen::Index>(f), (k + 1) % 3);
       edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(3 * f) + k);
     }
+  }
   std::sort(edges.begin(), edges.end());
+  return edges;
+}
+
+std::vector<std::array<int, 3>> face_neighbours(const MatrixX3i& F) {
+  const auto nf = static_cast<std::size_t>(F.rows());
+  const auto edges = sorted_edge_uses(F, nullptr);
   std::vector<std::array<int, 3>> nb(nf, {-1, -1, -1});
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
@@ -76,15 +63,17 @@ Mesh submesh(const Mesh& mesh, const std::vector<char>& keep) {
   Mesh out;
   out.frame = mesh.frame;
   out.F.resize(nf, 3);
+  // Kept vertices keep their order.
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    if (keep[static_cast<std::size_t>(f)])
+      for (int k = 0; k < 3; ++k) remap[static_cast<std::size_t>(mesh.F(f, k))] = 0;
   int nv = 0;
+  for (int& m : remap)
+    if (m == 0) m = nv++;
   Eigen::Index row = 0;
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     if (!keep[static_cast<std::size_t>(f)]) continue;
-    for (int k = 0; k < 3; ++k) {
-      int& m = remap[static_cast<std::size_t>(mesh.F(f, k))];
-      if (m < 0) m = nv++;
-      out.F(row, k) = m;
-    }
+    for (int k = 0; k < 3; ++k) out.F(row, k) = remap[static_cast<std::size_t>(mesh.F(f, k))];
     ++row;
   }
   out.V.resize(nv, 3);

@@ -176,6 +176,10 @@ struct CleanupReport {
   long long components_removed = 0;
   long long component_faces_removed = 0;
   long long isolated_vertices_removed = 0;
+  // False when the mesh was already a clean oriented manifold, so that only
+  // the component rule and the isolated vertices applied (CGAL's soup
+  // repair was not needed).
+  bool repaired = true;
 };
 
 struct OuterShellReport {
