@@ -43,8 +43,10 @@ add_executable(cranio_tests
   orthanc_server.cpp
   ct_cases.cpp)
 target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel SQLite::SQLite3 GTest::gtest)
-# White-box tests of registration internals (the E-step's radius grid).
-target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)
+# White-box tests of registration internals (the E-step's radius grid) and
+# of the mask's distance transform.
+target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src
+  ${PROJECT_SOURCE_DIR}/segmentation/src)
 target_compile_definitions(cranio_tests PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

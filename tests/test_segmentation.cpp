@@ -4,7 +4,12 @@
 #include <cranio/core/error.h>
 #include <cranio/segmentation.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
+
+#include "distance_transform.h"
 
 namespace cranio {
 namespace {
@@ -18,6 +23,49 @@ VolumeRead make_volume(int n, double spacing, float background) {
   r.value_min = background;
   r.value_max = 1000;
   return r;
+}
+
+// The separable transform equals brute force on an anisotropic grid whose
+// sizes are not multiples of the 16-line blocks: sparse sites plus a solid
+// box (runs of zeros), unclamped and clamped.
+TEST(DistanceTransform, EqualsBruteForceOnAnAnisotropicGrid) {
+  const std::array<int, 3> size{21, 18, 35};
+  const std::array<double, 3> w{0.49, 1.0, 2.25};
+  const auto index = [&](int i, int j, int k) { return static_cast<std::size_t>(i + size[0] * (j + size[1] * k)); };
+  std::vector<std::uint8_t> sites(static_cast<std::size_t>(size[0] * size[1] * size[2]), 0);
+  std::mt19937 rng(5);
+  std::vector<std::array<int, 3>> where;
+  for (int i = 0; i < 12; ++i)
+    where.push_back({static_cast<int>(rng() % 21), static_cast<int>(rng() % 18), static_cast<int>(rng() % 35)});
+  for (int k = 20; k < 30; ++k)
+    for (int j = 3; j < 12; ++j)
+      for (int i = 5; i < 16; ++i) where.push_back({i, j, k});
+  for (const auto& p : where) sites[index(p[0], p[1], p[2])] = 1;
+  for (const float max2 : {std::numeric_limits<float>::infinity(), 1.5f}) {
+    const std::vector<float> d = segmentation_detail::squared_distance_transform(sites, size, w, max2);
+    double worst = 0.0;
+    int wrong_clamp = 0;
+    for (int k = 0; k < size[2]; ++k)
+      for (int j = 0; j < size[1]; ++j)
+        for (int i = 0; i < size[0]; ++i) {
+          double best = 1e300;
+          for (const auto& p : where)
+            best = std::min(
+                best, w[0] * (i - p[0]) * (i - p[0]) + w[1] * (j - p[1]) * (j - p[1]) + w[2] * (k - p[2]) * (k - p[2]));
+          const float got = d[index(i, j, k)];
+          if (best > max2 * (1 + 1e-6)) {
+            wrong_clamp += std::isinf(got) ? 0 : 1;
+          } else if (best < max2 * (1 - 1e-6)) {
+            worst = std::max(worst, std::abs(got - best) / std::max(1.0, best));
+          }
+        }
+    EXPECT_LT(worst, 1e-5) << max2;
+    EXPECT_EQ(wrong_clamp, 0) << max2;
+  }
+  // No site: +inf everywhere.
+  const std::vector<float> none =
+      segmentation_detail::squared_distance_transform(std::vector<std::uint8_t>(sites.size(), 0), size, w);
+  EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](float x) { return std::isinf(x); }));
 }
 
 // Closing fills a 2 mm slot in a slab (narrower than twice the radius) and

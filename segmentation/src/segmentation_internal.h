@@ -28,18 +28,4 @@ bool has_dicom_preamble(const std::string& path);
 
 }  // namespace cranio::segmentation_detail
 
-#include <array>
-#include <cstdint>
-#include <vector>
-
-namespace cranio::segmentation_detail {
-
-// Squared Euclidean distance transform (Felzenszwalb & Huttenlocher 2012),
-// exact, linear time, separable. `sites[i]` != 0 marks the points distances
-// are measured to; `weights` are the squared lengths of one voxel step along
-// i, j, k (use (spacing / radius)^2 to make an ellipsoid a unit ball).
-// Voxels outside the grid are not sites. Returns +inf where no site exists.
-std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& sites, const std::array<int, 3>& size,
-                                              const std::array<double, 3>& weights);
-
-}  // namespace cranio::segmentation_detail
+#include "distance_transform.h"

@@ -45,9 +45,11 @@ struct Embree {
 // that: no self-hit on its own plane or its neighbours' in float.
 constexpr float kRayOffset = 1e-3f;
 
-// Share of front-hemisphere rays that escape the mesh, per face; `rays`
-// receives the number cast.
-std::vector<float> face_visibility(const Mesh& mesh, int directions, long long& rays) {
+// Whether each face sees the outside along at least min_visibility of its
+// front-hemisphere directions; `rays` receives the number cast. A face's
+// rays stop as soon as the answer is known (about half of them on the skin
+// and in closed inner layers alike).
+std::vector<char> face_visible(const Mesh& mesh, int directions, double min_visibility, long long& rays) {
   const auto nf = static_cast<std::size_t>(mesh.F.rows());
   Embree e;
   e.device = rtcNewDevice(nullptr);
@@ -72,10 +74,14 @@ std::vector<float> face_visibility(const Mesh& mesh, int directions, long long& 
   rtcCommitScene(e.scene);
 
   const std::vector<Eigen::Vector3f> dirs = fibonacci_directions(directions);
-  std::vector<float> visibility(nf, 0.0f);
+  std::vector<char> visible(nf, 0);
   long long cast = 0;
 #pragma omp parallel for schedule(dynamic, 1024) reduction(+ : cast)
   for (long fi = 0; fi < static_cast<long>(nf); ++fi) {
+    if (min_visibility <= 0.0) {  // every face passes, rays or not
+      visible[static_cast<std::size_t>(fi)] = 1;
+      continue;
+    }
     const auto f = static_cast<Eigen::Index>(fi);
     const Eigen::Vector3f a(vb + 3 * mesh.F(f, 0)), b(vb + 3 * mesh.F(f, 1)), c(vb + 3 * mesh.F(f, 2));
     Eigen::Vector3f n = (b - a).cross(c - a);
@@ -86,10 +92,15 @@ std::vector<float> face_visibility(const Mesh& mesh, int directions, long long& 
     const float offset = kRayOffset * std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    int front = 0, open = 0;
+    int front = 0;
+    for (const Eigen::Vector3f& d : dirs) front += d.dot(n) > 0.0f ? 1 : 0;
+    if (front == 0) continue;
+    // open / front >= min_visibility, decided by the first rays that settle it.
+    const auto needed = static_cast<int>(std::ceil(min_visibility * front - 1e-9));
+    int open = 0, closed = 0;
     for (const Eigen::Vector3f& d : dirs) {
+      if (open >= needed || front - closed < needed) break;
       if (d.dot(n) <= 0.0f) continue;
-      ++front;
       RTCRay ray{};
       const Eigen::Vector3f start = o + offset * n;
       ray.org_x = start.x();
@@ -102,13 +113,13 @@ std::vector<float> face_visibility(const Mesh& mesh, int directions, long long& 
       ray.tfar = std::numeric_limits<float>::infinity();
       ray.mask = 0xFFFFFFFFu;
       rtcOccluded1(e.scene, &ctx, &ray);
-      if (ray.tfar >= 0.0f) ++open;  // tfar = -inf marks an occluded ray
+      ++(ray.tfar >= 0.0f ? open : closed);  // tfar = -inf marks an occluded ray
     }
-    cast += front;
-    visibility[static_cast<std::size_t>(fi)] = front > 0 ? static_cast<float>(open) / static_cast<float>(front) : 0.0f;
+    cast += open + closed;
+    visible[static_cast<std::size_t>(fi)] = open >= needed ? 1 : 0;
   }
   rays = cast;
-  return visibility;
+  return visible;
 }
 
 // Keeps only the largest face-connected component of `keep`; returns the
@@ -185,10 +196,8 @@ Mesh outer_shell(const Mesh& mesh, const OuterShellOptions& options, OuterShellR
     if (report) *report = rep;
     return mesh;
   }
-  const std::vector<float> visibility = face_visibility(mesh, options.directions, rep.rays);
   // Faces bright enough, then their largest component.
-  std::vector<char> keep(nf, 0);
-  for (std::size_t f = 0; f < nf; ++f) keep[f] = visibility[f] >= options.min_visibility ? 1 : 0;
+  std::vector<char> keep = face_visible(mesh, options.directions, options.min_visibility, rep.rays);
   rep.faces_rejected = static_cast<long long>(std::count(keep.begin(), keep.end(), 0));
   if (rep.faces_rejected == static_cast<long long>(nf))
     throw ComputationError("no face is visible from outside", ErrorContext("", "", "[outer_shell] min_visibility"),
