@@ -121,13 +121,15 @@ void check_vtp_sizes(const std::string& b, const std::filesystem::path& path) {
                                               "Int64", "UInt64", "Float32", "Float64", "String", "Bit"};
     if (!kTypes.count(attribute(tag, "type").value_or("")))
       fail(path, what, "unknown type '" + attribute(tag, "type").value_or("").substr(0, 40) + "'");
-    const std::string& format = *named;
-    if (format == "binary") {
+    if (*named != "ascii" && *named != "binary" && *named != "appended")
+      fail(path, what, "unknown format '" + named->substr(0, 40) + "' (ascii, binary or appended)");
+    const vtp::Storage where = vtp::storage(tag);
+    if (where == vtp::Storage::Inline) {
       const std::size_t close = b.find('<', tag_end);
       const std::size_t stored = (close == std::string::npos ? b.size() : close) - tag_end;
       const std::size_t start = tag_end;  // a structured binding cannot be captured (clang 14)
       check_header([&](std::size_t n) { return base64_prefix(b, start, n); }, stored * 3 / 4, l, path, what);
-    } else if (format == "appended") {
+    } else if (where == vtp::Storage::Appended) {
       if (!appended) fail(path, what, "appended array without AppendedData");
       const double offset = std::strtod(attribute(tag, "offset").value_or("0").c_str(), nullptr);
       if (!(offset >= 0.0) || offset >= static_cast<double>(b.size() - *appended))

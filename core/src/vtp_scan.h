@@ -78,6 +78,15 @@ inline std::string base64_prefix(const std::string& b, std::size_t at, std::size
   return out;
 }
 
+// Where an array's values are, by VTK 9.1's own rule: an `offset`
+// attribute means the appended section whatever `format` says; otherwise
+// `format` "binary" means inline base64, anything else inline text.
+enum class Storage { Ascii, Inline, Appended };
+inline Storage storage(const std::string& tag) {
+  if (attribute(tag, "offset")) return Storage::Appended;
+  return attribute(tag, "format").value_or("") == "binary" ? Storage::Inline : Storage::Ascii;
+}
+
 struct Layout {
   bool little_endian = true;
   int header_bytes = 4;    // header_type UInt32 or UInt64

@@ -126,15 +126,15 @@ void check_vtp_strings(const std::string& b, std::size_t xml_end, std::optional<
                        const vtp::Layout& l, const std::filesystem::path& path) {
   if (l.compressed && l.max_ratio != 1032.0) return;  // plain or zlib only
   for (const auto& [tag_end, tag] : vtp::tags(b, "<Array", xml_end)) {
-    const std::string format = vtp::attribute(tag, "format").value_or("");
-    if (vtp::attribute(tag, "type").value_or("") != "String" || (format != "appended" && format != "binary")) continue;
+    const vtp::Storage where = vtp::storage(tag);
+    if (vtp::attribute(tag, "type").value_or("") != "String" || where == vtp::Storage::Ascii) continue;
     const std::string what = "string array " + vtp::attribute(tag, "Name").value_or("?");
-    if (format == "appended" && !appended) continue;  // check_vtp_sizes refuses it
-    const std::size_t at = format == "binary"
+    if (where == vtp::Storage::Appended && !appended) continue;  // check_vtp_sizes refuses it
+    const std::size_t at = where == vtp::Storage::Inline
                                ? tag_end
                                : *appended + static_cast<std::size_t>(std::strtod(
                                                  vtp::attribute(tag, "offset").value_or("0").c_str(), nullptr));
-    const std::string data = array_bytes(b, at, format == "binary" || base64, l, path, what);
+    const std::string data = array_bytes(b, at, where == vtp::Storage::Inline || base64, l, path, what);
     const auto strings = static_cast<double>(std::count(data.begin(), data.end(), '\0'));
     const double values = room(b, tag_end - tag.size() - 1, tag);
     if (strings > values)
