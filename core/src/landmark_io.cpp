@@ -48,6 +48,17 @@ double number(const std::string& text, const fs::path& path, const std::string& 
   return v;
 }
 
+// A text field of a markups object: absent is empty, a whole number is its
+// digits (older files store coordinateSystem as 0 or 1), anything else is
+// refused (nlohmann's type error escaped here: found by fuzz_landmarks).
+std::string text_field(const nlohmann::json& o, const char* key, const fs::path& path, const std::string& where) {
+  if (!o.contains(key)) return {};
+  const nlohmann::json& v = o[key];
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  io::fail(path, where, std::string("\"") + key + "\" is not text");
+}
+
 // 3D Slicer markups: {"markups": [{"coordinateSystem": "LPS",
 // "controlPoints": [{"label": ..., "position": [x, y, z]}]}]}.
 LandmarkSet read_markups_json(const fs::path& path, const std::string& text) {
@@ -66,7 +77,7 @@ LandmarkSet read_markups_json(const fs::path& path, const std::string& text) {
     io::fail(path, "markups", "no \"markups\" list: not a 3D Slicer markups file");
   for (const auto& m : j["markups"]) {
     if (!m.is_object()) io::fail(path, "markups", "a markup is not an object");
-    const std::string cs = m.value("coordinateSystem", std::string());
+    const std::string cs = text_field(m, "coordinateSystem", path, "markups");
     if (!cs.empty()) out.coordinate_system = cs == "0" ? "RAS" : cs == "1" ? "LPS" : cs;
     if (!m.contains("controlPoints")) continue;
     std::size_t k = 0;
@@ -75,7 +86,7 @@ LandmarkSet read_markups_json(const fs::path& path, const std::string& text) {
       if (!p.is_object() || !p.contains("position") || !p["position"].is_array() || p["position"].size() != 3)
         io::fail(path, where, "a control point without a 3-number position");
       Landmark l;
-      l.name = p.value("label", std::string());
+      l.name = text_field(p, "label", path, where);
       for (int c = 0; c < 3; ++c) {
         if (!p["position"][static_cast<std::size_t>(c)].is_number()) io::fail(path, where, "position is not numeric");
         l.position[c] = p["position"][static_cast<std::size_t>(c)].get<double>();
