@@ -47,6 +47,7 @@ struct AnnealFloor {
   double value = 0.0;  // normalised units; 0 = none
   int steps = 0;
   bool release = false;
+  bool keep_last = false;  // CpdOptions::anneal_keep: end at the last halved floor instead of none
   [[nodiscard]] bool active() const { return value > 0; }
   // The floored phase only has to find the basin: the coarse tolerance
   // suffices there; the full tolerance applies once sigma is free.
@@ -56,15 +57,25 @@ struct AnnealFloor {
   // EM has converged with the floor in place: halve it while it still
   // binds (sigma^2 within this factor of it) and steps remain, else drop it.
   static constexpr double kBinding = 1.5;
-  void lower(double sigma2) {
+  // `copy`: the moved points sit on fixed points (on_fixed_points), so a
+  // free sigma can only sharpen the fit: the floor is released even when
+  // keep_last asks to keep it.
+  void lower(double sigma2, bool copy) {
     if (steps > 0 && sigma2 < kBinding * value) {
       value *= 0.5;
       --steps;
+    } else if (keep_last && !copy) {
+      release = false;  // EM has converged at the last floor: done
     } else {
       value = 0.0;
     }
   }
 };
+
+// Whether the moved points sit on fixed points, as a copy does and a
+// different sampling does not: their median nearest-fixed distance is below
+// a tenth of the floor's sigma (a resampling's is about the spacing).
+bool on_fixed_points(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double floor2);
 
 // What one policy step reports to the driver. The step has already updated
 // the model and the E-step `e` to the new parameters.
@@ -229,7 +240,8 @@ EmOutcome drive_em(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y, d
         Model::kDeformable && change < o.nonrigid_tolerance * std::sqrt(sigma2) && sigma2_change < o.nonrigid_tolerance;
     if (small_change || change < o.parameter_tolerance || settled) {
       if (floor.active() && floor.release) {
-        floor.lower(sigma2);  // converged on the smooth mixture: refine towards a free sigma
+        // Converged on the smooth mixture: refine towards a free sigma.
+        floor.lower(sigma2, floor.keep_last && floor.steps == 0 && on_fixed_points(X, tree, TY, floor.value));
         policy.restart();
         continue;
       }

@@ -107,7 +107,8 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
     // stage starts from their pose, and its sigma^2 ends above the floor
     // when the fit is good; lowering it there only added iterations
     // (80k: 34 -> 50).
-    const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal_steps : 0, finest};
+    const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal_steps : 0, finest,
+                            finest && !Model::kDeformable && o.anneal_keep};
     const double tol = finest ? o.tolerance : o.coarse_tolerance;
     EmOutcome r;
     std::string start_note;

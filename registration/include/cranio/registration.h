@@ -35,9 +35,15 @@ struct CpdOptions {
   // there, then release it (docs/registration.md). Off reproduces plain CPD.
   bool anneal = true;
   // Finest level: halve the floor this many times, converging at each,
-  // before releasing it (0 = release at once). One step is what the cropped
-  // synthetic head needed; each costs iterations (rigid 8k: 16 -> 23 -> 32).
-  int anneal_steps = 1;
+  // before releasing it (0 = release at once) or, with anneal_keep, ending
+  // there (docs/registration.md).
+  int anneal_steps = 3;
+  // Rigid and affine, finest level: end at the last halved floor (h^2 / 8
+  // with 3 steps) instead of releasing sigma. Released, sigma falls below
+  // the point spacing and each moving point locks onto its nearest fixed
+  // one: with moving and fixed sampled differently (8k and 9k points) the
+  // pose ended 1.03 mm RMS from the truth, kept 0.13 mm, in half the time.
+  bool anneal_keep = true;
   // Adaptive over-relaxed EM: steps stretched by up to overrelax_max while the
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
@@ -110,6 +116,7 @@ struct CpdOptions {
               {"principal_axes", InitialAlignment::PrincipalAxes}});
     v("anneal", anneal);
     v("anneal_steps", anneal_steps);
+    v("anneal_keep", anneal_keep);
     v("overrelax_max", overrelax_max);
     v("overrelax_growth", overrelax_growth);
     v("squarem", squarem);
