@@ -5,7 +5,9 @@ cranio_target(bench_mesh_io)
 
 add_executable(bench_registration bench_registration.cpp)
 target_link_libraries(bench_registration PRIVATE cranio_registration cranio_surface cranio_fixtures benchmark::benchmark)
-target_compile_definitions(bench_registration PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(bench_registration PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_registration cranio)
 cranio_target(bench_registration)
 
 add_executable(bench_surface bench_surface.cpp)

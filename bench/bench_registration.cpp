@@ -5,13 +5,24 @@
 //   rigid 80k x 88k   rotation error <= 0.1 deg, <= 10 s, peak RSS <= 1 GiB
 //   nonrigid 8k x 8k  <= 1.5 s
 //   nonrigid 80k x 80k full resolution <= 15 s
+// Issue 20 (as processes: `cranio register` from the PLY files to the
+// written one, timed from outside; moving and fixed sampled differently):
+//   rigid 35k x 141k  <= 3 s, RMS to the true positions within 10 % of
+//                     the figure before the speed work
+//   rigid 8k x 8k     <= 0.3 s (8k x 9k here)
+//   rigid 80k x 88k   for comparison with the in-process case
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <cranio/core/kd_tree.h>
 #include <cranio/registration.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
+
+#include <cranio/core/mesh_io.h>
+#include <cranio/fixtures.h>
 
 #include "../tests/registration_cases.h"
 
@@ -56,7 +67,9 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
   state.counters["rot_err_deg"] = test::rotation_error_deg(r.similarity.R, c.truth.R);
   state.counters["iterations"] = r.iterations;
   state.counters["converged"] = r.converged;
-  state.counters["mean_err_mm"] = (r.moved - c.true_positions).rowwise().norm().mean();
+  const Eigen::VectorXd err = (r.moved - c.true_positions).rowwise().norm();
+  state.counters["mean_err_mm"] = err.mean();
+  state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
   state.counters["surface_rms_mm"] = r.rms;
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_mb());
   state.counters["N"] = static_cast<double>(c.fixed.rows());
@@ -66,6 +79,56 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
     levels += l.stage + " " + std::to_string(l.fixed_points) + ":" + std::to_string(l.iterations) + "it/" +
               std::to_string(l.seconds).substr(0, 5) + "s ";
   state.SetLabel(levels);
+}
+
+// `cranio register --mode rigid` as a process on the case's meshes.
+void run_process(benchmark::State& state, int n_moving, int n_fixed) {
+  HeadOptions o;
+  o.seed = 11;
+  o.vertices = n_moving;
+  Mesh moving = infant_head(o).mesh;
+  o.vertices = n_fixed;
+  Mesh fixed = infant_head(o).mesh;
+  const Similarity truth = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
+  fixed.V = truth.apply(fixed.V);
+  const MatrixX3d true_positions = truth.apply(moving.V);
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cranio_bench_register_" + std::to_string(n_moving));
+  fs::create_directories(dir);
+  write_mesh(moving, dir / "moving.ply");
+  write_mesh(fixed, dir / "fixed.ply");
+  const std::string cmd = std::string(CRANIO_BINARY) + " register '" + (dir / "moving.ply").string() + "' '" +
+                          (dir / "fixed.ply").string() + "' -o '" + (dir / "moved.ply").string() +
+                          "' --mode rigid > /dev/null";
+  for (auto _ : state) {
+    fs::remove(dir / "moved.ply");
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = std::system(cmd.c_str());
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (status != 0) {
+      state.SkipWithError("cranio register failed");
+      return;
+    }
+  }
+  const Mesh moved = read_mesh(dir / "moved.ply");
+  const Eigen::VectorXd err = (moved.V - true_positions).rowwise().norm();
+  state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
+  state.counters["mean_err_mm"] = err.mean();
+  state.counters["N"] = static_cast<double>(fixed.V.rows());
+  state.counters["M"] = static_cast<double>(moving.V.rows());
+}
+void BM_rigid_8k_process(benchmark::State& s) {
+  run_process(s, 8000, 8800);
+}
+void BM_rigid_35k_141k_process(benchmark::State& s) {
+  run_process(s, 35000, 141000);
+}
+void BM_rigid_80k_88k_process(benchmark::State& s) {
+  run_process(s, 80000, 88000);
+}
+void BM_rigid_35k_141k(benchmark::State& s) {
+  static const Case c = make_case(35000, 141000, false);
+  run(s, c, {});
 }
 
 void BM_rigid_8k(benchmark::State& s) {
@@ -222,6 +285,10 @@ int main(int argc, char** argv) {
   const Entry cases[] = {
       {"cpd_rigid_8k", BM_rigid_8k, 3},
       {"cpd_rigid_80k_88k", BM_rigid_80k, 1},
+      {"cpd_rigid_35k_141k", BM_rigid_35k_141k, 1},
+      {"cpd_rigid_35k_141k_process", BM_rigid_35k_141k_process, 2},
+      {"cpd_rigid_8k_process", BM_rigid_8k_process, 3},
+      {"cpd_rigid_80k_88k_process", BM_rigid_80k_88k_process, 1},
       {"cpd_nonrigid_8k", BM_nonrigid_8k, 3},
       {"cpd_nonrigid_80k", BM_nonrigid_80k, 1},
       {"cpd_nonrigid_8k_no_early_stop", BM_nonrigid_8k_no_early_stop, 3},
@@ -231,8 +298,10 @@ int main(int argc, char** argv) {
       {"cpd_rigid_cropped_head_40_poses", BM_rigid_cropped_head_40_poses, 1},
       {"cpd_rigid_8k_dense_30_iterations", BM_rigid_8k_dense, 1},
   };
-  for (const Entry& e : cases)
-    benchmark::RegisterBenchmark(e.name, e.run)->Unit(benchmark::kMillisecond)->Iterations(e.iterations);
+  for (const Entry& e : cases) {
+    auto* b = benchmark::RegisterBenchmark(e.name, e.run)->Unit(benchmark::kMillisecond)->Iterations(e.iterations);
+    if (std::string(e.name).ends_with("_process")) b->UseManualTime();  // the child's wall time
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -1,5 +1,7 @@
 // CT -> surface benchmarks (issue 3 targets on the 2-core reference machine):
-//   end to end, 512x512x300 phantom DICOM series   <= 20 s wall, peak RSS <= 4 GiB
+//   end to end, 512x512x300 phantom DICOM series   <= 5 s wall as a process (issue 20), from DICOM
+//                                                  files not in the page cache to the written
+//                                                  surface; peak RSS <= 1.5 GiB
 //   outer shell on a 1M-face mesh                   <= 2 s
 //   decimation 165k -> 16k faces, manifold          <= 0.25 s (against MeshLab: bench_decimate_vs_meshlab)
 //   decimation 1M -> 100k faces, manifold           <= 1.5 s
@@ -12,6 +14,11 @@
 #include <cranio/segmentation.h>
 #include <cranio/surface.h>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +28,20 @@ namespace {
 using namespace cranio;
 namespace fs = std::filesystem;
 
+// Evicts a folder's files from the page cache (POSIX_FADV_DONTNEED drops
+// clean pages; no root needed), so that each run reads the series from disk.
+void drop_from_page_cache(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const int fd = ::open(e.path().c_str(), O_RDONLY);
+    if (fd < 0) continue;
+    ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    ::close(fd);
+  }
+}
+
+// The whole `cranio surface` process, timed from outside: start-up, DICOM
+// read, mask, surface and the written PLY.
 void EndToEnd512(benchmark::State& state) {
   const fs::path dir = fs::temp_directory_path() / "cranio_bench_ct512";
   if (!fs::exists(dir / "ct")) {
@@ -36,16 +57,24 @@ void EndToEnd512(benchmark::State& state) {
     const std::string cmd = std::string(CRANIO_BINARY) + " surface '" + (dir / "ct").string() + "' -o '" +
                             (dir / "head.ply").string() + "' --json '" + (dir / "summary.json").string() +
                             "' > /dev/null";
-    if (std::system(cmd.c_str()) != 0) {
+    fs::remove(dir / "head.ply");
+    drop_from_page_cache(dir / "ct");
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = std::system(cmd.c_str());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status != 0 || !fs::exists(dir / "head.ply")) {
       state.SkipWithError("cranio surface failed");
       return;
     }
+    state.SetIterationTime(wall);
     std::ifstream in(dir / "summary.json");
     j = nlohmann::json::parse(in);
-    state.SetIterationTime(j["seconds"].get<double>());
   }
-  state.counters["peak_rss_mib"] = j["peak_rss_mib"].get<double>();
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  state.counters["peak_rss_mib"] = static_cast<double>(children.ru_maxrss) / 1024.0;  // the largest child's
   state.counters["faces"] = j["faces"].get<double>();
+  state.counters["s_in_process"] = j["seconds"].get<double>();
   for (const auto& s : j["stages"]) state.counters["s_" + s["stage"].get<std::string>()] = s["seconds"].get<double>();
 }
 BENCHMARK(EndToEnd512)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(2);
