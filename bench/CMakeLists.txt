@@ -8,6 +8,8 @@ target_link_libraries(bench_registration PRIVATE cranio_registration cranio_surf
 target_compile_definitions(bench_registration PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(bench_registration cranio)
+# The one-pass floor times the private E-step directly.
+target_include_directories(bench_registration PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)
 cranio_target(bench_registration)
 
 add_executable(bench_surface bench_surface.cpp)

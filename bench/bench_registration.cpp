@@ -25,6 +25,7 @@
 #include <cranio/fixtures.h>
 
 #include "../tests/registration_cases.h"
+#include "estep.h"
 
 namespace {
 using namespace cranio;
@@ -129,6 +130,37 @@ void BM_rigid_80k_88k_process(benchmark::State& s) {
 void BM_rigid_35k_141k(benchmark::State& s) {
   static const Case c = make_case(35000, 141000, false);
   run(s, c, {});
+}
+
+// Issue 20's floor: one pass over the points, a KD-tree over the fixed
+// points plus one truncated E-step of the moved points at the final
+// sigma^2; the rigid finest level's time per EM iteration is reported as a
+// multiple of it (target <= 3).
+void one_pass(benchmark::State& s, int n_moving, int n_fixed) {
+  const Case c = make_case(n_moving, n_fixed, false);
+  const CpdOptions o;
+  const RegistrationResult r = register_cpd(c.moving, c.fixed, o);
+  double pass = 0.0;
+  for (auto _ : s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const KdTree tree(c.fixed);
+    const reg::EStep e = reg::estep_truncated(c.fixed, tree, r.moved, r.sigma2, o.outlier_weight, o.truncation,
+                                              64.0 * static_cast<double>(r.moved.rows()));
+    benchmark::DoNotOptimize(e.Np);
+    pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const CpdLevel& finest = r.levels.back();
+  const double per_iteration = finest.seconds / std::max(1, finest.iterations);
+  s.counters["pass_ms"] = 1e3 * pass;
+  s.counters["finest_ms_per_iteration"] = 1e3 * per_iteration;
+  s.counters["finest_iterations"] = finest.iterations;
+  s.counters["multiple_of_pass"] = per_iteration / pass;
+}
+void BM_one_pass_80k(benchmark::State& s) {
+  one_pass(s, 80000, 88000);
+}
+void BM_one_pass_35k_141k(benchmark::State& s) {
+  one_pass(s, 35000, 141000);
 }
 
 void BM_rigid_8k(benchmark::State& s) {
@@ -289,6 +321,8 @@ int main(int argc, char** argv) {
       {"cpd_rigid_35k_141k_process", BM_rigid_35k_141k_process, 2},
       {"cpd_rigid_8k_process", BM_rigid_8k_process, 3},
       {"cpd_rigid_80k_88k_process", BM_rigid_80k_88k_process, 1},
+      {"cpd_one_pass_80k", BM_one_pass_80k, 3},
+      {"cpd_one_pass_35k_141k", BM_one_pass_35k_141k, 3},
       {"cpd_nonrigid_8k", BM_nonrigid_8k, 3},
       {"cpd_nonrigid_80k", BM_nonrigid_80k, 1},
       {"cpd_nonrigid_8k_no_early_stop", BM_nonrigid_8k_no_early_stop, 3},
