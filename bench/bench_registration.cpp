@@ -36,24 +36,35 @@ struct Case {
   MatrixX3d true_positions;  // where each moving point should land
 };
 
-Case make_case(int n_moving, int n_fixed, bool deform) {
+// One head sampled twice (n_moving and n_fixed vertices, seed 11), the
+// fixed sampling moved by a 40 deg / 30 mm / 0.85-1.2 similarity.
+struct HeadPair {
+  Mesh moving, fixed;
+  Similarity truth;
+};
+HeadPair resampled_pair(int n_moving, int n_fixed) {
   HeadOptions o;
-  o.vertices = n_moving;
   o.seed = 11;
-  Case c;
+  o.vertices = n_moving;
+  HeadPair p{infant_head(o).mesh, {}, random_similarity({40.0, 30.0, 0.85, 1.2}, 3)};
+  o.vertices = n_fixed;
+  p.fixed = infant_head(o).mesh;
+  p.fixed.V = p.truth.apply(p.fixed.V);
+  return p;
+}
+
+Case make_case(int n_moving, int n_fixed, bool deform) {
   if (deform) {
     // Same sampling on both sides so that every point has a true target;
     // similarity-free bumps of up to 8 mm along the normals.
+    HeadOptions o;
+    o.vertices = n_moving;
+    o.seed = 11;
     const test::DeformedCase d = test::deformed_case(infant_head(o).mesh, 8.0, 5);
     return {d.moving, d.fixed, d.pose, d.fixed};
   }
-  c.moving = infant_head(o).mesh.V;
-  // A different sampling of the same head for the fixed side.
-  o.vertices = n_fixed;
-  c.truth = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
-  c.fixed = c.truth.apply(infant_head(o).mesh.V);
-  c.true_positions = c.truth.apply(c.moving);
-  return c;
+  const HeadPair p = resampled_pair(n_moving, n_fixed);
+  return {p.moving.V, p.fixed.V, p.truth, p.truth.apply(p.moving.V)};
 }
 
 long peak_rss_mb() {
@@ -84,15 +95,10 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
 
 // `cranio register --mode rigid` as a process on the case's meshes.
 void run_process(benchmark::State& state, int n_moving, int n_fixed) {
-  HeadOptions o;
-  o.seed = 11;
-  o.vertices = n_moving;
-  Mesh moving = infant_head(o).mesh;
-  o.vertices = n_fixed;
-  Mesh fixed = infant_head(o).mesh;
-  const Similarity truth = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
-  fixed.V = truth.apply(fixed.V);
-  const MatrixX3d true_positions = truth.apply(moving.V);
+  const HeadPair p = resampled_pair(n_moving, n_fixed);
+  const Mesh& moving = p.moving;
+  const Mesh& fixed = p.fixed;
+  const MatrixX3d true_positions = p.truth.apply(moving.V);
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("cranio_bench_register_" + std::to_string(n_moving));
   fs::create_directories(dir);

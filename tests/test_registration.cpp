@@ -5,6 +5,7 @@
 #include <cranio/core/parallel_for.h>
 #include <cranio/registration.h>
 
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -142,6 +143,31 @@ TEST(Registration, CorrespondenceOnRigidCopy) {
   EXPECT_GE(static_cast<double>(good), 0.99 * static_cast<double>(head.V.rows()));
   EXPECT_LT(r.match_distance.maxCoeff(), 1e-3);
   EXPECT_TRUE(r.converged);
+}
+
+// Moving and fixed sampled differently (7.8k and 9.0k vertices of one
+// head): with sigma released below the spacing the pose locked onto the
+// samplings' lattices, 1.03 mm RMS from the true positions; the kept
+// annealing floor ends at 0.13 mm. Released by hand, the same case is
+// worse, so the test also shows what the option does.
+TEST(Registration, DifferentSamplingsKeepTheFloorAndLandOnTheTruth) {
+  HeadOptions o;
+  o.seed = 11;
+  o.vertices = 8000;
+  const Mesh moving = infant_head(o).mesh;
+  o.vertices = 8800;
+  const Similarity T = random_similarity({40.0, 30.0, 0.85, 1.2}, 3);
+  const MatrixX3d fixed = T.apply(infant_head(o).mesh.V);
+  const auto rms_to_truth = [&](const RegistrationResult& r) {
+    return std::sqrt((r.moved - T.apply(moving.V)).rowwise().squaredNorm().mean());
+  };
+  const double kept = rms_to_truth(register_cpd(moving.V, fixed));
+  CpdOptions released;
+  released.anneal_keep = false;
+  const double free = rms_to_truth(register_cpd(moving.V, fixed, released));
+  std::printf("different samplings: %.3f mm RMS to the truth with the floor kept, %.3f mm released\n", kept, free);
+  EXPECT_LT(kept, 0.3);
+  EXPECT_GT(free, 2.0 * kept);
 }
 
 // The truncated E-step's grid search finds exactly the points within the

@@ -104,10 +104,11 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& s
   // at z nx ny + x (blocks of x within each z), axis 2's at y nx + x.
   for (int axis = 1; axis < 3; ++axis) {
     const std::size_t n = lengths[axis];
-    const std::size_t row = axis == 1 ? nx : nx * ny;  // starts per outer step, adjacent in memory
-    const std::size_t outer = axis == 1 ? nz : 1;
-    const std::size_t blocks_per_outer = (row + kBlock - 1) / kBlock;
+    // The line stride; also the number of line starts, adjacent in memory,
+    // per outer step.
     const std::size_t stride = axis == 1 ? nx : nx * ny;
+    const std::size_t outer = axis == 1 ? nz : 1;
+    const std::size_t blocks_per_outer = (stride + kBlock - 1) / kBlock;
 #pragma omp parallel
     {
       Scratch s(n);
@@ -115,7 +116,7 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& s
       for (long block = 0; block < static_cast<long>(outer * blocks_per_outer); ++block) {
         const std::size_t o = static_cast<std::size_t>(block) / blocks_per_outer;
         const std::size_t first = static_cast<std::size_t>(block) % blocks_per_outer * kBlock;
-        const int count = static_cast<int>(std::min<std::size_t>(kBlock, row - first));
+        const int count = static_cast<int>(std::min<std::size_t>(kBlock, stride - first));
         pass_block(g.data() + o * nx * ny + first, stride, static_cast<int>(n), count, w[axis], max2, s);
       }
     }

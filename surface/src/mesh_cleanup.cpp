@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include "mesh_topology.h"
@@ -60,39 +61,43 @@ std::vector<char> kept_components(const std::vector<std::array<int, 3>>& nb, con
   return keep;
 }
 
+// A mesh that is already a clean oriented manifold (iso-surfaces of a mask
+// usually are) needs only the component rule and the isolated vertices:
+// done here in O(F log F), CGAL's soup repair being ~10x slower. Empty when
+// the mesh needs the repair; throws on face indices out of range.
+std::optional<Mesh> cleanup_clean_manifold(const Mesh& mesh, const CleanupOptions& options, CleanupReport& r) {
+  std::vector<char> usable(static_cast<std::size_t>(mesh.F.rows()), 1);
+  long long repeated = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
+      throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
+    if (a == b || b == c || a == c) {
+      usable[static_cast<std::size_t>(f)] = 0;
+      ++repeated;
+    }
+  }
+  std::vector<std::array<int, 3>> nb;
+  if (repeated > 0 && !options.remove_degenerate_faces) return std::nullopt;
+  if (!surface_detail::is_clean_manifold(mesh.V, mesh.F, usable, nb, kNearZeroArea2)) return std::nullopt;
+  r.degenerate_faces_removed = repeated;
+  Mesh out = surface_detail::submesh(mesh, kept_components(nb, usable, options, r));
+  std::vector<char> used(static_cast<std::size_t>(mesh.V.rows()), 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    if (usable[static_cast<std::size_t>(f)])
+      for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(mesh.F(f, k))] = 1;
+  r.isolated_vertices_removed = std::count(used.begin(), used.end(), 0);
+  r.repaired = false;
+  return out;
+}
+
 }  // namespace
 
 Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport* report) {
   CleanupReport r;
-  {
-    // A mesh that is already a clean oriented manifold (iso-surfaces of a
-    // mask usually are) needs only the component rule and the isolated
-    // vertices: done here in O(F log F), CGAL's soup repair being ~10x slower.
-    std::vector<char> usable(static_cast<std::size_t>(mesh.F.rows()), 1);
-    long long repeated = 0;
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-      const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-      if (a < 0 || b < 0 || c < 0 || a >= mesh.V.rows() || b >= mesh.V.rows() || c >= mesh.V.rows())
-        throw InputError("face index out of range", ErrorContext("", "", "face " + std::to_string(f)));
-      if (a == b || b == c || a == c) {
-        usable[static_cast<std::size_t>(f)] = 0;
-        ++repeated;
-      }
-    }
-    std::vector<std::array<int, 3>> nb;
-    if ((repeated == 0 || options.remove_degenerate_faces) &&
-        surface_detail::is_clean_manifold(mesh.V, mesh.F, usable, nb, kNearZeroArea2)) {
-      r.degenerate_faces_removed = repeated;
-      Mesh out = surface_detail::submesh(mesh, kept_components(nb, usable, options, r));
-      std::vector<char> used(static_cast<std::size_t>(mesh.V.rows()), 0);
-      for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-        if (usable[static_cast<std::size_t>(f)])
-          for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(mesh.F(f, k))] = 1;
-      r.isolated_vertices_removed = std::count(used.begin(), used.end(), 0);
-      r.repaired = false;
-      if (report != nullptr) *report = r;
-      return out;
-    }
+  if (std::optional<Mesh> out = cleanup_clean_manifold(mesh, options, r)) {
+    if (report != nullptr) *report = r;
+    return std::move(*out);
   }
   std::vector<Point> points(static_cast<std::size_t>(mesh.V.rows()));
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)

@@ -42,9 +42,8 @@ std::vector<std::array<int, 3>> face_neighbours(const MatrixX3i& F);
 std::vector<int> face_components(const std::vector<std::array<int, 3>>& neighbours, const std::vector<char>& keep,
                                  int& count);
 
-// The submesh of faces with keep[f] != 0, with unused vertices dropped (the
-// others keep their order);
-// colours and per-vertex arrays follow their vertices.
+// The submesh of faces with keep[f] != 0, with unused vertices dropped and
+// the others in their order; colours and per-vertex arrays follow them.
 Mesh submesh(const Mesh& mesh, const std::vector<char>& keep);
 
 // Whether the triangles with usable[f] != 0 already form a clean,
