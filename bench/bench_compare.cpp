@@ -27,6 +27,12 @@ void Compare80kDecimated10k(benchmark::State& state) {
   state.counters["vertices_compared"] = static_cast<double>(cmp.a_head.V.rows());
   state.counters["AS_b"] = cmp.b_scores.AS;
   state.counters["registration_rms_mm"] = cmp.registration.rms;
+  // Where the time goes, seconds per stage (both surfaces).
+  state.counters["s_registration"] = cmp.seconds.registration;
+  state.counters["s_features"] = cmp.seconds.features;
+  state.counters["s_indices"] = cmp.seconds.indices;
+  state.counters["s_scores"] = cmp.seconds.scores;
+  state.counters["s_other"] = cmp.seconds.decimation + cmp.seconds.differences;
 }
 BENCHMARK(Compare80kDecimated10k)->Arg(10000)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -4,6 +4,7 @@
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
 
+#include <chrono>
 #include <limits>
 
 namespace cranio {
@@ -28,19 +29,36 @@ RegistrationResult register_b_onto_a(const Mesh& a, const Mesh& b, const CpdOpti
     throw InputError(e.problem(), c, e.hint());
   }
 }
+
+// Seconds since the last call (or construction): one stage's wall time.
+class Lap {
+ public:
+  double operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 }  // namespace
 
 Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOptions& o) {
   check_surface(a_in, "a");
   check_surface(b_in, "b");
+  Lap lap;
   DecimationOptions dec;
   dec.target_vertices = o.decimate_vertices;
   const Mesh a = o.decimate_vertices > 0 ? decimate_mesh(a_in, dec) : a_in;
   const Mesh b = o.decimate_vertices > 0 ? decimate_mesh(b_in, dec) : b_in;
   Comparison c;
+  c.seconds.decimation = lap();
   // b moves onto a: the correspondence then gives a partner in b for every
   // vertex of a, which is what formula 3.12 needs.
   c.registration = register_b_onto_a(a, b, o.registration);
+  c.seconds.registration = lap();
   Mesh b_moved = b;
   b_moved.V = c.registration.moved;
   const Similarity to_head = lps_to_head(a.V.colwise().mean());
@@ -49,12 +67,15 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.a_head.frame = c.b_head.frame = Frame::Head;
   c.a_features = compute_features(c.a_head, o.features);
   c.b_features = compute_features(c.b_head, o.features);
+  c.seconds.features = lap();
   c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o);
   c.changed = changed_area(c.dc, c.a_features, o);
-  c.a_thesis_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
-  c.b_thesis_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
+  c.seconds.differences = lap();
   c.a_indices = head_indices(c.a_head, o.indices);
   c.b_indices = head_indices(c.b_head, o.indices);
+  c.seconds.indices = lap();
+  c.a_thesis_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
+  c.b_thesis_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
   c.a_scores = c.a_thesis_scores;
   c.b_scores = c.b_thesis_scores;
   if (o.flatness_measure == FlatnessMeasure::SectorVolume)
@@ -73,6 +94,7 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
           "the sector-volume flatness needs a closed head (no closed cross-section); the thesis 3.14 histogram "
           "scores are given";
     }
+  c.seconds.scores = lap();
   return c;
 }
 

@@ -444,6 +444,12 @@ HeadIndices head_indices(const Mesh& head, const IndexOptions& options = {});
 // b: post-surgery or reference): b is registered onto a, both go to a's head
 // frame (origin a's centroid), features, curvature differences, changed area,
 // flatness scores and indices are computed.
+// Wall-clock seconds of each stage of compare_surfaces(), both surfaces
+// together (a diagnostic: which stage a slow comparison spends its time in).
+struct CompareSeconds {
+  double decimation = 0.0, registration = 0.0, features = 0.0, differences = 0.0, scores = 0.0, indices = 0.0;
+};
+
 struct Comparison {
   RegistrationResult registration;  // b (moving) onto a (fixed)
   Mesh a_head, b_head;              // both surfaces in a's head frame, b after registration
@@ -453,6 +459,7 @@ struct Comparison {
   FlatnessScores a_scores, b_scores;                // options.flatness_measure
   FlatnessScores a_thesis_scores, b_thesis_scores;  // formula 3.13/3.14 as written, always
   HeadIndices a_indices, b_indices;
+  CompareSeconds seconds;
 };
 
 // Throws InputError for meshes that are not heads in mm or otherwise
