@@ -59,5 +59,8 @@ cranio_target(cranio_tests)
 # ctest -j runs two OpenMP processes on two cores: libgomp's default spin-wait
 # then burns each other's time slices (a 5 s frame fit took 22 s beside a
 # twin); passive waiting keeps it at 7 s. The CLI's children inherit it.
-gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+# Per-test limit, seconds (ctest --timeout does not override it); the
+# sanitizer preset raises it: its build runs several times slower.
+set(CRANIO_TEST_TIMEOUT 600 CACHE STRING "seconds each test may take")
+gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} ENVIRONMENT "OMP_WAIT_POLICY=passive"
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
