@@ -5,6 +5,7 @@
 #include <cranio/core/parallel_for.h>
 #include <cranio/registration.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -378,4 +379,34 @@ TEST(Registration, BadInputThrowsInputError) {
 }
 
 }  // namespace
+TEST(KdTree, NearestByRadiusAreTheKNearestInOrderFromAnyHint) {
+  const Mesh head = infant_head(HeadOptions{}).mesh;
+  const KdTree tree(head.V);
+  std::vector<std::pair<unsigned, double>> found;
+  std::vector<unsigned> idx(300);
+  std::vector<double> d2(300);
+  std::vector<std::pair<unsigned, double>> first;
+  for (Eigen::Index v = 0; v < head.V.rows(); v += 131)
+    for (double hint : {0.0, 1e-4, 30.0, 1e5}) {
+      const double q[3] = {head.V(v, 0), head.V(v, 1), head.V(v, 2)};
+      const double kth = tree.knn_by_radius(q, 300, hint, found);
+      tree.knn(q, 300, idx.data(), d2.data());
+      ASSERT_EQ(found.size(), 300u);
+      EXPECT_EQ(kth, d2[299]);
+      for (std::size_t i = 0; i < 300; ++i) EXPECT_EQ(found[i].second, d2[i]);  // closest first
+      // The same points in the same order whatever the hint.
+      if (hint == 0.0) first = found;
+      EXPECT_EQ(found, first);
+    }
+  // A tree of fewer than k points gives them all, and the farthest.
+  const MatrixX3d few = head.V.topRows(10);
+  const KdTree small(few);
+  const double q0[3] = {few(0, 0), few(0, 1), few(0, 2)};
+  const double far = small.knn_by_radius(q0, 300, 0.0, found);
+  ASSERT_EQ(found.size(), 10u);
+  double farthest = 0.0;
+  for (const auto& f : found) farthest = std::max(farthest, f.second);
+  EXPECT_EQ(far, farthest);
+}
+
 }  // namespace cranio::test

@@ -2,6 +2,8 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
+
 namespace cranio {
 namespace {
 
@@ -50,6 +52,29 @@ std::pair<unsigned, double> KdTree::nearest(const double* q) const {
 
 std::size_t KdTree::knn(const double* q, std::size_t k, unsigned* indices, double* squared_distances) const {
   return impl_->index.knnSearch(q, k, indices, squared_distances);
+}
+
+double KdTree::knn_by_radius(const double* q, std::size_t k, double radius2_hint,
+                             std::vector<std::pair<unsigned, double>>& out) const {
+  const std::size_t n = impl_->adaptor.kdtree_get_point_count();
+  k = std::min(k, n);
+  if (k == 0) {
+    out.clear();
+    return 0.0;
+  }
+  double r2 = radius2_hint > 0 ? radius2_hint : 1.0;
+  for (radius(q, r2, out); out.size() < k; radius(q, r2, out)) r2 *= 2.0;
+  // Closest first, ties by index: the order must not depend on the hint
+  // (the radius search's order does), or a fit over the points would differ
+  // in its last bits from run to run.
+  const auto closer = [](const auto& a, const auto& b) {
+    return a.second < b.second || (a.second == b.second && a.first < b.first);
+  };
+  const auto kth = out.begin() + static_cast<std::ptrdiff_t>(k - 1);
+  std::nth_element(out.begin(), kth, out.end(), closer);
+  out.resize(k);
+  std::sort(out.begin(), out.end(), closer);
+  return out.back().second;
 }
 
 double KdTree::nearest_other(const double* q) const {

@@ -9,6 +9,7 @@
 #include <cranio/core/kd_tree.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -23,17 +24,26 @@ int monomial_count(int degree) {
   return (degree + 1) * (degree + 2) / 2;
 }
 
+// Powers by repeated products: std::pow with an integer exponent was a
+// third of a full-resolution comparison's time.
+constexpr int kMaxDegree = 4;
 void monomials(double x, double y, int degree, double* out) {
+  std::array<double, kMaxDegree + 1> xp{}, yp{};
+  xp[0] = yp[0] = 1.0;
+  for (int i = 1; i <= degree; ++i) {
+    xp[static_cast<std::size_t>(i)] = xp[static_cast<std::size_t>(i - 1)] * x;
+    yp[static_cast<std::size_t>(i)] = yp[static_cast<std::size_t>(i - 1)] * y;
+  }
   int k = 0;
   for (int d = 0; d <= degree; ++d)
-    for (int j = 0; j <= d; ++j) out[k++] = std::pow(x, d - j) * std::pow(y, j);
+    for (int j = 0; j <= d; ++j) out[k++] = xp[static_cast<std::size_t>(d - j)] * yp[static_cast<std::size_t>(j)];
 }
 
 }  // namespace
 
 void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
   const Eigen::Index nv = m.V.rows();
-  if (o.jet_degree < 2 || o.jet_degree > 4)
+  if (o.jet_degree < 2 || o.jet_degree > kMaxDegree)
     throw InputError("jet degree must be 2, 3 or 4", {{}, {}, "[features] jet_degree"});
   const int nc = monomial_count(o.jet_degree);
   const auto k = static_cast<std::size_t>(std::max(o.jet_neighbours, nc + 4));
@@ -48,9 +58,8 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
   out.K.setZero(nv);
 #pragma omp parallel
   {
-    std::vector<unsigned> idx(k);
-    std::vector<double> d2(k);
     std::vector<std::pair<unsigned, double>> ball;
+    double hint2 = 0.0;  // squared search radius for the next query (0: not yet known)
     std::vector<unsigned> nb;
     std::vector<double> nb_d2;
     Eigen::MatrixXd A;
@@ -69,9 +78,13 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
           nb_d2.push_back(dd);
         }
       } else {
-        const std::size_t found = tree.knn(p.data(), k, idx.data(), d2.data());
-        nb.assign(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(found));
-        nb_d2.assign(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(found));
+        // The last vertex's reach, a little wider: neighbouring vertices
+        // mostly follow each other in a mesh.
+        hint2 = 1.2 * tree.knn_by_radius(p.data(), k, hint2, ball);
+        for (const auto& [i, dd] : ball) {
+          nb.push_back(i);
+          nb_d2.push_back(dd);
+        }
       }
       // Local frame: z = normal, x/y any orthonormal pair.
       const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
@@ -84,7 +97,7 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
       for (std::size_t j = 0; j < nb.size(); ++j) {
         const Eigen::Vector3d q = Eigen::Vector3d(m.V.row(nb[j])) - p;
         if (out.vertex_normals.row(nb[j]).dot(n) < o.jet_normal_cos) continue;
-        const double w = std::sqrt(std::exp(-nb_d2[j] / (2.0 * h2)));
+        const double w = std::exp(-nb_d2[j] / (4.0 * h2));  // sqrt of the Gaussian weight
         monomials(q.dot(t1), q.dot(t2), o.jet_degree, row.data());
         for (int c = 0; c < nc; ++c) A(rows, c) = w * row[static_cast<std::size_t>(c)];
         b(rows) = w * q.dot(n);
