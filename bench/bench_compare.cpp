@@ -1,40 +1,72 @@
-// Comparison benchmark (issue 5 target on the 2-core reference machine):
-//   compare of two 80k-vertex scans decimated to 10k, registration included: <= 10 s
+// Comparison benchmarks on the 2-core reference machine, registration
+// included (compare_surfaces in process; the pictures and report are not
+// part of it):
+//   two 80k-vertex scans decimated to 10k: <= 10 s (issue 5);
+//   80k against 80k at full resolution: <= 6 s (issue 20), once with the
+//   same sampling on both sides (a surface and its own edited copy) and
+//   once with different samplings (80k against 88k, as two scans are).
+// Accuracy beside each time: b is a's head flattened and posed at random,
+// so the registration's truth is the inverse of that pose.
 // Run: build/bench/bench_compare
 #include <benchmark/benchmark.h>
 
 #include <cranio/compare.h>
 #include <cranio/fixtures.h>
 
+#include <cmath>
+
+#include "../tests/registration_cases.h"
+
 namespace {
 using namespace cranio;
 
-void Compare80kDecimated10k(benchmark::State& state) {
+void run_compare(benchmark::State& state, int b_vertices, int decimate) {
   HeadOptions o;
   o.vertices = 80000;
   const Mesh a = infant_head(o).mesh;
+  o.vertices = b_vertices;
   o.flatten_region = "left_anterior";
   o.flatten_depth_mm = 4.0;
   o.seed = 2;
   o.random_pose = true;
   o.pose_max_rotation_deg = 20.0;
-  const Mesh b = infant_head(o).mesh;
+  const HeadResult b = infant_head(o);
   CompareOptions c;
-  c.decimate_vertices = static_cast<int>(state.range(0));
+  c.decimate_vertices = decimate;
   Comparison cmp;
-  for (auto _ : state) cmp = compare_surfaces(a, b, c);
-  state.counters["vertices_in"] = static_cast<double>(a.V.rows());
+  for (auto _ : state) cmp = compare_surfaces(a, b.mesh, c);
+  state.counters["vertices_a"] = static_cast<double>(a.V.rows());
+  state.counters["vertices_b"] = static_cast<double>(b.mesh.V.rows());
   state.counters["vertices_compared"] = static_cast<double>(cmp.a_head.V.rows());
   state.counters["AS_b"] = cmp.b_scores.AS;
   state.counters["registration_rms_mm"] = cmp.registration.rms;
+  state.counters["rot_err_deg"] = test::rotation_error_deg(cmp.registration.similarity.R, b.pose.inverse().R);
+  if (decimate == 0) {  // the moved points are b's own vertices: their true positions are known
+    const Eigen::VectorXd err = (cmp.registration.moved - b.pose.inverse().apply(b.mesh.V)).rowwise().norm();
+    state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
+  }
+  state.counters["iterations"] = cmp.registration.iterations;
   // Where the time goes, seconds per stage (both surfaces).
   state.counters["s_registration"] = cmp.seconds.registration;
+  state.counters["s_refine"] = cmp.seconds.refine;
   state.counters["s_features"] = cmp.seconds.features;
   state.counters["s_indices"] = cmp.seconds.indices;
   state.counters["s_scores"] = cmp.seconds.scores;
   state.counters["s_other"] = cmp.seconds.decimation + cmp.seconds.differences;
 }
-BENCHMARK(Compare80kDecimated10k)->Arg(10000)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
+
+void Compare80kDecimated10k(benchmark::State& state) {
+  run_compare(state, 80000, 10000);
+}
+void Compare80kFullResolutionSameSampling(benchmark::State& state) {
+  run_compare(state, 80000, 0);
+}
+void Compare80kFullResolutionAgainst88k(benchmark::State& state) {
+  run_compare(state, 88000, 0);
+}
+BENCHMARK(Compare80kDecimated10k)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(Compare80kFullResolutionSameSampling)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(Compare80kFullResolutionAgainst88k)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 # cranio_registration: Coherent Point Drift (rigid with scale, affine, nonrigid).
 add_library(cranio_registration
+  src/correspondence.cpp
   src/cpd.cpp
   src/em_driver.cpp
   src/estep.cpp
@@ -9,6 +10,7 @@ add_library(cranio_registration
   src/mstep.cpp
   src/point_normals.cpp
   src/radius_grid.cpp
+  src/refine_registration.cpp
   src/surface_refine.cpp)
 add_library(cranio::registration ALIAS cranio_registration)
 target_include_directories(cranio_registration PUBLIC include PRIVATE src)

@@ -5,12 +5,14 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <cstdio>
 
 #include <cranio/compare.h>
 #include <cranio/fixtures.h>
 
 #include <numbers>
 
+#include "registration_cases.h"
 #include "test_support.h"
 
 namespace cranio::test {
@@ -136,6 +138,46 @@ TEST(Compare, IdenticalMeshesHaveNoChange) {
   ASSERT_EQ(ds.ds.size(), 3u);
   for (const auto& row : ds.ds)
     for (double v : row) EXPECT_EQ(v, 0.0);
+}
+
+// b is a's head with a 6 mm flattening, sampled differently and posed at
+// random: the registration's truth is the inverse of that pose. CPD alone
+// lets the flattening pull the pose by about a degree; the refinement's
+// biweight gives the flattened points no pull.
+TEST(Compare, AFlatteningDoesNotPullThePose) {
+  HeadOptions o;
+  o.vertices = 20000;
+  const Mesh a = infant_head(o).mesh;
+  o.vertices = 22000;
+  o.flatten_region = "left_anterior";
+  o.flatten_depth_mm = 6.0;
+  o.seed = 3;
+  o.random_pose = true;
+  o.pose_max_rotation_deg = 30.0;
+  const HeadResult b = infant_head(o);
+  const Similarity truth = b.pose.inverse();
+  const auto error_deg = [&](const Comparison& c) { return rotation_error_deg(c.registration.similarity.R, truth.R); };
+  const Comparison refined = compare_surfaces(a, b.mesh);
+  CompareOptions cpd_only;
+  cpd_only.refine.max_iterations = 0;
+  cpd_only.registration.linear_points = 0;
+  const Comparison plain = compare_surfaces(a, b.mesh, cpd_only);
+  CompareOptions huber_only;
+  huber_only.refine.tukey_c = 0.0;
+  const Comparison huber = compare_surfaces(a, b.mesh, huber_only);
+  std::printf("pose error, degrees: CPD alone %.4f, Huber refinement %.4f, then biweight %.5f\n", error_deg(plain),
+              error_deg(huber), error_deg(refined));
+  EXPECT_GT(error_deg(plain), 0.3);
+  EXPECT_GT(error_deg(huber), 0.1);
+  EXPECT_LT(error_deg(refined), 0.02);
+  // The moved points and the correspondence are the refined ones.
+  const Eigen::VectorXd err = (refined.registration.moved - truth.apply(b.mesh.V)).rowwise().norm();
+  EXPECT_LT(std::sqrt(err.squaredNorm() / static_cast<double>(err.size())), 0.03);
+  ASSERT_EQ(refined.registration.correspondence.size(), a.V.rows());
+  for (Eigen::Index n = 0; n < a.V.rows(); n += 97) {
+    const Eigen::Index m = refined.registration.correspondence(n);
+    EXPECT_NEAR((refined.registration.moved.row(m) - a.V.row(n)).norm(), refined.registration.match_distance(n), 1e-12);
+  }
 }
 
 TEST(Compare, ChangedAreaLiesInUnitInterval) {

@@ -22,7 +22,19 @@ TEST(Config, DefaultPresetEqualsOptionsDefaults) {
   const ConfigDocument preset = parse_config(builtin_presets().at("default"), "default");
   auto listed = from_structs.sections;
   std::erase_if(listed, [](const auto& kv) { return inherits(kv.first); });
-  EXPECT_EQ(preset.sections, listed);
+  auto own = preset.sections;
+  std::erase_if(own, [](const auto& kv) { return inherits(kv.first); });
+  EXPECT_EQ(own, listed);
+  // An inheriting section lists only the keys where its stage differs, each
+  // with the struct's value.
+  for (const auto& [section, values] : preset.sections) {
+    if (!inherits(section)) continue;
+    for (const auto& [key, value] : values) {
+      EXPECT_EQ(value, from_structs.sections.at(section).at(key)) << section << "." << key;
+      const std::string base = section.substr(section.rfind('.') + 1);
+      EXPECT_NE(value, from_structs.sections.at(base).at(key)) << section << "." << key << " equals its base";
+    }
+  }
   // ... and the shared sections resolve to their bases, which equal the structs.
   EXPECT_EQ(to_document(resolve_settings("default", std::nullopt), "x").sections, from_structs.sections);
 }

@@ -59,6 +59,8 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   // vertex of a, which is what formula 3.12 needs.
   c.registration = register_b_onto_a(a, b, o.registration);
   c.seconds.registration = lap();
+  c.registration = refine_registration(std::move(c.registration), a, o.refine, o.registration);
+  c.seconds.refine = lap();
   Mesh b_moved = b;
   b_moved.V = c.registration.moved;
   const Similarity to_head = lps_to_head(a.V.colwise().mean());

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include <cranio/core/kd_tree.h>
+#include "correspondence.h"
 #include "estep.h"
 #include "initial_alignment.h"
 #include "levels.h"
@@ -61,6 +62,7 @@ void validate(const CpdOptions& o) {
   if (!(o.nonrigid_tolerance >= 0)) bad("nonrigid_tolerance", "must be non-negative");
   if (!(o.sliding_penalty >= 0)) bad("sliding_penalty", "must be non-negative");
   if (o.prealign_points < 0) bad("prealign_points", "must be non-negative");
+  if (o.linear_points < 0) bad("linear_points", "must be non-negative");
   if (o.anneal_steps < 0) bad("anneal_steps", "must be non-negative");
   if (o.starts < 1 || o.starts > 7) bad("starts", "must be 1 to 7 (the given start, then +- about x, y, z)");
   if (!(o.start_angle_deg > 0 && o.start_angle_deg <= 180)) bad("start_angle_deg", "must be in (0, 180]");
@@ -109,8 +111,9 @@ LinearStage linear_stage(const MatrixX3d& moving, const MatrixX3d& X, const Norm
   const Normalisation ny = normalisation_of(moving);
   MatrixX3d Y = normalised(moving, ny);
   MatrixX3d Xr = X;  // the fixed set of this stage
-  if (o.mode == CpdMode::Nonrigid && o.prealign_points > 0) {
-    const Eigen::Index n = o.prealign_points;
+  const int subset = o.mode == CpdMode::Nonrigid ? o.prealign_points : o.linear_points;
+  if (subset > 0) {
+    const Eigen::Index n = subset;
     if (Xr.rows() > n) Xr = rows(X, permutation(X.rows(), stream_seed(o.seed, SampleStream::FixedPrealign)), n);
     if (Y.rows() > n) Y = rows(Y, permutation(Y.rows(), stream_seed(o.seed, SampleStream::MovingPrealign)), n);
   }
@@ -172,27 +175,6 @@ EmOutcome nonrigid_stage(MatrixX3d& moved, const MatrixX3d& X, const Normalisati
   moved = field.apply(Y) * nx.scale;
   moved.rowwise() += nx.mean.transpose();
   return outcome;
-}
-
-// Correspondence map (thesis 3.2): with equal isotropic Gaussians the
-// largest posterior for x_n belongs to the nearest moved centroid.
-void correspondence(const MatrixX3d& fixed, const CpdOptions& o, RegistrationResult& result) {
-  const KdTree tree(result.moved);
-  result.correspondence.resize(fixed.rows());
-  result.match_distance.resize(fixed.rows());
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index n = 0; n < fixed.rows(); ++n) {
-    const double q[3] = {fixed(n, 0), fixed(n, 1), fixed(n, 2)};
-    const auto [m, d2] = tree.nearest(q);
-    result.correspondence(n) = static_cast<int>(m);
-    result.match_distance(n) = std::sqrt(d2);
-  }
-  result.rms = std::sqrt(result.match_distance.squaredNorm() / static_cast<double>(fixed.rows()));
-  if (o.posterior_points) {
-    const KdTree tree_fixed(fixed);
-    result.posterior_points = posterior_means(fixed, tree_fixed, result.moved, std::max(result.sigma2, 1e-12),
-                                              o.outlier_weight, o.truncation);
-  }
 }
 
 }  // namespace

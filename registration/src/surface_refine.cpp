@@ -42,10 +42,24 @@ Similarity step_similarity(const Eigen::Matrix<double, 7, 1>& p, const Eigen::Ve
   return s;
 }
 
+// IRLS weight of residual r (mm): Huber's (1 within the threshold, then
+// threshold / |r|), or Tukey's biweight (1 - (r / c)^2)^2, 0 beyond c.
+double weight(double r, double threshold, bool tukey) {
+  const double a = std::abs(r);
+  if (tukey) {
+    if (a >= threshold) return 0.0;
+    const double u = 1.0 - (r / threshold) * (r / threshold);
+    return u * u;
+  }
+  return a <= threshold ? 1.0 : threshold / a;
+}
+
 void check(const Mesh& target, const SurfaceRefineOptions& o) {
   if (target.F.rows() == 0) throw InputError("the surface to refine onto has no faces");
-  if (o.max_iterations < 0 || !(o.tolerance_mm > 0) || !(o.huber_k > 0) || o.closest_point_candidates < 1)
-    throw ConfigError("[refine]: max_iterations >= 0, tolerance_mm > 0, huber_k > 0, closest_point_candidates >= 1");
+  if (o.max_iterations < 0 || !(o.tolerance_mm > 0) || !(o.huber_k > 0) || !(o.tukey_c >= 0) ||
+      o.closest_point_candidates < 1)
+    throw ConfigError(
+        "[refine]: max_iterations >= 0, tolerance_mm > 0, huber_k > 0, tukey_c >= 0, closest_point_candidates >= 1");
 }
 
 }  // namespace
@@ -65,6 +79,7 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
   const Eigen::Index n = moving.rows();
   std::vector<Eigen::Vector3d> q(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
   std::vector<char> inside(static_cast<std::size_t>(n));
+  bool tukey = false;  // the second, redescending phase
   for (int it = 0; it < o.max_iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -82,22 +97,26 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
     }
     if (abs_r.size() < 7) break;
     // Robust sigma from the median absolute residual (1.4826: Gaussian).
-    const double threshold = std::max(1e-9, o.huber_k * 1.4826 * median(abs_r));
+    const double threshold = std::max(1e-9, (tukey ? o.tukey_c : o.huber_k) * 1.4826 * median(abs_r));
     const Eigen::Vector3d c = out.moved.colwise().mean().transpose();
     Eigen::Matrix<double, 7, 7> A = Eigen::Matrix<double, 7, 7>::Zero();
     Eigen::Matrix<double, 7, 1> b = Eigen::Matrix<double, 7, 1>::Zero();
     double sum2 = 0.0;
+    Eigen::Index weighted = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       const auto k = static_cast<std::size_t>(j);
       if (!inside[k]) continue;
       const Eigen::Vector3d x = out.moved.row(j).transpose() - c;
       Eigen::Matrix<double, 7, 1> row;
       row << nq[k], x.cross(nq[k]), o.estimate_scale ? x.dot(nq[k]) : 0.0;
-      const double w = std::abs(r[k]) <= threshold ? 1.0 : threshold / std::abs(r[k]);
+      const double w = weight(r[k], threshold, tukey);
+      if (w == 0.0) continue;
+      ++weighted;
       A += w * row * row.transpose();
       b += w * r[k] * row;
       sum2 += r[k] * r[k];
     }
+    if (weighted < 7) break;
     if (!o.estimate_scale) A(6, 6) = 1.0;
     const Similarity step = step_similarity(A.ldlt().solve(b), c);
     const MatrixX3d next = step.apply(out.moved);
@@ -115,6 +134,10 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
     out.used = static_cast<Eigen::Index>(abs_r.size());
     out.rms_mm = std::sqrt(sum2 / static_cast<double>(abs_r.size()));
     if (moved_by < o.tolerance_mm) {
+      if (!tukey && o.tukey_c > 0) {
+        tukey = true;  // the Huber pose is the start the redescending phase needs
+        continue;
+      }
       out.converged = true;
       break;
     }

@@ -117,7 +117,15 @@ struct CompareOptions {
   // The stages the comparison runs, each its own config section:
   // [compare.registration] and [compare.features] start from [registration]
   // and [features] and override key by key (docs/architecture.md).
-  CpdOptions registration;
+  // CPD on 20k-point subsets: the refinement below fits the pose on every
+  // point ([compare.registration] linear_points in the default preset).
+  CpdOptions registration{.linear_points = 20000};
+  // [compare.refine]: CPD's pose refined point to plane onto a's surface,
+  // with Huber weights, so that the flattening being measured does not pull
+  // the pose (docs/comparison.md, "Registration"). max_iterations = 0: CPD
+  // alone (the thesis preset). Tukey's phase on: a pose that keeps no pull
+  // of the deformity.
+  SurfaceRefineOptions refine{.tukey_c = 4.685};
   FeatureOptions features;
   IndexOptions indices;  // [compare.indices]
 
@@ -150,6 +158,7 @@ struct CompareOptions {
   template <class S>
   void subsections(S& s) {
     s.shared("registration", registration);
+    s.section("refine", refine);
     s.shared("features", features);
     s.section("indices", indices);
   }
@@ -447,7 +456,8 @@ HeadIndices head_indices(const Mesh& head, const IndexOptions& options = {});
 // Wall-clock seconds of each stage of compare_surfaces(), both surfaces
 // together (a diagnostic: which stage a slow comparison spends its time in).
 struct CompareSeconds {
-  double decimation = 0.0, registration = 0.0, features = 0.0, differences = 0.0, scores = 0.0, indices = 0.0;
+  double decimation = 0.0, registration = 0.0, refine = 0.0, features = 0.0, differences = 0.0, scores = 0.0,
+         indices = 0.0;
 };
 
 struct Comparison {

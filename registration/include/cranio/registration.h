@@ -79,6 +79,11 @@ struct CpdOptions {
   // deformation's size, and full-resolution rigid E-steps then cost about
   // 1 s each at 80k points, for a pose the nonrigid stage refines anyway.
   int prealign_points = 20000;
+  // Rigid/affine: the transform is fitted on seeded subsets of at most this
+  // many points per set and then applied to every moving point (0 = all).
+  // For callers that refine the pose afterwards on the whole surface
+  // (compare: [compare.refine]); CPD's own optimum is no finer than sigma.
+  int linear_points = 0;
   // Cost of sliding: the tangential part of each displacement costs
   // sliding_penalty times a misfit of the same size. The surface does not
   // say where along itself a point belongs, and the smooth-field prior alone
@@ -128,6 +133,7 @@ struct CpdOptions {
     v("rigid_prealign", rigid_prealign);
     v("similarity_free_deformation", similarity_free_deformation);
     v("prealign_points", prealign_points);
+    v("linear_points", linear_points);
     v("sliding_penalty", sliding_penalty);
     v("nonrigid_tolerance", nonrigid_tolerance);
     v("accelerate", accelerate);
@@ -195,7 +201,13 @@ struct SurfaceRefineOptions {
   // iteration. Below about 0.005 mm the closest points jitter between faces
   // of the tessellation and the steps do not shrink further.
   double tolerance_mm = 0.01;
-  double huber_k = 1.345;      // Huber threshold, in robust (MAD) sigmas of the residuals
+  double huber_k = 1.345;  // Huber threshold, in robust (MAD) sigmas of the residuals
+  // > 0: once the Huber fit has converged, Tukey's biweight with this
+  // threshold (robust sigmas) takes over: a Huber weight still lets a
+  // deformity pull with a bounded force (a 4 mm flattening: 0.36 degrees
+  // at 80k), the biweight gives points beyond the threshold none. 0: Huber
+  // alone.
+  double tukey_c = 0.0;
   bool estimate_scale = true;  // similarity (true) or rigid
   int closest_point_candidates = 6;
 
@@ -204,6 +216,7 @@ struct SurfaceRefineOptions {
     v("max_iterations", max_iterations);
     v("tolerance_mm", tolerance_mm);
     v("huber_k", huber_k);
+    v("tukey_c", tukey_c);
     v("estimate_scale", estimate_scale);
     v("closest_point_candidates", closest_point_candidates);
   }
@@ -226,5 +239,13 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
 // have been built on `target`), for callers that query the target again.
 SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& target, const ClosestPoint& closest,
                                         const SurfaceRefineOptions& options = {});
+
+// A registration onto `fixed` (its vertices were the fixed set) refined by
+// refine_onto_surface: moved, similarity and transform take the refinement,
+// and the correspondence, match distances and rms (with posterior points
+// when `cpd` asks for them) are recomputed. options.max_iterations = 0
+// returns it unchanged. Throws what refine_onto_surface throws.
+RegistrationResult refine_registration(RegistrationResult registration, const Mesh& fixed,
+                                       const SurfaceRefineOptions& options = {}, const CpdOptions& cpd = {});
 
 }  // namespace cranio
