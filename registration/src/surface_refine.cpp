@@ -109,12 +109,12 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
       const Eigen::Vector3d x = out.moved.row(j).transpose() - c;
       Eigen::Matrix<double, 7, 1> row;
       row << nq[k], x.cross(nq[k]), o.estimate_scale ? x.dot(nq[k]) : 0.0;
+      sum2 += r[k] * r[k];  // rms_mm is over every point used, weighted or not
       const double w = weight(r[k], threshold, tukey);
       if (w == 0.0) continue;
       ++weighted;
       A += w * row * row.transpose();
       b += w * r[k] * row;
-      sum2 += r[k] * r[k];
     }
     if (weighted < 7) break;
     if (!o.estimate_scale) A(6, 6) = 1.0;
