@@ -24,7 +24,7 @@ target_link_libraries(bench_atlas PRIVATE cranio_atlas cranio_fixtures benchmark
 cranio_target(bench_atlas)
 
 add_executable(bench_compare bench_compare.cpp)
-target_link_libraries(bench_compare PRIVATE cranio_compare cranio_fixtures benchmark::benchmark)
+target_link_libraries(bench_compare PRIVATE cranio_compare cranio_pipeline cranio_fixtures benchmark::benchmark)
 cranio_target(bench_compare)
 
 # cranio mesh decimate against meshlabserver, both as processes on one file.

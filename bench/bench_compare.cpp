@@ -4,7 +4,10 @@
 //   two 80k-vertex scans decimated to 10k: <= 10 s (issue 5);
 //   80k against 80k at full resolution: <= 6 s (issue 20), once with the
 //   same sampling on both sides (a surface and its own edited copy) and
-//   once with different samplings (80k against 88k, as two scans are).
+//   once with different samplings (80k against 88k, as two scans are);
+//   the automatic frame of a 12k scan with a face, turned 150 degrees
+//   about an oblique axis, against the three default references: <= 2 s
+//   (issue 20), the references' construction timed beside it.
 // Accuracy beside each time: b is a's head flattened and posed at random,
 // so the registration's truth is the inverse of that pose.
 // Run: build/bench/bench_compare
@@ -12,8 +15,12 @@
 
 #include <cranio/compare.h>
 #include <cranio/fixtures.h>
+#include <cranio/pipeline.h>
 
+#include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "../tests/registration_cases.h"
 
@@ -64,9 +71,42 @@ void Compare80kFullResolutionSameSampling(benchmark::State& state) {
 void Compare80kFullResolutionAgainst88k(benchmark::State& state) {
   run_compare(state, 88000, 0);
 }
+// The scan is a generated head with a face of other proportions than the
+// reference's, with noise; the truth is the inverse of the pose applied.
+void AutoFrame12kFaceHeadTurned150(benchmark::State& state) {
+  HeadOptions o;
+  o.face = true;
+  o.vertices = 12000;
+  o.seed = 3;
+  o.length_mm = 140.0;
+  o.width_mm = 113.0;
+  o.height_mm = 116.0;
+  o.egg = 0.08;
+  o.noise_mm = 0.3;
+  Similarity T;
+  T.R = Eigen::AngleAxisd(150.0 * std::numbers::pi / 180.0, Eigen::Vector3d(1.0, -2.0, 0.5).normalized())
+            .toRotationMatrix();
+  T.t = Eigen::Vector3d(40.0, -70.0, 25.0);
+  const Mesh scan = transformed(infant_head(o).mesh, T);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Mesh> refs = default_frame_references(HeadOptions{}, FaceCutOptions{});
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<const Mesh*> ptrs;
+  for (const Mesh& r : refs) ptrs.push_back(&r);
+  FrameEstimate e;
+  for (auto _ : state) e = estimate_head_frame(scan, ptrs);
+  state.counters["vertices_scan"] = static_cast<double>(scan.V.rows());
+  state.counters["s_references_built"] = build_s;
+  state.counters["rot_err_deg"] = test::rotation_error_deg(e.to_lps.R, T.R.transpose());
+  state.counters["high_confidence"] = e.confidence == "high" ? 1.0 : 0.0;
+  state.counters["margin"] = e.margin;
+  state.counters["starts"] = e.starts;
+}
+
 BENCHMARK(Compare80kDecimated10k)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(Compare80kFullResolutionSameSampling)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(Compare80kFullResolutionAgainst88k)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(AutoFrame12kFaceHeadTurned150)->Unit(benchmark::kSecond)->Iterations(3);
 
 }  // namespace
 
