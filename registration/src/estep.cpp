@@ -38,7 +38,9 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
   // Structure of arrays so that the inner loop vectorises.
   const Eigen::VectorXd yx = TY.col(0), yy = TY.col(1), yz = TY.col(2);
   const int threads = omp_get_max_threads();
-  std::vector<Eigen::MatrixXd> acc(static_cast<std::size_t>(threads));  // per thread: 4 x M (P1, PX)
+  // Per thread: M x 4 (P1, then PX's three columns), each column contiguous
+  // so that the accumulation vectorises.
+  std::vector<Eigen::MatrixXd> acc(static_cast<std::size_t>(threads));
   EStep out;
   out.Pt1.resize(N);
   double sum_log = 0.0;
@@ -46,7 +48,7 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
   {
     const int tid = omp_get_thread_num();
     Eigen::MatrixXd& a = acc[static_cast<std::size_t>(tid)];
-    a.setZero(4, M);
+    a.setZero(M, 4);
     AlignedDoubles e(static_cast<std::size_t>(M));
     const double* px = yx.data();
     const double* py = yy.data();
@@ -69,13 +71,14 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
       out.Pt1(n) = s / den;
       sum_log += std::log(den);
       const double inv = 1.0 / den;
-      double* pa = a.data();
+      double *p1 = a.col(0).data(), *q0 = a.col(1).data(), *q1 = a.col(2).data(), *q2 = a.col(3).data();
+#pragma omp simd
       for (Eigen::Index m = 0; m < M; ++m) {
         const double p = pe[m] * inv;
-        pa[4 * m] += p;
-        pa[4 * m + 1] += p * x0;
-        pa[4 * m + 2] += p * x1;
-        pa[4 * m + 3] += p * x2;
+        p1[m] += p;
+        q0[m] += p * x0;
+        q1[m] += p * x1;
+        q2[m] += p * x2;
       }
     }
   }
@@ -84,8 +87,8 @@ EStep estep_dense(const MatrixX3d& X, const MatrixX3d& TY, double sigma2, double
   Eigen::MatrixXd total = acc[0];
   for (std::size_t t = 1; t < acc.size(); ++t)
     if (acc[t].size() > 0) total += acc[t];
-  out.P1 = total.row(0).transpose();
-  out.PX = total.bottomRows(3).transpose();
+  out.P1 = total.col(0);
+  out.PX = total.rightCols(3);
   out.Np = out.P1.sum();
   out.nll = finish_nll(sum_log, sigma2, N);
   out.pairs = static_cast<long long>(N) * M;
