@@ -72,10 +72,15 @@ ClosestPoint::ClosestPoint(const Mesh& mesh, std::size_t candidates)
       used_(vertices_in_faces(mesh)),
       used_points_(rows_of(mesh.V, used_)),
       tree_(used_points_),
-      faces_of_(static_cast<std::size_t>(mesh.V.rows())),
+      face_start_(static_cast<std::size_t>(mesh.V.rows()) + 1, 0),
+      faces_(static_cast<std::size_t>(mesh.F.size())),
       candidates_(std::max<std::size_t>(1, candidates)) {
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) faces_of_[static_cast<std::size_t>(mesh.F(f, k))].push_back(static_cast<int>(f));
+  for (Eigen::Index i = 0; i < mesh.F.size(); ++i) ++face_start_[static_cast<std::size_t>(mesh.F.data()[i]) + 1];
+  for (std::size_t v = 1; v < face_start_.size(); ++v) face_start_[v] += face_start_[v - 1];
+  std::vector<int> fill(face_start_.begin(), face_start_.end() - 1);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)  // ascending face order per vertex
+    for (int k = 0; k < 3; ++k)
+      faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.F(f, k))]++)] = static_cast<int>(f);
   // Boundary edges: used by one face only.
   std::unordered_set<std::uint64_t> once, twice;
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
@@ -115,23 +120,48 @@ bool ClosestPoint::on_boundary(int f, int region) const {
 }
 
 ClosestPoint::Hit ClosestPoint::nearest(const Eigen::Vector3d& p) const {
-  std::vector<unsigned> idx(candidates_);
-  std::vector<double> d2(candidates_);
-  const std::size_t n = tree_.knn(p.data(), candidates_, idx.data(), d2.data());
+  // Stack buffers for the usual few candidates: this runs millions of times
+  // per registration.
+  constexpr std::size_t kStack = 16;
+  unsigned idx_stack[kStack];
+  double d2_stack[kStack];
+  std::vector<unsigned> idx_heap;
+  std::vector<double> d2_heap;
+  unsigned* idx = idx_stack;
+  double* d2 = d2_stack;
+  if (candidates_ > kStack) {
+    idx_heap.resize(candidates_);
+    d2_heap.resize(candidates_);
+    idx = idx_heap.data();
+    d2 = d2_heap.data();
+  }
+  const std::size_t n = tree_.knn(p.data(), candidates_, idx, d2);
   for (std::size_t i = 0; i < n; ++i) idx[i] = static_cast<unsigned>(used_[idx[i]]);
   Hit best{mesh_.V.row(idx[0]).transpose(), -1, boundary_vertex_[idx[0]] != 0};
   double best_d2 = d2[0];
+  Region best_region = Region::A;
+  // Neighbouring candidates share faces: each face is tested once, in the
+  // order first met (so ties resolve as without the check).
+  constexpr std::size_t kSeen = 64;
+  int seen[kSeen];
+  std::size_t n_seen = 0;
   for (std::size_t i = 0; i < n; ++i)
-    for (int f : faces_of_[idx[i]]) {
+    for (int j = face_start_[idx[i]]; j < face_start_[idx[i] + 1]; ++j) {
+      const int f = faces_[static_cast<std::size_t>(j)];
+      if (std::find(seen, seen + n_seen, f) != seen + n_seen) continue;
+      if (n_seen < kSeen) seen[n_seen++] = f;
       const TrianglePoint q =
           on_triangle(p, mesh_.V.row(mesh_.F(f, 0)).transpose(), mesh_.V.row(mesh_.F(f, 1)).transpose(),
                       mesh_.V.row(mesh_.F(f, 2)).transpose());
       const double e = (q.point - p).squaredNorm();
       if (e < best_d2) {
         best_d2 = e;
-        best = {q.point, f, on_boundary(f, static_cast<int>(q.region))};
+        best.point = q.point;
+        best.face = f;
+        best_region = q.region;
       }
     }
+  if (best.face >= 0) best.on_boundary = on_boundary(best.face, static_cast<int>(best_region));
   return best;
 }
 

@@ -42,7 +42,8 @@ class ClosestPoint {
   std::vector<int> used_;
   MatrixX3d used_points_;
   KdTree tree_;
-  std::vector<std::vector<int>> faces_of_;
+  // Faces around each vertex, flat: faces_[face_start_[v] .. face_start_[v + 1]).
+  std::vector<int> face_start_, faces_;
   std::unordered_set<std::uint64_t> boundary_edges_;
   std::vector<char> boundary_vertex_;
   std::size_t candidates_;
