@@ -12,6 +12,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 add_library(cranio_compare
   src/auto_frame.cpp
   src/mid_sagittal.cpp
+  src/point_samples.cpp
   src/compare_surfaces.cpp
   src/curvature_difference.cpp
   src/false_color.cpp

@@ -100,6 +100,23 @@ TEST(AutoFrame, AHeadAlreadyInLpsStaysThere) {
   EXPECT_EQ(o.e.confidence, "high");
 }
 
+// What the frame is mostly for: a head with deformational plagiocephaly
+// (flattened 8 mm at the right back). The mirror of its back does not lie
+// on it, and the mid-sagittal plane fitted from the mirror must not follow
+// the flattening: the frame would then read part of the flattening as yaw.
+TEST(AutoFrame, AFlattenedBackDoesNotTurnTheMidSagittalPlane) {
+  HeadOptions h = face_head(2);
+  h.flatten_region = "right_posterior";
+  h.flatten_depth_mm = 8.0;
+  const Mesh head = infant_head(h).mesh;
+  for (std::uint32_t seed = 61; seed <= 63; ++seed) {
+    const Outcome o = run(head, pose(seed, 180.0));
+    print("flattened back", static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, 1.0) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
+}
+
 // Adult proportions: a larger head, a relatively taller face and a longer
 // neck, open at the base, with holes.
 TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {

@@ -17,28 +17,13 @@
 #include <vector>
 
 #include "mid_sagittal.h"
+#include "point_samples.h"
 
 namespace cranio {
 namespace {
 
-MatrixX3d subsample(const MatrixX3d& V, int n) {
-  if (V.rows() <= n) return V;
-  MatrixX3d out(n, 3);
-  const double step = static_cast<double>(V.rows()) / n;
-  for (int i = 0; i < n; ++i) out.row(i) = V.row(static_cast<Eigen::Index>(i * step));
-  return out;
-}
-
-// Vertices that belong to a face: isolated scan points are not surface.
-MatrixX3d surface_points(const Mesh& m) {
-  std::vector<char> used(static_cast<std::size_t>(m.V.rows()), 0);
-  for (Eigen::Index i = 0; i < m.F.size(); ++i) used[static_cast<std::size_t>(m.F.data()[i])] = 1;
-  MatrixX3d out(std::count(used.begin(), used.end(), 1), 3);
-  Eigen::Index k = 0;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (used[static_cast<std::size_t>(i)]) out.row(k++) = m.V.row(i);
-  return out;
-}
+using compare_detail::subsample;
+using compare_detail::surface_points;
 
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
@@ -326,9 +311,9 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
     // lies off its axes (the bundled template's by 3-8 degrees, depending on
     // the sampling): the frame is then the reference's, as fitted.
     using namespace compare_detail;
-    const MidSagittal ms = mid_sagittal_plane(T.apply(subsample(scan.points, o.symmetry_points)));
-    const MidSagittal mr =
-        mid_sagittal_plane(subsample(refs[static_cast<std::size_t>(best.reference)].points, o.symmetry_points));
+    const MidSagittalOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
+    const MidSagittal ms = mid_sagittal_plane(transformed(scan_mesh, T), mo);
+    const MidSagittal mr = mid_sagittal_plane(*refs[static_cast<std::size_t>(best.reference)].mesh, mo);
     out.symmetry_rms_mm = ms.rms_mm;
     out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
     out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&

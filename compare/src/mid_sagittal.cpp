@@ -1,24 +1,40 @@
 // Mid-sagittal plane of a roughly placed head from its own mirror symmetry.
 #include "mid_sagittal.h"
 
+#include <cranio/core/closest_point.h>
 #include <cranio/registration.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "point_samples.h"
+
 namespace cranio::compare_detail {
 
-MidSagittal mid_sagittal_plane(const MatrixX3d& P) {
+MidSagittal mid_sagittal_plane(const Mesh& head, const MidSagittalOptions& o) {
   MidSagittal out;
+  const MatrixX3d P = surface_points(head);
   out.centre = P.colwise().mean().transpose();
-  MatrixX3d M = P;
-  M.col(0) = 2.0 * out.centre.x() - M.col(0).array();
+  const auto mirrored = [&](MatrixX3d M) {
+    M.col(0) = 2.0 * out.centre.x() - M.col(0).array();
+    return M;
+  };
+  // CPD gets the mirror within about its sigma; the surface refinement
+  // then fits it independently of the sampling (mirrored vertices do not
+  // fall on vertices) and gives asymmetric regions no pull.
   CpdOptions sym;
   sym.estimate_scale = false;
-  const RegistrationResult mr = register_cpd(M, P, sym);
-  out.rms_mm = mr.rms;
+  const MatrixX3d coarse = subsample(P, o.cpd_points);
+  const Similarity fit = register_cpd(mirrored(coarse), coarse, sym).similarity;
+  SurfaceRefineOptions r;
+  r.estimate_scale = false;
+  r.tukey_c = o.tukey_c;
+  const ClosestPoint closest(head, static_cast<std::size_t>(r.closest_point_candidates));
+  const SurfaceRefineResult refined =
+      refine_onto_surface(fit.apply(mirrored(subsample(P, o.refine_points))), head, closest, r);
+  out.rms_mm = refined.rms_mm;
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
   S(0, 0) = -1.0;
-  const Eigen::Matrix3d reflection = mr.similarity.R * S;
+  const Eigen::Matrix3d reflection = refined.similarity.R * fit.R * S;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (reflection + reflection.transpose()));
   out.normal = es.eigenvectors().col(0);  // eigenvalue -1
   if (out.normal.x() < 0) out.normal = -out.normal;

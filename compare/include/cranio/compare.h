@@ -241,8 +241,14 @@ struct AutoFrameOptions {
   // pose ranked 8th of 48 and was never refined; at 6, 8 and 12 mm the
   // frame came out right from every pose tried).
   double coarse_overlap_distance_mm = 8.0;
-  bool refine_symmetry = true;                // mid-sagittal plane from the scan's mirror symmetry
-  int symmetry_points = 8000;                 // scan points mirrored onto themselves
+  bool refine_symmetry = true;  // mid-sagittal plane from the scan's mirror symmetry
+  // The mirror is fitted onto the surface itself: rigid CPD of this many
+  // points, then point-to-surface refinement of symmetry_refine_points,
+  // Huber then Tukey's biweight (symmetry_tukey_c robust sigmas) so that an
+  // asymmetry (a flattening) does not pull the plane.
+  int symmetry_points = 2000;
+  int symmetry_refine_points = 8000;
+  double symmetry_tukey_c = 4.685;
   double max_symmetry_correction_deg = 15.0;  // larger corrections are implausible and not applied
   // The correction is applied only when the fitted reference's own plane
   // lies within this of x = const (the generated heads, not a real one).
@@ -282,6 +288,8 @@ struct AutoFrameOptions {
     v("coarse_overlap_distance_mm", coarse_overlap_distance_mm);
     v("refine_symmetry", refine_symmetry);
     v("symmetry_points", symmetry_points);
+    v("symmetry_refine_points", symmetry_refine_points);
+    v("symmetry_tukey_c", symmetry_tukey_c);
     v("max_symmetry_correction_deg", max_symmetry_correction_deg);
     v("symmetric_reference_deg", symmetric_reference_deg);
     v("high_fit_median_mm", high_fit_median_mm);
@@ -306,7 +314,7 @@ struct FrameEstimate {
   double margin = 0.0;                   // score minus the best distinct alternative's
   double alternative_deg = 0.0;          // how far that alternative is turned from the chosen pose
   int starts = 0;                        // coarse poses tried
-  double symmetry_rms_mm = 0.0;          // mirrored scan onto itself
+  double symmetry_rms_mm = 0.0;          // mirrored scan on its own surface: robust point-to-plane RMS
   double symmetry_correction_deg = 0.0;  // angle of the scan's symmetry plane from x = const after the fit
   bool symmetry_applied = false;         // whether the frame was turned by it (AutoFrameOptions)
   // "high", "medium" or "low" (check the orientation by eye), by the
