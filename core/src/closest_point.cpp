@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <unordered_set>
 
 namespace cranio {
 namespace {
@@ -81,20 +80,25 @@ ClosestPoint::ClosestPoint(const Mesh& mesh, std::size_t candidates)
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)  // ascending face order per vertex
     for (int k = 0; k < 3; ++k)
       faces_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.F(f, k))]++)] = static_cast<int>(f);
-  // Boundary edges: used by one face only.
-  std::unordered_set<std::uint64_t> once, twice;
+  // Boundary edges: used by one face only. Sorting the edge keys and
+  // counting runs is several times faster than hash sets here (it was most
+  // of the construction, which the atlas's second pass repeats per member).
+  std::vector<std::uint64_t> keys;
+  keys.reserve(static_cast<std::size_t>(mesh.F.size()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t e = edge_key(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
-      if (!once.insert(e).second) twice.insert(e);
-    }
+    for (int k = 0; k < 3; ++k) keys.push_back(edge_key(mesh.F(f, k), mesh.F(f, (k + 1) % 3)));
+  std::sort(keys.begin(), keys.end());
   boundary_vertex_.assign(static_cast<std::size_t>(mesh.V.rows()), 0);
-  for (const std::uint64_t e : once)
-    if (!twice.count(e)) {
-      boundary_edges_.insert(e);
-      boundary_vertex_[e >> 32] = 1;
-      boundary_vertex_[e & 0xffffffffu] = 1;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i + 1;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    if (j - i == 1) {
+      boundary_edges_.push_back(keys[i]);  // ascending
+      boundary_vertex_[keys[i] >> 32] = 1;
+      boundary_vertex_[keys[i] & 0xffffffffu] = 1;
     }
+    i = j;
+  }
 }
 
 bool ClosestPoint::on_boundary(int f, int region) const {
@@ -110,11 +114,11 @@ bool ClosestPoint::on_boundary(int f, int region) const {
     case Region::C:
       return boundary_vertex_[static_cast<std::size_t>(c)] != 0;
     case Region::AB:
-      return boundary_edges_.count(edge_key(a, b)) != 0;
+      return std::binary_search(boundary_edges_.begin(), boundary_edges_.end(), edge_key(a, b));
     case Region::AC:
-      return boundary_edges_.count(edge_key(a, c)) != 0;
+      return std::binary_search(boundary_edges_.begin(), boundary_edges_.end(), edge_key(a, c));
     case Region::BC:
-      return boundary_edges_.count(edge_key(b, c)) != 0;
+      return std::binary_search(boundary_edges_.begin(), boundary_edges_.end(), edge_key(b, c));
   }
   return false;
 }

@@ -9,7 +9,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
 
 namespace cranio {
@@ -44,7 +43,7 @@ class ClosestPoint {
   KdTree tree_;
   // Faces around each vertex, flat: faces_[face_start_[v] .. face_start_[v + 1]).
   std::vector<int> face_start_, faces_;
-  std::unordered_set<std::uint64_t> boundary_edges_;
+  std::vector<std::uint64_t> boundary_edges_;  // sorted keys of the edges used by one face
   std::vector<char> boundary_vertex_;
   std::size_t candidates_;
 };
