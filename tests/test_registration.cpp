@@ -60,6 +60,35 @@ MatrixX3d head_points(int n) {
   return infant_head(o).mesh.V;
 }
 
+// linear_points: the rigid fit on seeded subsets of 6000 points per set,
+// applied to every moving point, lands where the fit on all points does
+// (much smaller subsets do not: 2000 of these points ended 2.7 degrees off,
+// 4000 0.55; compare refines on the whole surface after its 20000)
+// (8k against a differently sampled 9k copy under a known pose, noise
+// 0.3 mm).
+TEST(Registration, ALinearFitOnSubsetsLandsWhereTheFullFitDoes) {
+  const MatrixX3d moving = head_points(8000);
+  const double size = (moving.colwise().maxCoeff() - moving.colwise().minCoeff()).norm();
+  const Similarity T = random_similarity({40.0, 0.2 * size, 0.9, 1.1}, 7);
+  MatrixX3d fixed = T.apply(head_points(9000));
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  for (Eigen::Index i = 0; i < fixed.size(); ++i) fixed.data()[i] += noise(rng);
+  CpdOptions o;
+  const RegistrationResult full = register_cpd(moving, fixed, o);
+  o.linear_points = 6000;
+  const RegistrationResult sub = register_cpd(moving, fixed, o);
+  const PoseError ef = pose_error(full, T, moving), es = pose_error(sub, T, moving);
+  std::printf("full: %.4f deg, %.4f mm, scale %.5f; subsets of 6000: %.4f deg, %.4f mm, scale %.5f\n", ef.rotation_deg,
+              ef.translation_mm, ef.scale_rel, es.rotation_deg, es.translation_mm, es.scale_rel);
+  ASSERT_EQ(sub.moved.rows(), moving.rows());
+  EXPECT_LE((sub.moved - sub.similarity.apply(moving)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(es.rotation_deg, 0.3);
+  EXPECT_LE(es.translation_mm, 0.5);
+  EXPECT_LE(es.scale_rel, 0.005);
+  EXPECT_LE(rotation_error_deg(sub.similarity.R, full.similarity.R), 0.3);
+}
+
 TEST(Registration, RigidCleanHeadTenPoses) {
   check_poses(head_points(4000), Condition::Clean, 0.05);
 }
