@@ -74,20 +74,11 @@ void Compare80kFullResolutionAgainst88k(benchmark::State& state) {
 // The scan is a generated head with a face of other proportions than the
 // reference's, with noise; the truth is the inverse of the pose applied.
 void AutoFrame12kFaceHeadTurned150(benchmark::State& state) {
-  HeadOptions o;
-  o.face = true;
-  o.vertices = 12000;
-  o.seed = 3;
-  o.length_mm = 140.0;
-  o.width_mm = 113.0;
-  o.height_mm = 116.0;
-  o.egg = 0.08;
-  o.noise_mm = 0.3;
   Similarity T;
   T.R = Eigen::AngleAxisd(150.0 * std::numbers::pi / 180.0, Eigen::Vector3d(1.0, -2.0, 0.5).normalized())
             .toRotationMatrix();
   T.t = Eigen::Vector3d(40.0, -70.0, 25.0);
-  const Mesh scan = transformed(infant_head(o).mesh, T);
+  const Mesh scan = transformed(infant_head(test::face_head(3)).mesh, T);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Mesh> refs = default_frame_references(HeadOptions{}, FaceCutOptions{});
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

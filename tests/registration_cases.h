@@ -15,6 +15,22 @@
 
 namespace cranio::test {
 
+// A generated head with a face, noise 0.3 mm, in sizes and egg shapes that
+// grow with `seed` (the automatic frame's scans; its reference is seed 1's
+// defaults).
+inline HeadOptions face_head(int seed) {
+  HeadOptions o;
+  o.face = true;
+  o.vertices = 12000;
+  o.seed = seed;
+  o.length_mm = 128.0 + 4.0 * seed;
+  o.width_mm = 104.0 + 3.0 * seed;
+  o.height_mm = 110.0 + 2.0 * seed;
+  o.egg = 0.05 + 0.01 * seed;
+  o.noise_mm = 0.3;
+  return o;
+}
+
 // Angle of R_est^T R_true in degrees.
 inline double rotation_error_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   const double c = std::clamp(((a.transpose() * b).trace() - 1.0) / 2.0, -1.0, 1.0);

@@ -18,6 +18,7 @@
 #include <numbers>
 #include <random>
 
+#include "registration_cases.h"
 #include "test_support.h"
 
 namespace cranio::test {
@@ -68,17 +69,15 @@ void print(const char* what, int i, const Outcome& o) {
       o.e.reference_overlap, o.e.margin, o.e.alternative_deg, o.e.symmetry_correction_deg, o.seconds);
 }
 
-HeadOptions face_head(int seed) {
-  HeadOptions o;
-  o.face = true;
-  o.vertices = 12000;
-  o.seed = seed;
-  o.length_mm = 128.0 + 4.0 * seed;
-  o.width_mm = 104.0 + 3.0 * seed;
-  o.height_mm = 110.0 + 2.0 * seed;
-  o.egg = 0.05 + 0.01 * seed;
-  o.noise_mm = 0.3;
-  return o;
+// The scan comes back from poses first..last (up to 180 degrees) within
+// max_deg, with high confidence.
+void expect_comes_back(const Mesh& head, const char* what, std::uint32_t first, std::uint32_t last, double max_deg) {
+  for (std::uint32_t seed = first; seed <= last; ++seed) {
+    const Outcome o = run(head, pose(seed, 180.0));
+    print(what, static_cast<int>(seed), o);
+    EXPECT_LE(o.error_deg, max_deg) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+  }
 }
 
 TEST(AutoFrame, AHeadWithAFaceComesBackFromAnyRotation) {
@@ -108,13 +107,7 @@ TEST(AutoFrame, AFlattenedBackDoesNotTurnTheMidSagittalPlane) {
   HeadOptions h = face_head(2);
   h.flatten_region = "right_posterior";
   h.flatten_depth_mm = 8.0;
-  const Mesh head = infant_head(h).mesh;
-  for (std::uint32_t seed = 61; seed <= 63; ++seed) {
-    const Outcome o = run(head, pose(seed, 180.0));
-    print("flattened back", static_cast<int>(seed), o);
-    EXPECT_LE(o.error_deg, 1.0) << seed;
-    EXPECT_EQ(o.e.confidence, "high") << seed;
-  }
+  expect_comes_back(infant_head(h).mesh, "flattened back", 61, 63, 1.0);
 }
 
 // Adult proportions: a larger head, a relatively taller face and a longer
@@ -131,13 +124,7 @@ TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {
   a.holes = 3;
   a.noise_mm = 0.5;
   a.vertices = 15000;
-  const Mesh head = infant_head(a).mesh;
-  for (std::uint32_t seed = 11; seed <= 14; ++seed) {
-    const Outcome o = run(head, pose(seed, 180.0));
-    print("adult head", static_cast<int>(seed), o);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
-    EXPECT_EQ(o.e.confidence, "high") << seed;
-  }
+  expect_comes_back(infant_head(a).mesh, "adult head", 11, 14, 5.0);
 }
 
 // What a head scan also catches: shoulders below the neck (a separate
@@ -176,12 +163,7 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapIsNeverWronglyConfident) {
 TEST(AutoFrame, APartialScanOfTheFaceAndForehead) {
   const Mesh head = infant_head(face_head(3)).mesh;
   const Mesh front = crop_by_plane(head, Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(0, -1, 0));
-  for (std::uint32_t seed = 21; seed <= 24; ++seed) {
-    const Outcome o = run(front, pose(seed, 180.0));
-    print("face and front", static_cast<int>(seed), o);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
-    EXPECT_EQ(o.e.confidence, "high") << seed;
-  }
+  expect_comes_back(front, "face and front", 21, 24, 5.0);
 }
 
 // The bundled template: a real infant vault cut at the brow, open at the
