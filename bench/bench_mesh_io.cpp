@@ -1,13 +1,18 @@
 // Mesh I/O and `mesh info` on a 1 M-face mesh (issue target: binary PLY
-// read and write under 0.3 s each on the 2-core reference machine).
+// read and write under 0.3 s each on the 2-core reference machine); the
+// closest-point structure's construction (123k faces, open base) and its
+// queries (12k-vertex head with a face), which the atlas's second pass and
+// every surface refinement repeat.
 //   build/bench/bench_mesh_io [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cranio/core.h>
+#include <cranio/core/closest_point.h>
 #include <cranio/fixtures.h>
 
 #include <filesystem>
+#include <random>
 
 namespace {
 namespace fs = std::filesystem;
@@ -85,6 +90,31 @@ void BM_read_vtp(benchmark::State& state) {
 
 }  // namespace
 
+void BM_closest_point_build_123k_faces(benchmark::State& state) {
+  cranio::HeadOptions o;
+  o.vertices = 80000;
+  o.open_base = true;
+  const cranio::Mesh m = cranio::infant_head(o).mesh;
+  for (auto _ : state) benchmark::DoNotOptimize(cranio::ClosestPoint(m, 6));
+  state.counters["faces"] = static_cast<double>(m.F.rows());
+}
+
+void BM_closest_point_query_12k(benchmark::State& state) {
+  cranio::HeadOptions o;
+  o.face = true;
+  o.vertices = 12000;
+  const cranio::Mesh m = cranio::infant_head(o).mesh;
+  const cranio::ClosestPoint cp(m, 6);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> d(0.0, 3.0);
+  std::vector<Eigen::Vector3d> q(100000);
+  for (auto& p : q)
+    p = m.V.row(static_cast<Eigen::Index>(rng() % m.V.rows())).transpose() + Eigen::Vector3d(d(rng), d(rng), d(rng));
+  for (auto _ : state)
+    for (const auto& p : q) benchmark::DoNotOptimize(cp.nearest(p));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * q.size()));  // queries per second
+}
+
 BENCHMARK(BM_write_ply<false>)->Name("write_ply_binary_1M_faces")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_read_ply<false>)->Name("read_ply_binary_1M_faces")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_mesh_info)->Name("mesh_info_1M_faces")->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -93,4 +123,6 @@ BENCHMARK(BM_write_ply<true>)->Name("write_ply_ascii_1M_faces")->Unit(benchmark:
 BENCHMARK(BM_read_ply<true>)->Name("read_ply_ascii_1M_faces")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_write_vtp)->Name("write_vtp_1M_faces")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_read_vtp)->Name("read_vtp_1M_faces")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_closest_point_build_123k_faces)->Name("closest_point_build_123k_faces")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_closest_point_query_12k)->Name("closest_point_100k_queries_12k_head")->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
