@@ -52,6 +52,7 @@ void validate(const CpdOptions& o) {
   if (o.max_iterations < 1) bad("max_iterations", "must be at least 1");
   if (!(o.tolerance > 0)) bad("tolerance", "must be positive");
   if (!(o.parameter_tolerance >= 0)) bad("parameter_tolerance", "must be non-negative");
+  if (o.overrelax_max_wait < 0) bad("overrelax_max_wait", "must be non-negative");
   if (!(o.beta > 0)) bad("beta", "must be positive");
   if (!(o.lambda > 0)) bad("lambda", "must be positive");
   if (o.control_points < 1) bad("control_points", "must be at least 1");

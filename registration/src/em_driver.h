@@ -122,26 +122,41 @@ class OverRelaxedStep {
     }
     const Eigen::VectorXd theta_em = model.params();
     if (eta_ > 1.0) {
-      model.set_params(theta0 + eta_ * (theta_em - theta0));
+      if constexpr (requires { model.extrapolate(theta0, eta_); })
+        model.extrapolate(theta0, eta_);
+      else
+        model.set_params(theta0 + eta_ * (theta_em - theta0));
       EStep et = estep(pb.X, pb.tree, model.apply(pb.Y), r.sigma2, o);
       r.nll = et.nll + model.penalty(r.sigma2);
       if (r.nll < nll) {
         e = std::move(et);
         eta_ = std::min(eta_ * o.overrelax_growth, o.overrelax_max);
+        failures_ = 0;
         return r;
       }
       model.set_params(theta_em);
       eta_ = 1.0;
+      // Each failed stretch costs an E-step. Near convergence they all fail;
+      // after repeated failures wait 1, 2, 4, ... plain steps before the next.
+      if (++failures_ >= 2) wait_ = std::min(1 << std::min(failures_ - 2, 30), o.overrelax_max_wait);
     }
     e = estep(pb.X, pb.tree, model.apply(pb.Y), r.sigma2, o);
     r.nll = e.nll + model.penalty(r.sigma2);
-    if (o.overrelax_max > 1.0) eta_ = o.overrelax_growth;
+    if (wait_ > 0)
+      --wait_;
+    else if (o.overrelax_max > 1.0)
+      eta_ = o.overrelax_growth;
     return r;
   }
-  void restart() { eta_ = 1.0; }
+  void restart() {
+    eta_ = 1.0;
+    failures_ = wait_ = 0;
+  }
 
  private:
   double eta_ = 1.0;
+  int failures_ = 0;  // stretches failed in a row
+  int wait_ = 0;      // plain steps left before the next stretch
 };
 
 // SQUAREM (Varadhan & Roland, Scand. J. Stat. 2008, scheme S3) for the

@@ -2,6 +2,7 @@
 #include "models.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 
 #include "mstep.h"
 
@@ -69,20 +70,52 @@ void AffineModel::turn(const Eigen::Matrix3d& Rc) {
 void NonrigidField::set_kernel(Eigen::MatrixXd G, const Eigen::MatrixXd& Gkk) {
   kernel.G = std::move(G);
   kernel.Gkk = Gkk;
-  cached_C.resize(0, 3);
+  applied_ = {};  // a new level: new Y
+}
+
+const NonrigidField::Applied* NonrigidField::find(const Eigen::MatrixX3d& c) const {
+  for (Applied& a : applied_)
+    if (a.used > 0 && a.C.rows() == c.rows() && a.C == c) {
+      a.used = ++uses_;
+      return &a;
+    }
+  return nullptr;
+}
+
+void NonrigidField::remember(const Eigen::MatrixX3d& c, MatrixX3d ty) const {
+  Applied& a = *std::min_element(applied_.begin(), applied_.end(),
+                                 [](const Applied& p, const Applied& q) { return p.used < q.used; });
+  a.C = c;
+  a.TY = std::move(ty);
+  a.used = ++uses_;
 }
 
 MatrixX3d NonrigidField::apply(const MatrixX3d& Y) const {
-  if (cached_C.rows() != C.rows() || cached_C != C || cached_TY.rows() != Y.rows()) {
-    cached_TY = deformed(kernel, Y, C);
-    cached_C = C;
+  const Applied* a = find(C);
+  if (a && a->TY.rows() == Y.rows()) return a->TY;
+  MatrixX3d TY = deformed(kernel, Y, C);
+  remember(C, TY);
+  return TY;
+}
+
+void NonrigidField::extrapolate(const Eigen::VectorXd& from, double eta) {
+  const Eigen::MatrixX3d C0 = Eigen::Map<const Eigen::MatrixX3d>(from.data(), C.rows(), 3);
+  const Applied* a1 = find(C);
+  const Applied* a0 = find(C0);
+  if (a0 && a1) {
+    // Both were just used: remember() replaces the third slot.
+    MatrixX3d TY = a0->TY + eta * (a1->TY - a0->TY);
+    C = C0 + eta * (C - C0);
+    remember(C, std::move(TY));
+  } else {
+    C = C0 + eta * (C - C0);
   }
-  return cached_TY;
 }
 
 double NonrigidField::mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {
-  const double s2 = mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C, &cached_TY);
-  cached_C = C;
+  MatrixX3d TY;
+  const double s2 = mstep_nonrigid(e, X, Y, kernel, lambda, sigma2, C, &TY);
+  remember(C, std::move(TY));
   return s2;
 }
 

@@ -5,6 +5,9 @@
 // back onto the model's family). All in normalised coordinates.
 #pragma once
 
+#include <array>
+#include <cstdint>
+
 #include <cranio/core/mesh.h>
 
 #include "estep.h"
@@ -80,17 +83,30 @@ struct NonrigidField {
   NonrigidModel kernel;  // for the current level's Y
   Eigen::MatrixX3d C;    // K x 3 coefficients, shared by all levels
   double lambda = 3.0;
-  // The last T(Y): G C is an M x K product, and EM asks for the same one
-  // again right after the M-step.
-  mutable Eigen::MatrixX3d cached_C;
-  mutable MatrixX3d cached_TY;
   void set_kernel(Eigen::MatrixXd G, const Eigen::MatrixXd& Gkk);
   [[nodiscard]] MatrixX3d apply(const MatrixX3d& Y) const;
   [[nodiscard]] Eigen::VectorXd params() const { return Eigen::Map<const Eigen::VectorXd>(C.data(), C.size()); }
   void set_params(const Eigen::VectorXd& v) { C = Eigen::Map<const Eigen::MatrixX3d>(v.data(), C.rows(), 3); }
+  // C <- C0 + eta (C - C0), C0 = `from`: over-relaxation. T(Y) is then
+  // TY0 + eta (TY - TY0) when both are remembered, without G's product.
+  void extrapolate(const Eigen::VectorXd& from, double eta);
   double mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2);
   // lambda/2 |v|^2_RKHS + mu/(2 sigma^2) sum |tangential v|^2 at the E-step's sigma^2.
   [[nodiscard]] double penalty(double sigma2) const;
+
+ private:
+  // T(Y) for the last three C of this level (least recently used replaced):
+  // G C is an M x K product (128 MB of G at 80k), and one EM iteration with
+  // over-relaxation asks for the start, the M-step's and the relaxed C.
+  struct Applied {
+    Eigen::MatrixX3d C;
+    MatrixX3d TY;
+    std::uint64_t used = 0;
+  };
+  mutable std::array<Applied, 3> applied_;
+  mutable std::uint64_t uses_ = 0;
+  [[nodiscard]] const Applied* find(const Eigen::MatrixX3d& c) const;
+  void remember(const Eigen::MatrixX3d& c, MatrixX3d ty) const;
 };
 
 }  // namespace cranio::reg

@@ -1,6 +1,8 @@
 // CPD M-steps: closed-form updates of the transform and sigma^2 from the
 // E-step's sufficient statistics.
 #include "mstep.h"
+#include <chrono>
+#include <cstdio>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -61,7 +63,8 @@ namespace {
 // row blocks: half the work of a general product, which Eigen would not split
 // over threads for a symmetric result, and no M x K temporary (128 MB at
 // 80k x 200, whose page faults cost as much as the product). The solvers read only
-// the lower triangle.
+// the lower triangle. `fill` also gets its thread (< omp_get_max_threads()),
+// for other sums over the same rows in the same pass.
 template <class Fill>
 Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
   constexpr Eigen::Index kBlock = 512;
@@ -77,7 +80,7 @@ Eigen::MatrixXd gram_lower(Eigen::Index M, Eigen::Index K, Fill&& fill) {
     Eigen::MatrixXd block(kBlock, K);
     for (Eigen::Index b = begin; b < end; b += kBlock) {
       const Eigen::Index n = std::min(kBlock, end - b);
-      fill(b, n, block);
+      fill(b, n, block, t);
       g.selfadjointView<Eigen::Lower>().rankUpdate(block.topRows(n).transpose());
     }
   }
@@ -122,11 +125,11 @@ void set_moments(NonrigidModel& model, const MatrixX3d& Y) {
 void set_tangent(NonrigidModel& model, const MatrixX3d& normals) {
   const Eigen::Index M = model.G.rows(), K = model.G.cols();
   // H = [diag(n_0) G, diag(n_1) G, diag(n_2) G], M x 3K, by row blocks.
-  model.tangent = -gram_lower(M, 3 * K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
+  model.tangent = -gram_lower(M, 3 * K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int) {
     for (int j = 0; j < 3; ++j)
       block.block(0, j * K, n, K) = model.G.middleRows(b, n).array().colwise() * normals.col(j).segment(b, n).array();
   });
-  const Eigen::MatrixXd GG = gram_lower(M, K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
+  const Eigen::MatrixXd GG = gram_lower(M, K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int) {
     block.topRows(n) = model.G.middleRows(b, n);
   });
   for (int j = 0; j < 3; ++j) model.tangent.block(j * K, j * K, K, K) += GG;
@@ -191,17 +194,33 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
   // With the sliding penalty the three columns couple through the normals:
   //   (I3 (x) lhs + mu T) vec C = vec rhs, T = model.tangent.
   const Eigen::Index K = model.G.cols();
+  auto T0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* w) {
+    auto t = std::chrono::steady_clock::now();
+    if (model.G.rows() > 50000)
+      std::fprintf(stderr, "TIMER %s %.2f\n", w, std::chrono::duration<double, std::milli>(t - T0).count());
+    T0 = t;
+  };
   const Eigen::ArrayXd sqrtP1 = e.P1.array().sqrt();
-  Eigen::MatrixXd lhs = gram_lower(model.G.rows(), K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block) {
-    block.topRows(n) = model.G.middleRows(b, n).array().colwise() * sqrtP1.segment(b, n);
-  });
+  // The right side G^T (PX - dP1 Y) in the Gram's pass over G: G is M x K
+  // (128 MB at 80k x 200) and a second pass read it again from memory.
+  const Eigen::MatrixX3d W = e.PX - (Y.array().colwise() * e.P1.array()).matrix();
+  std::vector<Eigen::MatrixX3d> rhs_part(static_cast<std::size_t>(omp_get_max_threads()), Eigen::MatrixX3d::Zero(K, 3));
+  Eigen::MatrixXd lhs =
+      gram_lower(model.G.rows(), K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int t) {
+        Eigen::MatrixX3d& r = rhs_part[static_cast<std::size_t>(t)];
+        for (Eigen::Index k = 0; k < K; ++k) {
+          const auto g = model.G.col(k).segment(b, n);
+          block.col(k).head(n) = g.array() * sqrtP1.segment(b, n);
+          for (int j = 0; j < 3; ++j) r(k, j) += g.dot(W.col(j).segment(b, n));
+        }
+      });
+  Eigen::MatrixXd rhs = rhs_part[0];
+  for (std::size_t t = 1; t < rhs_part.size(); ++t) rhs += rhs_part[t];
+  lap("gram_rhs");
   lhs.noalias() += lambda * sigma2 * model.Gkk;
   // A little diagonal loading: smooth kernels make Gkk nearly singular.
   lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
-  // G^T (PX - dP1 Y) with a column-major right side: Eigen packed the
-  // row-major one at every call.
-  const Eigen::MatrixX3d W = e.PX - (Y.array().colwise() * e.P1.array()).matrix();
-  const Eigen::MatrixXd rhs = model.G.transpose() * W;
   if (model.sliding > 0) {
     Eigen::MatrixXd big = model.sliding * model.tangent;
     for (int j = 0; j < 3; ++j) big.block(j * K, j * K, K, K) += lhs;
@@ -224,7 +243,9 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
     };
     if (model.held_moments > 0) hold_moments(model, solve, C);
   }
+  lap("solve");
   const MatrixX3d TY = deformed(model, Y, C);
+  lap("deformed_in_mstep");
   const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
   const double cross = (e.PX.array() * TY.array()).sum();
   const double y_term = (e.P1.array() * TY.rowwise().squaredNorm().array()).sum();

@@ -48,6 +48,9 @@ struct CpdOptions {
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
   double overrelax_growth = 1.5;
+  // After the second failed stretch in a row, wait 1, 2, 4, ... up to this
+  // many plain EM steps before the next (each failure costs an E-step).
+  int overrelax_max_wait = 8;
   // Rigid and affine: EM at the coarsest level from this many starts (the
   // given one, then +-start_angle_deg about the fixed set's x, y, z axes in
   // turn, at most 7); the lowest negative log-likelihood continues. For
@@ -124,6 +127,7 @@ struct CpdOptions {
     v("anneal_keep", anneal_keep);
     v("overrelax_max", overrelax_max);
     v("overrelax_growth", overrelax_growth);
+    v("overrelax_max_wait", overrelax_max_wait);
     v("squarem", squarem);
     v("starts", starts);
     v("start_angle_deg", start_angle_deg);
