@@ -10,6 +10,9 @@
 #include <random>
 #include <set>
 
+#include "models.h"
+#include "mstep.h"
+#include "point_normals.h"
 #include "radius_grid.h"
 #include "registration_cases.h"
 #include "test_support.h"
@@ -295,6 +298,52 @@ TEST(Registration, InsideAParallelLoopGivesTheSameResult) {
     EXPECT_LE((inside[i].moved - outside.moved).cwiseAbs().maxCoeff(), 1e-4) << "run " << i;
     EXPECT_EQ(inside[i].converged, outside.converged) << "run " << i;
   }
+}
+
+// The nonrigid model's sums against their definitions on a head's points:
+// the sliding penalty's matrix (built from six weighted Gram matrices) gives
+// sum_m |(I - n n^T) (G C)_m|^2, and an over-relaxed T(Y) formed from two
+// remembered ones equals Y + G C computed afresh.
+TEST(Registration, NonrigidSumsMatchTheirDefinitions) {
+  HeadOptions o;
+  o.vertices = 2000;
+  const MatrixX3d Y = infant_head(o).mesh.V / 80.0;  // about unit radius, as CPD normalises
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  MatrixX3d ctrl(25, 3);
+  for (Eigen::Index k = 0; k < ctrl.rows(); ++k) ctrl.row(k) = Y.row(k * 79);
+  reg::NonrigidModel model;
+  model.G = reg::gaussian_kernel(Y, ctrl, 1.0);
+  const MatrixX3d N = reg::point_normals(Y);
+  reg::set_tangent(model, N);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::MatrixX3d C(ctrl.rows(), 3);
+    for (Eigen::Index i = 0; i < C.size(); ++i) C.data()[i] = n(rng);
+    const Eigen::MatrixX3d V = model.G * C;
+    double want = 0.0;
+    for (Eigen::Index m = 0; m < Y.rows(); ++m) {
+      const Eigen::Vector3d nm = N.row(m).transpose(), v = V.row(m).transpose();
+      want += (v - nm * nm.dot(v)).squaredNorm();
+    }
+    EXPECT_NEAR(reg::tangential_energy(model, C), want, 1e-10 * want) << "trial " << trial;
+  }
+  // Over-relaxation: C0 + eta (C1 - C0) from two applied fields.
+  reg::NonrigidField field;
+  field.set_kernel(model.G, reg::gaussian_kernel(ctrl, ctrl, 1.0));
+  Eigen::MatrixX3d C0(ctrl.rows(), 3), C1(ctrl.rows(), 3);
+  for (Eigen::Index i = 0; i < C0.size(); ++i) {
+    C0.data()[i] = 0.1 * n(rng);
+    C1.data()[i] = 0.1 * n(rng);
+  }
+  field.C = C0;
+  (void)field.apply(Y);
+  field.C = C1;
+  (void)field.apply(Y);
+  field.extrapolate(Eigen::Map<const Eigen::VectorXd>(C0.data(), C0.size()), 2.25);
+  const Eigen::MatrixX3d Cr = C0 + 2.25 * (C1 - C0);
+  EXPECT_LE((field.C - Cr).cwiseAbs().maxCoeff(), 1e-15);
+  const MatrixX3d fresh = Y + model.G * Cr;
+  EXPECT_LE((field.apply(Y) - fresh).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(Registration, AffineRecoversKnownAffineMap) {

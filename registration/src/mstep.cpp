@@ -123,16 +123,31 @@ void set_moments(NonrigidModel& model, const MatrixX3d& Y) {
 }
 
 void set_tangent(NonrigidModel& model, const MatrixX3d& normals) {
+  // Block (i, j) of sum_m (I - n n^T) (x) G_m^T G_m is G^T diag(d_ij - n_i n_j) G.
+  // With unit normals (point_normals' eigenvectors) 1 - n_i^2 = n_j^2 + n_k^2,
+  // and n_i n_j = ((n_i + n_j)^2 - n_i^2 - n_j^2) / 2: six Gram matrices with
+  // non-negative weights, each a symmetric rank-k update (3 K^2 M multiply-adds
+  // against 5 K^2 M for the Gram of [diag(n_0) G, diag(n_1) G, diag(n_2) G]
+  // and G^T G, which took 0.6 s at 80 000 points).
   const Eigen::Index M = model.G.rows(), K = model.G.cols();
-  // H = [diag(n_0) G, diag(n_1) G, diag(n_2) G], M x 3K, by row blocks.
-  model.tangent = -gram_lower(M, 3 * K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int) {
-    for (int j = 0; j < 3; ++j)
-      block.block(0, j * K, n, K) = model.G.middleRows(b, n).array().colwise() * normals.col(j).segment(b, n).array();
-  });
-  const Eigen::MatrixXd GG = gram_lower(M, K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int) {
-    block.topRows(n) = model.G.middleRows(b, n);
-  });
-  for (int j = 0; j < 3; ++j) model.tangent.block(j * K, j * K, K, K) += GG;
+  auto weighted = [&](const Eigen::ArrayXd& w) {
+    const Eigen::ArrayXd r = w.sqrt();
+    return gram_lower(M, K, [&](Eigen::Index b, Eigen::Index n, Eigen::MatrixXd& block, int) {
+      block.topRows(n) = model.G.middleRows(b, n).array().colwise() * r.segment(b, n);
+    });
+  };
+  Eigen::MatrixXd D[3];
+  for (int i = 0; i < 3; ++i) D[i] = weighted(normals.col(i).array().square());
+  model.tangent.setZero(3 * K, 3 * K);
+  for (int i = 0; i < 3; ++i) {
+    model.tangent.block(i * K, i * K, K, K) = D[(i + 1) % 3] + D[(i + 2) % 3];
+    for (int j = 0; j < i; ++j) {
+      // Block (i, j), i > j, lies wholly below the diagonal: stored in full.
+      const Eigen::MatrixXd E = weighted((normals.col(i) + normals.col(j)).array().square());
+      const Eigen::MatrixXd off = -0.5 * (E - D[i] - D[j]);
+      model.tangent.block(i * K, j * K, K, K) = off.selfadjointView<Eigen::Lower>();
+    }
+  }
 }
 
 double tangential_energy(const NonrigidModel& model, const Eigen::MatrixX3d& C) {
