@@ -98,7 +98,7 @@ struct CpdOptions {
   // (RMS) and sigma^2 by less than this fraction; later EM steps mostly
   // slide points along the surface. 1e-2 (default) halves the finest
   // level's iterations at the same accuracy (docs/registration.md). 0 = off.
-  double nonrigid_tolerance = 1e-2;
+  double nonrigid_tolerance = 2e-2;
 
   // Acceleration. With accelerate = false the E-step is exact and dense,
   // O(N M) per iteration, on the full sets.
