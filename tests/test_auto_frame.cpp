@@ -156,6 +156,11 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapIsNeverWronglyConfident) {
     if (o.error_deg > 5.0) {
       EXPECT_EQ(o.e.confidence, "low") << seed;
     }
+    // Wrong starts refined point to surface shrink this scan onto a patch of
+    // a reference (scale near 0: every scan point on it); those poses are
+    // dropped, and the chosen one is of the head's size.
+    EXPECT_GE(o.e.implausible_poses, 1) << seed;
+    EXPECT_GT(o.e.fit_median_mm, 0.5) << seed;
   }
 }
 

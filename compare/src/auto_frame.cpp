@@ -40,12 +40,14 @@ struct Side {
   ClosestPoint closest;
   Eigen::Vector3d centre;
   Eigen::Matrix3d axes;
+  double rms_radius = 0.0;      // about the centre, mm
   int closest_pair_normal = 2;  // the principal axis about which the other two spreads are nearest alike
   Side(const Mesh& m, const AutoFrameOptions& o) : mesh(&m), points(surface_points(m)), closest(m, 6) {
     coarse = subsample(points, o.coarse_points);
     overlap = subsample(points, o.overlap_points);
     axes = principal_axes(points, &centre);
     const Eigen::Vector3d spread = ((points.rowwise() - centre.transpose()) * axes).colwise().squaredNorm();
+    rms_radius = std::sqrt(spread.sum() / static_cast<double>(points.rows()));
     closest_pair_normal = spread(1) / spread(0) > spread(2) / spread(1) ? 2 : 0;
   }
 };
@@ -117,6 +119,7 @@ struct Pose {
   Overlap fit;
   int reference = 0;
   Eigen::Vector3d stretch = Eigen::Vector3d::Ones();  // of the reference along x, y, z (LPS) about its centre
+  bool implausible = false;                           // dropped for its scale (score 0)
 };
 
 // Coarse rigid CPD of the reference onto the scan from `start` (scan ->
@@ -204,7 +207,10 @@ Pose refined(const Side& scan, const Side& ref, const Pose& p, int stretch_round
     meshes.push_back(stretched(*ref.mesh, ref.centre, out.stretch));
     target = &sides.emplace_back(meshes.back(), o);
   }
-  out.fit = overlap(scan, *target, out.T, reach_mm);
+  // The sizes' ratio bounds the scale either way (units need not be mm).
+  const double expected = ref.rms_radius / std::max(scan.rms_radius, 1e-12);
+  out.implausible = !(out.T.scale <= expected * o.max_scale_ratio && out.T.scale >= expected / o.max_scale_ratio);
+  out.fit = out.implausible ? Overlap{} : overlap(scan, *target, out.T, reach_mm);
   return out;
 }
 
@@ -229,7 +235,7 @@ std::size_t rival_of_best(const std::vector<Pose>& poses, double distinct_deg) {
 
 // Best pose and its best distinct rival over every reference.
 std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs, const AutoFrameOptions& o,
-                                 int& starts) {
+                                 FrameEstimate& diagnostics) {
   // Every start of every reference is independent: one per thread (the
   // fits inside run on one thread each), so the result does not depend on
   // the number of threads.
@@ -241,7 +247,7 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
       p.T = start;
       coarse.push_back(p);
     }
-  starts = static_cast<int>(coarse.size());
+  diagnostics.starts = static_cast<int>(coarse.size());
   parallel_for(coarse.size(), [&](std::size_t i) {
     Pose& p = coarse[i];
     const Side& ref = refs[static_cast<std::size_t>(p.reference)];
@@ -270,10 +276,12 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
     const Side& ref = refs[static_cast<std::size_t>(p.reference)];
     if (static_cast<int>(i) < o.stretch_candidates || i == plain_rival)
       p = refined(scan, ref, p, o.stretch_rounds, o.overlap_distance_mm, o);
-    else
+    else if (!p.implausible)
       p.fit = overlap(scan, ref, p.T, o.overlap_distance_mm);
   });
   std::sort(finals.begin(), finals.end(), by_score);
+  diagnostics.implausible_poses =
+      static_cast<int>(std::count_if(finals.begin(), finals.end(), [](const Pose& p) { return p.implausible; }));
   const std::size_t r = rival_of_best(finals, o.distinct_deg);
   return {finals[0], r < finals.size() ? finals[r] : Pose{}};  // score 0 when every candidate agrees with the best
 }
@@ -290,7 +298,7 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   std::deque<Side> refs;  // in place: a Side holds a search structure that does not move
   for (const Mesh* r : references) refs.emplace_back(*r, o);
   FrameEstimate out;
-  const auto [best, rival] = best_poses(scan, refs, o, out.starts);
+  const auto [best, rival] = best_poses(scan, refs, o, out);
   out.reference = best.reference;
   out.scan_overlap = best.fit.scan;
   out.reference_overlap = best.fit.reference;

@@ -241,6 +241,11 @@ struct AutoFrameOptions {
   // pose ranked 8th of 48 and was never refined; at 6, 8 and 12 mm the
   // frame came out right from every pose tried).
   double coarse_overlap_distance_mm = 8.0;
+  // A refined pose whose scale (scan -> reference) is more than this factor
+  // from the ratio of the two surfaces' RMS radii is dropped: the point-to-
+  // surface refinement from a wrong start can shrink the scan onto a patch
+  // of the reference, where every scan point "overlaps" (score 0.5, fit 0 mm).
+  double max_scale_ratio = 3.0;
   bool refine_symmetry = true;  // mid-sagittal plane from the scan's mirror symmetry
   // The mirror is fitted onto the surface itself: rigid CPD of this many
   // points, then point-to-surface refinement of symmetry_refine_points,
@@ -286,6 +291,7 @@ struct AutoFrameOptions {
     v("overlap_points", overlap_points);
     v("overlap_distance_mm", overlap_distance_mm);
     v("coarse_overlap_distance_mm", coarse_overlap_distance_mm);
+    v("max_scale_ratio", max_scale_ratio);
     v("refine_symmetry", refine_symmetry);
     v("symmetry_points", symmetry_points);
     v("symmetry_refine_points", symmetry_refine_points);
@@ -314,6 +320,7 @@ struct FrameEstimate {
   double margin = 0.0;                   // score minus the best distinct alternative's
   double alternative_deg = 0.0;          // how far that alternative is turned from the chosen pose
   int starts = 0;                        // coarse poses tried
+  int implausible_poses = 0;             // refined poses dropped for their scale (max_scale_ratio)
   double symmetry_rms_mm = 0.0;          // mirrored scan on its own surface: robust point-to-plane RMS
   double symmetry_correction_deg = 0.0;  // angle of the scan's symmetry plane from x = const after the fit
   bool symmetry_applied = false;         // whether the frame was turned by it (AutoFrameOptions)
