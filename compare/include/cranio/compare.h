@@ -213,7 +213,7 @@ LandmarkFrame landmark_head_frame(const LandmarkSet& landmarks, const Mesh* surf
 // (docs/comparison.md). Section [frame].
 struct AutoFrameOptions {
   int coarse_points = 400;         // points per side in the coarse rigid CPD from each start
-  int coarse_max_iterations = 40;  // EM iterations per start: enough to rank them, not to refine
+  int coarse_max_iterations = 20;  // EM iterations per start: enough to rank them, not to refine
   double coarse_tolerance = 1e-6;  // relative likelihood change ending a start's EM
   // Outlier weight of the coarse CPD, which moves the reference onto the
   // scan: scan parts the reference lacks (shoulders, hair) go to the outlier
