@@ -21,6 +21,8 @@ cranio_target(bench_surface)
 
 add_executable(bench_atlas bench_atlas.cpp)
 target_link_libraries(bench_atlas PRIVATE cranio_atlas cranio_fixtures benchmark::benchmark)
+target_compile_definitions(bench_atlas PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_atlas cranio)
 cranio_target(bench_atlas)
 
 add_executable(bench_compare bench_compare.cpp)

@@ -2,12 +2,21 @@
 //   adding the 30th surface to a 10k-vertex atlas     <= 3 s
 //   building a 30-member bin from surfaces            <= 60 s
 //   StoreAddFsync: the cost of [atlas.store] fsync (reported, no target)
+//   StoreAdd30thProcess: `cranio atlas add` of the 30th surface as a process,
+//     from its PLY file (read, content hash, registration, merge, store) to
+//     the committed revision (issue 20: atlas add timed with its hashing)
 // Members are generated heads of 20k vertices with their own shape and pose.
 // Run: build/bench/bench_atlas
 #include <benchmark/benchmark.h>
 
 #include <cranio/atlas.h>
+#include <cranio/core/mesh_io.h>
 #include <cranio/fixtures.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 namespace {
 using namespace cranio;
@@ -66,6 +75,49 @@ void StoreAdd30th(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(StoreAdd30th)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+
+// The 30th add as the user runs it: `cranio atlas add STORE head.ply`, timed
+// from outside. The first 29 go in in-process (their hashes are labels);
+// the 30th's hash is the process's own, of its file.
+void StoreAdd30thProcess(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const std::vector<Mesh> m = members(30);
+  const fs::path dir = fs::temp_directory_path() / "cranio_bench_atlas_process";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path store = dir / "store", file = dir / "member30.ply";
+  write_mesh(m.back(), file);
+  const std::string cmd = std::string(CRANIO_BINARY) + " atlas add '" + store.string() + "' '" + file.string() +
+                          "' --age-months 4 --sex F > /dev/null";
+  for (auto _ : state) {
+    state.PauseTiming();
+    fs::remove_all(store);
+    init_store(store.string());
+    for (std::size_t i = 0; i + 1 < m.size(); ++i) {
+      AddRequest r;
+      r.content_hash = "bench-" + std::to_string(i);
+      r.age_months = 4;
+      r.sex = "F";
+      add_to_store(store.string(), m[i], r);
+    }
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = std::system(cmd.c_str());
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (status != 0) {
+      state.SkipWithError("cranio atlas add failed");
+      break;
+    }
+  }
+  // Read back: the process's revision holds all 30.
+  int members_after = 0;
+  for (const BinSummary& b : list_store(store.string())) members_after += b.members;
+  if (members_after != 30) state.SkipWithError("the store does not hold 30 members after the add");
+  state.counters["members"] = members_after;
+  state.counters["file_MB"] = static_cast<double>(fs::file_size(file)) / 1e6;
+  fs::remove_all(dir);
+}
+BENCHMARK(StoreAdd30thProcess)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
 // The cost of durability: the same 4th add with [atlas.store] fsync off (0)
 // and on (1), through the store. Members as above; the difference is the
