@@ -52,11 +52,11 @@ struct Outcome {
 };
 
 // The scan is `lps` moved by T; the estimate should undo T's rotation.
-Outcome run(const Mesh& lps, const Similarity& T) {
+Outcome run(const Mesh& lps, const Similarity& T, const AutoFrameOptions& options = {}) {
   std::vector<const Mesh*> refs;
   for (const Mesh& r : references()) refs.push_back(&r);
   const auto t0 = std::chrono::steady_clock::now();
-  const FrameEstimate e = estimate_head_frame(transformed(lps, T), refs);
+  const FrameEstimate e = estimate_head_frame(transformed(lps, T), refs, options);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {angle_deg(e.to_lps.R * T.R), e, s};
 }
@@ -130,10 +130,11 @@ TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {
 // What a head scan also catches: shoulders below the neck (a separate
 // ellipsoid, 190 x 90 x 60 mm, about as much surface as the head) and a
 // hair cap (the vault pushed out by up to 5 mm towards the vertex, 1 mm
-// rough). A known miss (issue 15): two of three poses come back reversed.
-// What must hold meanwhile is that a wrong frame is never "high", so that
-// compare stops (exit 3) and asks for --input-frame or landmarks.
-TEST(AutoFrame, AHeadWithShouldersAndAHairCapIsNeverWronglyConfident) {
+// rough). The first estimate, on the whole scan, fits the vault reference
+// reversed with a third of the scan on it; the second, on the part within
+// 1.6 reference RMS radii of where that reference was fitted, finds the
+// head with its face.
+TEST(AutoFrame, AHeadWithShouldersAndAHairCapComesBack) {
   Mesh head = infant_head(face_head(4)).mesh;
   const double top = head.V.col(2).maxCoeff(), bottom = head.V.col(2).minCoeff();
   std::mt19937 rng(4);
@@ -150,18 +151,28 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapIsNeverWronglyConfident) {
   head.F.conservativeResize(nf + shoulders.F.rows(), 3);
   head.V.bottomRows(shoulders.V.rows()) = shoulders.V.rowwise() + Eigen::RowVector3d(0.0, 15.0, bottom - 20.0);
   head.F.bottomRows(shoulders.F.rows()) = shoulders.F.array() + static_cast<int>(nv);
+  const double head_share = static_cast<double>(nv) / static_cast<double>(head.V.rows());
   for (std::uint32_t seed = 51; seed <= 53; ++seed) {
     const Outcome o = run(head, pose(seed, 180.0));
     print("shoulders and hair", static_cast<int>(seed), o);
-    if (o.error_deg > 5.0) {
-      EXPECT_EQ(o.e.confidence, "low") << seed;
-    }
-    // Wrong starts refined point to surface shrink this scan onto a patch of
-    // a reference (scale near 0: every scan point on it); those poses are
-    // dropped, and the chosen one is of the head's size.
-    EXPECT_GE(o.e.implausible_poses, 1) << seed;
-    EXPECT_GT(o.e.fit_median_mm, 0.5) << seed;
+    std::printf("  estimated on %.2f of the vertices (the head is %.2f)\n", o.e.head_share, head_share);
+    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
+    EXPECT_LT(o.e.head_share, 0.5 * (1.0 + head_share)) << seed;  // most of the shoulders left out
   }
+  // The first estimate alone (no second pass; it was reversed from two of
+  // these poses before session 20) is not "high", so that compare would
+  // stop (exit 3). Wrong starts refined point to
+  // surface shrank this scan onto a patch of a reference (scale near 0,
+  // every scan point on it); those poses are dropped.
+  AutoFrameOptions first_only;
+  first_only.head_crop_below = 0.0;
+  const Outcome o = run(head, pose(51, 180.0), first_only);
+  print("shoulders and hair, whole scan only", 51, o);
+  EXPECT_NE(o.e.confidence, "high");
+  EXPECT_EQ(o.e.head_share, 1.0);
+  EXPECT_GE(o.e.implausible_poses, 1);
+  EXPECT_GT(o.e.fit_median_mm, 0.5);
 }
 
 // A 3dMD-like partial scan: the face and the front of the head only.

@@ -286,10 +286,63 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
   return {finals[0], r < finals.size() ? finals[r] : Pose{}};  // score 0 when every candidate agrees with the best
 }
 
+// The faces of `scan` whose three vertices lie within `radius` of `centre`
+// (scan frame, mm), with their vertices; colours and arrays are not needed.
+Mesh within_sphere(const Mesh& scan, const Eigen::Vector3d& centre, double radius) {
+  const Eigen::Index nv = scan.V.rows();
+  std::vector<int> index(static_cast<std::size_t>(nv), -1);
+  std::vector<Eigen::Index> kept_faces;
+  for (Eigen::Index f = 0; f < scan.F.rows(); ++f) {
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) inside = inside && (scan.V.row(scan.F(f, k)).transpose() - centre).norm() <= radius;
+    if (inside) kept_faces.push_back(f);
+  }
+  Mesh out;
+  out.frame = scan.frame;
+  out.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
+  int next = 0;
+  for (std::size_t i = 0; i < kept_faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& v = index[static_cast<std::size_t>(scan.F(kept_faces[i], k))];
+      if (v < 0) v = next++;
+      out.F(static_cast<Eigen::Index>(i), k) = v;
+    }
+  out.V.resize(next, 3);
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (index[static_cast<std::size_t>(v)] >= 0) out.V.row(index[static_cast<std::size_t>(v)]) = scan.V.row(v);
+  return out;
+}
+
+FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
+                            const AutoFrameOptions& o);
+
 }  // namespace
 
 FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
                                   const AutoFrameOptions& o) {
+  FrameEstimate first = estimate_once(scan_mesh, references, o);
+  if (!(first.scan_overlap < o.head_crop_below)) return first;
+  // Much of the scan lies off the reference: estimate again on the part
+  // around where the reference was fitted, which a body below the head no
+  // longer outweighs. The reference's centre and size come back into the
+  // scan's frame through the fitted pose and its scale.
+  const MatrixX3d rp = surface_points(*references[static_cast<std::size_t>(first.reference)]);
+  const Eigen::Vector3d centre = rp.colwise().mean().transpose();
+  const double rms = std::sqrt((rp.rowwise() - centre.transpose()).rowwise().squaredNorm().mean());
+  const Eigen::Vector3d scan_centre = first.fit.inverse().apply(centre);
+  const double radius = o.head_crop_radius * rms / first.fit.scale;
+  const Mesh head = within_sphere(scan_mesh, scan_centre, radius);
+  if (head.V.rows() < 100 || head.F.rows() < 100 || head.V.rows() == scan_mesh.V.rows()) return first;
+  FrameEstimate second = estimate_once(head, references, o);
+  second.head_share = static_cast<double>(head.V.rows()) / static_cast<double>(scan_mesh.V.rows());
+  second.starts += first.starts;
+  return second.score > first.score ? second : first;
+}
+
+namespace {
+
+FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
+                            const AutoFrameOptions& o) {
   if (references.empty()) throw InputError("the automatic frame needs a reference head", {{}, {}, "--input-frame"});
   for (const Mesh* r : references)
     if (scan_mesh.V.rows() < 100 || scan_mesh.F.rows() < 100 || r->V.rows() < 100 || r->F.rows() < 100)
@@ -309,6 +362,7 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   out.reference_stretch = best.stretch;
   // Keep the scan's own size: only orientation and position come from the
   // reference (the centroid lands where the scaled fit put it).
+  out.fit = best.T;
   Similarity T = best.T;
   const Eigen::Vector3d c_lps = T.apply(scan.centre);
   T.scale = 1.0;
@@ -332,6 +386,8 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   out.confidence = confidence(out, o);
   return out;
 }
+
+}  // namespace
 
 FrameEstimate estimate_head_frame(const Mesh& scan, const Mesh& reference, const AutoFrameOptions& o) {
   return estimate_head_frame(scan, std::vector<const Mesh*>{&reference}, o);

@@ -162,6 +162,7 @@ nlohmann::json frame_estimate_json(const FrameEstimate& e) {
           {"alternative_deg", e.alternative_deg},
           {"starts", e.starts},
           {"implausible_poses", e.implausible_poses},
+          {"head_share", e.head_share},
           {"symmetry_rms_mm", e.symmetry_rms_mm},
           {"symmetry_correction_deg", e.symmetry_correction_deg},
           {"symmetry_applied", e.symmetry_applied},

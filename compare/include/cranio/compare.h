@@ -246,6 +246,12 @@ struct AutoFrameOptions {
   // surface refinement from a wrong start can shrink the scan onto a patch
   // of the reference, where every scan point "overlaps" (score 0.5, fit 0 mm).
   double max_scale_ratio = 3.0;
+  // A scan of which less than head_crop_below lies on the fitted reference
+  // (shoulders, a torso, a scanner table) is estimated again on its part
+  // within head_crop_radius reference RMS radii of the fitted reference's
+  // centre; the second estimate is kept when it scores higher. 0 = never.
+  double head_crop_below = 0.7;
+  double head_crop_radius = 1.6;
   bool refine_symmetry = true;  // mid-sagittal plane from the scan's mirror symmetry
   // The mirror is fitted onto the surface itself: rigid CPD of this many
   // points, then point-to-surface refinement of symmetry_refine_points,
@@ -292,6 +298,8 @@ struct AutoFrameOptions {
     v("overlap_distance_mm", overlap_distance_mm);
     v("coarse_overlap_distance_mm", coarse_overlap_distance_mm);
     v("max_scale_ratio", max_scale_ratio);
+    v("head_crop_below", head_crop_below);
+    v("head_crop_radius", head_crop_radius);
     v("refine_symmetry", refine_symmetry);
     v("symmetry_points", symmetry_points);
     v("symmetry_refine_points", symmetry_refine_points);
@@ -309,18 +317,22 @@ struct AutoFrameOptions {
 };
 struct FrameEstimate {
   Similarity to_lps;  // maps the scan into the reference's LPS frame (scale 1)
+  Similarity fit;     // scan -> reference as fitted, with its scale, before the symmetry correction
   int reference = 0;  // index of the reference that fitted best
   // Median distance of the scan to that reference after the refined fit;
   // infinite when more than half the scan lies beyond the reference's open rim.
   double fit_median_mm = 0.0;
   Eigen::Vector3d reference_stretch = Eigen::Vector3d::Ones();  // of the reference along LPS x, y, z to fit
-  double scan_overlap = 0.0;             // share of the scan within overlap_distance_mm of the reference
-  double reference_overlap = 0.0;        // share of the reference within it of the scan
-  double score = 0.0;                    // mean of the two overlaps
-  double margin = 0.0;                   // score minus the best distinct alternative's
-  double alternative_deg = 0.0;          // how far that alternative is turned from the chosen pose
-  int starts = 0;                        // coarse poses tried
-  int implausible_poses = 0;             // refined poses dropped for their scale (max_scale_ratio)
+  double scan_overlap = 0.0;       // share of the scan within overlap_distance_mm of the reference
+  double reference_overlap = 0.0;  // share of the reference within it of the scan
+  double score = 0.0;              // mean of the two overlaps
+  double margin = 0.0;             // score minus the best distinct alternative's
+  double alternative_deg = 0.0;    // how far that alternative is turned from the chosen pose
+  int starts = 0;                  // coarse poses tried
+  int implausible_poses = 0;       // refined poses dropped for their scale (max_scale_ratio)
+  // Share of the scan's vertices the estimate was made on: 1, or less when
+  // it was made again on the head's part (head_crop_below).
+  double head_share = 1.0;
   double symmetry_rms_mm = 0.0;          // mirrored scan on its own surface: robust point-to-plane RMS
   double symmetry_correction_deg = 0.0;  // angle of the scan's symmetry plane from x = const after the fit
   bool symmetry_applied = false;         // whether the frame was turned by it (AutoFrameOptions)
