@@ -18,6 +18,8 @@
 #include <filesystem>
 #include <string>
 
+#include "process_seconds.h"
+
 namespace {
 using namespace cranio;
 
@@ -101,13 +103,12 @@ void StoreAdd30thProcess(benchmark::State& state) {
       add_to_store(store.string(), m[i], r);
     }
     state.ResumeTiming();
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = std::system(cmd.c_str());
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (status != 0) {
+    const double s = bench::process_seconds(cmd);
+    if (s < 0) {
       state.SkipWithError("cranio atlas add failed");
       break;
     }
+    state.SetIterationTime(s);
   }
   // Read back: the process's revision holds all 30.
   int members_after = 0;

@@ -19,16 +19,11 @@
 #include <fstream>
 #include <string>
 
+#include "process_seconds.h"
+
 namespace {
 using namespace cranio;
 namespace fs = std::filesystem;
-
-double run_seconds(const std::string& cmd) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const int rc = std::system(cmd.c_str());
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return rc == 0 ? s : -1.0;
-}
 
 struct Accuracy {
   long long faces = 0;
@@ -104,8 +99,9 @@ int main(int argc, char** argv) {
     const fs::path ours = dir / "cranio_out.ply", theirs = dir / "meshlab_out.ply";
     double best = 1e300;
     for (int r = 0; r < runs; ++r) {
-      const double s = run_seconds(std::string(CRANIO_BINARY) + " mesh decimate --faces " + std::to_string(c.target) +
-                                   " '" + in.string() + "' '" + ours.string() + "' > /dev/null");
+      const double s = cranio::bench::process_seconds(std::string(CRANIO_BINARY) + " mesh decimate --faces " +
+                                                      std::to_string(c.target) + " '" + in.string() + "' '" +
+                                                      ours.string() + "' > /dev/null");
       if (s < 0) {
         std::printf("%-16s cranio mesh decimate failed\n", c.name);
         return 1;
@@ -119,8 +115,9 @@ int main(int argc, char** argv) {
     write_mlx(mlx, c.target);
     double best_ml = 1e300;
     for (int r = 0; r < runs && best_ml >= 0; ++r)
-      best_ml = std::min(best_ml, run_seconds("xvfb-run -a meshlabserver -i '" + in.string() + "' -o '" +
-                                              theirs.string() + "' -s '" + mlx.string() + "' > /dev/null 2>&1"));
+      best_ml = std::min(
+          best_ml, cranio::bench::process_seconds("xvfb-run -a meshlabserver -i '" + in.string() + "' -o '" +
+                                                  theirs.string() + "' -s '" + mlx.string() + "' > /dev/null 2>&1"));
     if (best_ml < 0 || !fs::exists(theirs)) {
       std::printf("%-16s %-8s failed (meshlabserver returned an error)\n", c.name, "MeshLab");
       continue;

@@ -26,6 +26,7 @@
 
 #include "../tests/registration_cases.h"
 #include "estep.h"
+#include "process_seconds.h"
 
 namespace {
 using namespace cranio;
@@ -109,13 +110,12 @@ void run_process(benchmark::State& state, int n_moving, int n_fixed) {
                           "' --mode rigid > /dev/null";
   for (auto _ : state) {
     fs::remove(dir / "moved.ply");
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = std::system(cmd.c_str());
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (status != 0) {
+    const double s = bench::process_seconds(cmd);
+    if (s < 0) {
       state.SkipWithError("cranio register failed");
       return;
     }
+    state.SetIterationTime(s);
   }
   const Mesh moved = read_mesh(dir / "moved.ply");
   const Eigen::VectorXd err = (moved.V - true_positions).rowwise().norm();

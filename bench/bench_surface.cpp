@@ -24,6 +24,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "process_seconds.h"
+
 namespace {
 using namespace cranio;
 namespace fs = std::filesystem;
@@ -59,10 +61,8 @@ void EndToEnd512(benchmark::State& state) {
                             "' > /dev/null";
     fs::remove(dir / "head.ply");
     drop_from_page_cache(dir / "ct");
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = std::system(cmd.c_str());
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status != 0 || !fs::exists(dir / "head.ply")) {
+    const double wall = bench::process_seconds(cmd);
+    if (wall < 0 || !fs::exists(dir / "head.ply")) {
       state.SkipWithError("cranio surface failed");
       return;
     }

@@ -17,6 +17,7 @@ add_library(cranio_surface
   src/orient_outward.cpp
   src/outer_shell.cpp
   src/plane_crop.cpp
+  src/sphere_crop.cpp
   src/face_cut.cpp
   src/quadric_decimation.cpp
   src/vertex_attributes.cpp

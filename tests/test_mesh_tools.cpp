@@ -116,6 +116,29 @@ TEST(CropByPlane, CutsExactlyAtThePlaneAndInterpolatesColours) {
   EXPECT_EQ(mesh_info(out).non_manifold_edges, 0);
 }
 
+// A ball around the sphere's north pole keeps exactly the faces wholly
+// inside it, uncut, with their colours; every face outside is gone.
+TEST(CropByPlane, FacesWithinABallAreKeptWhole) {
+  const Mesh s = holed_sphere({}, 40);
+  const Eigen::Vector3d centre(0, 0, 50);
+  const double radius = 40.0;
+  const Mesh out = faces_within_ball(s, centre, radius);
+  Eigen::Index inside = 0;
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f) {
+    bool all = true;
+    for (int k = 0; k < 3; ++k) all = all && (s.V.row(s.F(f, k)).transpose() - centre).norm() <= radius;
+    inside += all ? 1 : 0;
+  }
+  EXPECT_EQ(out.F.rows(), inside);
+  EXPECT_GT(inside, 0);
+  EXPECT_LT(inside, s.F.rows());
+  for (Eigen::Index v = 0; v < out.V.rows(); ++v) EXPECT_LE((out.V.row(v).transpose() - centre).norm(), radius);
+  EXPECT_EQ(mesh_info(out).isolated_vertices, 0);
+  ASSERT_TRUE(out.has_colors());
+  EXPECT_EQ(out.colors.rows(), out.V.rows());
+  EXPECT_THROW(faces_within_ball(s, centre, -1.0), InputError);
+}
+
 TEST(Decimation, ReachesAFaceTarget) {
   const Mesh m = icosphere(50.0, 40).mesh;  // 32,000 faces
   DecimationOptions d;

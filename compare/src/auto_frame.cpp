@@ -7,6 +7,7 @@
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/parallel_for.h>
+#include <cranio/surface.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,11 @@ double angle_to_x_deg(const Eigen::Vector3d& n) {
   return std::acos(std::clamp(std::abs(n.normalized().x()), 0.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
+// RMS distance of the points (rows) from `centre`, mm.
+double rms_radius_about(const MatrixX3d& points, const Eigen::Vector3d& centre) {
+  return std::sqrt((points.rowwise() - centre.transpose()).rowwise().squaredNorm().mean());
+}
+
 // One side of a head pair: its points, a sample of them and its surface.
 struct Side {
   const Mesh* mesh;
@@ -47,7 +53,7 @@ struct Side {
     overlap = subsample(points, o.overlap_points);
     axes = principal_axes(points, &centre);
     const Eigen::Vector3d spread = ((points.rowwise() - centre.transpose()) * axes).colwise().squaredNorm();
-    rms_radius = std::sqrt(spread.sum() / static_cast<double>(points.rows()));
+    rms_radius = rms_radius_about(points, centre);
     closest_pair_normal = spread(1) / spread(0) > spread(2) / spread(1) ? 2 : 0;
   }
 };
@@ -286,33 +292,6 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
   return {finals[0], r < finals.size() ? finals[r] : Pose{}};  // score 0 when every candidate agrees with the best
 }
 
-// The faces of `scan` whose three vertices lie within `radius` of `centre`
-// (scan frame, mm), with their vertices; colours and arrays are not needed.
-Mesh within_sphere(const Mesh& scan, const Eigen::Vector3d& centre, double radius) {
-  const Eigen::Index nv = scan.V.rows();
-  std::vector<int> index(static_cast<std::size_t>(nv), -1);
-  std::vector<Eigen::Index> kept_faces;
-  for (Eigen::Index f = 0; f < scan.F.rows(); ++f) {
-    bool inside = true;
-    for (int k = 0; k < 3; ++k) inside = inside && (scan.V.row(scan.F(f, k)).transpose() - centre).norm() <= radius;
-    if (inside) kept_faces.push_back(f);
-  }
-  Mesh out;
-  out.frame = scan.frame;
-  out.F.resize(static_cast<Eigen::Index>(kept_faces.size()), 3);
-  int next = 0;
-  for (std::size_t i = 0; i < kept_faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      int& v = index[static_cast<std::size_t>(scan.F(kept_faces[i], k))];
-      if (v < 0) v = next++;
-      out.F(static_cast<Eigen::Index>(i), k) = v;
-    }
-  out.V.resize(next, 3);
-  for (Eigen::Index v = 0; v < nv; ++v)
-    if (index[static_cast<std::size_t>(v)] >= 0) out.V.row(index[static_cast<std::size_t>(v)]) = scan.V.row(v);
-  return out;
-}
-
 FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
                             const AutoFrameOptions& o);
 
@@ -328,10 +307,10 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   // scan's frame through the fitted pose and its scale.
   const MatrixX3d rp = surface_points(*references[static_cast<std::size_t>(first.reference)]);
   const Eigen::Vector3d centre = rp.colwise().mean().transpose();
-  const double rms = std::sqrt((rp.rowwise() - centre.transpose()).rowwise().squaredNorm().mean());
+  const double rms = rms_radius_about(rp, centre);
   const Eigen::Vector3d scan_centre = first.fit.inverse().apply(centre);
   const double radius = o.head_crop_radius * rms / first.fit.scale;
-  const Mesh head = within_sphere(scan_mesh, scan_centre, radius);
+  const Mesh head = faces_within_ball(scan_mesh, scan_centre, radius);
   if (head.V.rows() < 100 || head.F.rows() < 100 || head.V.rows() == scan_mesh.V.rows()) return first;
   FrameEstimate second = estimate_once(head, references, o);
   second.head_share = static_cast<double>(head.V.rows()) / static_cast<double>(scan_mesh.V.rows());

@@ -102,14 +102,9 @@ void NonrigidField::extrapolate(const Eigen::VectorXd& from, double eta) {
   const Eigen::MatrixX3d C0 = Eigen::Map<const Eigen::MatrixX3d>(from.data(), C.rows(), 3);
   const Applied* a1 = find(C);
   const Applied* a0 = find(C0);
-  if (a0 && a1) {
-    // Both were just used: remember() replaces the third slot.
-    MatrixX3d TY = a0->TY + eta * (a1->TY - a0->TY);
-    C = C0 + eta * (C - C0);
-    remember(C, std::move(TY));
-  } else {
-    C = C0 + eta * (C - C0);
-  }
+  C = C0 + eta * (C - C0);
+  // Both were just used: remember() replaces the third slot.
+  if (a0 && a1) remember(C, a0->TY + eta * (a1->TY - a0->TY));
 }
 
 double NonrigidField::mstep(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, double sigma2) {

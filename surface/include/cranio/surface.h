@@ -278,6 +278,10 @@ Mesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options = {}, HoleFi
 // crossing the plane cut exactly at it (new vertices on the cut edges).
 Mesh crop_by_plane(const Mesh& mesh, const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
 
+// The faces whose three vertices lie within `radius` of `centre` (mesh
+// units), uncut, with the vertices they use; colours and arrays follow.
+Mesh faces_within_ball(const Mesh& mesh, const Eigen::Vector3d& centre, double radius);
+
 // The face cut of stored surfaces (privacy: docs/conventions.md, "Privacy"). A head in LPS
 // (+x left, +y posterior, +z up; mm) loses everything below a plane
 // through its nasion that descends posteriorly by tilt_deg, so that the
