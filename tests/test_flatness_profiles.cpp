@@ -102,17 +102,7 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
                                        std::to_string(static_cast<int>(from_midline)) + " deg, profile " +
                                        std::to_string(profile) + ", depth " + std::to_string(depth);
               EXPECT_LT(side * change, 0.0) << what;
-              // A 60 mm patch centred 10 degrees from the midline reaches
-              // well over it: its asymmetry is the small difference of the
-              // two sides' losses, so only its sign is asserted (on the
-              // template it reads 1 mm deeper than 2 mm; docs/comparison.md).
-              const bool straddles = profile == 3 && from_midline < 15.0;
-              if (!straddles) {
-                EXPECT_GT(std::abs(change), previous) << what;
-              }
-              if (straddles && std::abs(change) <= previous)
-                std::printf("not growing (straddles the midline): %s, |dAS| %.5f after %.5f\n", what.c_str(),
-                            std::abs(change), previous);
+              EXPECT_GT(std::abs(change), previous) << what;
               previous = std::abs(change);
               weakest = std::min(weakest, std::abs(change));
               ++cases;
@@ -187,11 +177,32 @@ TEST(FlatnessProfiles, ThesisMeasureMatrix) {
   EXPECT_GT(planar_wrong, 0);  // the flip the default measure removes
 }
 
+TEST(FlatnessProfiles, AMidlinePatchOnTheTemplateGrowsInProportionToDepth) {
+  // The case that once did not grow: a 60 mm gentle patch centred 10
+  // degrees right of the midline on the template reaches 15 degrees over
+  // it, so its asymmetry is the small difference of the two sides' losses.
+  // The centre moves with the flattening (0.006 mm sideways per mm); the
+  // change of AS stays proportional to the depth (it read 0.00078 at 1 mm
+  // and 0.00064 at 2 mm while faces on the coronal plane switched bands).
+  if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the infant template is not tested";
+  const Mesh base = shapes().back().second;
+  const Eigen::Vector3d d = direction(-1, +1, 10.0, 30.0);
+  const double a0 = sectors(base).AS;
+  const double per_mm = (sectors(gentle(base, d, 1.0, 60.0)).AS - a0) / 1.0;
+  EXPECT_GT(per_mm, 0.0);  // the right side is flatter
+  for (double depth : {0.25, 0.5, 1.5, 2.0, 3.0, 4.0, 8.0}) {
+    const double per = (sectors(gentle(base, d, depth, 60.0)).AS - a0) / depth;
+    std::printf("template, right anterior 10 deg, gentle 60 mm, %.2f mm: dAS/mm %.6f\n", depth, per);
+    EXPECT_NEAR(per, per_mm, 0.1 * per_mm) << depth;
+  }
+}
+
 TEST(FlatnessProfiles, SymmetricShapesScoreSymmetric) {
   HeadOptions o;
   o.vertices = 20000;
   for (const Mesh& m : {infant_head(o).clean, ellipsoid({56.0, 70.0, 60.0}, 40).mesh}) {
     const FlatnessScores s = sectors(m);
+    std::printf("symmetric shape: AS %+.5f, PAS %+.5f\n", s.AS, s.PAS);
     EXPECT_LE(std::abs(s.AS), 0.005);
     EXPECT_LE(std::abs(s.PAS), 0.005);
     EXPECT_GT(s.LAFS, 0.01);  // a share of the volume, density-independent

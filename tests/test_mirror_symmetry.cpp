@@ -99,7 +99,7 @@ TEST(MirrorSymmetry, FrameYawReadsAsSmallAsymmetry) {
   o.vertices = 20000;
   const Mesh head = infant_head(o).clean;
   const Settings s = resolve_settings("default", std::nullopt);
-  double previous = 0.0;
+  double previous = 0.0, per_degree = 0.0;
   for (double deg : {0.5, 1.0, 2.0, 5.0}) {
     Similarity T;
     T.R = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -109,6 +109,11 @@ TEST(MirrorSymmetry, FrameYawReadsAsSmallAsymmetry) {
     EXPECT_GT(std::abs(f.AS), previous) << deg;
     EXPECT_LE(std::abs(f.AS), 0.0065 * deg) << deg;
     EXPECT_LE(std::abs(f.PAS), 0.0065 * deg) << deg;
+    // Linear in the angle: faces crossing the coronal plane hand their
+    // volume between the front and back sectors continuously (a hard switch
+    // there read 0.0060, 0.0050, 0.0056, 0.0054 per degree).
+    if (per_degree == 0.0) per_degree = std::abs(f.AS) / deg;
+    EXPECT_NEAR(std::abs(f.AS) / deg, per_degree, 0.05 * per_degree) << deg;
     previous = std::abs(f.AS);
   }
 }

@@ -27,24 +27,27 @@ double soft_box(double u, double lo, double hi, double ramp) {
 }
 
 // Shares of a direction (thesis frame) in the four sectors: LA, RA, LP, RP.
-// psi is the angle from the anterior (z > 0) or posterior midline towards
-// the patient's right (thesis +x), computed as an odd function of x so that
-// mirror images get exactly mirrored shares; the sectors reach
-// sector_reach_deg from the midline in the options' elevation bands.
+// theta is the angle from the anterior midline (z > 0) round to the
+// posterior one, 0..180 degrees, from |x| so that mirror images get exactly
+// mirrored shares; signed towards the patient's right (thesis +x). The
+// anterior sectors reach sector_reach_deg from the anterior midline, the
+// posterior ones as far from the posterior midline, each in its elevation
+// band. Both ramps run on across the coronal plane (theta = 90), so a face
+// crossing it hands its volume from one band to the other continuously:
+// a hard switch at z = 0, where the bands differ, made AS jump by 1e-4
+// as the centre moved with a flattening (issue 14).
 std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
   const double r = std::hypot(d.x(), d.z());
   if (r == 0.0) return {0, 0, 0, 0};
-  const double psi = std::copysign(std::asin(std::min(1.0, std::abs(d.x()) / r)) * kDeg, d.x());
+  const double theta = std::atan2(std::abs(d.x()), d.z()) * kDeg;
+  const double front = std::copysign(theta, d.x()), back = std::copysign(180.0 - theta, d.x());
   const double el = std::atan(d.y() / r) * kDeg;
   const double ramp_az = 360.0 / o.azimuth_bins, ramp_el = 180.0 / o.elevation_bins;
   const double reach = o.sector_reach_deg;
-  const double right = soft_box(psi, 0.0, reach, ramp_az), left = soft_box(-psi, 0.0, reach, ramp_az);
-  if (d.z() >= 0.0) {
-    const double band = soft_box(el, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg, ramp_el);
-    return {left * band, right * band, 0.0, 0.0};
-  }
-  const double band = soft_box(el, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg, ramp_el);
-  return {0.0, 0.0, left * band, right * band};
+  const double anterior = soft_box(el, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg, ramp_el);
+  const double posterior = soft_box(el, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg, ramp_el);
+  return {soft_box(-front, 0.0, reach, ramp_az) * anterior, soft_box(front, 0.0, reach, ramp_az) * anterior,
+          soft_box(-back, 0.0, reach, ramp_az) * posterior, soft_box(back, 0.0, reach, ramp_az) * posterior};
 }
 
 }  // namespace
