@@ -22,6 +22,7 @@ add_library(cranio_compare
   src/normal_histogram.cpp
   src/growth_reference.cpp
   src/sector_volumes.cpp
+  src/sphere_fit.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_curves.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_reference.cpp)
 add_library(cranio::compare ALIAS cranio_compare)

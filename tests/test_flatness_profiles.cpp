@@ -87,27 +87,28 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
     const FlatnessScores b0 = sectors(base);
     for (int side : {+1, -1})
       for (int front : {+1, -1})
-        for (double from_midline : {10.0, 20.0, 45.0, 70.0, 80.0})
-          for (int profile = 0; profile < 4; ++profile) {  // planar, gentle 20 / 40 / 60 mm
-            const Eigen::Vector3d d = direction(side, front, from_midline, front > 0 ? 30.0 : 15.0);
-            double previous = 0.0;
-            for (double depth : depths) {
-              const double width = profile == 1 ? 20.0 : profile == 2 ? 40.0 : 60.0;
-              const Mesh m = profile == 0 ? planar_cut(base, d, depth) : gentle(base, d, depth, width);
-              const FlatnessScores s = sectors(m);
-              // The flattened side loses volume: AS (PAS) moves to the side's sign.
-              const double change = front > 0 ? s.AS - b0.AS : s.PAS - b0.PAS;
-              const std::string what = name + (side > 0 ? " left " : " right ") +
-                                       (front > 0 ? "anterior" : "posterior") + " at " +
-                                       std::to_string(static_cast<int>(from_midline)) + " deg, profile " +
-                                       std::to_string(profile) + ", depth " + std::to_string(depth);
-              EXPECT_LT(side * change, 0.0) << what;
-              EXPECT_GT(std::abs(change), previous) << what;
-              previous = std::abs(change);
-              weakest = std::min(weakest, std::abs(change));
-              ++cases;
+        for (double up : front > 0 ? std::vector<double>{20.0, 30.0, 40.0} : std::vector<double>{5.0, 15.0, 25.0})
+          for (double from_midline : {10.0, 20.0, 45.0, 70.0, 80.0})
+            for (int profile = 0; profile < 4; ++profile) {  // planar, gentle 20 / 40 / 60 mm
+              const Eigen::Vector3d d = direction(side, front, from_midline, up);
+              double previous = 0.0;
+              for (double depth : depths) {
+                const double width = profile == 1 ? 20.0 : profile == 2 ? 40.0 : 60.0;
+                const Mesh m = profile == 0 ? planar_cut(base, d, depth) : gentle(base, d, depth, width);
+                const FlatnessScores s = sectors(m);
+                // The flattened side loses volume: AS (PAS) moves to the side's sign.
+                const double change = front > 0 ? s.AS - b0.AS : s.PAS - b0.PAS;
+                const std::string what =
+                    name + (side > 0 ? " left " : " right ") + (front > 0 ? "anterior" : "posterior") + " at " +
+                    std::to_string(static_cast<int>(from_midline)) + " deg, " + std::to_string(static_cast<int>(up)) +
+                    " deg up, profile " + std::to_string(profile) + ", depth " + std::to_string(depth);
+                EXPECT_LT(side * change, 0.0) << what;
+                EXPECT_GT(std::abs(change), previous) << what;
+                previous = std::abs(change);
+                weakest = std::min(weakest, std::abs(change));
+                ++cases;
+              }
             }
-          }
   }
   std::printf("sector-volume flattening matrix: %d cases asserted, smallest |dAS| %.5f\n", cases, weakest);
 }
@@ -195,6 +196,45 @@ TEST(FlatnessProfiles, AMidlinePatchOnTheTemplateGrowsInProportionToDepth) {
     std::printf("template, right anterior 10 deg, gentle 60 mm, %.2f mm: dAS/mm %.6f\n", depth, per);
     EXPECT_NEAR(per, per_mm, 0.1 * per_mm) << depth;
   }
+}
+
+TEST(FlatnessProfiles, AnOpenScanReadsAsTheClosedHeadDoes) {
+  // A 3dMD capture has no base, and how much of the lower head it holds
+  // varies. The sectors are seen from the fitted sphere's centre, which the
+  // missing base does not move as it moves the area centroid (with the
+  // centroid the posterior reading fell from 0.021 to 0.0013 when the head
+  // was cut 10 mm below its centroid).
+  HeadOptions o;
+  o.vertices = 20000;
+  const Mesh closed = infant_head(o).clean;
+  const Eigen::Vector3d c = area_centroid(closed);
+  for (int side : {+1, -1})
+    for (int front : {+1, -1}) {
+      const Eigen::Vector3d d = direction(side, front, 45.0, front > 0 ? 30.0 : 15.0);
+      auto change = [&](const Mesh& m) {
+        const FlatnessScores s = sectors(planar_cut(m, d, 4.0)), s0 = sectors(m);
+        return front > 0 ? s.AS - s0.AS : s.PAS - s0.PAS;
+      };
+      const double whole = change(closed);
+      EXPECT_LT(side * whole, 0.0);
+      for (double below : {10.0, 20.0, 30.0}) {
+        const Mesh open = crop_by_plane(closed, c - below * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ());
+        ASSERT_LT(open.F.rows(), closed.F.rows());
+        const double cut = change(open);
+        std::printf("4 mm planar cut, side %+d, front %+d: closed %+.5f, open %.0f mm below the centroid %+.5f\n", side,
+                    front, whole, below, cut);
+        EXPECT_NEAR(cut, whole, 0.15 * std::abs(whole)) << below;
+      }
+    }
+}
+
+TEST(FlatnessProfiles, AFlatPatchHasNoCentreToSeeAHeadFrom) {
+  Mesh disk = ellipsoid({60.0, 60.0, 60.0}, 40).mesh;
+  disk.V.col(2).setConstant(0.0);  // squashed flat: no sphere fits
+  EXPECT_THROW(sector_scores(disk), InputError);
+  CompareOptions o;
+  o.sector_posterior_min_deg = o.sector_posterior_max_deg;  // an empty band is a configuration error
+  EXPECT_THROW(sector_scores(ellipsoid({56.0, 70.0, 60.0}, 20).mesh, o), InputError);
 }
 
 TEST(FlatnessProfiles, SymmetricShapesScoreSymmetric) {

@@ -11,8 +11,12 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <tuple>
 
 #include "histogram_bins.h"
+#include "sphere_fit.h"
 
 namespace cranio {
 namespace {
@@ -32,20 +36,19 @@ double soft_box(double u, double lo, double hi, double ramp) {
 // mirrored shares; signed towards the patient's right (thesis +x). The
 // anterior sectors reach sector_reach_deg from the anterior midline, the
 // posterior ones as far from the posterior midline, each in its elevation
-// band. Both ramps run on across the coronal plane (theta = 90), so a face
-// crossing it hands its volume from one band to the other continuously:
-// a hard switch at z = 0, where the bands differ, made AS jump by 1e-4
-// as the centre moved with a flattening (issue 14).
+// band (degrees up; the thesis frame's y points down). Both ramps run on across the coronal plane (theta = 90), so a
+// face crossing it hands its volume from one band to the other continuously: a hard switch at z = 0, where the bands
+// differ, made AS jump by 1e-4 as the centre moved with a flattening (issue 14).
 std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
   const double r = std::hypot(d.x(), d.z());
   if (r == 0.0) return {0, 0, 0, 0};
   const double theta = std::atan2(std::abs(d.x()), d.z()) * kDeg;
   const double front = std::copysign(theta, d.x()), back = std::copysign(180.0 - theta, d.x());
-  const double el = std::atan(d.y() / r) * kDeg;
+  const double up = std::atan(-d.y() / r) * kDeg;
   const double ramp_az = 360.0 / o.azimuth_bins, ramp_el = 180.0 / o.elevation_bins;
   const double reach = o.sector_reach_deg;
-  const double anterior = soft_box(el, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg, ramp_el);
-  const double posterior = soft_box(el, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg, ramp_el);
+  const double anterior = soft_box(up, o.sector_anterior_min_deg, o.sector_anterior_max_deg, ramp_el);
+  const double posterior = soft_box(up, o.sector_posterior_min_deg, o.sector_posterior_max_deg, ramp_el);
   return {soft_box(-front, 0.0, reach, ramp_az) * anterior, soft_box(front, 0.0, reach, ramp_az) * anterior,
           soft_box(-back, 0.0, reach, ramp_az) * posterior, soft_box(back, 0.0, reach, ramp_az) * posterior};
 }
@@ -56,11 +59,20 @@ FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
   check_bins(o);
   if (!(o.sector_reach_deg > 0.0 && o.sector_reach_deg <= 90.0))
     throw InputError("sector_reach_deg must be in (0, 90]", {{}, {}, "[compare] sector_reach_deg"});
+  for (const auto& [lo, hi, key] : {std::tuple{o.sector_anterior_min_deg, o.sector_anterior_max_deg, "anterior"},
+                                    std::tuple{o.sector_posterior_min_deg, o.sector_posterior_max_deg, "posterior"}})
+    if (!(lo >= -90.0 && lo < hi && hi <= 90.0))
+      throw InputError(
+          std::string("sector_") + key + "_min_deg must be below sector_" + key + "_max_deg, both in [-90, 90]",
+          {{}, {}, std::string("[compare] sector_") + key + "_min_deg"});
   if (head.F.rows() == 0) throw InputError("the surface has no faces", {{}, {}, "flatness sectors"});
-  // Area-weighted centroid: the same point for any sampling of the surface.
-  double area = 0.0;
-  const Eigen::Vector3d centre = area_centroid(head, &area);
-  if (!(area > 0.0)) throw InputError("the surface has no area", {{}, {}, "flatness sectors"});
+  // The centre of the fitted sphere: the same point for any sampling of the
+  // surface, and where the head's centre is even on an open scan.
+  const std::optional<compare_detail::Sphere> sphere = compare_detail::fit_sphere(head);
+  if (!sphere)
+    throw InputError("the surface is too flat or too small to find the head's centre", {{}, {}, "flatness sectors"},
+                     "give the whole head surface, not a patch of it");
+  const Eigen::Vector3d centre = sphere->centre;
   // Each face's cone from the centre (signed tetrahedron volume, mm^3),
   // shared among the sectors by the direction of the face's centroid; the
   // histogram keeps the volume per direction bin for display.

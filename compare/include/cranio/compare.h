@@ -112,6 +112,14 @@ struct CompareOptions {
   // midline towards the side, degrees: 90 covers the whole quadrant, so a
   // flattening anywhere in it counts fully (the thesis bands stop at 60).
   double sector_reach_deg = 90.0;
+  // Elevation limits of the sector measure, degrees above the horizontal
+  // (head frame), seen from the centre of the sphere fitted to the surface.
+  // Wider than the thesis's normal bands: a sloping forehead faces 15-45
+  // degrees up where it lies 3-50 degrees up from the centre (docs/comparison.md).
+  double sector_anterior_min_deg = 0.0;
+  double sector_anterior_max_deg = 60.0;
+  double sector_posterior_min_deg = -15.0;
+  double sector_posterior_max_deg = 45.0;
   bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
   FlatnessMeasure flatness_measure = FlatnessMeasure::SectorVolume;
   // The stages the comparison runs, each its own config section:
@@ -150,6 +158,10 @@ struct CompareOptions {
     v("posterior_elevation_min_deg", posterior_elevation_min_deg);
     v("posterior_elevation_max_deg", posterior_elevation_max_deg);
     v("sector_reach_deg", sector_reach_deg);
+    v("sector_anterior_min_deg", sector_anterior_min_deg);
+    v("sector_anterior_max_deg", sector_anterior_max_deg);
+    v("sector_posterior_min_deg", sector_posterior_min_deg);
+    v("sector_posterior_max_deg", sector_posterior_max_deg);
     v("area_weighted_histogram", area_weighted_histogram);
     v.choice(
         "flatness_measure", flatness_measure,
@@ -385,10 +397,11 @@ struct FlatnessScores {
 };
 
 // Flatness by sector volumes: the share of the enclosed volume (cones from
-// the surface's area-weighted centroid) whose direction lies in each sector:
-// LAFS left anterior (thesis-frame azimuth 90..150), RAFS right anterior
-// (30..90), LPFS left posterior (-150..-90), RPFS right posterior (-90..-30),
-// in the options' elevation bands. A flattened side holds less volume, so
+// the centre of the sphere fitted to the surface) whose direction lies in
+// each sector: LAFS left anterior, RAFS right anterior, LPFS left posterior,
+// RPFS right posterior, each reaching sector_reach_deg from its midline, in
+// the options' sector_* elevation limits. Throws InputError when the
+// surface is too flat to fit a sphere. A flattened side holds less volume, so
 // AS = (LAFS - RAFS) / (LAFS + RAFS) < 0 when the left is flatter, for any
 // flattening profile. `head`: a closed or open surface in the head frame,
 // faces outward. The histogram holds the volumes per direction bin (mm^3).

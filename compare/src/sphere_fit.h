@@ -1,0 +1,20 @@
+// Private: the sphere that best fits a surface, the sector measure's centre.
+#pragma once
+
+#include <cranio/core/mesh.h>
+
+#include <optional>
+
+namespace cranio::compare_detail {
+
+struct Sphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // mm, the surface's frame
+  double radius = 0.0;                               // mm
+};
+
+// Area-weighted algebraic least-squares sphere |p|^2 = 2 c.p + k over the
+// face centroids (so any sampling of one surface gives the same sphere).
+// Empty when the surface is too flat or too small to fix one.
+std::optional<Sphere> fit_sphere(const Mesh& surface);
+
+}  // namespace cranio::compare_detail
