@@ -80,10 +80,12 @@ std::vector<std::pair<std::string, Mesh>> shapes() {
 }
 
 TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
-  const std::vector<double> depths{1.0, 2.0, 4.0, 8.0};
+  const std::vector<double> depths{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
   int cases = 0;
   double weakest = 1e9;
-  for (const auto& [name, base] : shapes()) {
+  auto all = shapes();
+  all.emplace_back("long ellipsoid", ellipsoid({50.0, 78.0, 58.0}, 40).mesh);  // 100 x 156 x 116 mm
+  for (const auto& [name, base] : all) {
     const FlatnessScores b0 = sectors(base);
     for (int side : {+1, -1})
       for (int front : {+1, -1})
