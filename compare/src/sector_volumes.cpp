@@ -5,7 +5,6 @@
 // takes volume out of its sector; the sign cannot flip with the profile.
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
-#include <cranio/core/mesh_info.h>
 
 #include <algorithm>
 #include <array>
@@ -36,9 +35,11 @@ double soft_box(double u, double lo, double hi, double ramp) {
 // mirrored shares; signed towards the patient's right (thesis +x). The
 // anterior sectors reach sector_reach_deg from the anterior midline, the
 // posterior ones as far from the posterior midline, each in its elevation
-// band (degrees up; the thesis frame's y points down). Both ramps run on across the coronal plane (theta = 90), so a
-// face crossing it hands its volume from one band to the other continuously: a hard switch at z = 0, where the bands
-// differ, made AS jump by 1e-4 as the centre moved with a flattening (issue 14).
+// band (degrees up; the thesis frame's y points down). Both ramps run on
+// across the coronal plane (theta = 90), so a face crossing it hands its
+// volume from one band to the other continuously: a hard switch at z = 0,
+// where the bands differ, made AS jump by 1e-4 as the centre moved with a
+// flattening (issue 14).
 std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
   const double r = std::hypot(d.x(), d.z());
   if (r == 0.0) return {0, 0, 0, 0};
