@@ -230,6 +230,22 @@ TEST(FlatnessProfiles, AnOpenScanReadsAsTheClosedHeadDoes) {
     }
 }
 
+TEST(FlatnessProfiles, ScoresDoNotDependOnWhereTheHeadLies) {
+  // The head frame's origin need not be near the head (a landmark frame, a
+  // scanner's frame): the centre is found from the surface alone.
+  HeadOptions o;
+  o.vertices = 8000;
+  const Mesh m = gentle(infant_head(o).clean, direction(-1, -1, 45.0, 15.0), 4.0, 40.0);
+  const Mesh head = transformed(m, lps_to_head(m.V.colwise().mean()));
+  Similarity far;
+  far.t = Eigen::Vector3d(240.0, -180.0, 310.0);
+  const FlatnessScores a = sector_scores(head), b = sector_scores(transformed(head, far));
+  EXPECT_GT(a.PAS, 0.0);  // right posterior flatter
+  EXPECT_NEAR(b.PAS, a.PAS, 1e-9);
+  EXPECT_NEAR(b.AS, a.AS, 1e-9);
+  EXPECT_NEAR(b.RPFS, a.RPFS, 1e-9);
+}
+
 TEST(FlatnessProfiles, AFlatPatchHasNoCentreToSeeAHeadFrom) {
   Mesh disk = ellipsoid({60.0, 60.0, 60.0}, 40).mesh;
   disk.V.col(2).setConstant(0.0);  // squashed flat: no sphere fits
