@@ -16,6 +16,7 @@ add_library(cranio_segmentation
   src/pacs_storage_scp.cpp
   src/read_volume.cpp
   src/series_selection.cpp
+  src/slice_stack.cpp
   src/volume_file.cpp)
 add_library(cranio::segmentation ALIAS cranio_segmentation)
 target_include_directories(cranio_segmentation PUBLIC include PRIVATE src)

@@ -6,7 +6,8 @@
 // not from SliceThickness or SpacingBetweenSlices (which mr-dicom-series
 // records as 5 and 2 mm while its slices are 7 mm apart). The k axis of the
 // volume is the actual step direction, so a gantry-tilted series is
-// represented exactly as a sheared grid instead of being resampled.
+// represented exactly as a sheared grid. A series whose spacing changes
+// part-way is resampled along the stack (slice_stack.cpp).
 #include <cranio/core/error.h>
 #include <cranio/core/parallel_for.h>
 #include <cranio/core/privacy.h>
@@ -24,6 +25,7 @@
 #include "dcmtk_setup.h"
 #include "dicom_header.h"
 #include "segmentation_internal.h"
+#include "slice_stack.h"
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dctk.h>
@@ -241,60 +243,23 @@ void check_slices(const std::vector<SliceHeader>& hs, const std::string& uid, co
     throw InputError("the series has a single slice", ErrorContext(first.path, uid), "a volume needs slices");
 }
 
-// Sorts the slices along their normal (never by InstanceNumber or file
-// name) and checks that they lie on one uniform grid; returns the step
-// between slices (LPS mm).
-Eigen::Vector3d sort_on_uniform_grid(std::vector<SliceHeader>& hs, const std::string& uid, const ReadOptions& options) {
-  const SliceHeader& first = hs.front();
-  const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
-  std::sort(hs.begin(), hs.end(), [&](const SliceHeader& a, const SliceHeader& b) {
-    return normal.dot(a.position) < normal.dot(b.position);
-  });
-  std::vector<double> gaps;
-  for (std::size_t k = 0; k + 1 < hs.size(); ++k) gaps.push_back(normal.dot(hs[k + 1].position - hs[k].position));
-  std::vector<double> sorted_gaps = gaps;
-  std::nth_element(sorted_gaps.begin(), sorted_gaps.begin() + static_cast<long>(sorted_gaps.size() / 2),
-                   sorted_gaps.end());
-  const double median_gap = sorted_gaps[sorted_gaps.size() / 2];
-  for (std::size_t k = 0; k < gaps.size(); ++k)
-    if (gaps[k] < 1e-3 * std::max(median_gap, 1e-3) || (hs[k + 1].position - hs[k].position).norm() < 1e-4)
-      throw InputError(
-          "two slices at the same position (" + short_name(hs[k].path) + " and " + short_name(hs[k + 1].path) + ")",
-          ErrorContext(hs[k + 1].path, uid, "ImagePositionPatient"),
-          "the series holds a duplicated slice; remove one copy");
-  const std::size_t n = hs.size();
-  const Eigen::Vector3d step = (hs.back().position - hs.front().position) / static_cast<double>(n - 1);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d expected = hs.front().position + static_cast<double>(k) * step;
-    if ((hs[k].position - expected).norm() <= options.slice_position_tolerance * step.norm()) continue;
-    std::size_t worst = 0;
-    for (std::size_t g = 0; g < gaps.size(); ++g)
-      if (std::abs(gaps[g] - median_gap) > std::abs(gaps[worst] - median_gap)) worst = g;
-    std::ostringstream o;
-    o << "slices are not evenly spaced: gap of " << gaps[worst] << " mm between " << short_name(hs[worst].path)
-      << " and " << short_name(hs[worst + 1].path) << " where the series steps " << median_gap << " mm";
-    throw InputError(o.str(), ErrorContext(hs[worst + 1].path, uid, "ImagePositionPatient"),
-                     gaps[worst] > 1.5 * median_gap ? "a slice is missing; re-export the complete series"
-                                                    : "the spacing is not uniform; resample the series first");
-  }
-  return step;
-}
-
 // Decodes every slice into v.voxels in parallel; an InputError gains the
 // slice's file as context.
-void read_slices(const std::vector<SliceHeader>& hs, const std::string& uid, Volume& v) {
+std::vector<float> read_slices(const std::vector<SliceHeader>& hs, const std::string& uid) {
   const std::size_t per_slice =
       static_cast<std::size_t>(hs.front().rows) * static_cast<std::size_t>(hs.front().columns);
+  std::vector<float> voxels(per_slice * hs.size(), 0.0f);
   parallel_for(
       hs.size(),
       [&](std::size_t k) {
         try {
-          read_pixels(hs[k], uid, v.voxels.data() + k * per_slice);
+          read_pixels(hs[k], uid, voxels.data() + k * per_slice);
         } catch (const InputError& e) {
           throw InputError(e.problem(), ErrorContext(hs[k].path, uid, "PixelData"), e.hint());
         }
       },
       4);
+  return voxels;
 }
 
 }  // namespace
@@ -315,7 +280,7 @@ VolumeRead read_discovered(const Discovered& d, const std::string& path, const R
   const std::string& uid = chosen.uid;
   std::vector<SliceHeader> hs = d.headers.at(uid);
   check_slices(hs, uid, options);
-  const Eigen::Vector3d step = sort_on_uniform_grid(hs, uid, options);
+  const SliceStack stack = plan_slice_stack(hs, uid, options);
   const SliceHeader& first = hs.front();
   const Eigen::Vector3d normal = first.row_dir.cross(first.col_dir).normalized();
 
@@ -330,17 +295,21 @@ VolumeRead read_discovered(const Discovered& d, const std::string& path, const R
   out.series.files.clear();
   for (const SliceHeader& h : hs) out.series.files.push_back(h.path);
   out.gantry_tilt_deg =
-      std::acos(std::clamp(std::abs(normal.dot(step.normalized())), 0.0, 1.0)) * 180.0 / std::numbers::pi;
+      std::acos(std::clamp(std::abs(normal.dot(stack.direction)), 0.0, 1.0)) * 180.0 / std::numbers::pi;
+  out.slice_spacing = stack.spacing;
+  out.warnings = stack.warnings;
 
   Volume& v = out.volume;
-  v.size = {first.columns, first.rows, static_cast<int>(hs.size())};
-  v.spacing = Eigen::Vector3d(first.column_spacing, first.row_spacing, step.norm());
+  v.size = {first.columns, first.rows, stack.grid_slices};
+  v.spacing = Eigen::Vector3d(first.column_spacing, first.row_spacing, stack.step_mm);
   v.origin = first.position;
   v.direction.col(0) = first.row_dir.normalized();
   v.direction.col(1) = first.col_dir.normalized();
-  v.direction.col(2) = step.normalized();
-  v.voxels.assign(v.num_voxels(), 0.0f);
-  read_slices(hs, uid, v);
+  v.direction.col(2) = stack.direction;
+  v.voxels = read_slices(hs, uid);
+  if (stack.spacing.resampled)
+    v.voxels =
+        resample_stack(v.voxels, static_cast<std::size_t>(first.rows) * static_cast<std::size_t>(first.columns), stack);
   const auto [lo, hi] = std::minmax_element(v.voxels.begin(), v.voxels.end());
   out.value_min = *lo;
   out.value_max = *hi;

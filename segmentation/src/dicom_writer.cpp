@@ -133,7 +133,15 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
                                 : o.encoding == PixelEncoding::JpegLsLossless ? EXS_JPEGLSLossless
                                 : o.encoding == PixelEncoding::Rle            ? EXS_RLELossless
                                                                               : EXS_LittleEndianExplicit;
-  for (int k = 0; k < nk; ++k) {
+  std::vector<int> ks = o.slice_indices;
+  if (ks.empty())
+    for (int k = 0; k < nk; ++k) ks.push_back(k);
+  for (std::size_t i = 0; i < ks.size(); ++i)
+    if (ks[i] < 0 || ks[i] >= nk || (i > 0 && ks[i] <= ks[i - 1]))
+      throw InputError("slice_indices must be ascending k planes of the volume", ErrorContext(folder));
+  const int written = static_cast<int>(ks.size());
+  for (int ordinal = 0; ordinal < written; ++ordinal) {
+    const int k = ks[static_cast<std::size_t>(ordinal)];
     std::string name;
     if (o.random_file_names) {
       std::ostringstream h;
@@ -162,7 +170,7 @@ DicomWriteResult write_dicom_series(const Volume& volume, const std::string& fol
     put(ds, DCM_SeriesDescription, o.series_description, path);
     put(ds, DCM_ImageType, o.image_type, path);
     if (!o.convolution_kernel.empty()) put(ds, DCM_ConvolutionKernel, o.convolution_kernel, path);
-    const int instance = o.reverse_instance_numbers ? nk - k : k + 1;
+    const int instance = o.reverse_instance_numbers ? written - ordinal : ordinal + 1;
     put(ds, DCM_InstanceNumber, std::to_string(instance), path);
     const Eigen::Vector3d pos = volume.origin + volume.spacing[2] * static_cast<double>(k) * kdir;
     put(ds, DCM_ImagePositionPatient, ds_list({pos.x(), pos.y(), pos.z()}), path);

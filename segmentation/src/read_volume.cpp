@@ -30,6 +30,8 @@ VolumeRead from_file(const std::string& path) {
   const auto [lo, hi] = std::minmax_element(v.voxels.begin(), v.voxels.end());
   out.value_min = *lo;
   out.value_max = *hi;
+  out.slice_spacing.min_mm = out.slice_spacing.max_mm = out.slice_spacing.grid_mm = v.spacing[2];
+  out.slice_spacing.source_slices = v.size[2];
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -57,6 +57,15 @@ struct ReadOptions {
   double slice_position_tolerance = 0.1;
   double orientation_tolerance = 1e-3;       // max |difference| of direction cosines within a series
   double pixel_spacing_tolerance_mm = 1e-4;  // max difference of PixelSpacing within a series
+  // A series whose spacing changes part-way (sequential head protocols: thin
+  // slices through the skull base, thicker to the vertex) is resampled along
+  // the stack onto a regular grid of this step in mm; 0: the smallest
+  // spacing found (docs/segmentation.md, "Slice spacing"). Set from
+  // [segmentation] resample_spacing_mm by the pipeline.
+  double resample_spacing_mm = 0.0;
+  // Read a series with missing slices (a single gap inside an evenly spaced
+  // run) by interpolating across the gap (--allow-gaps); off: refused.
+  bool allow_gaps = false;
 
   // series_uid is an input selection (the --series flag), not a setting: it
   // is not part of the config and not recorded (a UID identifies a study).
@@ -66,7 +75,19 @@ struct ReadOptions {
     v("slice_position_tolerance", slice_position_tolerance);
     v("orientation_tolerance", orientation_tolerance);
     v("pixel_spacing_tolerance_mm", pixel_spacing_tolerance_mm);
+    v("allow_gaps", allow_gaps);
   }
+};
+
+// How the slices of a DICOM series were spaced along the stack (mm), and
+// whether they were resampled onto a regular grid.
+struct SliceSpacing {
+  double min_mm = 0.0, max_mm = 0.0;  // smallest and largest step between neighbouring slices
+  bool resampled = false;             // the volume's k axis is a regular grid made from the slices
+  double grid_mm = 0.0;               // the k step of the volume read
+  int source_slices = 0;              // slices in the series
+  int runs = 1;                       // runs of evenly spaced slices
+  int gaps_interpolated = 0;          // missing slices filled by interpolation (allow_gaps)
 };
 
 struct VolumeRead {
@@ -78,8 +99,12 @@ struct VolumeRead {
   double rescale_slope = 1.0;  // of the first slice; thresholds in stored units use it
   double rescale_intercept = 0.0;
   double gantry_tilt_deg = 0.0;  // angle between the slice step and the slice normal
+  SliceSpacing slice_spacing;    // DICOM only; files: the volume's k step, not resampled
   double value_min = 0.0, value_max = 0.0;
   Demographics demographics;
+  // What a reader of the result should know (a resampled series): one line
+  // each, without paths or UIDs. The CLI prints them.
+  std::vector<std::string> warnings;
   double seconds = 0.0;
 };
 
@@ -227,6 +252,9 @@ struct DicomWriteOptions {
   // StudyInstanceUID); 0 derives the study from `seed`.
   int study_seed = 0;
   int series_number = 1;
+  // The k planes written, ascending (a sequential protocol's runs of
+  // different spacing, or a series with a slice missing); empty: every one.
+  std::vector<int> slice_indices;
   std::string image_type = "ORIGINAL\\PRIMARY\\AXIAL";
   std::string convolution_kernel = "STANDARD";
 };
@@ -288,6 +316,10 @@ struct HeadMaskOptions {
   // The crop margin also holds the closing: at least this many closing
   // radii plus 1 mm on each side.
   double crop_margin_closing_radii = 1.5;
+  // The regular grid step (mm) that a DICOM series of varying slice spacing
+  // is resampled onto; 0: its smallest spacing. The pipeline hands it to the
+  // reader (ReadOptions::resample_spacing_mm).
+  double resample_spacing_mm = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -303,6 +335,7 @@ struct HeadMaskOptions {
     v("max_selected_fraction", max_selected_fraction);
     v("max_head_fraction", max_head_fraction);
     v("crop_margin_closing_radii", crop_margin_closing_radii);
+    v("resample_spacing_mm", resample_spacing_mm);
   }
 };
 
