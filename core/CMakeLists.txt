@@ -15,6 +15,8 @@ add_library(cranio_core
   src/mesh.cpp
   src/mesh_info.cpp
   src/mesh_io.cpp
+  src/mesh_texture.cpp
+  src/mesh_units.cpp
   src/obj_io.cpp
   src/obj_texture.cpp
   src/off_io.cpp

@@ -79,6 +79,11 @@ void validate(const Mesh& mesh, const fs::path& path, const MeshReadOptions& opt
                  "repair or re-export the mesh");
   for (const auto& [name, values] : mesh.arrays)
     CRANIO_ASSERT(values.rows() == mesh.V.rows(), "reader produced an array of the wrong length");
+  const Texture& t = mesh.texture;
+  if (t.FUV.rows() > 0 && (t.FUV.rows() != mesh.F.rows() || t.FUV.minCoeff() < 0 || t.FUV.maxCoeff() >= t.UV.rows()))
+    io::fail(path, "texture", "texture coordinates do not match the faces", "repair or re-export the mesh");
+  if (t.UV.rows() > 0 && !t.UV.allFinite())
+    io::fail(path, "texture", "a texture coordinate is NaN or infinite", "repair or re-export the mesh");
 }
 
 }  // namespace
@@ -86,6 +91,11 @@ void validate(const Mesh& mesh, const fs::path& path, const MeshReadOptions& opt
 bool is_mesh_file(const fs::path& path) {
   const std::string ext = lower_extension(path);
   return ext == ".ply" || ext == ".obj" || ext == ".stl" || ext == ".off" || ext == ".vtp" || ext == ".vtk";
+}
+
+bool is_writable_mesh_file(const fs::path& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".ply" || ext == ".obj" || ext == ".stl" || ext == ".vtp" || ext == ".vtk";
 }
 
 Mesh read_mesh(const fs::path& path, const MeshReadOptions& options) {
@@ -111,12 +121,13 @@ Mesh read_mesh(const fs::path& path, const MeshReadOptions& options) {
 
 void write_mesh(const Mesh& mesh, const fs::path& path, const MeshWriteOptions& options) {
   const std::string ext = lower_extension(path);
-  if (ext != ".ply" && ext != ".obj" && ext != ".stl" && ext != ".vtp" && ext != ".vtk")
+  if (!is_writable_mesh_file(path))
     throw InputError("cannot write mesh extension '" + ext + "'", {path.string()},
                      "use .ply, .obj, .stl, .vtp or .vtk");
   CRANIO_ASSERT(mesh.colors.rows() == 0 || mesh.colors.rows() == mesh.V.rows(), "colors must be #V x 3");
   for (const auto& [name, values] : mesh.arrays)
     CRANIO_ASSERT(values.rows() == mesh.V.rows(), "per-vertex arrays must have #V rows");
+  CRANIO_ASSERT(mesh.texture.FUV.rows() == 0 || mesh.texture.FUV.rows() == mesh.F.rows(), "FUV must be #F x 3");
   write_atomically(path, [&](const fs::path& tmp) {
     if (ext == ".ply")
       io::write_ply(mesh, tmp, options.ascii, path);

@@ -6,10 +6,13 @@
 #include <vtkImageData.h>
 #include <vtkImageReader2.h>
 #include <vtkImageReader2Factory.h>
+#include <vtkJPEGReader.h>
 #include <vtkNew.h>
+#include <vtkPNGReader.h>
 #include <vtkSmartPointer.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -73,15 +76,10 @@ struct Image {
   }
 };
 
-std::optional<Image> read_image(const fs::path& file) {
-  vtkNew<vtkImageReader2Factory> factory;
-  vtkSmartPointer<vtkImageReader2> reader =
-      vtkSmartPointer<vtkImageReader2>::Take(factory->CreateImageReader2(file.c_str()));
-  if (!reader) return std::nullopt;
+std::optional<Image> decode(vtkImageReader2* reader) {
   vtkNew<Silence> silence;
   reader->AddObserver(vtkCommand::ErrorEvent, silence);
   reader->AddObserver(vtkCommand::WarningEvent, silence);
-  reader->SetFileName(file.c_str());
   reader->Update();
   vtkImageData* img = reader->GetOutput();
   if (silence->failed || img == nullptr || img->GetNumberOfPoints() == 0) return std::nullopt;
@@ -94,6 +92,49 @@ std::optional<Image> read_image(const fs::path& file) {
   if (out.w < 1 || out.h < 1 || out.channels < 1) return std::nullopt;
   out.data = img;
   return out;
+}
+
+std::optional<Image> read_image(const fs::path& file) {
+  vtkNew<vtkImageReader2Factory> factory;
+  vtkSmartPointer<vtkImageReader2> reader =
+      vtkSmartPointer<vtkImageReader2>::Take(factory->CreateImageReader2(file.c_str()));
+  if (!reader) return std::nullopt;
+  reader->SetFileName(file.c_str());
+  return decode(reader);
+}
+
+// A PNG or JPEG held in memory (Texture::image).
+std::optional<Image> image_from_bytes(const std::string& bytes, const std::string& extension) {
+  vtkSmartPointer<vtkImageReader2> reader;
+  if (extension == ".png") reader = vtkSmartPointer<vtkPNGReader>::New();
+  if (extension == ".jpg") reader = vtkSmartPointer<vtkJPEGReader>::New();
+  if (!reader || bytes.empty()) return std::nullopt;
+  reader->SetMemoryBuffer(bytes.data());
+  reader->SetMemoryBufferLength(static_cast<vtkIdType>(bytes.size()));
+  return decode(reader);
+}
+
+// One material with an image on every face, every corner with a uv: the
+// texture as it is, image bytes and all.
+void keep_single_texture(const ObjTexture& t, const std::map<std::string, fs::path>& textures, Texture& out) {
+  if (t.face_material.empty()) return;
+  const int material = t.face_material.front();
+  for (std::size_t f = 0; f < t.face_material.size(); ++f)
+    if (t.face_material[f] != material) return;
+  for (int uv : t.face_uv)
+    if (uv < 0) return;
+  const auto it = textures.find(t.materials[static_cast<std::size_t>(material)]);
+  if (it == textures.end()) return;
+  std::string ext = it->second.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".jpeg") ext = ".jpg";
+  if (ext != ".png" && ext != ".jpg") return;  // BMP and others: colours only
+  out.image = read_bytes(it->second);
+  out.image_extension = ext;
+  out.UV.resize(static_cast<Eigen::Index>(t.uv.size()), 2);
+  for (std::size_t i = 0; i < t.uv.size(); ++i) out.UV.row(static_cast<Eigen::Index>(i)) << t.uv[i][0], t.uv[i][1];
+  out.FUV.resize(static_cast<Eigen::Index>(t.face_uv.size() / 3), 3);
+  std::copy(t.face_uv.begin(), t.face_uv.end(), out.FUV.data());
 }
 
 }  // namespace
@@ -123,6 +164,7 @@ TextureResult sample_obj_texture(const fs::path& obj, const ObjTexture& t, Eigen
     count(c.vertex) += 1.0;
   }
   if (count.maxCoeff() <= 0.0) return r;
+  keep_single_texture(t, textures, r.texture);
   r.colors.resize(vertices, 3);
   for (Eigen::Index v = 0; v < vertices; ++v) {
     const Eigen::Vector3d c =
@@ -134,3 +176,28 @@ TextureResult sample_obj_texture(const fs::path& obj, const ObjTexture& t, Eigen
 }
 
 }  // namespace cranio::io
+
+namespace cranio {
+
+MatrixX3u8 texture_colors(const Mesh& mesh) {
+  MatrixX3u8 out;
+  if (!mesh.has_texture()) return out;
+  const std::optional<io::Image> img = io::image_from_bytes(mesh.texture.image, mesh.texture.image_extension);
+  if (!img) return out;
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(mesh.V.rows());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const auto uv = mesh.texture.UV.row(mesh.texture.FUV(f, c));
+      sum.row(mesh.F(f, c)) += img->at(uv[0], uv[1]).transpose();
+      count(mesh.F(f, c)) += 1.0;
+    }
+  out.resize(mesh.V.rows(), 3);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    for (int k = 0; k < 3; ++k)
+      out(v, k) =
+          static_cast<std::uint8_t>(count(v) > 0 ? std::clamp(std::lround(sum(v, k) / count(v)), 0L, 255L) : 0L);
+  return out;
+}
+
+}  // namespace cranio

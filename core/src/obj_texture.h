@@ -20,11 +20,18 @@ struct ObjTexture {
   std::vector<std::string> materials{""};  // `usemtl` names in order of use; 0: none
   std::vector<std::string> mtllibs;        // `mtllib` files, relative to the OBJ
   std::vector<Corner> corners;
+  // Per triangle (after fan triangulation): the `vt` index of each corner
+  // (-1: none) and the material.
+  std::vector<int> face_uv;
+  std::vector<int> face_material;
 };
 
 struct TextureResult {
   MatrixX3u8 colors;  // #V x 3, empty when no texture could be sampled
   long long textured_vertices = 0;
+  // The texture itself, kept when one image covers every face and every
+  // corner has a uv; empty otherwise (the colours still hold it).
+  Texture texture;
 };
 
 // Vertices no textured face touches are black. A missing material file or

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 
 #include "io_common.h"
 #include "vtk_legacy_check.h"
@@ -118,6 +119,13 @@ Mesh from_polydata(vtkPolyData* pd, const fs::path& path) {
     Eigen::MatrixXd values(nv, nc);
     for (vtkIdType i = 0; i < nv; ++i)
       for (int c = 0; c < nc; ++c) values(i, c) = arr->GetComponent(i, c);
+    if (arr == pdata->GetTCoords() && nc == 2) {
+      // Texture coordinates per point (laser scans): the texture's UVs,
+      // one per vertex; the image is not part of the file.
+      mesh.texture.UV = values;
+      mesh.texture.FUV = mesh.F;
+      continue;
+    }
     mesh.arrays[name] = std::move(values);
   }
   if (auto* fd = pd->GetFieldData())
@@ -217,6 +225,17 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
     for (Eigen::Index i = 0; i < values.rows(); ++i)
       for (Eigen::Index c = 0; c < values.cols(); ++c) arr->SetComponent(i, static_cast<int>(c), values(i, c));
     pd->GetPointData()->AddArray(arr);
+  }
+  if (mesh.has_uv() && mesh.texture.FUV == mesh.F) {
+    // One UV per vertex (no seams) is what VTK's TCoords hold.
+    vtkNew<vtkDoubleArray> tc;
+    tc->SetName("TextureCoordinates");
+    tc->SetNumberOfComponents(2);
+    tc->SetNumberOfTuples(mesh.V.rows());
+    const Eigen::MatrixXd uv = vertex_uv(mesh);
+    for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
+      for (int c = 0; c < 2; ++c) tc->SetComponent(i, c, std::isnan(uv(i, c)) ? 0.0 : uv(i, c));
+    pd->GetPointData()->SetTCoords(tc);
   }
   if (mesh.has_colors()) {
     vtkNew<vtkUnsignedCharArray> rgb;

@@ -90,6 +90,14 @@ Mesh submesh(const Mesh& mesh, const std::vector<char>& keep) {
     for (const auto& [name, a] : mesh.arrays)
       if (a.rows() == mesh.V.rows()) out.arrays[name].row(m) = a.row(v);
   }
+  // The texture: the kept faces' corners, the same UV table.
+  if (mesh.has_uv()) {
+    out.texture = mesh.texture;
+    out.texture.FUV.resize(nf, 3);
+    Eigen::Index kept = 0;
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      if (keep[static_cast<std::size_t>(f)]) out.texture.FUV.row(kept++) = mesh.texture.FUV.row(f);
+  }
   return out;
 }
 

@@ -16,7 +16,7 @@ void orient_outward(Mesh& mesh) {
     const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), d = mesh.V.row(mesh.F(f, 2));
     score += (b - a).cross(d - a).dot(mesh.V.row(far) - c);
   }
-  if (score < 0.0) mesh.F.col(1).swap(mesh.F.col(2));
+  if (score < 0.0) flip_faces(mesh);
 }
 
 }  // namespace cranio

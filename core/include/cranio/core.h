@@ -10,6 +10,7 @@
 #include <cranio/core/mesh.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/mesh_io.h>
+#include <cranio/core/mesh_units.h>
 #include <cranio/core/volume.h>
 
 namespace cranio {
