@@ -14,9 +14,24 @@ Settings& Context::settings() {
     std::optional<std::filesystem::path> file;
     if (!options_.config_file.empty()) file = options_.config_file;
     settings_ = resolve_settings(options_.preset, file);
+    for (const auto& [flag, apply] : bound_) {
+      apply(*settings_);
+      flagged(flag);
+    }
     apply_runtime(settings_->runtime);
   }
   return *settings_;
+}
+
+void add_units_option(CLI::App* command, Context& context) {
+  command
+      ->add_option_function<std::string>(
+          "--units",
+          [&context](const std::string& units) {
+            context.bind("--units", [units](Settings& s) { s.input.units = units; });
+          },
+          "Units of the surface files: mm, cm, m, or auto (recognised from a head's size; default)")
+      ->check(CLI::IsMember({"mm", "cm", "m", "auto"}));
 }
 
 Run Context::run(bool progress_at_terminal) {
@@ -33,6 +48,7 @@ Run Context::run(bool progress_at_terminal) {
   const bool show = options_.verbosity > 0 || (progress_at_terminal && isatty(STDERR_FILENO) == 1);
   if (show) r.progress = [](const std::string& line) { std::fprintf(stderr, "cranio: %s\n", line.c_str()); };
   r.output = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
+  r.notice = [](const std::string& line) { std::fprintf(stderr, "cranio: %s\n", line.c_str()); };
   return r;
 }
 

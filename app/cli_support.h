@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cranio/pipeline.h>
+#include <CLI/CLI.hpp>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -31,6 +33,11 @@ class Context {
   Settings& settings();
   // Marks a flag that changed a setting, for the record's source line.
   void flagged(const std::string& flag) { flags_.push_back(flag); }
+  // Binds `flag` to a setting: when the flag is given, `apply` sets it as
+  // the settings are resolved, and the flag is recorded, in one step.
+  void bind(const std::string& flag, std::function<void(Settings&)> apply) {
+    bound_.push_back({flag, std::move(apply)});
+  }
   // The run: settings as they are now, their source, and sinks: results to
   // stdout; progress to stderr with -v (or, if asked, whenever stderr is a
   // terminal).
@@ -48,7 +55,12 @@ class Context {
   const GlobalOptions& options_;
   std::optional<Settings> settings_;
   std::vector<std::string> flags_;
+  std::vector<std::pair<std::string, std::function<void(Settings&)>>> bound_;
   int exit_code_ = 0;
 };
+
+// --units mm|cm|m|auto, bound to [input] units: for every command that
+// reads a surface.
+void add_units_option(CLI::App* command, Context& context);
 
 }  // namespace cranio::app

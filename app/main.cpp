@@ -5,6 +5,7 @@
 //   0 ok, 2 usage, 3 bad input, 4 computation failed, 5 finished with some
 //   inputs failed, 6 the environment failed (docs/conventions.md)
 #include <cranio/core.h>
+#include <cranio/pipeline.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -50,7 +51,11 @@ int main(int argc, char** argv) {
   app::add_demo_command(app, context);
   // Once the flags are parsed and before any command runs: resolve the
   // settings and apply [runtime] (threads, library logging) to the process.
-  app.parse_complete_callback([&context] { (void)context.settings(); });
+  // The --json file's name and folder are checked then too: before the work.
+  app.parse_complete_callback([&context, &global] {
+    if (!global.json_file.empty()) require_output_file(global.json_file, "--json", {".json"});
+    (void)context.settings();
+  });
 
   try {
     app.parse(argc, argv);

@@ -30,6 +30,7 @@ add_library(cranio_pipeline
   src/ingest_study.cpp
   src/ingest_text.cpp
   src/input_frame.cpp
+  src/io_checks.cpp
   src/mesh_tools.cpp
   src/outputs.cpp
   src/pacs_ingest.cpp

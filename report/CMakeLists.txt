@@ -27,7 +27,7 @@ add_custom_command(
 
 add_library(cranio_report
   src/chromium_pdf.cpp src/histogram_png.cpp src/histogram_svg.cpp src/html_report.cpp src/html_text.cpp
-  src/line_chart_svg.cpp src/palette.cpp src/png_file.cpp src/render_views.cpp src/viewer_data.cpp src/x_display.cpp
+  src/line_chart_svg.cpp src/palette.cpp src/photo_image.cpp src/png_file.cpp src/render_views.cpp src/viewer_data.cpp src/x_display.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp)
 add_library(cranio::report ALIAS cranio_report)
 target_include_directories(cranio_report PUBLIC include PRIVATE src)

@@ -30,6 +30,7 @@ add_executable(cranio_tests
   test_surface_ops.cpp
   test_mesh_tools.cpp
   test_obj_texture.cpp
+  test_real_files.cpp
   test_landmark_frame.cpp
   test_auto_frame.cpp
   test_store_face.cpp

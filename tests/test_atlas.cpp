@@ -318,7 +318,7 @@ TEST(AtlasStore, BadInputChangesNothing) {
   Mesh metres = read_mesh(heads[1]);
   metres.V *= 0.001;
   write_mesh(metres, dir / "metres.ply");
-  refused("atlas add " + q(store) + " " + q(dir / "metres.ply") + " --age-months 4 --sex F",
+  refused("atlas add " + q(store) + " " + q(dir / "metres.ply") + " --age-months 4 --sex F --units mm",
           "not a head in millimetres");
   // The same scan again, in another frame (other surface bytes, same scan).
   refused("atlas add " + q(store) + " " + q(heads[0]) + " --age-months 4 --sex F --input-frame RAS",

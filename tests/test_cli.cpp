@@ -54,7 +54,7 @@ TEST(Cli, MeshInfoJsonOnRealTemplate) {
 TEST(Cli, MeshInfoJsonVolumeForClosedMesh) {
   ScratchDir dir;
   write_mesh(unit_cube(), dir / "cube.ply");
-  const RunResult r = run_cranio("mesh info cube.ply --json info.json", dir.path());
+  const RunResult r = run_cranio("mesh info --units mm cube.ply --json info.json", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "info.json"));
   EXPECT_NEAR(j["volume_mm3"].get<double>(), 1.0, 1e-12);
@@ -101,7 +101,7 @@ TEST(Cli, ConvertKeepsArraysAndWritesResolvedConfig) {
   Mesh m = icosphere(10, 4).mesh;
   m.arrays["H"] = Eigen::VectorXd::Constant(m.V.rows(), 0.1);
   write_mesh(m, dir / "in.vtp");
-  const RunResult r = run_cranio("mesh convert in.vtp out.ply", dir.path());
+  const RunResult r = run_cranio("mesh convert --units mm in.vtp out.ply", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Mesh back = read_mesh(dir / "out.ply");
   EXPECT_EQ(back.V, m.V);
@@ -165,7 +165,7 @@ TEST(Cli, DemoRunsOnGeneratedHeads) {
 TEST(Cli, ThesisPresetRuns) {
   ScratchDir dir;
   write_mesh(unit_cube(), dir / "cube.ply");
-  EXPECT_EQ(run_cranio("--preset thesis mesh info cube.ply", dir.path()).exit_code, 0);
+  EXPECT_EQ(run_cranio("--preset thesis mesh info --units mm cube.ply", dir.path()).exit_code, 0);
 }
 
 }  // namespace
@@ -352,10 +352,13 @@ TEST(CliCompare, BadInputExitsThree) {
   nm.F.conservativeResize(nm.F.rows() + 1, 3);
   nm.F.row(nm.F.rows() - 1) << head.F(0, 0), head.F(0, 1), head.F(100, 2);
   write_mesh(nm, dir / "nonmanifold.ply");
-  for (const char* bad : {"metres.ply", "nan.obj", "empty.ply", "nonmanifold.ply"}) {
+  // A head in metres declared as mm is not a head in mm (by default it is
+  // recognised and scaled: test_real_files.cpp, Units).
+  for (const char* bad : {"metres.ply --units mm", "nan.obj", "empty.ply", "nonmanifold.ply"}) {
     const RunResult r = run_cranio(std::string("compare a.ply ") + bad + " -o out", dir.path());
     EXPECT_EQ(r.exit_code, 3) << bad << ": " << r.err;
-    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+    const std::string file = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
   }
 }

@@ -65,8 +65,11 @@ TEST(Pipeline, CompareErrorsNameTheFileOfTheSurfaceTheyBlame) {
     rq.a = (dir / (bad_is_a ? "metres.ply" : "good.ply")).string();
     rq.b = (dir / (bad_is_a ? "good.ply" : "metres.ply")).string();
     rq.out_dir = dir / "out";
+    // Declared as mm (by default a head in metres is recognised and scaled).
+    cranio::Run run = quiet_run();
+    run.settings.input.units = "mm";
     try {
-      run_compare(rq, quiet_run());
+      run_compare(rq, run);
       ADD_FAILURE() << "accepted a head in metres";
     } catch (const InputError& e) {
       EXPECT_EQ(e.context().file, (dir / "metres.ply").string());

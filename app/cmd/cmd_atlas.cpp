@@ -26,8 +26,6 @@ void add_atlas_commands(CLI::App& app, Context& context) {
 
   struct AddArgs {
     AtlasAddRequest rq;
-    std::vector<std::string> modalities;
-    double threshold = std::numeric_limits<double>::quiet_NaN();
   };
   auto a = std::make_shared<AddArgs>();
   auto* add = atlas->add_subcommand("add", "Merge one normal head (surface or CT) into its bin");
@@ -39,8 +37,8 @@ void add_atlas_commands(CLI::App& app, Context& context) {
   add->add_flag("--keep-identifiers", a->rq.keep_identifiers,
                 "Store --subject as given (default: as a hash keyed with the store's secret)");
   add->add_option("--series", a->rq.series_uid, "SeriesInstanceUID, when the folder holds several");
-  add->add_option("--allow-modality", a->modalities, "Also read this modality");
-  add->add_option("--threshold", a->threshold, "Lower threshold in the volume's units, for volumes not in HU");
+  add_ct_options(add, context);
+  add_units_option(add, context);
   add->add_option("--input-frame", a->rq.frame.frame,
                   "Frame of a surface input: an orientation code (lps, ras, ...), landmarks:FILE or auto")
       ->capture_default_str();
@@ -50,7 +48,6 @@ void add_atlas_commands(CLI::App& app, Context& context) {
   add->add_flag("--accept-low-confidence", a->rq.frame.accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
   add->callback([&context, a] {
-    apply_ct_flags(context, a->modalities, a->threshold);
     const AtlasAddRun run = run_atlas_add(a->rq, context.run());
     const AddResult& r = run.result;
     if (run.frame.method != "code") std::printf("frame: %s\n", input_frame_text(run.frame).c_str());

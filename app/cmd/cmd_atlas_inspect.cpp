@@ -99,6 +99,7 @@ void add_atlas_inspect_commands(CLI::App& atlas, Context& context) {
   exp->add_option("-o,--output", *out, "Mesh file (.vtp keeps the arrays)")->required();
   exp->callback([&context, store, bin, out] {
     (void)parse_bin(*bin, context.settings().atlas);
+    require_mesh_output(*out, "--output");
     const Atlas at = load_atlas(*store, *bin);
     write_mesh(atlas_to_mesh(at), *out);
     std::printf("bin %s: %d members, %lld vertices -> %s\n", bin->c_str(), at.members,

@@ -49,6 +49,8 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->add_option("--reference", rq->reference,
                   "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
                   "the bundled template vault)");
+  add_units_option(cmd, context);
+  add_ct_options(cmd, context);
   cmd->callback([&context, rq, out] {
     rq->out_dir = *out;
     const CompareRun r = run_compare(*rq, context.run());
@@ -56,6 +58,8 @@ void add_compare_command(CLI::App& app, Context& context) {
     const std::string b = r.atlas ? rq->atlas_store + " " + r.atlas->bin : rq->b;
     std::printf("compare %s vs %s -> %s\n", rq->a.c_str(), b.c_str(), out->c_str());
     for (const auto& [side, f] : r.frames) std::printf("  frame %s: %s\n", side.c_str(), input_frame_text(f).c_str());
+    for (const auto& [side, u] : r.units)
+      if (u.scale != 1.0) std::printf("  units %s: %s\n", side.c_str(), units_text(u).c_str());
     std::printf("  registration: %s, rms %.3f mm, %s\n", mode_name(c.registration.mode).c_str(), c.registration.rms,
                 c.registration.converged ? "converged" : "NOT converged");
     print_side("a", c.a_scores, c.a_indices);

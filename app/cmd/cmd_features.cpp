@@ -27,6 +27,8 @@ void add_features_command(CLI::App& app, Context& context) {
                   "the bundled template vault)");
   cmd->add_flag("--accept-low-confidence", a->frame.accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  add_units_option(cmd, context);
+  add_ct_options(cmd, context);
   cmd->callback([&context, a] {
     const FeaturesRun r = run_features({a->input, a->frame, a->output, a->csv}, context.run());
     if (r.frame.method != "code") std::printf("frame: %s\n", input_frame_text(r.frame).c_str());

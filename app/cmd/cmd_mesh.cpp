@@ -17,33 +17,33 @@ void add_mesh_commands(CLI::App& app, Context& context) {
   auto* info = mesh->add_subcommand("info", "Report size and topology of a mesh (PLY, OBJ, STL, OFF, VTP, VTK)");
   auto info_path = std::make_shared<std::string>();
   info->add_option("mesh", *info_path, "Mesh file")->required();
+  add_units_option(info, context);
   info->callback([&context, info_path] {
-    const Mesh m = read_mesh(*info_path);
-    const MeshInfo mi = mesh_info(m, context.settings().mesh_info);
-    std::printf("%s\n%s", info_path->c_str(), mesh_info_text(mi).c_str());
-    nlohmann::json j = mesh_info_json(mi);
+    const MeshInfoRun r = run_mesh_info(*info_path, context.run());
+    std::printf("%s\n%s", info_path->c_str(), mesh_info_text(r.info).c_str());
+    nlohmann::json j = r.summary;
     j["file"] = *info_path;
     context.write_summary(j);
   });
 
-  auto* convert = mesh->add_subcommand("convert", "Convert a mesh between formats, keeping arrays and colours");
-  struct ConvertArgs {
-    std::string input, output;
-    bool ascii = false;
-  };
-  auto args = std::make_shared<ConvertArgs>();
-  convert->add_option("input", args->input, "Input mesh")->required();
-  convert->add_option("output", args->output, "Output mesh (.ply, .obj, .stl, .vtp, .vtk)")->required();
-  convert->add_flag("--ascii", args->ascii, "Write ASCII PLY/STL instead of binary");
-  convert->callback([&context, args] {
-    const auto& [in_path, out_path, ascii] = *args;
-    const Mesh m = read_mesh(in_path);
-    context.info("read " + std::to_string(m.num_vertices()) + " vertices, " + std::to_string(m.num_faces()) +
-                 " faces from " + in_path);
-    write_mesh(m, out_path, {ascii});
-    record_config(context.run(), out_path);
-    context.write_summary(
-        {{"input", in_path}, {"output", out_path}, {"vertices", m.num_vertices()}, {"faces", m.num_faces()}});
+  auto* convert =
+      mesh->add_subcommand("convert", "Convert a mesh between formats, keeping arrays, colours and textures");
+  auto rq = std::make_shared<MeshToolRequest>();
+  convert->add_option("input", rq->input, "Input mesh")->required();
+  convert
+      ->add_option("output", rq->output,
+                   "Output mesh (.ply, .obj, .stl, .vtp, .vtk); a textured .obj gets its .mtl and image beside it")
+      ->required();
+  convert->add_flag("--ascii", rq->ascii, "Write ASCII PLY/STL instead of binary");
+  convert->add_option("--texture", rq->texture_image,
+                      "PNG or JPEG image for the input's texture coordinates (a VTK file's TCoords)");
+  add_units_option(convert, context);
+  convert->callback([&context, rq] {
+    const MeshToolRun r = run_mesh_convert(*rq, context.run());
+    std::printf("%s: %lld vertices, %lld faces, texture %s -> %s\n", rq->input.c_str(),
+                static_cast<long long>(r.mesh.num_vertices()), static_cast<long long>(r.mesh.num_faces()),
+                r.summary["texture"].get<std::string>().c_str(), rq->output.c_str());
+    context.write_summary(r.summary);
   });
   add_mesh_tool_commands(*mesh, context);
 }

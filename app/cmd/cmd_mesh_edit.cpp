@@ -18,7 +18,7 @@ void add_resampling_tools(CLI::App& mesh, Context& context) {
     int vertices = 0, faces = 0;
   };
   auto d = std::make_shared<DecimateArgs>();
-  auto* dec = add_mesh_tool(mesh, "decimate", "Quadric edge collapse to a vertex or face count", d->rq);
+  auto* dec = add_mesh_tool(mesh, context, "decimate", "Quadric edge collapse to a vertex or face count", d->rq);
   auto* ov = dec->add_option("--vertices", d->vertices, "Target vertex count");
   dec->add_option("--faces", d->faces, "Target face count")->excludes(ov);
   dec->callback([&context, d] {
@@ -41,7 +41,7 @@ void add_resampling_tools(CLI::App& mesh, Context& context) {
     int iterations = -1;
   };
   auto s = std::make_shared<SmoothArgs>();
-  auto* smooth = add_mesh_tool(mesh, "smooth", "Smooth vertex positions (Taubin keeps the volume)", s->rq);
+  auto* smooth = add_mesh_tool(mesh, context, "smooth", "Smooth vertex positions (Taubin keeps the volume)", s->rq);
   smooth->add_option("--method", s->method, "taubin, laplacian or windowed-sinc (default [smoothing])")
       ->check(CLI::IsMember({"taubin", "laplacian", "windowed-sinc", "windowed_sinc"}));
   smooth->add_option("--iterations", s->iterations, "Iterations (default [smoothing])");
@@ -67,7 +67,8 @@ void add_geometry_tools(CLI::App& mesh, Context& context) {
     std::vector<double> plane;
   };
   auto c = std::make_shared<CropArgs>();
-  auto* crop = add_mesh_tool(mesh, "crop", "Keep the part above a plane (given, or through landmarks)", c->rq.io);
+  auto* crop =
+      add_mesh_tool(mesh, context, "crop", "Keep the part above a plane (given, or through landmarks)", c->rq.io);
   auto* op = crop->add_option("--plane", c->plane, "px,py,pz,nx,ny,nz: a point and the normal of the kept side")
                  ->delimiter(',')
                  ->expected(6);
@@ -85,7 +86,7 @@ void add_geometry_tools(CLI::App& mesh, Context& context) {
 
   auto t = std::make_shared<MeshTransformRequest>();
   t->frame.frame.clear();  // no default: a matrix or a frame must be named
-  auto* tr = add_mesh_tool(mesh, "transform", "Apply a 4x4 matrix, or move into LPS by a frame", t->io);
+  auto* tr = add_mesh_tool(mesh, context, "transform", "Apply a 4x4 matrix, or move into LPS by a frame", t->io);
   auto* om = tr->add_option("--matrix", t->matrix, "16 numbers row by row (inline or a file)");
   tr->add_option("--frame", t->frame.frame, "Any --input-frame value: LPS, RAS, ..., landmarks:FILE, auto")
       ->excludes(om);

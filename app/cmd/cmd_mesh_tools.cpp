@@ -10,11 +10,14 @@
 
 namespace cranio::app {
 
-CLI::App* add_mesh_tool(CLI::App& mesh, const char* name, const char* help, MeshToolRequest& rq) {
+CLI::App* add_mesh_tool(CLI::App& mesh, Context& context, const char* name, const char* help, MeshToolRequest& rq) {
   auto* cmd = mesh.add_subcommand(name, help);
   cmd->add_option("input", rq.input, "Input mesh (PLY, OBJ, STL, OFF, VTP, VTK)")->required();
-  cmd->add_option("output", rq.output, "Output mesh (.ply, .obj, .stl, .vtp, .vtk)")->required();
+  cmd->add_option("output", rq.output,
+                  "Output mesh (.ply, .obj, .stl, .vtp, .vtk); a textured .obj gets its .mtl and image beside it")
+      ->required();
   cmd->add_flag("--ascii", rq.ascii, "Write ASCII PLY/STL instead of binary");
+  add_units_option(cmd, context);
   return cmd;
 }
 
@@ -38,7 +41,7 @@ void add_repair_tools(CLI::App& mesh, Context& context) {
     double min_fraction = -1.0;
   };
   auto c = std::make_shared<CleanArgs>();
-  auto* clean = add_mesh_tool(mesh, "clean",
+  auto* clean = add_mesh_tool(mesh, context, "clean",
                               "Merge duplicate vertices; drop degenerate faces, small components, isolated "
                               "vertices; repair non-manifold edges and vertices",
                               c->rq);
@@ -59,7 +62,7 @@ void add_repair_tools(CLI::App& mesh, Context& context) {
     bool flat = false;
   };
   auto f = std::make_shared<FillArgs>();
-  auto* fill = add_mesh_tool(mesh, "fill-holes", "Close holes up to a perimeter with faired patches", f->rq);
+  auto* fill = add_mesh_tool(mesh, context, "fill-holes", "Close holes up to a perimeter with faired patches", f->rq);
   fill->add_option("--max-perimeter-mm", f->max_perimeter, "Longest hole boundary filled (default [fill_holes])");
   fill->add_flag("--flat", f->flat, "Leave the patches flat (no fairing)");
   fill->callback([&context, f] {
@@ -75,8 +78,8 @@ void add_repair_tools(CLI::App& mesh, Context& context) {
   });
 
   auto o = std::make_shared<MeshToolRequest>();
-  auto* shell =
-      add_mesh_tool(mesh, "outer-shell", "Keep the faces seen from outside (ambient occlusion, thesis 4.2.2)", *o);
+  auto* shell = add_mesh_tool(mesh, context, "outer-shell",
+                              "Keep the faces seen from outside (ambient occlusion, thesis 4.2.2)", *o);
   shell->callback([&context, o] { print_mesh_tool_run(run_mesh_outer_shell(*o, context.run()), *o, context); });
 }
 

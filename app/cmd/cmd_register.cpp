@@ -25,6 +25,7 @@ void add_register_command(CLI::App& app, Context& context) {
       ->check(CLI::Range(1, 7));
   cmd->add_option("--correspondence", a->correspondence,
                   "CSV with, for each fixed vertex, the matched moving vertex and the distance (mm)");
+  add_units_option(cmd, context);
   cmd->callback([&context, a] {
     CpdOptions& o = context.settings().registration;
     if (!a->mode.empty()) {

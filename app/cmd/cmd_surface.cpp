@@ -7,17 +7,30 @@
 
 namespace cranio::app {
 
-// --allow-modality and --threshold, shared with `atlas add`: they change
-// [dicom] allowed_modalities and [segmentation] lower/units.
-void apply_ct_flags(Context& context, const std::vector<std::string>& modalities, double threshold) {
-  Settings& s = context.settings();
-  for (const std::string& m : modalities) s.dicom.allowed_modalities += "," + m;
-  if (!modalities.empty()) context.flagged("--allow-modality");
-  if (!std::isnan(threshold)) {
-    s.segmentation.lower = threshold;
-    s.segmentation.units = ThresholdUnits::Hu;  // the volume's own units: no rescale applied
-    context.flagged("--threshold");
-  }
+// --allow-modality, --threshold and --allow-gaps, shared with `atlas add`
+// and `compare`: they change [dicom] allowed_modalities and allow_gaps, and
+// [segmentation] lower/units.
+void add_ct_options(CLI::App* cmd, Context& context) {
+  cmd->add_option_function<std::vector<std::string>>(
+      "--allow-modality",
+      [&context](const std::vector<std::string>& modalities) {
+        context.bind("--allow-modality", [modalities](Settings& s) {
+          for (const std::string& m : modalities) s.dicom.allowed_modalities += "," + m;
+        });
+      },
+      "Also read this modality (e.g. MR); repeatable");
+  cmd->add_option_function<double>(
+      "--threshold",
+      [&context](double threshold) {
+        context.bind("--threshold", [threshold](Settings& s) {
+          s.segmentation.lower = threshold;
+          s.segmentation.units = ThresholdUnits::Hu;  // the volume's own units: no rescale applied
+        });
+      },
+      "Lower threshold in the volume's units (default -500 HU); for volumes not in HU");
+  cmd->add_flag_callback(
+      "--allow-gaps", [&context] { context.bind("--allow-gaps", [](Settings& s) { s.dicom.allow_gaps = true; }); },
+      "Read a series with missing slices by interpolating across the gaps (default: refused)");
 }
 
 void add_surface_command(CLI::App& app, Context& context) {
@@ -25,8 +38,6 @@ void add_surface_command(CLI::App& app, Context& context) {
   struct Args {
     SurfaceRequest rq;
     std::string output;
-    std::vector<std::string> modalities;
-    double threshold = std::numeric_limits<double>::quiet_NaN();
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("input", a->rq.input, "DICOM folder (searched recursively), DICOM file, or .nii/.nrrd/.nhdr/.mha")
@@ -36,11 +47,8 @@ void add_surface_command(CLI::App& app, Context& context) {
                   "The series to read when the folder holds several: its key (as the error lists it) or its UID");
   cmd->add_flag("--keep-identifiers", a->rq.keep_identifiers,
                 "Name the input path, series UID and output path in the --json summary");
-  cmd->add_option("--allow-modality", a->modalities, "Also read this modality (e.g. MR); repeatable");
-  cmd->add_option("--threshold", a->threshold,
-                  "Lower threshold in the volume's units (default -500 HU); for volumes not in HU");
+  add_ct_options(cmd, context);
   cmd->callback([&context, a] {
-    apply_ct_flags(context, a->modalities, a->threshold);
     a->rq.output = a->output;
     const CtSurface r = run_surface(a->rq, context.run(true));
     std::printf("%s: %lld vertices, %lld faces in %.1f s (peak %.0f MiB) -> %s\n", a->rq.input.c_str(),

@@ -26,7 +26,7 @@ void add_pacs_commands(CLI::App& app, Context& context);                // pacs 
 // Ingest progress: one line rewritten at a terminal, finished studies on stdout (cmd_ingest.cpp).
 IngestProgressSink ingest_progress_printer();
 void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, check, show, export
-// CT flags shared by `surface` and `atlas add` (cmd_surface.cpp).
-void apply_ct_flags(Context& context, const std::vector<std::string>& modalities, double threshold);
+// CT flags shared by `surface`, `atlas add` and `compare` (cmd_surface.cpp).
+void add_ct_options(CLI::App* command, Context& context);
 
 }  // namespace cranio::app

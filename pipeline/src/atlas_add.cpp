@@ -28,18 +28,15 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
   InputFrame frame;
   frame.method = "code";
   frame.code = "LPS";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(rq.input, ec) && is_mesh_file(rq.input)) {
-    PlacedSurface placed = read_in_lps(rq.input, rq.frame, run);
+  require_input_path(rq.input, "input");
+  require_input_path(rq.store, "store");
+  if (!is_ct_input(rq.input)) {
+    PlacedSurface placed = read_in_lps(rq.input, rq.frame, run, nullptr, "member");
     surface = std::move(placed.mesh);
     frame = placed.frame;
     req.content_hash = scan_content_hash(rq.input, nullptr);
   } else {
-    const std::string& f = rq.frame.frame;
-    const bool lps = f != "auto" && f.rfind("landmarks:", 0) != 0 && orientation_to_lps(f).isIdentity();
-    if (!lps)
-      throw InputError("a CT is placed in LPS by its own headers", {rq.input, {}, "--input-frame"},
-                       "leave --input-frame out for CT input; it applies to surface meshes");
+    require_lps_for_ct(rq.frame, rq.input);
     CtSurface cs = ct_to_surface(rq.input, rq.series_uid, run);
     surface = std::move(cs.surface.mesh);
     req.content_hash = scan_content_hash(rq.input, &cs.read);

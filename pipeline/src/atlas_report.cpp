@@ -131,6 +131,8 @@ HtmlReport bin_page(const std::string& store, const std::string& bin, const Run&
 }  // namespace
 
 AtlasReportRun run_atlas_report(const AtlasReportRequest& rq, const Run& run) {
+  require_input_path(rq.store, "store");
+  require_output_folder(rq.out_dir, "--out");
   AtlasReportRun out;
   if (!rq.bin.empty()) {
     out.bins = {parse_bin(rq.bin, run.settings.atlas).name()};

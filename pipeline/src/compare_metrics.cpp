@@ -102,6 +102,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
   if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, rq.keep_identifiers ? rq.atlas_store : "");
   metrics["pictures"] = run.pictures;
   for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
+  for (const auto& [side, u] : run.units) metrics["input_units"][side] = units_json(u);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;
   metrics["registration"] = registration_json(c.registration);
   metrics["parameters"] = config_json(to_document(s, "resolved"));

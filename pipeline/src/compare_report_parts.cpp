@@ -102,6 +102,12 @@ std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Sett
             unit_map("DC_k1", "curvature difference DC(k1)", c.dc.k1),
             unit_map("DC_k2", "curvature difference DC(k2)", c.dc.k2),
             unit_map("DC_K", "curvature difference DC(K)", c.dc.K)};
+  if (const auto uv = c.a_head.arrays.find(kTextureUvArray);
+      uv != c.a_head.arrays.end() && !run.a_texture.image.empty()) {
+    a.photo_image = run.a_texture.image;
+    a.photo_extension = run.a_texture.image_extension;
+    a.photo_uv = uv->second;
+  }
   ViewerSurface b{"b", "scan b", c.b_head, {}};
   if (run.atlas) {
     b = {"b", "atlas mean " + run.atlas->bin + " placed on scan a", run.atlas->moved.mesh, {}};

@@ -23,8 +23,16 @@ class Placer {
  public:
   Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
   Mesh operator()(const std::string& file, const std::string& role) {
-    PlacedSurface p = read_in_lps(file, {rq_.input_frame, rq_.reference, rq_.accept_low_confidence}, run_, &reference_);
+    PlacedSurface p =
+        read_in_lps(file, {rq_.input_frame, rq_.reference, rq_.accept_low_confidence}, run_, &reference_, role);
     out_.frames[role] = p.frame;
+    out_.units[role] = p.units;
+    if (role == "a" && p.mesh.has_texture()) {
+      // The photograph rides along as per-vertex uv through decimation and
+      // the head frame; the report offers it as a colouring.
+      out_.a_texture = p.mesh.texture;
+      p.mesh.arrays[kTextureUvArray] = vertex_uv(p.mesh);
+    }
     return std::move(p.mesh);
   }
 
@@ -67,6 +75,10 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
     atlas = load_atlas(rq.atlas_store, bin);
     atlas->mesh.frame = Frame::Lps;
   }
+  require_input_path(rq.a, "a");
+  if (!rq.b.empty()) require_input_path(rq.b, "b");
+  if (!rq.atlas_store.empty()) require_input_path(rq.atlas_store, "--atlas");
+  require_output_folder(rq.out_dir, "--out");
   CompareRun out;
   Placer place(rq, run, out);
   const Mesh a = place(rq.a, "a");

@@ -11,6 +11,16 @@
 
 namespace cranio {
 
+nlohmann::json slice_spacing_json(const SliceSpacing& s) {
+  return {{"min", s.min_mm},
+          {"max", s.max_mm},
+          {"resampled", s.resampled},
+          {"grid_mm", s.grid_mm},
+          {"runs", s.runs},
+          {"source_slices", s.source_slices},
+          {"gaps_interpolated", s.gaps_interpolated}};
+}
+
 double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -20,9 +30,15 @@ double peak_rss_mib() {
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run) {
   const auto t0 = std::chrono::steady_clock::now();
   run.info("reading the volume");  // no path: logs name no patient
-  ReadOptions read_options = run.settings.dicom;
+  ReadOptions read_options = volume_read_options(run.settings);
   read_options.series_uid = series_uid;
   return surface_from_volume(read_volume(input, read_options), run, t0);
+}
+
+ReadOptions volume_read_options(const Settings& settings) {
+  ReadOptions o = settings.dicom;
+  o.resample_spacing_mm = settings.segmentation.resample_spacing_mm;
+  return o;
 }
 
 CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::steady_clock::time_point t0) {
@@ -30,6 +46,7 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
   const auto progress = [&](const std::string& line) { run.info(line); };
   CtSurface out;
   out.read = std::move(read);
+  for (const std::string& w : out.read.warnings) run.notify("warning: " + w);
   const Volume& v = out.read.volume;
   {
     std::ostringstream m;
@@ -45,6 +62,7 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
                         {"value_range", {out.read.value_min, out.read.value_max}},
                         {"values_are_hu", out.read.values_are_hu},
                         {"gantry_tilt_deg", out.read.gantry_tilt_deg},
+                        {"slice_spacing", slice_spacing_json(out.read.slice_spacing)},
                         {"seconds_read", out.read.seconds}};
   // The full volume is no longer needed; the cropped copy lives in `mask`.
   out.read.volume.voxels.clear();
@@ -103,6 +121,8 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
                    {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
                    {"rays", o.rays}}},
                  {"stages", stages},
+                 {"slice_spacing", slice_spacing_json(out.read.slice_spacing)},
+                 {"warnings", out.read.warnings},
                  {"vertices", out.surface.mesh.V.rows()},
                  {"faces", out.surface.mesh.F.rows()},
                  {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
@@ -111,6 +131,8 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
 }
 
 CtSurface run_surface(const SurfaceRequest& request, const Run& run) {
+  require_input_path(request.input, "input");
+  require_mesh_output(request.output, "--output");
   CtSurface r = ct_to_surface(request.input, request.series_uid, run);
   write_mesh(r.surface.mesh, request.output);
   record_config(run, request.output);

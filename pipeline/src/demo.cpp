@@ -244,6 +244,7 @@ DemoRun run_demo(const fs::path& dir, const fs::path& shared_data, const Run& ru
   const auto t0 = std::chrono::steady_clock::now();
   const Settings& s = run.settings;
   if (s.demo.heads < 1 || s.demo.heads > 100) throw ConfigError("heads must be in [1, 100]", {{}, {}, "[demo] heads"});
+  require_output_folder(dir, "--out");
   pipeline_detail::make_output_folder(dir);
   std::error_code ec;
   DemoRun out;

@@ -11,9 +11,13 @@ namespace cranio {
 
 FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
   const Settings& s = run.settings;
+  require_input_path(request.input, "mesh");
+  require_mesh_output(request.output, "--output");
+  require_output_file(request.csv, "--csv", {".csv"});
   FeaturesRun out;
   PlacedSurface placed = read_in_lps(request.input, request.frame, run);
   out.frame = placed.frame;
+  out.units = placed.units;
   out.mesh = std::move(placed.mesh);
   run.info("computing features of " + std::to_string(out.mesh.num_vertices()) + " vertices");
   out.features = compute_features(out.mesh, s.features);
@@ -39,6 +43,7 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
   };
   out.summary = {{"vertices", out.mesh.num_vertices()},
                  {"frame", input_frame_json(out.frame)},
+                 {"input_units", units_json(out.units)},
                  {"area_mm2", f.total_area_mm2},
                  {"k1", stats(f.k1)},
                  {"k2", stats(f.k2)},

@@ -145,6 +145,7 @@ nlohmann::json ingest_plan_json(const IngestRun& r, const IngestRequest& rq, boo
 }
 
 IngestStepRun run_ingest_extract(const IngestStepRequest& rq, const Run& run) {
+  require_mesh_output(rq.surface, "--output");
   const IngestPlan plan = replan(rq, study_files(rq), "", run);
   const PlannedStudy& p = plan.studies.front();
   IngestStepRun out;

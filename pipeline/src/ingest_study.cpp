@@ -119,7 +119,7 @@ Extracted extract(const PlannedSeries& s, const std::string& label, const Run& r
   Extracted out;
   try {
     const auto t0 = Clock::now();
-    VolumeRead read = read_dicom_series(s.files, label, run.settings.dicom);
+    VolumeRead read = read_dicom_series(s.files, label, volume_read_options(run.settings));
     out.seconds.read = read.seconds;
     out.content_hash = scan_content_hash("", &read);
     CtSurface cs = surface_from_volume(std::move(read), run, t0);

@@ -38,7 +38,7 @@ constexpr const char* kLandmarksPrefix = "landmarks:";
 // A mirror (det R < 0) turns the faces inside out: flip them back.
 Mesh moved(const Mesh& input, const Similarity& T) {
   Mesh m = transformed(input, T);
-  if (T.R.determinant() < 0) m.F.col(1).swap(m.F.col(2));
+  if (T.R.determinant() < 0) flip_faces(m);
   return m;
 }
 
@@ -101,9 +101,37 @@ void require_confident_frame(const InputFrame& frame, bool accept, const std::st
                    "landmarks:FILE), or --accept-low-confidence to go on and check the orientation by eye");
 }
 
+bool is_ct_input(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec) || !is_mesh_file(path);
+}
+
+void require_lps_for_ct(const FrameRequest& rq, const std::string& file) {
+  const std::string& f = rq.frame;
+  const bool lps = f != "auto" && f.rfind(kLandmarksPrefix, 0) != 0 && orientation_to_lps(f).isIdentity();
+  if (!lps)
+    throw InputError("a CT is placed in LPS by its own headers", {file, {}, "--input-frame"},
+                     "leave --input-frame out for CT input; it applies to surface meshes");
+}
+
 PlacedSurface read_in_lps(const std::string& file, const FrameRequest& rq, const Run& run,
-                          std::vector<Mesh>* reference_cache) {
-  return place_input(read_mesh(file), file, rq, run, reference_cache);
+                          std::vector<Mesh>* reference_cache, const std::string& role) {
+  if (is_ct_input(file)) {
+    require_lps_for_ct(rq, file);
+    CtSurface cs = ct_to_surface(file, "", run);
+    PlacedSurface p;
+    p.mesh = std::move(cs.surface.mesh);
+    p.mesh.frame = Frame::Lps;
+    p.frame.method = "code";
+    p.frame.code = "LPS";
+    p.units.units = "mm";
+    p.from_ct = true;
+    return p;
+  }
+  SurfaceInput in = read_surface(file, run, {}, role);
+  PlacedSurface p = place_input(in.mesh, file, rq, run, reference_cache);
+  p.units = in.units;
+  return p;
 }
 
 PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& rq, const Run& run,

@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -31,9 +32,27 @@ nlohmann::json counts(const Mesh& m) {
 }
 
 // Read, operate, write, record: what every mesh tool shares.
+// What became of a textured input's texture: kept where the faces are the
+// input's (or the same faces moved), else baked into the vertex colours.
+std::string keep_texture(const Mesh& in, Mesh& out) {
+  if (!in.has_uv()) return "none";
+  if (out.has_uv()) return "kept";
+  if (out.F.rows() == in.F.rows() && out.F == in.F) {
+    out.texture = in.texture;
+    return "kept";
+  }
+  if (carry_face_texture(in, out)) return "kept";
+  return in.has_texture() ? "baked into the vertex colours (the operation makes new faces)"
+                          : "dropped (the operation makes new faces)";
+}
+
 MeshToolRun apply_tool(const MeshToolRequest& rq, const Run& run, const std::string& operation,
                        const std::function<Mesh(const Mesh&, nlohmann::json&)>& op) {
-  const Mesh in = read_mesh(rq.input);
+  require_input_path(rq.input, "input");
+  require_mesh_output(rq.output, "output");
+  SurfaceInput read = read_surface(rq.input, run);
+  if (!rq.texture_image.empty()) attach_texture_image(read.mesh, rq.texture_image);
+  const Mesh& in = read.mesh;
   run.info(operation + ": " + std::to_string(in.num_vertices()) + " vertices, " + std::to_string(in.num_faces()) +
            " faces");
   MeshToolRun out;
@@ -47,9 +66,15 @@ MeshToolRun apply_tool(const MeshToolRequest& rq, const Run& run, const std::str
   if (out.mesh.F.rows() == 0)
     throw InputError(operation + " left no faces", {rq.input, {}, operation},
                      "check the operation's settings (a plane or target that removes everything)");
+  std::string texture = keep_texture(in, out.mesh);
+  if (in.has_texture() && out.mesh.has_texture() && !is_obj(rq.output))
+    texture =
+        "baked into the vertex colours (" + rq.output.extension().string() + " keeps no texture image; write .obj)";
+  if (in.has_uv() && texture != "kept") run.notify(rq.output.filename().string() + ": texture " + texture);
   write_mesh(out.mesh, rq.output, {rq.ascii});
   record_config(run, rq.output);
-  out.summary = {{"operation", operation}, {"in", counts(in)}, {"out", counts(out.mesh)}, {"report", report}};
+  out.summary = {{"operation", operation}, {"in", counts(in)},   {"out", counts(out.mesh)},
+                 {"report", report},       {"texture", texture}, {"input_units", units_json(read.units)}};
   return out;
 }
 
@@ -103,6 +128,43 @@ Eigen::Matrix4d parse_matrix(const std::string& text) {
 }
 
 }  // namespace
+
+bool is_obj(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".obj";
+}
+
+void attach_texture_image(Mesh& mesh, const std::filesystem::path& image) {
+  std::string ext = image.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".jpeg") ext = ".jpg";
+  if (ext != ".png" && ext != ".jpg")
+    throw InputError("a texture image must be PNG or JPEG", {image.string(), {}, "--texture"});
+  if (!mesh.has_uv())
+    throw InputError("the mesh has no texture coordinates to map the image with", {image.string(), {}, "--texture"},
+                     "give a mesh with texture coordinates (OBJ vt, VTK TCoords)");
+  mesh.texture.image = read_file_bytes(image.string());
+  mesh.texture.image_extension = ext;
+  mesh.colors = texture_colors(mesh);
+  if (mesh.colors.rows() == 0)
+    throw InputError("cannot decode the texture image", {image.string(), {}, "--texture"}, "give a PNG or JPEG file");
+}
+
+MeshInfoRun run_mesh_info(const std::string& input, const Run& run) {
+  require_input_path(input, "mesh");
+  SurfaceInput in = read_surface(input, run);
+  MeshInfoRun out;
+  out.info = mesh_info(in.mesh, run.settings.mesh_info);
+  out.units = in.units;
+  out.summary = mesh_info_json(out.info);
+  out.summary["input_units"] = units_json(in.units);
+  return out;
+}
+
+MeshToolRun run_mesh_convert(const MeshToolRequest& rq, const Run& run) {
+  return apply_tool(rq, run, "convert", [](const Mesh& m, nlohmann::json&) { return m; });
+}
 
 MeshToolRun run_mesh_clean(const MeshToolRequest& rq, const Run& run) {
   return apply_tool(rq, run, "clean", [&](const Mesh& m, nlohmann::json& rep) {
@@ -212,7 +274,7 @@ MeshToolRun run_mesh_transform(const MeshTransformRequest& rq, const Run& run) {
     const Eigen::Vector3d t = M.topRightCorner<3, 1>();
     Mesh out = m;
     out.V = (m.V * A.transpose()).rowwise() + t.transpose();
-    if (A.determinant() < 0) out.F.col(1).swap(out.F.col(2));
+    if (A.determinant() < 0) flip_faces(out);
     // Normals turn by the inverse transpose; lengths and curvatures keep
     // their meaning only under a rigid map.
     const Eigen::Matrix3d N = A.inverse().transpose();

@@ -226,6 +226,7 @@ nlohmann::json write_study(const fs::path& root, const StudySpec& spec, const Ru
 }  // namespace
 
 ArchivePhantomRun run_phantom_archive(const fs::path& output, const Run& run) {
+  require_output_folder(output, "--output");
   const ArchivePhantomOptions& o = run.settings.archive;
   std::error_code ec;
   if (fs::exists(output, ec))

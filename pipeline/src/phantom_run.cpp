@@ -12,6 +12,7 @@ DicomWriteResult run_phantom_ct(const PhantomRequest& rq, const Run& run) {
   std::error_code ec;
   if (fs::exists(rq.output, ec))
     throw InputError("the output folder exists already", ErrorContext(rq.output.string()), "give a new folder name");
+  require_output_folder(rq.output, "--output");
   run.info("generating a " + std::to_string(o.columns) + "x" + std::to_string(o.rows) + "x" + std::to_string(o.slices) +
            " phantom");
   const CtPhantom p = ct_phantom(o);
@@ -20,6 +21,7 @@ DicomWriteResult run_phantom_ct(const PhantomRequest& rq, const Run& run) {
   w.reverse_instance_numbers = rq.reverse_instance_numbers;
   w.random_file_names = rq.random_file_names;
   w.encoding = rq.encoding;
+  w.slice_indices = phantom_slice_indices(o);
   // Written into a temporary folder and renamed: the output holds a complete series or nothing.
   const fs::path tmp = rq.output.string() + ".partial";
   fs::remove_all(tmp, ec);

@@ -7,8 +7,12 @@ namespace cranio {
 
 RegistrationResult run_register(const RegisterRequest& request, const Run& run) {
   const CpdOptions& options = run.settings.registration;
-  const Mesh moving = read_mesh(request.moving, {.allow_point_cloud = true});
-  const Mesh fixed = read_mesh(request.fixed, {.allow_point_cloud = true});
+  require_input_path(request.moving, "moving");
+  require_input_path(request.fixed, "fixed");
+  require_mesh_output(request.output, "--output");
+  require_output_file(request.correspondence_csv, "--correspondence", {".csv"});
+  const Mesh moving = read_surface(request.moving, run, {.allow_point_cloud = true}, "moving").mesh;
+  const Mesh fixed = read_surface(request.fixed, run, {.allow_point_cloud = true}, "fixed").mesh;
   run.info("registering " + std::to_string(moving.num_vertices()) + " onto " + std::to_string(fixed.num_vertices()) +
            " points (" + mode_name(options.mode) + ")");
   RegistrationResult r;

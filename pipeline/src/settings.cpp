@@ -64,6 +64,10 @@ void Run::say(const std::string& line) const {
   if (output) output(line);
 }
 
+void Run::notify(const std::string& line) const {
+  if (notice) notice(line);
+}
+
 void record_config(const Run& run, const std::filesystem::path& output) {
   std::error_code ec;
   const auto target = std::filesystem::is_directory(output, ec)

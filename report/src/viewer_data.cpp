@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "html_text.h"
+#include "photo_image.h"
 #include "viewer_data.h"
 
 namespace cranio::report_detail {
@@ -44,6 +45,12 @@ std::string array_name(std::size_t i) {
   return "viewer_map_" + std::to_string(i);
 }
 
+constexpr const char* kPhotoUv = "viewer_photo_uv";
+
+bool has_photo(const ViewerSurface& s) {
+  return !s.photo_image.empty() && s.photo_uv.rows() == s.mesh.V.rows() && s.photo_uv.cols() == 2;
+}
+
 // The surface with its maps as arrays, decimated when it is too large.
 Mesh display_mesh(const ViewerSurface& s, const HtmlOptions& o) {
   Mesh m;
@@ -58,6 +65,7 @@ Mesh display_mesh(const ViewerSurface& s, const HtmlOptions& o) {
                        ErrorContext("", "", "surface " + s.key));
     m.arrays[array_name(i)] = s.maps[i].values;
   }
+  if (has_photo(s)) m.arrays[kPhotoUv] = s.photo_uv;
   if (m.V.rows() <= o.display_vertices) return m;
   DecimationOptions d;
   d.target_vertices = o.display_vertices;
@@ -102,6 +110,15 @@ nlohmann::json surface_json(const ViewerSurface& s, const HtmlOptions& o) {
                          {"lo", mp.lo},
                          {"hi", mp.hi},
                          {"values", encode(codes)}});
+  }
+  if (has_photo(s) && m.arrays.count(kPhotoUv) > 0) {
+    const std::string uri = photo_data_uri(s.photo_image, s.photo_extension, o.photo_max_pixels, o.photo_jpeg_quality);
+    const Eigen::MatrixXd& uv = m.arrays.at(kPhotoUv);
+    std::vector<float> flat(static_cast<std::size_t>(2 * m.V.rows()));
+    for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+      for (int k = 0; k < 2; ++k)
+        flat[static_cast<std::size_t>(2 * v + k)] = std::isfinite(uv(v, k)) ? static_cast<float>(uv(v, k)) : 0.0f;
+    if (!uri.empty()) j["photo"] = {{"uv", encode(flat)}, {"image", uri}};
   }
   if (m.has_colors()) {
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(3 * m.V.rows()));

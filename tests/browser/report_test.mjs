@@ -1,6 +1,6 @@
 // Browser tests of cranio's HTML reports, in Debian's headless Chromium
 // driven by playwright-core (report/web/node_modules). Run by ctest:
-//   node report_test.mjs --case compare|atlas --html REPORT.html [--pdf REPORT.pdf]
+//   node report_test.mjs --case compare|atlas|photo --html REPORT.html [--pdf REPORT.pdf]
 //                        [--screenshots DIR [--map KEY] [--view front|back|left|right|top]]
 // Exit 0: every check held; 1: a check failed (each failure is printed);
 // 77: Chromium is not installed (ctest shows the test as skipped, with why).
@@ -145,12 +145,42 @@ try {
     }
     return out;
   });
-  const expected = args.case === 'atlas' ? { chart: 4 } : { histogram: 2, chart: 2 };
+  const expected = args.case === 'atlas' ? { chart: 4 } : { histogram: 2, chart: 2 };  // compare and photo
   for (const [cls, n] of Object.entries(expected))
     check(plots.filter((p) => p.cls === cls && p.ink > 0.02).length === n, `${n} ${cls} plots render`,
       plots.filter((p) => p.cls === cls).map((p) => p.ink.toFixed(3)).join(' '));
   for (const h of plots.filter((p) => p.cls === 'histogram'))
     check(h.bins === 144 && h.bands === 4, 'the histogram has 12 x 12 bins and the four bands outlined', `${h.bins} bins, ${h.bands} bands`);
+  // A textured capture: the colouring "as photographed" draws its photograph.
+  const photo = data.surfaces.find((x) => x.photo);
+  if (args.case === 'photo' || photo) {
+    check(!!photo, 'a surface carries its photograph');
+    const titles = await page.$$eval('select.map option', (o) => o.map((x) => [x.value, x.textContent]));
+    check(titles.some(([v, t]) => v === 'photo' && t.startsWith('as photographed')), 'the colourings offer "as photographed"',
+      titles.map((x) => x[1]).join(', '));
+    await page.evaluate((k) => window.cranioViewer.setMode(k), photo ? photo.key : key);
+    await page.click('button[data-view="front"]');
+    const current = await page.$eval('select.map', (m) => m.value);
+    const before = await snap({ labels: false });
+    await page.selectOption('select.map', 'photo');
+    await page.waitForFunction(() => window.cranioViewer.surfaces.every((x) => !x.photoMaterial || x.photoReady), null,
+      { timeout: 30000 });
+    await page.evaluate(() => window.cranioViewer.render());
+    const shot = await snap({ labels: false });
+    check(shot.hash !== before.hash, 'the photograph changes the pixels', `mean ${before.mean.toFixed(1)} -> ${shot.mean.toFixed(1)}`);
+    check(Math.abs(shot.covered - before.covered) < 0.01, 'the silhouette stays with the photograph');
+    // The photograph's own colours: warmer (red over blue) than the grey-based maps.
+    check(shot.red > shot.blue + 5, 'the drawn head has the photograph\'s skin tones',
+      `red ${shot.red?.toFixed(1)}, blue ${shot.blue?.toFixed(1)}`);
+    const dims = await page.evaluate(() => {
+      const s = window.cranioViewer.surfaces.find((x) => x.photoMaterial);
+      const img = s.photoMaterial.map.image;
+      return [img.naturalWidth, img.naturalHeight];
+    });
+    check(Math.max(...dims) > 0 && Math.max(...dims) <= 2048, 'the photograph is embedded within its size limit', dims.join('x'));
+    await page.selectOption('select.map', current);
+    check((await snap({ labels: false })).hash === before.hash, 'leaving the photograph restores the map');
+  }
   check(errors.length === 0, 'no console errors', errors.slice(0, 3).join(' | '));
 
   if (args.screenshots) {

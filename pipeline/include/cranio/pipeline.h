@@ -12,6 +12,8 @@
 #include <cranio/compare.h>
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
+#include <cranio/core/mesh_io.h>
+#include <cranio/core/mesh_units.h>
 #include <cranio/fixtures.h>
 #include <cranio/pacs.h>
 #include <cranio/registration.h>
@@ -141,6 +143,7 @@ struct Settings {
   CtPhantomOptions ct_phantom;    // [fixtures.ct]
   IngestOptions ingest;
   SeriesSelectionOptions selection;  // [ingest.selection]
+  InputOptions input;                // [input]: surface files' units
   PacsOptions pacs;
   ArchivePhantomOptions archive;  // [fixtures.archive]
 
@@ -169,6 +172,7 @@ struct Settings {
     s.section("ingest.selection", selection);
     s.section("pacs", pacs);
     s.section("fixtures.archive", archive);
+    s.section("input", input);
   }
 };
 
@@ -199,10 +203,38 @@ struct Run {
   std::string source = "preset default";  // e.g. "preset thesis + my.toml + flags --mode"
   Sink progress;                          // may be empty
   Sink output;                            // may be empty
+  Sink notice;                            // may be empty; what the user must know although the run goes on
 
   void info(const std::string& line) const;
   void say(const std::string& line) const;
+  void notify(const std::string& line) const;
 };
+
+// ---------------------------------------------------------------------------
+// Inputs and outputs, checked before any work (fail fast)
+
+// Throws InputError (exit 3) naming `flag` when the input does not exist.
+void require_input_path(const std::string& path, const std::string& flag);
+// An output file: its extension one of `extensions` (lower case, with the
+// dot), its folder existing and writable (EnvironmentError, exit 6, when not
+// writable). Empty paths pass.
+void require_output_file(const std::filesystem::path& output, const std::string& flag,
+                         const std::vector<std::string>& extensions);
+// The same for the mesh formats write_mesh writes.
+void require_mesh_output(const std::filesystem::path& output, const std::string& flag);
+// An output folder: a folder or nothing yet, under a writable folder.
+void require_output_folder(const std::filesystem::path& folder, const std::string& flag);
+
+// A surface file read and scaled to mm by [input] units (auto: recognised
+// from its size; one line to run.notice when it was not in mm).
+struct SurfaceInput {
+  Mesh mesh;
+  UnitsResult units;
+};
+SurfaceInput read_surface(const std::string& file, const Run& run, const MeshReadOptions& options = {},
+                          const std::string& role = {});
+// {"units", "scale_to_mm", "recognised", "across"}.
+nlohmann::json units_json(const UnitsResult& units);
 
 // Writes the run's settings as `<output>.config.toml`, or `config.toml`
 // inside an output folder. Re-running with `--config` on it reproduces the run.
@@ -215,6 +247,8 @@ nlohmann::json registration_json(const RegistrationResult& result);
 nlohmann::json mesh_info_json(const MeshInfo& info);
 std::string mesh_info_text(const MeshInfo& info);  // the `cranio mesh info` report
 nlohmann::json merge_measures_json(const MergeMeasures& measures);
+// {"min", "max", "resampled", "grid_mm", "runs", "source_slices", "gaps_interpolated"} (mm).
+nlohmann::json slice_spacing_json(const SliceSpacing& spacing);
 
 // ---------------------------------------------------------------------------
 // CT -> outer skin surface (`cranio surface`, `atlas add`, demo)
@@ -227,6 +261,8 @@ struct CtSurface {
 };
 // `series_uid`: the series to read when the input holds several (empty: the one).
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run);
+// The reader's options of a run: [dicom], with [segmentation]'s resample step.
+ReadOptions volume_read_options(const Settings& settings);
 // The same from a volume read already (ingest reads a chosen series by its
 // files); `t0` starts its clock.
 CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::steady_clock::time_point t0);
@@ -283,8 +319,10 @@ struct InputFrame {
 // fitting one used), or "landmarks:FILE"
 // (docs/comparison.md, "Landmark frames").
 struct PlacedSurface {
-  Mesh mesh;  // LPS
+  Mesh mesh;  // LPS, mm
   InputFrame frame;
+  UnitsResult units;     // what the file was read in ("mm" for a CT)
+  bool from_ct = false;  // a CT turned into its skin surface (placed by its headers)
 };
 PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const std::vector<Mesh>* references_lps,
                            const AutoFrameOptions& options);
@@ -302,10 +340,16 @@ struct FrameRequest {
   std::string reference;               // auto: LPS reference head file; empty: default_frame_references
   bool accept_low_confidence = false;  // --accept-low-confidence
 };
-// Reads the surface `file` and places it (errors name the file). With auto,
-// the reference heads are made once and kept in `reference_cache` when given.
+// True when `path` is a CT (a folder, or a file that is not a mesh format).
+bool is_ct_input(const std::string& path);
+// Throws InputError unless `request` leaves a CT in its headers' LPS.
+void require_lps_for_ct(const FrameRequest& request, const std::string& file);
+// Reads the surface `file` in [input] units and places it (errors name the
+// file); a CT (is_ct_input) is turned into its skin surface and stays in
+// its headers' LPS. With auto, the reference heads are made once and kept
+// in `reference_cache` when given.
 PlacedSurface read_in_lps(const std::string& file, const FrameRequest& request, const Run& run,
-                          std::vector<Mesh>* reference_cache = nullptr);
+                          std::vector<Mesh>* reference_cache = nullptr, const std::string& role = {});
 // The same for a surface already read from `file`.
 PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& request, const Run& run,
                           std::vector<Mesh>* reference_cache = nullptr);
@@ -327,12 +371,31 @@ std::string frame_fit_text(const FrameEstimate& estimate);
 struct MeshToolRequest {
   std::string input;
   std::filesystem::path output;
-  bool ascii = false;  // PLY and STL output as text
+  bool ascii = false;                   // PLY and STL output as text
+  std::filesystem::path texture_image;  // --texture: a PNG or JPEG for the input's texture coordinates
 };
 struct MeshToolRun {
-  Mesh mesh;               // as written
-  nlohmann::json summary;  // {"operation", "in": {...}, "out": {...}, "report": {...}}
+  Mesh mesh;  // as written
+  // {"operation", "in": {...}, "out": {...}, "report": {...}, "texture",
+  // "input_units"}; "texture": "none", "kept", or why it was baked.
+  nlohmann::json summary;
 };
+// Textures: kept by the tools that keep the faces (convert, transform,
+// crop, clean, smooth, outer-shell), written as OUT.mtl and OUT.png|jpg
+// beside an OBJ output; the others, and other formats, keep the texture
+// baked into the vertex colours and say so (docs/mesh-tools.md).
+// `cranio mesh info`: the file's measures in mm ([input] units applied).
+struct MeshInfoRun {
+  MeshInfo info;
+  UnitsResult units;
+  nlohmann::json summary;  // mesh_info_json plus "input_units"
+};
+MeshInfoRun run_mesh_info(const std::string& input, const Run& run);
+// `cranio mesh convert`: the input in mm (--units), in another format.
+MeshToolRun run_mesh_convert(const MeshToolRequest& request, const Run& run);
+// Gives `mesh` (with texture coordinates) the image file `image` (PNG or JPEG).
+void attach_texture_image(Mesh& mesh, const std::filesystem::path& image);
+bool is_obj(const std::filesystem::path& path);
 MeshToolRun run_mesh_clean(const MeshToolRequest& request, const Run& run);
 MeshToolRun run_mesh_fill_holes(const MeshToolRequest& request, const Run& run);
 // [decimation] target_vertices or target_faces (one of them > 0).
@@ -373,6 +436,7 @@ struct FeaturesRequest {
 };
 struct FeaturesRun {
   InputFrame frame;
+  UnitsResult units;
   Mesh mesh;  // with the features attached and c(H) as colours
   MeshFeatures features;
   nlohmann::json summary;
@@ -409,6 +473,10 @@ struct CompareRun {
   Comparison comparison;
   std::optional<AtlasComparison> atlas;
   std::map<std::string, InputFrame> frames;  // "a", "b" (b absent with an atlas)
+  std::map<std::string, UnitsResult> units;  // what each input file was read in
+  // Scan a's texture (a textured capture), for the report's "as
+  // photographed" colouring; a's per-vertex uv is its array kTextureUvArray.
+  Texture a_texture;
   // Scan a's cephalic index on the reference curve for --age-months and
   // --sex (not placed, with the reason, when either is unknown).
   ReferencePlacement ci_reference;
@@ -416,6 +484,9 @@ struct CompareRun {
   std::string pictures_skipped;       // why, when no picture was drawn
   nlohmann::json metrics;             // as written to metrics.json
 };
+
+// The per-vertex (u, v) array a textured scan carries through the comparison.
+inline constexpr const char* kTextureUvArray = "texture_uv";
 
 // Reads, places, compares and writes every output of a comparison:
 // a_features.vtp, b_features.vtp, a_/b_/dc_{k1,k2,H,K}.ply, per_vertex.csv,

@@ -134,6 +134,11 @@ struct ViewerSurface {
   std::string label;  // "scan a", "atlas mean F_3-6m"
   Mesh mesh;
   std::vector<ViewerMap> maps;
+  // A textured capture's photograph (Texture::image, PNG or JPEG) and the
+  // (u, v) of each vertex of `mesh` (#V x 2): the colouring "as
+  // photographed". Empty: none.
+  std::string photo_image, photo_extension;
+  Eigen::MatrixXd photo_uv;
 };
 
 struct HtmlTable {
@@ -170,9 +175,15 @@ struct HtmlOptions {
   // well under 15 MB.
   int display_vertices = 40000;
   Palette palette = Palette::Thesis;  // the page opens with it; a switch changes it
+  // A capture's photograph is embedded as a JPEG at most this many pixels on
+  // its longer side (a 3dMD texture is 4-8 Mpixel; 2048 keeps it near 1 MB).
+  int photo_max_pixels = 2048;
+  int photo_jpeg_quality = 85;
   template <class V>
   void visit(V& v) {
     v("display_vertices", display_vertices);
+    v("photo_max_pixels", photo_max_pixels);
+    v("photo_jpeg_quality", photo_jpeg_quality);
     v.choice("palette", palette, {{"thesis", Palette::Thesis}, {"colour_blind_safe", Palette::ColourBlindSafe}});
   }
 };

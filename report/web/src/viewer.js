@@ -18,6 +18,8 @@ import {
   Scene,
   Sprite,
   SpriteMaterial,
+  SRGBColorSpace,
+  Texture,
   Vector3,
   WebGLRenderer,
 } from 'three';
@@ -85,9 +87,26 @@ class Surface {
       const rgb = decode(spec.texture, Uint8Array);
       this.maps.texture = { key: 'texture', title: 'texture colour of the scan', unit: '', kind: 'rgb', rgb };
     }
+    this.colourMaterial = new MeshLambertMaterial({ vertexColors: true, side: DoubleSide });
+    if (spec.photo) {
+      // The capture's photograph at its own resolution, mapped by the
+      // scan's texture coordinates.
+      geometry.setAttribute('uv', new BufferAttribute(decode(spec.photo.uv, Float32Array), 2));
+      const image = new Image();
+      const texture = new Texture(image);
+      texture.colorSpace = SRGBColorSpace;
+      image.onload = () => {
+        texture.needsUpdate = true;
+        this.photoReady = true;
+        if (this.onPhoto) this.onPhoto();
+      };
+      image.src = spec.photo.image;
+      this.photoMaterial = new MeshLambertMaterial({ map: texture, side: DoubleSide });
+      this.maps.photo = { key: 'photo', title: 'as photographed', unit: '', kind: 'photo' };
+    }
     this.scene = new Scene();
     this.scene.background = new Color(BACKGROUND);
-    this.mesh = new Mesh(geometry, new MeshLambertMaterial({ vertexColors: true, side: DoubleSide }));
+    this.mesh = new Mesh(geometry, this.colourMaterial);
     this.scene.add(this.mesh);
     this.scene.add(new AmbientLight(0xffffff, 0.35));
     this.light = new DirectionalLight(0xffffff, 2.6);
@@ -112,6 +131,8 @@ class Surface {
   // sequential and diverging tables); grey where the map is absent.
   paint(key, tables) {
     const m = this.maps[key];
+    this.mesh.material = m && m.kind === 'photo' ? this.photoMaterial : this.colourMaterial;
+    if (m && m.kind === 'photo') return;
     const out = this.colours;
     for (let v = 0; v < this.count; ++v) {
       let r = NAN_RGB[0], g = NAN_RGB[1], b = NAN_RGB[2];
@@ -143,6 +164,7 @@ class Viewer {
       this.palettes[name] = { sequential: lut(p.sequential), diverging: lut(p.diverging) };
     this.palette = data.palette;
     this.surfaces = data.surfaces.map((s) => new Surface(s));
+    for (const s of this.surfaces) s.onPhoto = () => this.render();
     this.mode = this.surfaces.length > 1 && data.side_by_side ? 'side' : this.surfaces[0].key;
     this.canvasHost = root.querySelector('.viewer-canvas');
     this.renderer = new WebGLRenderer({ antialias: true });
@@ -297,7 +319,7 @@ class Viewer {
     const title = bar.querySelector('.bar-title');
     const lo = bar.querySelector('.bar-lo');
     const hi = bar.querySelector('.bar-hi');
-    if (!m || m.kind === 'rgb') {
+    if (!m || m.kind === 'rgb' || m.kind === 'photo') {
       title.textContent = m ? m.title : '';
       lo.textContent = hi.textContent = '';
       return;
@@ -327,7 +349,7 @@ class Viewer {
     const h = gl.drawingBufferHeight;
     const px = new Uint8Array(4 * w * h);
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
-    let count = 0, sum = 0, x0 = w, y0 = h, x1 = -1, y1 = -1;
+    let count = 0, sum = 0, red = 0, blue = 0, x0 = w, y0 = h, x1 = -1, y1 = -1;
     let hash = 2166136261;
     for (let y = 0; y < h; ++y)
       for (let x = 0; x < w; ++x) {
@@ -336,13 +358,17 @@ class Viewer {
         if (px[i] > 245 && px[i + 1] > 245 && px[i + 2] > 245) continue;
         ++count;
         sum += px[i] + px[i + 1] + px[i + 2];
+        red += px[i];
+        blue += px[i + 2];
         x0 = Math.min(x0, x);
         x1 = Math.max(x1, x);
         y0 = Math.min(y0, h - 1 - y);
         y1 = Math.max(y1, h - 1 - y);
       }
     for (const s of this.surfaces) for (const l of s.labels) l.visible = true;
-    return { width: w, height: h, covered: count / (w * h), box: [x0, y0, x1, y1], mean: count ? sum / (3 * count) : 0, hash };
+    const avg = (x) => (count ? x / count : 0);
+    return { width: w, height: h, covered: count / (w * h), box: [x0, y0, x1, y1], mean: avg(sum / 3), red: avg(red),
+      blue: avg(blue), hash };
   }
 }
 
