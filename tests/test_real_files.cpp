@@ -171,6 +171,35 @@ TEST(SliceSpacing, SurfaceCommandPrintsTheWarningAndRecordsTheSpacing) {
   ASSERT_EQ(j["warnings"].size(), 1u);
 }
 
+// A real whole-head T1 MRI (Siemens, 176 sagittal 1 mm slices) read as the
+// CT chain reads a head: a complete head with its face, evenly spaced, no
+// identifier in the summary.
+TEST(SliceSpacing, ARealWholeHeadMriSeriesGivesACompleteHead) {
+  if (!has_shared_data()) GTEST_SKIP() << "../shared/data is missing";
+  ScratchDir dir;
+  const fs::path mri = shared_data() / "real-scans" / "mri_t1_mprage_trio_dicom";
+  const RunResult r = run_cranio("surface '" + mri.string() + "' -o '" + (dir / "head.ply").string() +
+                                 "' --allow-modality MR --threshold 80 --json '" + (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string text = read_file(dir / "s.json");
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["slice_spacing"]["resampled"], false);
+  EXPECT_NEAR(j["slice_spacing"]["min"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(j["slice_spacing"]["max"].get<double>(), 1.0, 1e-6);
+  EXPECT_EQ(j["slice_spacing"]["source_slices"], 176);
+  for (const char* id : {"Rorden", "19701112", "20100723"}) EXPECT_EQ(text.find(id), std::string::npos) << id;
+  const Mesh m = read_mesh(dir / "head.ply");
+  const MeshInfo info = mesh_info(m);
+  EXPECT_EQ(info.components, 1);
+  EXPECT_EQ(info.non_manifold_edges, 0);
+  const Eigen::RowVector3d extent = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  std::printf("real T1 MRI head: %lld vertices, extent %.1f x %.1f x %.1f mm\n", static_cast<long long>(m.V.rows()),
+              extent[0], extent[1], extent[2]);
+  // An adult head with face and neck: 150-260 mm along each axis.
+  EXPECT_GT(extent.minCoeff(), 150.0);
+  EXPECT_LT(extent.maxCoeff(), 260.0);
+}
+
 // ---------------------------------------------------------------------------
 // Units
 
