@@ -1,8 +1,10 @@
 # cranio_compare: the comparison framework of thesis chapter 3.
 # The reference curves are compiled in (data/normative-growth/, MIT).
 file(READ ${PROJECT_SOURCE_DIR}/data/normative-growth/CI.csv CRANIO_CI_CSV)
+file(READ ${PROJECT_SOURCE_DIR}/data/normative-growth/who_head_circumference_for_age.csv CRANIO_WHO_HC_CSV)
 configure_file(src/builtin_curves.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_curves.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/normative-growth/CI.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/normative-growth/CI.csv
+  ${PROJECT_SOURCE_DIR}/data/normative-growth/who_head_circumference_for_age.csv)
 # So is the bundled template's vault, a reference of the automatic frame
 # (data/infant-template/, MIT).
 file(READ ${PROJECT_SOURCE_DIR}/data/infant-template/vault_reference.off CRANIO_TEMPLATE_OFF)
@@ -20,6 +22,7 @@ add_library(cranio_compare
   src/head_indices.cpp
   src/landmark_frame.cpp
   src/normal_histogram.cpp
+  src/clinical_standards.cpp
   src/growth_reference.cpp
   src/sector_volumes.cpp
   src/sphere_fit.cpp

@@ -20,6 +20,7 @@ add_library(cranio_pipeline
   src/compare_report.cpp
   src/compare_report_parts.cpp
   src/compare_run.cpp
+  src/compare_standards.cpp
   src/ct_to_surface.cpp
   src/demo.cpp
   src/features_run.cpp

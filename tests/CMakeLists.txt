@@ -8,6 +8,7 @@ add_executable(cranio_tests
   test_mesh_info.cpp
   test_fixtures.cpp
   test_growth_reference.cpp
+  test_clinical_standards.cpp
   test_config.cpp
   test_cli.cpp
   test_recorded_config.cpp

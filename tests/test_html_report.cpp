@@ -54,7 +54,7 @@ std::vector<T> decoded(const nlohmann::json& b64) {
 }
 
 ViewerSurface surface_with_maps(const Mesh& m, const std::string& key, int maps) {
-  ViewerSurface s{key, "scan " + key, m, {}};
+  ViewerSurface s{key, "scan " + key, m, {}, {}, {}, {}};
   for (int i = 0; i < maps; ++i) {
     Eigen::VectorXd v = (m.V.col(0).array() + 10.0 * i) / 100.0;
     s.maps.push_back({"m" + std::to_string(i), "map " + std::to_string(i), "mm", MapKind::Diverging, v, -1.0, 1.0});
@@ -125,7 +125,7 @@ TEST(HtmlReport, An80kComparisonIsOnePageUnder15MbWithEverythingInline) {
 TEST(HtmlReport, MapsAreQuantisedOverTheirRangeWithNaNKept) {
   ScratchDir dir;
   const Mesh m = icosphere(50.0, 3).mesh;
-  ViewerSurface s{"a", "a", m, {}};
+  ViewerSurface s{"a", "a", m, {}, {}, {}, {}};
   Eigen::VectorXd v = m.V.col(2) / 25.0;  // -2 .. 2, clamped to the range -1 .. 1
   v(0) = std::numeric_limits<double>::quiet_NaN();
   s.maps.push_back({"z", "z-score", "SD", MapKind::Diverging, v, -1.0, 1.0});
@@ -148,7 +148,7 @@ TEST(HtmlReport, TextIsEscapedAndNoDataEndsTheScript) {
   HtmlReport r;
   r.title = "<b>x</b> & \"y\"";
   r.warnings = {{"frame of a", "<script>alert(1)</script>"}};
-  r.surfaces = {{"a", "</script><script>alert(2)</script>", m, {}}};
+  r.surfaces = {{"a", "</script><script>alert(2)</script>", m, {}, {}, {}, {}}};
   write_html_report(r, dir / "r.html");
   const std::string html = read_file(dir / "r.html");
   EXPECT_NE(html.find("&lt;b&gt;x&lt;/b&gt; &amp; &quot;y&quot;"), std::string::npos);
@@ -163,7 +163,7 @@ TEST(HtmlReport, RefusesAMapOfTheWrongLengthAndWritesNothing) {
   ScratchDir dir;
   const Mesh m = icosphere(50.0, 2).mesh;
   HtmlReport r;
-  r.surfaces = {{"a", "a", m, {{"k", "k", "", MapKind::Sequential, Eigen::VectorXd::Zero(3), 0.0, 1.0}}}};
+  r.surfaces = {{"a", "a", m, {{"k", "k", "", MapKind::Sequential, Eigen::VectorXd::Zero(3), 0.0, 1.0}}, {}, {}, {}}};
   EXPECT_THROW(write_html_report(r, dir / "r.html"), InputError);
   EXPECT_FALSE(fs::exists(dir / "r.html"));
   HtmlOptions o;

@@ -388,7 +388,9 @@ TEST(Textures, ToolsThatKeepTheFacesKeepTheTexture) {
                                           .maxCoeff());
       EXPECT_LE(worst, 1e-12) << name;
     }
-    if (name == "crop") EXPECT_LT(m.F.rows(), in.F.rows());
+    if (name == "crop") {
+      EXPECT_LT(m.F.rows(), in.F.rows());
+    }
   }
 }
 
@@ -397,7 +399,7 @@ TEST(Textures, DecimationAndHoleFillingBakeTheTextureAndSaySo) {
   ScratchDir dir;
   const fs::path obj = textured_fran(dir);
   const Mesh in = read_mesh(obj);
-  for (const std::string& args : {"mesh decimate --vertices 1000 ", "mesh fill-holes "}) {
+  for (const std::string args : {"mesh decimate --vertices 1000 ", "mesh fill-holes "}) {
     const fs::path out = dir / "baked.ply";
     const RunResult r =
         run_cranio(args + "'" + obj.string() + "' '" + out.string() + "' --json '" + (dir / "b.json").string() + "'");

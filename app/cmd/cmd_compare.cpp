@@ -71,6 +71,7 @@ void add_compare_command(CLI::App& app, Context& context) {
           ci.measured, ci.bone_equivalent, ci.reference_mean, ci.age_months, ci.sex.c_str(), ci.z, ci.percentile);
     else
       std::printf("  a    CI not placed on the reference curve: %s\n", ci.reason.c_str());
+    std::printf("  a    %s\n", standard_measures_text(r.standards).c_str());
     for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
       std::printf("  DS(t=%.2f): max %.4f  min %.4f  mean %.4f  gaussian %.4f\n", c.changed.thresholds[t],
                   c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);

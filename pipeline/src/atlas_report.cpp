@@ -82,7 +82,7 @@ std::vector<HtmlPlot> convergence_plots(const BinSummary& b) {
 // The mean surface with its spread (std, mm), members covering each vertex
 // and, after the second pass, the mean's bias.
 ViewerSurface mean_surface(const Atlas& at, const std::string& bin) {
-  ViewerSurface s{"mean", "atlas mean " + bin, at.mesh, {}};
+  ViewerSurface s{"mean", "atlas mean " + bin, at.mesh, {}, {}, {}, {}};
   s.mesh.colors.resize(0, 3);
   const Eigen::VectorXd std_mm = at.std_mm();
   const double top = std_mm.size() > 0 && std_mm.allFinite() ? std::max(std_mm.maxCoeff(), 0.1) : 1.0;

@@ -93,6 +93,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
   metrics["a"] = side_json(c.a_scores, c.a_thesis_scores, c.a_indices, s.compare);
   metrics["b"] = side_json(c.b_scores, c.b_thesis_scores, c.b_indices, s.compare);
   metrics["a"]["indices"]["cephalic_index_reference"] = reference_json(run.ci_reference, s.compare.indices.reference);
+  metrics["a"]["standards"] = standard_measures_json(run.standards);
   const ChangedArea& ds = c.changed;
   for (std::size_t t = 0; t < ds.thresholds.size(); ++t) {
     char key[32];

@@ -51,6 +51,24 @@ HtmlTable deviation_table(const AtlasDeviation& d) {
            {"z-score", num(d.z.minCoeff(), 2), num(d.z.maxCoeff(), 2), ""}}};
 }
 
+HtmlTable standards_table(const StandardMeasures& m) {
+  HtmlTable t{"Standard measures of a (docs/indices.md)", {"measure", "value", "class or placement"}, {}};
+  if (m.choa_level > 0) {
+    t.rows.push_back({"CVAI %", num(m.cvai_percent, 1), "CHOA " + choa_level_text(m.choa_level)});
+    t.rows.push_back({"CVA mm (diagonal difference)", num(m.cva_mm, 1), ""});
+  }
+  if (!m.cephalic_index_class.empty())
+    t.rows.push_back({"cephalic index %", num(m.cephalic_index, 1), m.cephalic_index_class});
+  const StandardPlacement& hc = m.head_circumference_who;
+  if (hc.placed)
+    t.rows.push_back(
+        {"head circumference cm", num(hc.value, 1),
+         "WHO z " + num(hc.z, 2) + ", percentile " + num(hc.percentile, 0) + (hc.flag.empty() ? "" : ", " + hc.flag)});
+  else
+    t.rows.push_back({"head circumference", "", "not on the WHO standard: " + hc.reason});
+  return t;
+}
+
 HtmlTable ci_table(const ReferencePlacement& p) {
   HtmlTable t{"Cephalic index of a on the reference curve (docs/indices.md)",
               {"age months", "sex", "CI skin %", "CI bone-equivalent %", "reference mean %", "SD %", "z", "percentile"},
@@ -118,7 +136,8 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                {"settings", settings_run.source},
                {"frame", "head frame: +x the patient's left, +y superior, +z anterior; millimetres"},
                {"cranio", version()}};
-  rep.tables = {scores_table(c, b_name, s.compare), ci_table(run.ci_reference), changed_area_table(c.changed)};
+  rep.tables = {standards_table(run.standards), scores_table(c, b_name, s.compare), ci_table(run.ci_reference),
+                changed_area_table(c.changed)};
   if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));
   rep.plots = comparison_plots(run, s);
   rep.surfaces = comparison_surfaces(run, s);

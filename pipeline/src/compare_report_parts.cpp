@@ -96,7 +96,7 @@ std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Sett
   const Comparison& c = run.comparison;
   const CompareOptions& o = s.compare;
   const double ap = o.alpha_principal;
-  ViewerSurface a{"a", "scan a", c.a_head, {}};
+  ViewerSurface a{"a", "scan a", c.a_head, {}, {}, {}, {}};
   a.maps = {unit_map("cH", "mean curvature c(H) (thesis 3.10, 3.11)", curvature_colour(c.a_features.H, ap, o)),
             unit_map("DC_H", "curvature difference DC(H) (thesis 3.12)", c.dc.H),
             unit_map("DC_k1", "curvature difference DC(k1)", c.dc.k1),
@@ -108,9 +108,9 @@ std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Sett
     a.photo_extension = run.a_texture.image_extension;
     a.photo_uv = uv->second;
   }
-  ViewerSurface b{"b", "scan b", c.b_head, {}};
+  ViewerSurface b{"b", "scan b", c.b_head, {}, {}, {}, {}};
   if (run.atlas) {
-    b = {"b", "atlas mean " + run.atlas->bin + " placed on scan a", run.atlas->moved.mesh, {}};
+    b = {"b", "atlas mean " + run.atlas->bin + " placed on scan a", run.atlas->moved.mesh, {}, {}, {}, {}};
     b.mesh.colors.resize(0, 3);
     const Eigen::VectorXd& sd = run.atlas->deviation.signed_distance_mm;
     const CoveredRange r = covered_range(sd);

@@ -96,6 +96,7 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   out.ci_reference =
       place_cephalic_index(ix.width_mm, ix.length_mm, rq.age_months, rq.sex,
                            pipeline_detail::ci_curve(s.compare.indices.reference), s.compare.indices.reference);
+  out.standards = standard_measures(ix, rq.age_months, rq.sex);
   pipeline_detail::make_output_folder(rq.out_dir);
   if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);

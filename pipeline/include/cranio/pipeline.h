@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cranio/atlas.h>
+#include <cranio/clinical_standards.h>
 #include <cranio/compare.h>
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
@@ -461,6 +462,23 @@ struct CompareRequest {
   bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
 };
 
+// Scan a's measures on the standards clinics read them against
+// (docs/indices.md): CVAI and its CHOA level, CVA, the cephalic index's
+// class, head circumference on the WHO standard. NaN / 0 / empty where the
+// surface gives no such index.
+struct StandardMeasures {
+  double cvai_percent = std::numeric_limits<double>::quiet_NaN();
+  int choa_level = 0;                                        // 1-5; 0: no CVAI
+  double cva_mm = std::numeric_limits<double>::quiet_NaN();  // |diagonal difference|
+  double cephalic_index = std::numeric_limits<double>::quiet_NaN();
+  std::string cephalic_index_class;
+  StandardPlacement head_circumference_who;  // cm
+};
+StandardMeasures standard_measures(const HeadIndices& indices, double age_months, const std::string& sex);
+nlohmann::json standard_measures_json(const StandardMeasures& measures);
+// One line: "CVAI 7.4 % (CHOA level 3: ...), CVA 9.1 mm; CI 84.0 (...); HC ...".
+std::string standard_measures_text(const StandardMeasures& measures);
+
 // The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
 struct AtlasComparison {
   std::string bin;
@@ -480,6 +498,7 @@ struct CompareRun {
   // Scan a's cephalic index on the reference curve for --age-months and
   // --sex (not placed, with the reason, when either is unknown).
   ReferencePlacement ci_reference;
+  StandardMeasures standards;         // scan a's
   std::vector<std::string> pictures;  // file names in out_dir
   std::string pictures_skipped;       // why, when no picture was drawn
   nlohmann::json metrics;             // as written to metrics.json
