@@ -246,20 +246,6 @@ TEST(HtmlReport, AMissingChromiumIsAnEnvironmentErrorWithTheFix) {
   EXPECT_FALSE(fs::exists(dir / "r.pdf"));
 }
 
-// Runs tests/browser/report_test.mjs on a page; skipped (with its reason)
-// only when Chromium is not installed.
-void check_in_chromium(const std::string& test_case, const fs::path& html, const fs::path& pdf, const fs::path& log) {
-  const std::string cmd = "node " + std::string(CRANIO_SOURCE_DIR) + "/tests/browser/report_test.mjs --case " +
-                          test_case + " --html " + html.string() + " --pdf " + pdf.string() + " > " + log.string() +
-                          " 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string text = read_file(log);
-  std::printf("%s", text.c_str());
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 77) GTEST_SKIP() << text;
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
-  EXPECT_NE(text.find("all checks held"), std::string::npos);
-}
-
 // Two heads through `cranio compare --pdf`, then the page and the PDF in
 // headless Chromium (tests/browser/report_test.mjs): offline, no console
 // errors, the head's silhouette, map, palette and view switches, the plots,

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -67,6 +68,19 @@ fs::path shared_data() {
 }
 bool has_shared_data() {
   return fs::exists(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
+}
+
+void check_in_chromium(const std::string& test_case, const fs::path& html, const fs::path& pdf, const fs::path& log) {
+  std::string cmd = "node " + std::string(CRANIO_SOURCE_DIR) + "/tests/browser/report_test.mjs --case " + test_case +
+                    " --html '" + html.string() + "'";
+  if (!pdf.empty()) cmd += " --pdf '" + pdf.string() + "'";
+  cmd += " > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string text = read_file(log);
+  std::printf("%s", text.c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 77) GTEST_SKIP() << text;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  EXPECT_NE(text.find("all checks held"), std::string::npos);
 }
 
 Mesh unit_cube() {

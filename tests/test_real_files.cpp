@@ -9,7 +9,6 @@
 #include <cranio/pipeline.h>
 #include <cranio/segmentation.h>
 
-#include <sys/wait.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -361,6 +360,7 @@ TEST(Textures, ToolsThatKeepTheFacesKeepTheTexture) {
       {"crop", "mesh crop --plane 0,0," + std::to_string(zmid) + ",0,0,1 " + src},
       {"transform", "mesh transform --matrix \"0 1 0 5 1 0 0 0 0 0 1 0 0 0 0 1\" " + src},
       {"smooth", "mesh smooth " + src},
+      {"outer-shell", "mesh outer-shell " + src},
   };
   for (const auto& [name, args] : tools) {
     const fs::path out = dir / (name + "_out.obj");
@@ -372,7 +372,7 @@ TEST(Textures, ToolsThatKeepTheFacesKeepTheTexture) {
     EXPECT_TRUE(fs::exists(dir / (name + "_out.png"))) << name;
     const Mesh m = read_mesh(out);
     ASSERT_TRUE(m.has_texture()) << name;
-    if (name == "convert" || name == "clean" || name == "crop") {
+    if (name == "convert" || name == "clean" || name == "crop" || name == "outer-shell") {
       expect_same_uv(in, m, name == "crop");
     } else {
       // Moved vertices: the faces are the input's (a mirror reverses their
@@ -436,16 +436,7 @@ TEST(Textures, TheReportShowsTheCaptureAsPhotographed) {
   // No input file name reaches the page.
   EXPECT_EQ(html.find("fran.obj"), std::string::npos);
   EXPECT_EQ(html.find("fran_cut"), std::string::npos);
-  const fs::path log = dir / "browser.log";
-  const std::string cmd = "node " + std::string(CRANIO_SOURCE_DIR) +
-                          "/tests/browser/report_test.mjs --case photo --html '" +
-                          (dir / "cmp" / "report.html").string() + "' > '" + log.string() + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string text = read_file(log);
-  std::printf("%s", text.c_str());
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 77) GTEST_SKIP() << text;
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
-  EXPECT_NE(text.find("all checks held"), std::string::npos);
+  check_in_chromium("photo", dir / "cmp" / "report.html", {}, dir / "browser.log");
 }
 
 // ---------------------------------------------------------------------------

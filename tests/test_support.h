@@ -38,6 +38,12 @@ RunResult run_cranio_env(const std::string& env, const std::string& args);
 std::filesystem::path shared_data();  // ../shared/data of the checkout
 bool has_shared_data();
 
+// Runs tests/browser/report_test.mjs --case `test_case` on a page (and its
+// PDF when `pdf` is not empty) in headless Chromium, its output in `log`;
+// the test is skipped (with the reason) only when Chromium is not installed.
+void check_in_chromium(const std::string& test_case, const std::filesystem::path& html,
+                       const std::filesystem::path& pdf, const std::filesystem::path& log);
+
 // A small closed cube (8 vertices, 12 outward faces, side 1 mm).
 Mesh unit_cube();
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "csv_rows.h"
+
 namespace cranio {
 namespace compare_detail {
 const std::string& builtin_who_hc_csv();
@@ -40,13 +42,7 @@ LmsTable parse_lms_table(const std::string& csv, const std::string& source, cons
   LmsTable t;
   t.name = name;
   t.unit = unit;
-  std::istringstream in(csv);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1 || line.empty()) continue;  // the header
+  compare_detail::for_each_csv_row(csv, [&](const std::string& line, int number) {
     std::istringstream row(line);
     std::string sex, field;
     std::vector<double> v;
@@ -54,7 +50,7 @@ LmsTable parse_lms_table(const std::string& csv, const std::string& source, cons
     while (std::getline(row, field, ',')) {
       try {
         v.push_back(std::stod(field));
-      } catch (const std::exception&) {
+      } catch (const std::logic_error&) {  // invalid_argument, out_of_range
         v.clear();
         break;
       }
@@ -66,7 +62,7 @@ LmsTable parse_lms_table(const std::string& csv, const std::string& source, cons
     if (!rows.empty() && v[0] <= rows.back().age_months)
       throw InputError("ages do not ascend", {source, {}, "line " + std::to_string(number)});
     rows.push_back({v[0], v[1], v[2], v[3]});
-  }
+  });
   if (t.by_sex.size() != 2) throw InputError("the table needs rows for F and M", {source});
   return t;
 }

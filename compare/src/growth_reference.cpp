@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "csv_rows.h"
+
 namespace cranio {
 namespace compare_detail {
 const std::string& builtin_ci_csv();
@@ -35,13 +37,7 @@ bool parse_row(const std::string& line, double (&v)[3]) {
 
 GrowthCurve parse_growth_curve(const std::string& text, const std::string& source) {
   GrowthCurve c;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1 || line.empty()) continue;  // the header
+  compare_detail::for_each_csv_row(text, [&](const std::string& line, int number) {
     double v[3];
     if (!parse_row(line, v))
       throw InputError("reference curve line " + std::to_string(number) + " is not three numbers", ErrorContext(source),
@@ -51,7 +47,7 @@ GrowthCurve parse_growth_curve(const std::string& text, const std::string& sourc
     c.age_years.push_back(v[0]);
     c.male.push_back(v[1]);
     c.female.push_back(v[2]);
-  }
+  });
   if (c.age_years.size() < 2) throw InputError("the reference curve has fewer than two rows", ErrorContext(source));
   return c;
 }
