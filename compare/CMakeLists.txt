@@ -13,6 +13,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/data/infant-template/vault_reference.off)
 add_library(cranio_compare
   src/auto_frame.cpp
+  src/anatomical_agreement.cpp
+  src/nose_tip.cpp
+  src/symmetry_plane_search.cpp
   src/mid_sagittal.cpp
   src/point_samples.cpp
   src/compare_surfaces.cpp

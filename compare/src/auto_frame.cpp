@@ -17,6 +17,7 @@
 #include <numbers>
 #include <vector>
 
+#include "anatomical_cues.h"
 #include "mid_sagittal.h"
 #include "point_samples.h"
 
@@ -221,6 +222,7 @@ Pose refined(const Side& scan, const Side& ref, const Pose& p, int stretch_round
 }
 
 std::string confidence(const FrameEstimate& e, const AutoFrameOptions& o) {
+  if (!e.anatomy.agrees) return "low";  // the frame contradicts a decisive anatomical cue
   // A real reference fitted this closely defines the frame itself.
   const double symmetry = e.symmetry_applied ? e.symmetry_correction_deg : 0.0;
   if (e.fit_median_mm < o.high_fit_median_mm && symmetry < o.high_symmetry_deg && e.margin >= o.high_margin &&
@@ -231,6 +233,10 @@ std::string confidence(const FrameEstimate& e, const AutoFrameOptions& o) {
   return "low";
 }
 
+bool by_score(const Pose& a, const Pose& b) {
+  return a.fit.score() > b.fit.score();
+}
+
 // The index of the best pose at least distinct_deg from poses[0] (sorted,
 // best first); poses.size() when there is none.
 std::size_t rival_of_best(const std::vector<Pose>& poses, double distinct_deg) {
@@ -239,9 +245,9 @@ std::size_t rival_of_best(const std::vector<Pose>& poses, double distinct_deg) {
   return poses.size();
 }
 
-// Best pose and its best distinct rival over every reference.
-std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs, const AutoFrameOptions& o,
-                                 FrameEstimate& diagnostics) {
+// Every reference's best coarse poses, refined; best first.
+std::vector<Pose> refined_poses(const Side& scan, const std::deque<Side>& refs, const AutoFrameOptions& o,
+                                FrameEstimate& diagnostics) {
   // Every start of every reference is independent: one per thread (the
   // fits inside run on one thread each), so the result does not depend on
   // the number of threads.
@@ -267,7 +273,6 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
                  [&](const Pose& p) { return p.reference == static_cast<int>(r); });
     for (const Pose& p : distinct_best(own, o.refine_candidates, o.distinct_deg)) finals.push_back(p);
   }
-  const auto by_score = [](const Pose& a, const Pose& b) { return a.fit.score() > b.fit.score(); };
   // One plain refinement each, ranked at the coarse reach: before the
   // stretch, a head of other proportions lies a few mm off even where the
   // pose is right (the CT phantom's long neck).
@@ -288,18 +293,23 @@ std::pair<Pose, Pose> best_poses(const Side& scan, const std::deque<Side>& refs,
   std::sort(finals.begin(), finals.end(), by_score);
   diagnostics.implausible_poses =
       static_cast<int>(std::count_if(finals.begin(), finals.end(), [](const Pose& p) { return p.implausible; }));
-  const std::size_t r = rival_of_best(finals, o.distinct_deg);
-  return {finals[0], r < finals.size() ? finals[r] : Pose{}};  // score 0 when every candidate agrees with the best
+  return finals;
 }
 
 FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
-                            const AutoFrameOptions& o);
+                            const compare_detail::Anatomy& anatomy, const AutoFrameOptions& o);
 
 }  // namespace
 
 FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
                                   const AutoFrameOptions& o) {
-  FrameEstimate first = estimate_once(scan_mesh, references, o);
+  if (scan_mesh.V.rows() < 100 || scan_mesh.F.rows() < 100)
+    throw InputError("automatic alignment needs surfaces with at least 100 vertices and faces");
+  // The anatomy is read once, on the whole scan: a crop to the head may
+  // cut through the nose.
+  const compare_detail::Anatomy anatomy =
+      compare_detail::read_anatomy(scan_mesh, ClosestPoint(scan_mesh, 6), o.anatomy);
+  FrameEstimate first = estimate_once(scan_mesh, references, anatomy, o);
   if (!(first.scan_overlap < o.head_crop_below)) return first;
   // Much of the scan lies off the reference: estimate again on the part
   // around where the reference was fitted, which a body below the head no
@@ -312,15 +322,154 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   const double radius = o.head_crop_radius * rms / first.fit.scale;
   const Mesh head = faces_within_ball(scan_mesh, scan_centre, radius);
   if (head.V.rows() < 100 || head.F.rows() < 100 || head.V.rows() == scan_mesh.V.rows()) return first;
-  FrameEstimate second = estimate_once(head, references, o);
+  FrameEstimate second = estimate_once(head, references, anatomy, o);
   second.head_share = static_cast<double>(head.V.rows()) / static_cast<double>(scan_mesh.V.rows());
   second.starts += first.starts;
+  if (second.anatomy.agrees != first.anatomy.agrees) return second.anatomy.agrees ? second : first;
   return second.score > first.score ? second : first;
 }
 
 namespace {
 
-FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references,
+using compare_detail::Anatomy;
+
+// Poses that may agree with the anatomy when the best fit does not: the
+// best turned half a turn about each LPS axis (a face fitted upside down, a
+// vault reversed), and each turned so that its x axis lies on the symmetry
+// plane's normal; refined like the best.
+std::vector<Pose> anatomical_alternatives(const Pose& best, const Side& scan, const std::deque<Side>& refs,
+                                          const Anatomy& anatomy, const AutoFrameOptions& o) {
+  const Side& ref = refs[static_cast<std::size_t>(best.reference)];
+  std::vector<Pose> out;
+  for (int axis = -1; axis < 3; ++axis) {
+    Pose p = best;
+    if (axis >= 0) {
+      Similarity flip;
+      flip.R = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+      flip.t = ref.centre - flip.R * ref.centre;
+      p.T = flip * p.T;
+    }
+    Eigen::Vector3d n = p.T.R * anatomy.plane.normal;  // in the reference's LPS
+    if (n.x() < 0) n = -n;
+    p.T = compare_detail::turn_about(ref.centre, n, Eigen::Vector3d::UnitX()) * p.T;
+    out.push_back(p);
+  }
+  parallel_for(out.size(),
+               [&](std::size_t i) { out[i] = refined(scan, ref, out[i], o.stretch_rounds, o.overlap_distance_mm, o); });
+  return out;
+}
+
+// The pose the anatomy alone gives, onto every reference, refined: the
+// nose's outward normal anterior, the dorsum's side superior, the plane's
+// normal left (only with strong anatomy).
+std::vector<Pose> anatomical_starts(const Side& scan, const std::deque<Side>& refs, const Anatomy& anatomy,
+                                    const AutoFrameOptions& o) {
+  const Eigen::Vector3d n = anatomy.plane.normal.normalized();
+  Eigen::Vector3d anterior = anatomy.nose.outward - anatomy.nose.outward.dot(n) * n;
+  Eigen::Vector3d superior = anatomy.nose.superior - anatomy.nose.superior.dot(n) * n;
+  if (anterior.norm() < 1e-6 || superior.norm() < 1e-6) return {};
+  anterior.normalize();
+  superior = (superior - superior.dot(anterior) * anterior).normalized();
+  Eigen::Matrix3d R;  // rows: the scan's directions of LPS x, y, z
+  R.row(1) = -anterior.transpose();
+  R.row(2) = superior.transpose();
+  R.row(0) = R.row(1).cross(R.row(2));
+  std::vector<Pose> out;
+  for (std::size_t r = 0; r < refs.size(); ++r) {
+    Pose p;
+    p.reference = static_cast<int>(r);
+    p.T.R = R;
+    p.T.scale = refs[r].rms_radius / std::max(scan.rms_radius, 1e-12);
+    p.T.t = refs[r].centre - p.T.scale * (R * scan.centre);
+    out.push_back(p);
+  }
+  parallel_for(out.size(), [&](std::size_t i) {
+    out[i] = refined(scan, refs[static_cast<std::size_t>(out[i].reference)], out[i], o.stretch_rounds,
+                     o.overlap_distance_mm, o);
+  });
+  return out;
+}
+
+// Strong anatomy: a decisive plane, a nose and its dorsum. Poses that
+// contradict it are then no rivals of the chosen one.
+bool strong(const Anatomy& a, const AutoFrameOptions& o) {
+  return a.checked && a.nose.found && a.plane.runner_up_ratio >= o.anatomy.min_symmetry_contrast &&
+         a.nose.dorsum_contrast >= o.anatomy.min_dorsum_contrast;
+}
+
+struct Choice {
+  Pose best, rival;  // rival: score 0 when every candidate agrees with the best
+  bool overruled = false;
+};
+
+// The best pose that agrees with the anatomy (the best overall when none
+// does), and its best distinct rival. A scan with a face (strong anatomy)
+// takes its pose from a reference with a face where one agrees: a vault
+// reference fits a face capture in any pitch.
+Choice choose_pose(std::vector<Pose> poses, const Side& scan, const std::deque<Side>& refs, const Anatomy& anatomy,
+                   const AutoFrameOptions& o) {
+  const auto agrees = [&](const Pose& p) {
+    return !p.implausible && compare_detail::anatomy_agreement(anatomy, p.T.R, o.anatomy).agrees;
+  };
+  const bool face = strong(anatomy, o);
+  // Whether a reference has a face, by the face cut's own test (a brow,
+  // then a nose below it, in the reference's LPS); found lazily: only a scan
+  // with a face asks.
+  std::vector<int> has_face(refs.size(), -1);
+  const auto face_reference = [&](const Pose& p) {
+    int& known = has_face[static_cast<std::size_t>(p.reference)];
+    if (known < 0) known = face_cut(*refs[static_cast<std::size_t>(p.reference)].mesh).face_found ? 1 : 0;
+    return known == 1;
+  };
+  const Similarity fitted_best = poses.front().T;
+  if (anatomy.checked && !agrees(poses.front())) {
+    // The best pose of each reference, turned as the anatomy suggests.
+    std::vector<Pose> extra;
+    for (std::size_t r = 0; r < refs.size(); ++r) {
+      const auto own = std::find_if(poses.begin(), poses.end(), [&](const Pose& p) {
+        return p.reference == static_cast<int>(r) && !p.implausible;
+      });
+      if (own == poses.end() || agrees(*own)) continue;
+      for (const Pose& p : anatomical_alternatives(*own, scan, refs, anatomy, o)) extra.push_back(p);
+    }
+    if (face)
+      for (const Pose& p : anatomical_starts(scan, refs, anatomy, o)) extra.push_back(p);
+    poses.insert(poses.end(), extra.begin(), extra.end());
+    std::stable_sort(poses.begin(), poses.end(), by_score);
+  }
+  auto chosen = poses.end();
+  if (face)
+    chosen = std::find_if(poses.begin(), poses.end(), [&](const Pose& p) { return agrees(p) && face_reference(p); });
+  if (chosen == poses.end()) chosen = std::find_if(poses.begin(), poses.end(), agrees);
+  Choice c;
+  c.best = chosen == poses.end() ? poses.front() : *chosen;
+  c.overruled = rotation_angle_deg(c.best.T.R * fitted_best.R.transpose()) > 1.0;
+  for (const Pose& p : poses)
+    if ((!face || agrees(p)) && rotation_angle_deg(p.T.R * c.best.T.R.transpose()) >= o.distinct_deg) {
+      c.rival = p;
+      break;
+    }
+  return c;
+}
+
+// The frame turned so that the scan's symmetry plane is x = const, when the
+// reference's own plane is that (a generated head). A real reference's lies
+// off its axes (the bundled template's by 3-8 degrees, depending on the
+// sampling): the frame is then the reference's, as fitted.
+Similarity symmetry_corrected(const Mesh& scan_mesh, const Similarity& T, const Side& ref, const AutoFrameOptions& o,
+                              FrameEstimate& out) {
+  using namespace compare_detail;
+  const MidSagittalOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
+  const MidSagittal ms = mid_sagittal_plane(transformed(scan_mesh, T), mo);
+  const MidSagittal mr = mid_sagittal_plane(*ref.mesh, mo);
+  out.symmetry_rms_mm = ms.rms_mm;
+  out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
+  out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&
+                         out.symmetry_correction_deg < o.max_symmetry_correction_deg;
+  return out.symmetry_applied ? turn_about(ms.centre, ms.normal, Eigen::Vector3d::UnitX()) * T : T;
+}
+
+FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*>& references, const Anatomy& anatomy,
                             const AutoFrameOptions& o) {
   if (references.empty()) throw InputError("the automatic frame needs a reference head", {{}, {}, "--input-frame"});
   for (const Mesh* r : references)
@@ -330,7 +479,9 @@ FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*
   std::deque<Side> refs;  // in place: a Side holds a search structure that does not move
   for (const Mesh* r : references) refs.emplace_back(*r, o);
   FrameEstimate out;
-  const auto [best, rival] = best_poses(scan, refs, o, out);
+  const Choice choice = choose_pose(refined_poses(scan, refs, o, out), scan, refs, anatomy, o);
+  const Pose& best = choice.best;
+  const Pose& rival = choice.rival;
   out.reference = best.reference;
   out.scan_overlap = best.fit.scan;
   out.reference_overlap = best.fit.reference;
@@ -346,23 +497,17 @@ FrameEstimate estimate_once(const Mesh& scan_mesh, const std::vector<const Mesh*
   const Eigen::Vector3d c_lps = T.apply(scan.centre);
   T.scale = 1.0;
   T.t = c_lps - T.R * scan.centre;
-  if (o.refine_symmetry) {
-    // The scan's symmetry plane is turned onto x = const, when the
-    // reference's own plane is that (a generated head). A real reference's
-    // lies off its axes (the bundled template's by 3-8 degrees, depending on
-    // the sampling): the frame is then the reference's, as fitted.
-    using namespace compare_detail;
-    const MidSagittalOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
-    const MidSagittal ms = mid_sagittal_plane(transformed(scan_mesh, T), mo);
-    const MidSagittal mr = mid_sagittal_plane(*refs[static_cast<std::size_t>(best.reference)].mesh, mo);
-    out.symmetry_rms_mm = ms.rms_mm;
-    out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
-    out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&
-                           out.symmetry_correction_deg < o.max_symmetry_correction_deg;
-    if (out.symmetry_applied) T = turn_about(ms.centre, ms.normal, Eigen::Vector3d::UnitX()) * T;
-  }
+  if (o.refine_symmetry) T = symmetry_corrected(scan_mesh, T, refs[static_cast<std::size_t>(best.reference)], o, out);
   out.to_lps = T;
+  out.anatomy = compare_detail::anatomy_agreement(anatomy, T.R, o.anatomy);
+  out.anatomy.nose_tip = T.apply(anatomy.nose.point);
+  out.anatomy.overruled_fit = choice.overruled;
   out.confidence = confidence(out, o);
+  // The references' best fit contradicted the anatomy: the frame is the
+  // anatomy's word against theirs. Strong anatomy (a decisive plane, a
+  // nose and its dorsum) vouches for it, not highly; weaker anatomy not.
+  if (choice.overruled)
+    out.confidence = !strong(anatomy, o) ? "low" : out.confidence == "high" ? "medium" : out.confidence;
   return out;
 }
 

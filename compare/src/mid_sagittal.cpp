@@ -32,6 +32,9 @@ MidSagittal mid_sagittal_plane(const Mesh& head, const MidSagittalOptions& o) {
   const SurfaceRefineResult refined =
       refine_onto_surface(fit.apply(mirrored(subsample(P, o.refine_points))), head, closest, r);
   out.rms_mm = refined.rms_mm;
+  // The mirror of the centre (its own mirror about x = centre.x) moved by
+  // both fits; the plane passes half-way.
+  out.plane_point = 0.5 * (out.centre + refined.similarity.apply(fit.apply(out.centre)));
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
   S(0, 0) = -1.0;
   const Eigen::Matrix3d reflection = refined.similarity.R * fit.R * S;

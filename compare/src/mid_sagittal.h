@@ -6,9 +6,10 @@
 namespace cranio::compare_detail {
 
 struct MidSagittal {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  // of the symmetry plane, x >= 0
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();   // of the surface points
-  double rms_mm = 0.0;                                // point-to-plane residual of the mirrored points on the surface
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();      // of the symmetry plane, x >= 0
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();       // of the surface points
+  Eigen::Vector3d plane_point = Eigen::Vector3d::Zero();  // on the fitted plane: half-way from centre to its mirror
+  double rms_mm = 0.0;  // point-to-plane residual of the mirrored points on the surface
 };
 
 struct MidSagittalOptions {

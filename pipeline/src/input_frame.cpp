@@ -95,7 +95,8 @@ PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const st
 
 void require_confident_frame(const InputFrame& frame, bool accept, const std::string& file) {
   if (frame.method != "auto" || frame.confidence != "low" || accept) return;
-  throw InputError("the automatic frame has low confidence (" + frame_fit_text(*frame.estimate) + " to the reference)",
+  throw InputError("the automatic frame has low confidence (" + frame_fit_text(*frame.estimate) + " to the reference" +
+                       anatomy_text(frame.estimate->anatomy) + ")",
                    {file, {}, "--input-frame"},
                    "pass the scan's orientation (--input-frame LPS, RAS, ...) or its landmarks (--input-frame "
                    "landmarks:FILE), or --accept-low-confidence to go on and check the orientation by eye");

@@ -98,7 +98,20 @@ nlohmann::json merge_measures_json(const MergeMeasures& m) {
           {"registration_rms_mm", m.registration_rms},
           {"registration_converged", m.registration_converged},
           {"registration_iterations", m.registration_iterations},
+          {"quality", member_quality_json(m.quality)},
           {"seconds", m.seconds}};
+}
+
+nlohmann::json member_quality_json(const MemberQuality& q) {
+  const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"passed", q.passed},
+          {"rms_mm", q.rms_mm},
+          {"rms_limit_mm", q.rms_limit_mm},
+          {"bin_median_rms_mm", finite(q.bin_median_rms_mm)},
+          {"overlap", q.overlap},
+          {"overlap_distance_mm", q.overlap_distance_mm},
+          {"rotation_deg", q.rotation_deg},
+          {"failures", q.failures}};
 }
 
 namespace {
@@ -166,7 +179,31 @@ nlohmann::json frame_estimate_json(const FrameEstimate& e) {
           {"symmetry_rms_mm", e.symmetry_rms_mm},
           {"symmetry_correction_deg", e.symmetry_correction_deg},
           {"symmetry_applied", e.symmetry_applied},
+          {"anatomy", anatomy_json(e.anatomy)},
           {"to_lps", similarity_json(e.to_lps)}};
+}
+
+nlohmann::json anatomy_json(const AnatomyEvidence& a) {
+  if (!a.checked) return nullptr;
+  return {{"symmetry_rms_mm", a.symmetry_rms_mm},
+          {"symmetry_contrast", a.symmetry_contrast},
+          {"plane_decisive", a.plane_decisive},
+          {"lateral_deg", a.lateral_deg},
+          {"nose_found", a.nose_found},
+          {"nose_prominence", a.nose_prominence},
+          {"nose_isolation", a.nose_isolation},
+          {"dorsum_contrast", a.dorsum_contrast},
+          {"dorsum_decisive", a.dorsum_decisive},
+          {"nose_anterior_deg", a.nose_anterior_deg},
+          {"agrees", a.agrees},
+          {"overruled_fit", a.overruled_fit}};
+}
+
+std::string anatomy_text(const AnatomyEvidence& a) {
+  if (!a.checked) return {};
+  if (!a.agrees) return "; the frame contradicts the head's own anatomy (symmetry plane, nose)";
+  if (a.overruled_fit) return "; the references fitted best in a pose the head's anatomy contradicts";
+  return {};
 }
 
 }  // namespace cranio

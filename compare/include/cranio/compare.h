@@ -216,6 +216,87 @@ struct LandmarkFrame {
 LandmarkFrame landmark_head_frame(const LandmarkSet& landmarks, const Mesh* surface,
                                   const LandmarkFrameOptions& options = {});
 
+// The anatomical check of the automatic frame (docs/comparison.md,
+// "Anatomical check"): the mirror-symmetry plane searched from every
+// direction, and the nose tip on its profile, with the side of the nasal
+// dorsum. Section [frame.anatomy]. Lengths in mm (scans are in mm by then).
+struct AnatomyOptions {
+  bool enabled = true;
+  int symmetry_directions = 600;  // plane normals tried, evenly over a hemisphere
+  int symmetry_points = 500;      // points mirrored per direction
+  int symmetry_candidates = 3;    // best distinct directions refined onto the surface
+  double symmetry_distinct_deg = 25.0;
+  // Mirrored points further than this share of the scan's RMS radius from
+  // the surface count as this far (a hand, an open rim, a marker).
+  double symmetry_cap = 0.08;
+  // The plane decides the left-right axis only when the next best plane's
+  // residual is at least this many times its own (a bare vault's coronal
+  // plane comes close).
+  double min_symmetry_contrast = 1.3;
+  double profile_band_mm = 2.0;  // half-width of the mid-sagittal profile (at least 3/4 of the mean edge)
+  // The profile is not probed across an open rim or a crease (faces more
+  // than crease_deg apart: a closed cut below the neck).
+  double crease_deg = 60.0;
+  double min_rim_mm = 60.0;  // open boundaries shorter than this are holes, not rims
+  // Points closer than this (or than the probe radius) to a rim or crease
+  // are not probed: a capture's cut edge curls; nostrils open within 5 mm
+  // of the tip.
+  double rim_clearance_mm = 5.0;
+  // Probe radii for the nose's prominence: a profile point's recession on
+  // both sides at this distance, over the distance, is its prominence.
+  double nose_radius_min_mm = 8.0;
+  double nose_radius_max_mm = 26.0;
+  int nose_radius_steps = 4;
+  double min_nose_prominence = 0.3;  // a vault stands out about r / 2R (0.1-0.16); a nose 0.35-0.6
+  // ... and at least min_nose_isolation times as much as any profile point
+  // further than nose_isolation_mm from it (scaled like the dorsum window).
+  double nose_isolation_mm = 40.0;
+  double min_nose_isolation = 1.3;
+  // The dorsum's side: below the tip the profile runs down the lips and
+  // chin about as deep as the subnasale, above it the dorsum goes on
+  // receding to the nasion. Over distances dorsum_from_mm..dorsum_to_mm from
+  // the tip (for a head dorsum_reference_width_mm wide along the plane's
+  // normal; scaled with the width) the superior side's depth grows faster;
+  // the side is decided when the two growth rates (mm per mm) differ by at
+  // least min_dorsum_contrast.
+  double dorsum_from_mm = 24.0;
+  double dorsum_to_mm = 40.0;
+  double dorsum_reference_width_mm = 150.0;
+  double min_dorsum_contrast = 0.15;
+  // A frame agrees with the anatomy when its x axis lies within this of the
+  // plane's normal, and the nose tip's outward normal within
+  // max_nose_anterior_deg of anterior, on the dorsum's side superior.
+  double agree_lateral_deg = 10.0;
+  double max_nose_anterior_deg = 45.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("symmetry_directions", symmetry_directions);
+    v("symmetry_points", symmetry_points);
+    v("symmetry_candidates", symmetry_candidates);
+    v("symmetry_distinct_deg", symmetry_distinct_deg);
+    v("symmetry_cap", symmetry_cap);
+    v("min_symmetry_contrast", min_symmetry_contrast);
+    v("profile_band_mm", profile_band_mm);
+    v("crease_deg", crease_deg);
+    v("min_rim_mm", min_rim_mm);
+    v("rim_clearance_mm", rim_clearance_mm);
+    v("nose_radius_min_mm", nose_radius_min_mm);
+    v("nose_radius_max_mm", nose_radius_max_mm);
+    v("nose_radius_steps", nose_radius_steps);
+    v("min_nose_prominence", min_nose_prominence);
+    v("nose_isolation_mm", nose_isolation_mm);
+    v("min_nose_isolation", min_nose_isolation);
+    v("dorsum_from_mm", dorsum_from_mm);
+    v("dorsum_to_mm", dorsum_to_mm);
+    v("dorsum_reference_width_mm", dorsum_reference_width_mm);
+    v("min_dorsum_contrast", min_dorsum_contrast);
+    v("agree_lateral_deg", agree_lateral_deg);
+    v("max_nose_anterior_deg", max_nose_anterior_deg);
+  }
+};
+
 // Automatic frame for a scan with no known orientation (3dMD), open or
 // partial: from 48 starting rotations (the 24 axis assignments of the
 // principal axes, and the 24 rotations of a cube) a coarse rigid CPD moves
@@ -289,10 +370,12 @@ struct AutoFrameOptions {
   double medium_symmetry_deg = 15.0;
   double medium_margin = 0.015;
   LandmarkFrameOptions landmarks;  // --input-frame landmarks:FILE
+  AnatomyOptions anatomy;
 
   template <class S>
   void subsections(S& s) {
     s.section("landmarks", landmarks);
+    s.section("anatomy", anatomy);
   }
   template <class V>
   void visit(V& v) {
@@ -327,6 +410,27 @@ struct AutoFrameOptions {
     v("medium_margin", medium_margin);
   }
 };
+// What the anatomical check found, and how the chosen frame agrees with it
+// (AnatomyOptions). Directions are in the estimate's LPS.
+struct AnatomyEvidence {
+  bool checked = false;            // the check ran (AnatomyOptions::enabled)
+  double symmetry_rms_mm = 0.0;    // the symmetry plane's robust residual
+  double symmetry_contrast = 0.0;  // the next best plane's residual over it
+  bool plane_decisive = false;     // contrast at least min_symmetry_contrast
+  double lateral_deg = 0.0;        // the frame's x axis from the plane's normal
+  bool nose_found = false;
+  double nose_prominence = 0.0;
+  double nose_isolation = 0.0;   // its prominence over the best elsewhere on the profile
+  double dorsum_contrast = 0.0;  // difference of the sides' depth growth, mm per mm (AnatomyOptions)
+  bool dorsum_decisive = false;
+  Eigen::Vector3d nose_tip = Eigen::Vector3d::Zero();  // in the estimate's LPS, mm
+  double nose_anterior_deg = 0.0;                      // the tip's outward normal from anterior (-y)
+  bool agrees = true;                                  // every decisive cue agrees with the frame
+  // The best-fitting pose contradicted the anatomy and a pose that agrees
+  // with it was taken instead.
+  bool overruled_fit = false;
+};
+
 struct FrameEstimate {
   Similarity to_lps;  // maps the scan into the reference's LPS frame (scale 1)
   Similarity fit;     // scan -> reference as fitted, with its scale, before the symmetry correction
@@ -348,8 +452,10 @@ struct FrameEstimate {
   double symmetry_rms_mm = 0.0;          // mirrored scan on its own surface: robust point-to-plane RMS
   double symmetry_correction_deg = 0.0;  // angle of the scan's symmetry plane from x = const after the fit
   bool symmetry_applied = false;         // whether the frame was turned by it (AutoFrameOptions)
+  AnatomyEvidence anatomy;
   // "high", "medium" or "low" (check the orientation by eye), by the
-  // AutoFrameOptions limits (the symmetry limit on an applied correction).
+  // AutoFrameOptions limits (the symmetry limit on an applied correction);
+  // "low" whenever the frame contradicts a decisive anatomical cue.
   std::string confidence;
 };
 // The bundled infant template's vault (data/infant-template, MIT; a real

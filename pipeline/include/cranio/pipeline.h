@@ -248,6 +248,7 @@ nlohmann::json registration_json(const RegistrationResult& result);
 nlohmann::json mesh_info_json(const MeshInfo& info);
 std::string mesh_info_text(const MeshInfo& info);  // the `cranio mesh info` report
 nlohmann::json merge_measures_json(const MergeMeasures& measures);
+nlohmann::json member_quality_json(const MemberQuality& quality);
 // {"min", "max", "resampled", "grid_mm", "runs", "source_slices", "gaps_interpolated"} (mm).
 nlohmann::json slice_spacing_json(const SliceSpacing& spacing);
 
@@ -354,6 +355,9 @@ PlacedSurface read_in_lps(const std::string& file, const FrameRequest& request, 
 // The same for a surface already read from `file`.
 PlacedSurface place_input(const Mesh& input, const std::string& file, const FrameRequest& request, const Run& run,
                           std::vector<Mesh>* reference_cache = nullptr);
+nlohmann::json anatomy_json(const AnatomyEvidence& anatomy);
+// "; the frame contradicts the head's own anatomy ..." or empty.
+std::string anatomy_text(const AnatomyEvidence& anatomy);
 nlohmann::json frame_estimate_json(const FrameEstimate& estimate);
 // {"method", "confidence", "to_lps": {"rotation", "translation"}, ...}.
 nlohmann::json input_frame_json(const InputFrame& frame);
