@@ -6,6 +6,7 @@ add_library(cranio_atlas
   src/atlas_mesh.cpp
   src/ledger.cpp
   src/member.cpp
+  src/member_quality.cpp
   src/second_pass_spread.cpp
   src/store.cpp
   src/stored_face.cpp

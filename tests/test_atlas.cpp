@@ -78,8 +78,10 @@ TEST(Atlas, RecoversAKnownMeanAndItsVariation) {
   const Population p = make_population(30, 5000);
   AtlasOptions o;
   // The population is posed at random (up to 30 degrees each, so up
-  // to 60 between two members): allow it past the wrong-frame guard.
+  // to 60 between two members): allow it past the wrong-frame guard and the
+  // quality gate's pose limit, which assume members placed by their frame.
   o.max_rotation_deg = 75.0;
+  o.quality.max_pose_deg = 75.0;
   Atlas atlas = start_atlas(p.heads[0], o);
   const Similarity back = p.poses[0].inverse();  // the atlas lives in the first member's frame
   std::vector<double> distance;

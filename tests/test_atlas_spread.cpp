@@ -102,6 +102,10 @@ AtlasOptions spread_options(int vertices = kVertices) {
   AtlasOptions o;
   o.template_vertices = vertices;
   o.member_vertices = vertices;
+  // The populations are posed at random (up to 15 degrees each, 30 between
+  // two members) for the registration to undo, not placed by a frame: the
+  // quality gate's pose limit does not apply (its RMS and overlap do).
+  o.quality.max_pose_deg = o.max_rotation_deg;
   return o;
 }
 

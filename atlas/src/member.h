@@ -2,6 +2,7 @@
 // and prepared before it is registered.
 #pragma once
 
+#include <cranio/atlas.h>
 #include <cranio/core/mesh.h>
 
 namespace cranio::atlas_detail {
@@ -12,5 +13,11 @@ void check_member(const Mesh& m, const char* what);
 
 // Decimated to `target_vertices` (0: kept), faces outward, arrays dropped.
 Mesh prepared_member(const Mesh& m, int target_vertices);
+
+// The quality gate's figures for a member registered onto `atlas`: its
+// registered points `moved` (#points x 3, atlas frame, mm), the
+// registration's RMS (mm) and rotation (degrees).
+MemberQuality member_quality(const Atlas& atlas, const MatrixX3d& moved, double rms_mm, double rotation_deg,
+                             const AtlasOptions& options);
 
 }  // namespace cranio::atlas_detail

@@ -141,6 +141,15 @@ std::vector<Similarity> read_poses(Catalog& c, const std::string& bin) {
   return out;
 }
 
+// The registration RMS of the bin's merged members (the first has none).
+std::vector<double> read_member_rms(Catalog& c, const std::string& bin) {
+  std::vector<double> out;
+  Stmt q = c.stmt("SELECT registration_rms FROM convergence WHERE bin = ? AND position > 1 ORDER BY position");
+  q.bind(1, bin);
+  while (q.step()) out.push_back(q.real(0));
+  return out;
+}
+
 void store_poses(Catalog& c, const std::string& bin, const std::vector<Similarity>& poses) {
   for (std::size_t i = 0; i < poses.size(); ++i)
     c.stmt("UPDATE members SET pose = ? WHERE bin = ? AND position = ?")
@@ -312,6 +321,7 @@ Merged compute_merge(Catalog& c, const std::string& folder, const std::string& b
   m.b = b;
   if (b.exists) {
     m.atlas = load_bin_atlas(folder, bin, b);
+    m.atlas.member_rms = read_member_rms(c, bin);
     m.measures = merge_into_atlas(m.atlas, surface, o);
   } else {
     m.atlas = start_atlas(surface, o);

@@ -13,6 +13,7 @@
 namespace cranio {
 
 using atlas_detail::check_member;
+using atlas_detail::member_quality;
 using atlas_detail::prepared_member;
 
 Atlas start_atlas(const Mesh& first, const AtlasOptions& options) {
@@ -41,14 +42,18 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const auto t_reg = std::chrono::steady_clock::now();
   const RegistrationResult rr = register_cpd(member.V, atlas.mesh.V, r);
   const double registration_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_reg).count();
-  if (reg.mode == CpdMode::Rigid) {
-    const double angle =
-        std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
-    if (angle > o.max_rotation_deg)
-      throw InputError("the surface had to be rotated by " + std::to_string(static_cast<int>(angle)) +
-                           " degrees onto the atlas: it is not in the atlas's frame (patient LPS)",
-                       {}, "export the surface in DICOM patient coordinates (LPS), or align it first");
-  }
+  const double angle =
+      std::acos(std::clamp((rr.similarity.R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  if (reg.mode == CpdMode::Rigid && angle > o.max_rotation_deg)
+    throw InputError("the surface had to be rotated by " + std::to_string(static_cast<int>(angle)) +
+                         " degrees onto the atlas: it is not in the atlas's frame (patient LPS)",
+                     {}, "export the surface in DICOM patient coordinates (LPS), or align it first");
+  const MemberQuality quality = member_quality(atlas, rr.moved, rr.rms, reg.mode == CpdMode::Rigid ? angle : 0.0, o);
+  if (o.quality.enabled && !quality.passed)
+    throw QualityGateError(quality, "the surface did not land on the atlas mean: " + quality.failures,
+                           {{}, {}, {}, "member"},
+                           "check the surface's frame (--input-frame) and its face cut; a scan of another head "
+                           "shape belongs in another bin. The limits are [atlas.quality]");
   member.V = rr.moved;
 
   const bool cached = atlas.features.H.size() == atlas.mesh.V.rows();
@@ -109,9 +114,11 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   m.registration_converged = rr.converged;
   m.registration_iterations = rr.iterations;
   m.member_pose = rr.similarity;
+  m.quality = quality;
   atlas.mesh = std::move(next);
   atlas.features = after;
   atlas.members = n;
+  atlas.member_rms.push_back(rr.rms);
   // The mean moved: a second-pass spread measured against the old one no
   // longer holds (measure_spread renews it).
   atlas.statistic = AtlasSpread::Streaming;

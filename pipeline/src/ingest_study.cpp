@@ -173,6 +173,9 @@ std::string merge_one(const std::string& store, const PlannedStudy& p, Extracted
     ++out.added;
     ++out.added_by_bin[r.bin];
     return p.label + ": added to " + r.bin + " (member " + std::to_string(r.members) + ")";
+  } catch (const QualityGateError& err) {
+    return fail("registration_failed",
+                err.problem());  // the quality gate: the study is recorded failed, with the figures
   } catch (const InputError& err) {
     if (err.problem().find("in the store already") == std::string::npos) return fail("merge_failed", err.problem());
     e.state = LedgerState::Skipped;

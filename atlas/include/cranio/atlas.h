@@ -7,6 +7,7 @@
 // with scale as in the thesis). SQLite is private to this stage.
 #pragma once
 
+#include <cranio/core/error.h>
 #include <cranio/core/hash.h>
 #include <cranio/core/mesh.h>
 #include <cranio/registration.h>
@@ -57,6 +58,39 @@ struct StoreOptions {
   }
 };
 
+// [atlas.quality]: a member is merged only if its registration landed it
+// on the mean (docs/atlas.md, "Quality gate"). A member that fails is
+// refused with the figures (exit 3); the bin is not changed.
+struct AtlasQualityOptions {
+  bool enabled = true;
+  // Registration RMS at most max_rms_ratio times the median of the bin's
+  // earlier registered members, once there are min_history of them, and
+  // never above max_rms_mm (members of one bin land at 0.2-5 mm, by how
+  // varied the bin is; a member fitted the wrong way round at 12 mm and more).
+  double max_rms_ratio = 3.0;
+  int min_history = 2;
+  double max_rms_mm = 8.0;
+  // At least min_overlap of the registered member's points that the mean
+  // covers (not beyond its open rim) lie within overlap_distance_mm of it,
+  // or within the RMS limit where that is larger.
+  double overlap_distance_mm = 4.0;
+  double min_overlap = 0.8;
+  // Members arrive in LPS by their frame: the registration may turn them
+  // only this far (beyond max_rotation_deg the member is in another frame).
+  double max_pose_deg = 15.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("max_rms_ratio", max_rms_ratio);
+    v("min_history", min_history);
+    v("max_rms_mm", max_rms_mm);
+    v("overlap_distance_mm", overlap_distance_mm);
+    v("min_overlap", min_overlap);
+    v("max_pose_deg", max_pose_deg);
+  }
+};
+
 struct AtlasOptions {
   // theta = exp(-alpha * d) / n, d in mm between the atlas vertex and its
   // match, n the member count including the new one (docs/atlas.md).
@@ -104,6 +138,7 @@ struct AtlasOptions {
   // --keep-face`. Fixed when the store is made: a store refuses adds under
   // other face-cut parameters.
   FaceCutOptions face_cut;
+  AtlasQualityOptions quality;  // [atlas.quality]
 
   // The keys of [atlas] itself; the nested sections are visited by the
   // settings tree.
@@ -130,6 +165,7 @@ struct AtlasOptions {
     s.section("refine", refine);
     s.section("store", store);
     s.section("face_cut", face_cut);
+    s.section("quality", quality);
     s.shared("registration", registration);
     s.shared("features", features);
   }
@@ -154,7 +190,34 @@ struct Atlas {
   // Features of `mesh` from the last merge (empty until then): the next
   // merge's "before" side of 4.6-4.9, so that each merge computes them once.
   MeshFeatures features;
+  // Registration RMS (mm) of the earlier merged members, for the quality
+  // gate (AtlasQualityOptions); the store fills it.
+  std::vector<double> member_rms;
   [[nodiscard]] Eigen::VectorXd std_mm() const;
+};
+
+// How a member landed on the mean (AtlasQualityOptions).
+struct MemberQuality {
+  double rms_mm = 0.0;
+  double rms_limit_mm = 0.0;                                            // the limit it was held to
+  double bin_median_rms_mm = std::numeric_limits<double>::quiet_NaN();  // NaN: too few earlier members
+  double overlap_distance_mm = 0.0;  // the reach of the overlap: overlap_distance_mm or the RMS limit
+  double overlap = 0.0;              // share of its points the mean covers within that reach
+  double rotation_deg = 0.0;         // of the registration
+  bool passed = true;                // by the limits, whether or not the gate is enabled
+  std::string failures;              // what failed, with the figures; empty when passed
+};
+
+// A member refused by the quality gate: an input error (exit 3) with the
+// figures, so that ingest can record them and go on.
+class QualityGateError : public InputError {
+ public:
+  QualityGateError(MemberQuality quality, std::string problem, ErrorContext context, std::string hint)
+      : InputError(std::move(problem), std::move(context), std::move(hint)), quality_(std::move(quality)) {}
+  [[nodiscard]] const MemberQuality& quality() const { return quality_; }
+
+ private:
+  MemberQuality quality_;
 };
 
 // Thesis Table 4.1: the change of the atlas made by one merge (4.6-4.9).
@@ -172,6 +235,7 @@ struct MergeMeasures {
   // The member's pose: its frame -> the atlas's frame (the registration's
   // similarity). The second pass starts from it.
   Similarity member_pose;
+  MemberQuality quality;
 };
 
 // The first member: decimated to template_vertices, statistics zeroed.
