@@ -37,6 +37,7 @@ add_executable(cranio_tests
   test_store_face.cpp
   test_atlas.cpp
   test_atlas_spread.cpp
+  test_atlas_quality.cpp
   test_ingest.cpp
   test_series_selection.cpp
   test_pacs.cpp
@@ -66,3 +67,16 @@ cranio_target(cranio_tests)
 set(CRANIO_TEST_TIMEOUT 600 CACHE STRING "seconds each test may take")
 gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} ENVIRONMENT "OMP_WAIT_POLICY=passive"
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Validation on real people's scans (docs/comparison.md, "Calibration on
+# real scans"): its own executable and ctest label, run by .ci/run.
+add_executable(cranio_validation test_main.cpp validation/real_heads_frame.cpp)
+target_link_libraries(cranio_validation PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_compare cranio_surface GTest::gtest)
+target_compile_definitions(cranio_validation PRIVATE
+  CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
+  CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CRANIO_BINARY="$<TARGET_FILE:cranio>"
+  CRANIO_FUZZ_DIR="$<TARGET_FILE_DIR:fuzz_mesh_readers>")
+add_dependencies(cranio_validation cranio)
+cranio_target(cranio_validation)
+gtest_discover_tests(cranio_validation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} LABELS validation
+  ENVIRONMENT "OMP_WAIT_POLICY=passive" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
