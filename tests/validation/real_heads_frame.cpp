@@ -142,7 +142,7 @@ int count_right(const std::vector<Row>& rows) {
 }
 
 // The real MRI head's skin through `cranio surface`, as a user makes it,
-// decimated to 40,000 vertices (the frame samples a few thousand points).
+// decimated to 100,000 vertices (the frame samples a few thousand points).
 Mesh mri_skin() {
   static const Mesh skin = [] {
     ScratchDir dir;
@@ -151,7 +151,7 @@ Mesh mri_skin() {
         run_cranio("surface '" + mri + "' -o '" + (dir / "skin.ply").string() + "' --allow-modality MR --threshold 80");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     DecimationOptions d;
-    d.target_vertices = 40000;
+    d.target_vertices = 100000;
     return decimate_mesh(read_mesh(dir / "skin.ply"), d);
   }();
   return skin;

@@ -262,12 +262,12 @@ struct AnatomyOptions {
   double dorsum_from_mm = 24.0;
   double dorsum_to_mm = 40.0;
   double dorsum_reference_width_mm = 150.0;
-  double min_dorsum_contrast = 0.15;
+  double min_dorsum_contrast = 0.2;
   // A frame agrees with the anatomy when its x axis lies within this of the
   // plane's normal, and the nose tip's outward normal within
   // max_nose_anterior_deg of anterior, on the dorsum's side superior.
   double agree_lateral_deg = 10.0;
-  double max_nose_anterior_deg = 45.0;
+  double max_nose_anterior_deg = 70.0;
 
   template <class V>
   void visit(V& v) {
