@@ -1,7 +1,6 @@
 // CPD M-steps: closed-form updates of the transform and sigma^2 from the
 // E-step's sufficient statistics.
 #include "mstep.h"
-#include <chrono>
 #include <cstdio>
 
 #include <Eigen/Cholesky>
@@ -209,13 +208,6 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
   // With the sliding penalty the three columns couple through the normals:
   //   (I3 (x) lhs + mu T) vec C = vec rhs, T = model.tangent.
   const Eigen::Index K = model.G.cols();
-  auto T0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* w) {
-    auto t = std::chrono::steady_clock::now();
-    if (model.G.rows() > 50000)
-      std::fprintf(stderr, "TIMER %s %.2f\n", w, std::chrono::duration<double, std::milli>(t - T0).count());
-    T0 = t;
-  };
   const Eigen::ArrayXd sqrtP1 = e.P1.array().sqrt();
   // The right side G^T (PX - dP1 Y) in the Gram's pass over G: G is M x K
   // (128 MB at 80k x 200) and a second pass read it again from memory.
@@ -232,7 +224,6 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
       });
   Eigen::MatrixXd rhs = rhs_part[0];
   for (std::size_t t = 1; t < rhs_part.size(); ++t) rhs += rhs_part[t];
-  lap("gram_rhs");
   lhs.noalias() += lambda * sigma2 * model.Gkk;
   // A little diagonal loading: smooth kernels make Gkk nearly singular.
   lhs.diagonal().array() += 1e-10 * lhs.diagonal().mean() + 1e-300;
@@ -258,9 +249,7 @@ double mstep_nonrigid(const EStep& e, const MatrixX3d& X, const MatrixX3d& Y, co
     };
     if (model.held_moments > 0) hold_moments(model, solve, C);
   }
-  lap("solve");
   const MatrixX3d TY = deformed(model, Y, C);
-  lap("deformed_in_mstep");
   const double x_term = (e.Pt1.array() * X.rowwise().squaredNorm().array()).sum();
   const double cross = (e.PX.array() * TY.array()).sum();
   const double y_term = (e.P1.array() * TY.rowwise().squaredNorm().array()).sum();
