@@ -16,8 +16,6 @@ add_library(cranio_compare
   src/anatomical_agreement.cpp
   src/nose_tip.cpp
   src/symmetry_plane_search.cpp
-  src/mid_sagittal.cpp
-  src/point_samples.cpp
   src/compare_surfaces.cpp
   src/curvature_difference.cpp
   src/false_color.cpp

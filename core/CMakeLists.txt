@@ -21,6 +21,7 @@ add_library(cranio_core
   src/obj_texture.cpp
   src/off_io.cpp
   src/parallel_for.cpp
+  src/point_samples.cpp
   src/principal_axes.cpp
   src/series_key.cpp
   src/sha256.cpp

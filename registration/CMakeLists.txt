@@ -6,6 +6,7 @@ add_library(cranio_registration
   src/estep.cpp
   src/initial_alignment.cpp
   src/levels.cpp
+  src/mirror_plane.cpp
   src/models.cpp
   src/mstep.cpp
   src/point_normals.cpp

@@ -69,8 +69,9 @@ gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRAN
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Validation on real people's scans (docs/comparison.md, "Calibration on
 # real scans"): its own executable and ctest label, run by .ci/run.
-add_executable(cranio_validation test_main.cpp validation/real_heads_frame.cpp)
-target_link_libraries(cranio_validation PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_compare cranio_surface GTest::gtest)
+add_executable(cranio_validation test_main.cpp validation/real_scans.cpp validation/real_heads_frame.cpp
+  validation/real_heads_face_cut.cpp)
+target_link_libraries(cranio_validation PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_atlas cranio_compare cranio_surface GTest::gtest)
 target_compile_definitions(cranio_validation PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

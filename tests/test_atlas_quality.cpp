@@ -115,11 +115,14 @@ TEST(AtlasQuality, LimitsFollowTheBinAndTheGateCanBeTurnedOff) {
 }
 
 // Through the CLI: `atlas add` exits 3 with the figures on one line, and
-// the bin keeps its members.
+// the bin keeps its members. The store keeps faces, so that the gate is what
+// refuses: pitched 30 degrees, the faceless head's profile reads as a face
+// whose brow is missing, and a store that cuts faces refuses it before the
+// registration (StoreFace.AFaceWithoutABrowIsRefusedAndNothingIsStored).
 TEST(AtlasQuality, AtlasAddRefusesAMisregisteredMember) {
   ScratchDir dir;
   const fs::path store = dir / "store";
-  ASSERT_EQ(run_cranio("atlas init '" + store.string() + "'").exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas init '" + store.string() + "' --keep-face").exit_code, 0);
   for (int s = 1; s <= 3; ++s) {
     write_mesh(head(s, 132.0 + s), dir / ("h" + std::to_string(s) + ".ply"));
     const RunResult r = run_cranio("atlas add '" + store.string() + "' '" +

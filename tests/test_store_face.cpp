@@ -123,5 +123,32 @@ TEST(StoreFace, AStoreRefusesOtherFaceCutParametersAndLeavesNothingBehind) {
   EXPECT_TRUE(check_store(store).consistent);
 }
 
+// A face whose brow is not where it must be (here: the brow is searched in
+// only the top 5 % of the height) is refused with the reason, not stored
+// with its face, and the store is left as it was.
+TEST(StoreFace, AFaceWithoutABrowIsRefusedAndNothingIsStored) {
+  ScratchDir dir;
+  const std::string store = (dir / "store").string();
+  AtlasOptions o;
+  o.store.fsync = false;
+  o.face_cut.max_glabella_depth_fraction = 0.05;
+  init_store(store, o);
+  const FaceCut cut = store_face_cut(head_with_face().clean, o);
+  EXPECT_EQ(cut.status, FaceCutStatus::NoBrow) << cut.reason;
+  try {
+    (void)add_to_store(store, head_with_face().clean, request("c"), o);
+    FAIL() << "a face without a brow was stored";
+  } catch (const FaceCutError& e) {
+    EXPECT_NE(std::string(e.what()).find("no brow was found in the top 5 %"), std::string::npos) << e.what();
+    EXPECT_NE(e.hint().find("--keep-face"), std::string::npos) << e.hint();
+  }
+  EXPECT_TRUE(stored_surfaces(store).empty());
+  EXPECT_TRUE(check_store(store).consistent);
+  // A head without a face is stored whole, and says so.
+  const AddResult whole = add_to_store(store, infant_head(HeadOptions{}).clean, request("d"), o);
+  EXPECT_TRUE(whole.face.cut);
+  EXPECT_FALSE(whole.face.found);
+}
+
 }  // namespace
 }  // namespace cranio::test

@@ -4,6 +4,8 @@
 
 #include <cranio/core/config.h>
 #include <cranio/core/error.h>
+#include <cranio/registration.h>
+#include <cranio/surface.h>
 
 #include <optional>
 
@@ -13,6 +15,7 @@ namespace {
 std::string face_cut_text(const AtlasOptions& o) {
   ConfigDocument doc;
   write_tree(doc, "atlas.face_cut", o.face_cut);
+  write_tree(doc, "atlas.face_plane", o.face_plane);
   return to_toml(doc);
 }
 
@@ -46,8 +49,13 @@ Mesh surface_to_store(Catalog& c, const Mesh& surface, const AtlasOptions& o, co
     throw InputError("the store was made with other [atlas.face_cut] parameters", ErrorContext(source, "", "[atlas]"),
                      "use the preset and config the store was made with");
   report.cut = true;
-  FaceCut cut = face_cut(surface, o.face_cut);
+  FaceCut cut = store_face_cut(surface, o);
+  if (cut.status == FaceCutStatus::NoBrow)
+    throw FaceCutError("the face could not be cut off: " + cut.reason, ErrorContext(source, "", "[atlas.face_cut]"),
+                       "crop the scan to the head (cranio mesh crop) and check its frame (--input-frame), or add it "
+                       "to a store made with --keep-face");
   report.found = cut.face_found;
+  report.nasion = cut.nasion;
   report.removed_area_mm2 = cut.removed_area_mm2;
   return std::move(cut.mesh);
 }
@@ -55,6 +63,20 @@ Mesh surface_to_store(Catalog& c, const Mesh& surface, const AtlasOptions& o, co
 }  // namespace cranio::atlas_detail
 
 namespace cranio {
+
+FaceCut store_face_cut(const Mesh& surface, const AtlasOptions& o) {
+  // The profile is taken in the head's own mirror plane, so that a scan
+  // posed a little differently loses the same part of the head.
+  if (surface.F.rows() == 0) return face_cut(surface, o.face_cut);
+  const MirrorPlane mirror = mirror_plane(surface, o.face_plane);
+  FaceCut cut = face_cut(surface, o.face_cut, SagittalPlane{mirror.plane_point, mirror.normal});
+  if (cut.status != FaceCutStatus::NoFace) return cut;
+  // A strongly asymmetric vault pulls the mirror plane off the face (a
+  // plagiocephalic shear of 0.15 turned it 13 degrees): the scan's own
+  // sagittal plane is tried before the surface is stored with its face.
+  FaceCut own = face_cut(surface, o.face_cut);
+  return own.status == FaceCutStatus::NoFace ? cut : own;
+}
 
 bool store_keeps_face(const std::string& folder) {
   atlas_detail::Catalog c(folder, false, false);

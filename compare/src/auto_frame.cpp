@@ -7,6 +7,7 @@
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/parallel_for.h>
+#include <cranio/core/point_samples.h>
 #include <cranio/surface.h>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -19,13 +20,9 @@
 
 #include "anatomical_cues.h"
 #include "mid_sagittal.h"
-#include "point_samples.h"
 
 namespace cranio {
 namespace {
-
-using compare_detail::subsample;
-using compare_detail::surface_points;
 
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
   return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
@@ -459,9 +456,9 @@ Choice choose_pose(std::vector<Pose> poses, const Side& scan, const std::deque<S
 Similarity symmetry_corrected(const Mesh& scan_mesh, const Similarity& T, const Side& ref, const AutoFrameOptions& o,
                               FrameEstimate& out) {
   using namespace compare_detail;
-  const MidSagittalOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
-  const MidSagittal ms = mid_sagittal_plane(transformed(scan_mesh, T), mo);
-  const MidSagittal mr = mid_sagittal_plane(*ref.mesh, mo);
+  const MirrorPlaneOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
+  const MirrorPlane ms = mirror_plane(transformed(scan_mesh, T), mo);
+  const MirrorPlane mr = mirror_plane(*ref.mesh, mo);
   out.symmetry_rms_mm = ms.rms_mm;
   out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
   out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&

@@ -3,6 +3,8 @@
 // by how close the mirrored points fall to the surface; the best distinct
 // few are refined by the robust mirror fit (mid_sagittal.cpp).
 #include <cranio/core/parallel_for.h>
+#include <cranio/core/point_samples.h>
+#include <cranio/registration.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "anatomical_cues.h"
 #include "mid_sagittal.h"
-#include "point_samples.h"
 
 namespace cranio::compare_detail {
 namespace {
@@ -42,7 +43,7 @@ struct Scored {
 // fit: the scan is turned so that the normal is x, fitted, turned back.
 SymmetryPlane refined_plane(const Mesh& scan, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal) {
   const Similarity turn = turn_about(centre, normal, Eigen::Vector3d::UnitX());
-  const MidSagittal ms = mid_sagittal_plane(transformed(scan, turn));
+  const MirrorPlane ms = mirror_plane(transformed(scan, turn));
   SymmetryPlane p;
   p.normal = (turn.R.transpose() * ms.normal).normalized();
   p.centre = turn.inverse().apply(ms.plane_point);
@@ -51,6 +52,13 @@ SymmetryPlane refined_plane(const Mesh& scan, const Eigen::Vector3d& centre, con
 }
 
 }  // namespace
+
+Similarity turn_about(const Eigen::Vector3d& centre, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  Similarity fix;
+  fix.R = Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
+  fix.t = centre - fix.R * centre;
+  return fix;
+}
 
 SymmetryPlane find_symmetry_plane(const Mesh& scan, const ClosestPoint& closest, const AnatomyOptions& o) {
   const MatrixX3d P = surface_points(scan);

@@ -1,9 +1,9 @@
-#include "point_samples.h"
+#include <cranio/core/point_samples.h>
 
 #include <algorithm>
 #include <vector>
 
-namespace cranio::compare_detail {
+namespace cranio {
 
 MatrixX3d subsample(const MatrixX3d& V, int n) {
   if (V.rows() <= n) return V;
@@ -23,4 +23,4 @@ MatrixX3d surface_points(const Mesh& m) {
   return out;
 }
 
-}  // namespace cranio::compare_detail
+}  // namespace cranio

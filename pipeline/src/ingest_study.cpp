@@ -176,6 +176,8 @@ std::string merge_one(const std::string& store, const PlannedStudy& p, Extracted
   } catch (const QualityGateError& err) {
     return fail("registration_failed",
                 err.problem());  // the quality gate: the study is recorded failed, with the figures
+  } catch (const FaceCutError& err) {
+    return fail("face_cut_failed", err.problem());
   } catch (const InputError& err) {
     if (err.problem().find("in the store already") == std::string::npos) return fail("merge_failed", err.problem());
     e.state = LedgerState::Skipped;

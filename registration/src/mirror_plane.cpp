@@ -1,17 +1,14 @@
-// Mid-sagittal plane of a roughly placed head from its own mirror symmetry.
-#include "mid_sagittal.h"
-
+// Mirror-symmetry plane of a roughly placed head (registration.h).
 #include <cranio/core/closest_point.h>
+#include <cranio/core/point_samples.h>
 #include <cranio/registration.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
-#include "point_samples.h"
+namespace cranio {
 
-namespace cranio::compare_detail {
-
-MidSagittal mid_sagittal_plane(const Mesh& head, const MidSagittalOptions& o) {
-  MidSagittal out;
+MirrorPlane mirror_plane(const Mesh& head, const MirrorPlaneOptions& o) {
+  MirrorPlane out;
   const MatrixX3d P = surface_points(head);
   out.centre = P.colwise().mean().transpose();
   const auto mirrored = [&](MatrixX3d M) {
@@ -44,11 +41,4 @@ MidSagittal mid_sagittal_plane(const Mesh& head, const MidSagittalOptions& o) {
   return out;
 }
 
-Similarity turn_about(const Eigen::Vector3d& centre, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
-  Similarity fix;
-  fix.R = Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
-  fix.t = centre - fix.R * centre;
-  return fix;
-}
-
-}  // namespace cranio::compare_detail
+}  // namespace cranio

@@ -30,6 +30,7 @@
 #include <random>
 
 #include "../test_support.h"
+#include "real_scans.h"
 
 namespace cranio::test {
 namespace {
@@ -39,18 +40,6 @@ double angle_deg(const Eigen::Matrix3d& R) {
 }
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
-}
-
-// A rotation of up to 180 degrees about a uniform random axis, and a shift.
-Similarity pose(std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const Eigen::Vector3d axis(n(rng), n(rng), n(rng));
-  Similarity T;
-  T.R = Eigen::AngleAxisd(std::numbers::pi * u(rng), axis.normalized()).toRotationMatrix();
-  T.t = Eigen::Vector3d(n(rng), n(rng), n(rng)) * 60.0;
-  return T;
 }
 
 struct Case {
@@ -81,7 +70,9 @@ std::vector<Row> run_case(const Case& c) {
   std::vector<Row> rows;
   Eigen::Matrix3d first = Eigen::Matrix3d::Identity();
   for (int k = 0; k < kPoses; ++k) {
-    const Similarity T = k == 0 ? Similarity{} : pose(900 + 17 * static_cast<std::uint32_t>(k));
+    const Similarity T =
+        k == 0 ? Similarity{}
+               : random_pose(900 + 17 * static_cast<std::uint32_t>(k), 180.0, 60.0, Eigen::Vector3d::Zero());
     const auto t0 = std::chrono::steady_clock::now();
     const FrameEstimate e = estimate_head_frame(transformed(c.mesh, T), refs);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -141,25 +132,6 @@ int count_right(const std::vector<Row>& rows) {
   return static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.error_deg <= 5.0; }));
 }
 
-// The real MRI head's skin through `cranio surface`, as a user makes it,
-// decimated to 100,000 vertices (the frame samples a few thousand points).
-Mesh mri_skin() {
-  static const Mesh skin = [] {
-    ScratchDir dir;
-    const std::string mri = (shared_data() / "real-scans" / "mri_t1_mprage_trio_dicom").string();
-    const RunResult r =
-        run_cranio("surface '" + mri + "' -o '" + (dir / "skin.ply").string() + "' --allow-modality MR --threshold 80");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    DecimationOptions d;
-    d.target_vertices = 100000;
-    return decimate_mesh(read_mesh(dir / "skin.ply"), d);
-  }();
-  return skin;
-}
-
-#define REQUIRE_SHARED_DATA() \
-  if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the real scans are not tested"
-
 }  // namespace
 
 // A complete head with face, ears, chin and neck, from a real T1 MRI (the
@@ -197,11 +169,7 @@ TEST(RealHeadFrame, MriHeadAtInfantSize) {
 // own axes, as VTK's example shows it.
 TEST(RealHeadFrame, CtHead) {
   REQUIRE_SHARED_DATA();
-  ScratchDir dir;
-  const std::string in = (shared_data() / "headsq" / "headsq.nhdr").string();
-  const RunResult r = run_cranio("surface '" + in + "' -o '" + (dir / "skin.ply").string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Case c{"headsq", "CT head and neck, adult", read_mesh(dir / "skin.ply"), orientation_to_lps("RPI"), false};
+  const Case c{"headsq", "CT head and neck, adult", headsq_skin(), orientation_to_lps("RPI"), false};
   const std::vector<Row> rows = run_case(c);
   EXPECT_GE(count_right(rows), kPoses - 1);
 }
@@ -209,8 +177,7 @@ TEST(RealHeadFrame, CtHead) {
 // The DI3D composite face (face toward +z, y up: x is the subject's left).
 TEST(RealHeadFrame, StereophotogrammetryFace) {
   REQUIRE_SHARED_DATA();
-  const Mesh m = read_mesh(shared_data() / "real-scans" / "di3d_composite_face" / "m18_composite.ply");
-  const Case c{"composite_face", "face capture, adult", m, orientation_to_lps("LSA"), false};
+  const Case c{"composite_face", "face capture, adult", composite_face(), orientation_to_lps("LSA"), false};
   const std::vector<Row> rows = run_case(c);
   EXPECT_GE(count_right(rows), kPoses - 1);
 }
@@ -219,10 +186,7 @@ TEST(RealHeadFrame, StereophotogrammetryFace) {
 // agree across poses, or say low.
 TEST(RealHeadFrame, LaserFaceInMetres) {
   REQUIRE_SHARED_DATA();
-  const std::string file = (shared_data() / "real-scans" / "fran_laser_face_m" / "fran_cut.vtk").string();
-  Mesh m = read_mesh(file);
-  scale_to_millimetres(m, InputOptions{}, file);
-  const Case c{"laser_face", "face capture, adult, metres", m, std::nullopt, false};
+  const Case c{"laser_face", "face capture, adult, metres", laser_face_mm(), std::nullopt, false};
   run_case(c);
 }
 

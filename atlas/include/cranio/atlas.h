@@ -138,6 +138,10 @@ struct AtlasOptions {
   // --keep-face`. Fixed when the store is made: a store refuses adds under
   // other face-cut parameters.
   FaceCutOptions face_cut;
+  // [atlas.face_plane]: the mirror-symmetry plane the face cut's profile is
+  // taken in, so that the cut follows the head and not the scan's pose
+  // (docs/atlas.md, "Face cut"). Part of the store's face-cut parameters.
+  MirrorPlaneOptions face_plane;
   AtlasQualityOptions quality;  // [atlas.quality]
 
   // The keys of [atlas] itself; the nested sections are visited by the
@@ -165,6 +169,7 @@ struct AtlasOptions {
     s.section("refine", refine);
     s.section("store", store);
     s.section("face_cut", face_cut);
+    s.section("face_plane", face_plane);
     s.section("quality", quality);
     s.shared("registration", registration);
     s.shared("features", features);
@@ -218,6 +223,14 @@ class QualityGateError : public InputError {
 
  private:
   MemberQuality quality_;
+};
+
+// A surface with a face whose brow was not found, in a store that cuts
+// faces: it is refused (exit 3) rather than stored with its face or cut at
+// a guess; ingest records it and goes on.
+class FaceCutError : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 // Thesis Table 4.1: the change of the atlas made by one merge (4.6-4.9).
@@ -401,6 +414,7 @@ struct AddRequest {
 struct StoredFace {
   bool cut = false;    // the store cuts faces (made without --keep-face)
   bool found = false;  // a face was found and cut off (face_cut)
+  Eigen::Vector3d nasion = Eigen::Vector3d::Zero();  // where the cut was placed, the surface's frame, mm
   double removed_area_mm2 = 0.0;
 };
 
@@ -424,6 +438,10 @@ struct CheckReport {
 void init_store(const std::string& folder, const AtlasOptions& options = {}, bool keep_face = false);
 // Whether the store keeps faces, and the face-cut parameters it was made with.
 bool store_keeps_face(const std::string& folder);
+// The cut a store that cuts faces applies to a surface before it is stored:
+// the profile in the surface's own mirror plane ([atlas.face_plane]), the
+// cut by [atlas.face_cut] (docs/atlas.md, "Face cut").
+FaceCut store_face_cut(const Mesh& surface, const AtlasOptions& options = {});
 
 // Adds one surface to its bin. Serialised across processes (SQLite write
 // lock); atomic (new files, then one transaction). Throws InputError for a

@@ -252,4 +252,31 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
 RegistrationResult refine_registration(RegistrationResult registration, const Mesh& fixed,
                                        const SurfaceRefineOptions& options = {}, const CpdOptions& cpd = {});
 
+// Mirror-symmetry (mid-sagittal) plane of a surface roughly in LPS (mm),
+// within about 20 degrees: the surface is mirrored about x = its centre's x
+// and the mirror fitted onto the surface itself, rigid CPD of a sample, then
+// point-to-surface refinement, robust so that an asymmetry (a flattening)
+// does not pull it. R * S of the fit is a reflection whose -1 eigenvector is
+// the plane's normal.
+struct MirrorPlaneOptions {
+  int cpd_points = 2000;     // mirrored points in the coarse rigid CPD
+  int refine_points = 8000;  // mirrored points refined onto the surface
+  double tukey_c = 4.685;    // biweight after Huber in the refinement (0: Huber alone)
+
+  template <class V>
+  void visit(V& v) {
+    v("cpd_points", cpd_points);
+    v("refine_points", refine_points);
+    v("tukey_c", tukey_c);
+  }
+};
+struct MirrorPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();      // unit, x >= 0
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();       // of the surface points
+  Eigen::Vector3d plane_point = Eigen::Vector3d::Zero();  // on the plane: half-way from centre to its mirror
+  double rms_mm = 0.0;  // point-to-plane residual of the mirrored points on the surface
+};
+// Throws what refine_onto_surface throws (a surface without faces).
+MirrorPlane mirror_plane(const Mesh& head, const MirrorPlaneOptions& options = {});
+
 }  // namespace cranio

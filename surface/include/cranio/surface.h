@@ -11,6 +11,7 @@
 #include <cranio/core/volume.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -282,23 +283,33 @@ Mesh crop_by_plane(const Mesh& mesh, const Eigen::Vector3d& point, const Eigen::
 // units), uncut, with the vertices they use; colours and arrays follow.
 Mesh faces_within_ball(const Mesh& mesh, const Eigen::Vector3d& centre, double radius);
 
-// The face cut of stored surfaces (privacy: docs/conventions.md, "Privacy"). A head in LPS
-// (+x left, +y posterior, +z up; mm) loses everything below a plane
-// through its nasion that descends posteriorly by tilt_deg, so that the
-// eyes, nose, mouth and chin go while the forehead and the occiput stay.
-// The nasion is found on the mid-sagittal profile (the mesh cut by the
-// plane x = centre of its bounding box): scanning down from the
-// vertex, the most anterior point of the forehead (glabella), then the
-// deepest point before the profile rises again to the nose. A head with no
-// such profile (a vault already cut, a phantom without a face) is returned
-// whole. Section [face_cut].
+// The face cut of stored surfaces (privacy: docs/conventions.md, "Privacy";
+// the method: docs/atlas.md, "Face cut"). A head roughly in LPS (+x left,
+// +y posterior, +z up; mm) loses everything below a plane through its
+// nasion, so that the eyes, nose, mouth and chin go while the forehead and
+// the occiput stay. The plane is placed by the head's own profile, not the
+// mesh's axes: the profile is the mesh cut by its mid-sagittal plane.
+// Scanning it down from the vertex finds the brow (the forehead's most
+// anterior point, then a dip, then the rise of the nose). The bridge is the
+// profile's convex hull edge across that dip, from the forehead to the nose
+// within bridge_radius_mm; the nasion is the profile's deepest point behind
+// it. Both are properties of the profile's shape, so they do not move with
+// the pose. The head's vertical is the bridge turned forwards by
+// bridge_angle_deg, and the plane descends from the nasion towards the back
+// by tilt_deg from the horizontal. A head whose profile never rises again
+// after the forehead (a vault already cut, a phantom without a face) is
+// returned whole (status NoFace); one with a nose-like rise but no brow in
+// the top max_glabella_depth_fraction of its height is NoBrow, also uncut.
+// Section [face_cut].
 struct FaceCutOptions {
   double bin_mm = 2.0;                       // profile step, top down
   double dip_mm = 2.0;                       // the profile must fall this far below the glabella ...
   double rise_mm = 4.0;                      // ... and rise this far again (the nose) to be a face
   double offset_mm = 0.0;                    // the plane passes this far above the nasion
-  double tilt_deg = 5.0;                     // descent of the plane towards the back
+  double tilt_deg = 5.0;                     // descent of the plane towards the back, from the posterior axis
   double max_glabella_depth_fraction = 0.6;  // the glabella is searched in the top fraction of the height
+  double bridge_radius_mm = 50.0;            // the bridge's ends are searched within this distance of the dip
+  double bridge_angle_deg = 15.0;            // the head's vertical from the bridge, turned forwards (crown anterior)
 
   template <class V>
   void visit(V& v) {
@@ -308,16 +319,37 @@ struct FaceCutOptions {
     v("offset_mm", offset_mm);
     v("tilt_deg", tilt_deg);
     v("max_glabella_depth_fraction", max_glabella_depth_fraction);
+    v("bridge_radius_mm", bridge_radius_mm);
+    v("bridge_angle_deg", bridge_angle_deg);
   }
 };
+// The plane the profile is taken in (a mirror-symmetry plane, mesh frame).
+struct SagittalPlane {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  // unit, towards patient left
+};
+enum class FaceCutStatus {
+  Cut,     // nasion found, the face cut off
+  NoFace,  // the profile has no nose: returned whole
+  NoBrow,  // a nose-like rise but no brow where it should be: returned whole
+};
 struct FaceCut {
-  Mesh mesh;                // the cut head (the input when no face was found)
-  bool face_found = false;  // false: nothing was cut
-  Eigen::Vector3d glabella = Eigen::Vector3d::Zero(), nasion = Eigen::Vector3d::Zero();           // LPS mm
+  Mesh mesh;  // the cut head (the input unless status is Cut)
+  FaceCutStatus status = FaceCutStatus::NoFace;
+  bool face_found = false;  // status == Cut
+  std::string reason;       // why nothing was cut, for the user
+  bool in_given_plane = false;  // the profile was taken in `mid_plane` (else x = the bounding box's centre)
+  Eigen::Vector3d glabella = Eigen::Vector3d::Zero(), nasion = Eigen::Vector3d::Zero();  // mesh frame, mm
+  Eigen::Vector3d bridge_top = Eigen::Vector3d::Zero(), bridge_bottom = Eigen::Vector3d::Zero();  // forehead, nose
+  double nasion_depth_mm = 0.0;  // behind the bridge
+  Eigen::Vector3d superior = Eigen::Vector3d::UnitZ(), posterior = Eigen::Vector3d::UnitY();  // the head's axes
   Eigen::Vector3d plane_point = Eigen::Vector3d::Zero(), plane_normal = Eigen::Vector3d::Zero();  // kept side: +normal
   double removed_area_mm2 = 0.0;
 };
-FaceCut face_cut(const Mesh& head_lps, const FaceCutOptions& options = {});
+// Without `mid_plane`, the profile is taken in the plane x = the centre of
+// the bounding box (a head exactly in LPS, such as a generated reference).
+FaceCut face_cut(const Mesh& head_lps, const FaceCutOptions& options = {},
+                 const std::optional<SagittalPlane>& mid_plane = std::nullopt);
 
 // Boundary loops of an edge-manifold mesh, as vertex cycles in the faces'
 // orientation, and their lengths in mm.

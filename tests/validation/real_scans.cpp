@@ -1,0 +1,64 @@
+#include "real_scans.h"
+
+#include <gtest/gtest.h>
+
+#include <cranio/core/mesh_io.h>
+#include <cranio/core/mesh_units.h>
+#include <cranio/surface.h>
+
+#include <Eigen/Geometry>
+#include <numbers>
+#include <random>
+
+#include "../test_support.h"
+
+namespace cranio::test {
+
+const Mesh& mri_skin() {
+  static const Mesh skin = [] {
+    ScratchDir dir;
+    const std::string mri = (shared_data() / "real-scans" / "mri_t1_mprage_trio_dicom").string();
+    const RunResult r =
+        run_cranio("surface '" + mri + "' -o '" + (dir / "skin.ply").string() + "' --allow-modality MR --threshold 80");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    DecimationOptions d;
+    d.target_vertices = 100000;
+    return decimate_mesh(read_mesh(dir / "skin.ply"), d);
+  }();
+  return skin;
+}
+
+const Mesh& headsq_skin() {
+  static const Mesh skin = [] {
+    ScratchDir dir;
+    const std::string in = (shared_data() / "headsq" / "headsq.nhdr").string();
+    const RunResult r = run_cranio("surface '" + in + "' -o '" + (dir / "skin.ply").string() + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_mesh(dir / "skin.ply");
+  }();
+  return skin;
+}
+
+Mesh composite_face() {
+  return read_mesh(shared_data() / "real-scans" / "di3d_composite_face" / "m18_composite.ply");
+}
+
+Mesh laser_face_mm() {
+  const std::string file = (shared_data() / "real-scans" / "fran_laser_face_m" / "fran_cut.vtk").string();
+  Mesh m = read_mesh(file);
+  scale_to_millimetres(m, InputOptions{}, file);
+  return m;
+}
+
+Similarity random_pose(std::uint32_t seed, double max_deg, double shift_mm, const Eigen::Vector3d& centre) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d axis(n(rng), n(rng), n(rng));
+  Similarity T;
+  T.R = Eigen::AngleAxisd(max_deg * std::numbers::pi / 180.0 * u(rng), axis.normalized()).toRotationMatrix();
+  T.t = centre - T.R * centre + Eigen::Vector3d(n(rng), n(rng), n(rng)) * shift_mm;
+  return T;
+}
+
+}  // namespace cranio::test
