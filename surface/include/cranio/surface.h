@@ -306,7 +306,7 @@ struct FaceCutOptions {
   double dip_mm = 2.0;                       // the profile must fall this far below the glabella ...
   double rise_mm = 4.0;                      // ... and rise this far again (the nose) to be a face
   double offset_mm = 0.0;                    // the plane passes this far above the nasion
-  double tilt_deg = 5.0;                     // descent of the plane towards the back, from the posterior axis
+  double tilt_deg = 10.0;                    // descent of the plane towards the back, from the horizontal
   double max_glabella_depth_fraction = 0.6;  // the glabella is searched in the top fraction of the height
   double bridge_radius_mm = 50.0;            // the bridge's ends are searched within this distance of the dip
   double bridge_angle_deg = 15.0;            // the head's vertical from the bridge, turned forwards (crown anterior)
