@@ -24,6 +24,7 @@ add_library(cranio_core
   src/point_samples.cpp
   src/principal_axes.cpp
   src/series_key.cpp
+  src/share_on_surface.cpp
   src/sha256.cpp
   src/similarity_fit.cpp
   src/ply_io.cpp

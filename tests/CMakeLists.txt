@@ -38,6 +38,7 @@ add_executable(cranio_tests
   test_atlas.cpp
   test_atlas_spread.cpp
   test_atlas_quality.cpp
+  test_compare_quality.cpp
   test_ingest.cpp
   test_series_selection.cpp
   test_pacs.cpp

@@ -42,6 +42,8 @@ void add_compare_command(CLI::App& app, Context& context) {
       ->capture_default_str();
   cmd->add_flag("--accept-low-confidence", rq->accept_low_confidence,
                 "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  cmd->add_flag("--accept-poor-registration", rq->accept_poor_registration,
+                "Go on when b did not land on a ([compare.quality]; otherwise exit 3); the report says so");
   cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, printed by headless Chromium; [report.pdf])");
   cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
                 "Name the input files in the report (by default it says scan a / scan b: file names may identify "

@@ -2,6 +2,7 @@
 // registered member landed on the mean, by limits relative to the bin's
 // earlier members.
 #include <cranio/core/closest_point.h>
+#include <cranio/core/share_on_surface.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,23 +26,6 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Share of the points within `limit` of the mesh's surface, among those the
-// mesh covers: a point whose closest point lies on an open rim of the mean
-// is beyond it (open vaults differ in how far down they reach) and counts
-// neither way.
-double share_on_surface(const Mesh& mesh, const MatrixX3d& points, double limit) {
-  const ClosestPoint closest(mesh, 6);
-  Eigen::Index covered = 0, near = 0;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const Eigen::Vector3d p = points.row(i).transpose();
-    const ClosestPoint::Hit h = closest.nearest(p);
-    if (h.on_boundary) continue;
-    ++covered;
-    if ((h.point - p).norm() <= limit) ++near;
-  }
-  return covered == 0 ? 0.0 : static_cast<double>(near) / static_cast<double>(covered);
-}
-
 }  // namespace
 
 MemberQuality member_quality(const Atlas& atlas, const MatrixX3d& moved, double rms_mm, double rotation_deg,
@@ -61,7 +45,7 @@ MemberQuality member_quality(const Atlas& atlas, const MatrixX3d& moved, double 
   // The reach grows with the RMS limit: members of a varied bin lie further
   // from the mean everywhere, not only where they are misregistered.
   m.overlap_distance_mm = std::max(q.overlap_distance_mm, m.rms_limit_mm);
-  m.overlap = share_on_surface(atlas.mesh, moved, m.overlap_distance_mm);
+  m.overlap = share_on_surface(ClosestPoint(atlas.mesh, 6), moved, m.overlap_distance_mm).share;
   std::vector<std::string> failed;
   if (!(rms_mm <= m.rms_limit_mm)) {
     std::string why = "registration rms " + num(rms_mm, 2) + " mm over the limit " + num(m.rms_limit_mm, 2) + " mm";

@@ -60,6 +60,7 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.registration = register_b_onto_a(a, b, o.registration);
   c.seconds.registration = lap();
   c.registration = refine_registration(std::move(c.registration), a, o.refine, o.registration);
+  c.quality = registration_quality(a, c.registration, o.quality);
   c.seconds.refine = lap();
   Mesh b_moved = b;
   b_moved.V = c.registration.moved;

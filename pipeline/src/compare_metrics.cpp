@@ -106,6 +106,17 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
   for (const auto& [side, u] : run.units) metrics["input_units"][side] = units_json(u);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;
   metrics["registration"] = registration_json(c.registration);
+  const RegistrationQuality& q = c.quality;
+  metrics["registration"]["quality"] = {{"passed", q.passed},
+                                        {"accepted", !q.passed && rq.accept_poor_registration},
+                                        {"overlap", q.overlap},
+                                        {"overlap_distance_mm", s.compare.quality.overlap_distance_mm},
+                                        {"median_mm", q.median_mm},
+                                        {"covered_points", q.covered},
+                                        {"rotation_deg", q.rotation_deg},
+                                        {"scale", q.scale},
+                                        {"rms_mm", q.rms_mm},
+                                        {"failures", q.failures}};
   metrics["parameters"] = config_json(to_document(s, "resolved"));
   // Input paths may name the patient: by default each input is named by
   // the start of its content's SHA-256 (the same file gives the same key).

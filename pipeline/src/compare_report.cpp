@@ -79,6 +79,13 @@ HtmlTable ci_table(const ReferencePlacement& p) {
   return t;
 }
 
+// "passed: 98.7 % of b within 5.0 mm of a, median 0.21 mm, turned 2.1 degrees, scale 1.012".
+std::string registration_quality_text(const RegistrationQuality& q, const CompareQualityOptions& o) {
+  return std::string(q.passed ? "passed" : "FAILED") + ": " + num(100.0 * q.overlap, 1) + " % of b within " +
+         num(o.overlap_distance_mm, 1) + " mm of a, median " + num(q.median_mm) + " mm, turned " +
+         num(q.rotation_deg, 1) + " degrees, scale " + num(q.scale, 3);
+}
+
 // Stated before any number: a wrong orientation invalidates everything
 // below it; then what could not be measured, and why.
 std::vector<std::pair<std::string, std::string>> warnings(const CompareRun& run, const std::string& b_name) {
@@ -88,6 +95,9 @@ std::vector<std::pair<std::string, std::string>> warnings(const CompareRun& run,
     top.emplace_back("frame of " + side + " (confidence " + f.confidence + ")", input_frame_text(f));
   if (!c.registration.converged)
     top.emplace_back("registration", "did not converge: the correspondences behind DC and DS may be wrong");
+  if (!c.quality.passed)
+    top.emplace_back("registration quality: " + b_name + " did not land on a",
+                     c.quality.failures + "; every measure below may be wrong (--accept-poor-registration)");
   for (const auto& [side, ix] : {std::pair{std::string("a"), c.a_indices}, std::pair{b_name, c.b_indices}}) {
     for (const auto& [index, why] : ix.unavailable) top.emplace_back(index + " of " + side + " unavailable", why);
     if (ix.holes_filled > 0)
@@ -133,6 +143,7 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                {"b", b_text},
                {"registration", mode_name(reg.mode) + " CPD, rms " + num(reg.rms) + " mm, " +
                                     (reg.converged ? "converged" : "NOT converged")},
+               {"registration quality", registration_quality_text(c.quality, s.compare.quality)},
                {"settings", settings_run.source},
                {"frame", "head frame: +x the patient's left, +y superior, +z anterior; millimetres"},
                {"cranio", version()}};

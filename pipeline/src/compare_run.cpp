@@ -92,6 +92,12 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
     if (role == "b") throw with_file(e, atlas ? rq.atlas_store : rq.b);
     throw;
   }
+  const RegistrationQuality& quality = out.comparison.quality;
+  if (s.compare.quality.enabled && !quality.passed && !rq.accept_poor_registration)
+    throw InputError("b did not land on a: " + quality.failures,
+                     ErrorContext(atlas ? rq.atlas_store : rq.b, "", "[compare.quality]", "b"),
+                     "check both surfaces' frames (--input-frame) and that they are the same kind of scan; "
+                     "--accept-poor-registration goes on, and the report says so");
   const HeadIndices& ix = out.comparison.a_indices;
   out.ci_reference =
       place_cephalic_index(ix.width_mm, ix.length_mm, rq.age_months, rq.sex,

@@ -87,6 +87,28 @@ enum class FlatnessMeasure {
   ThesisHistogram,  // formula 3.13/3.14 as written (the thesis preset)
 };
 
+// [compare.quality]: whether b's registration landed it on a
+// (docs/comparison.md, "Registration quality"). Gross failures only: a
+// comparison measures real differences (a flattening, a surgery), so the
+// limits are far from what a right registration gives, and partial
+// coverage (a face capture against a vault) is not counted against it.
+struct CompareQualityOptions {
+  bool enabled = true;               // refuse a failed registration (compare --accept-poor-registration goes on)
+  double overlap_distance_mm = 5.0;  // a point of b counts as on a within this
+  double min_overlap = 0.5;          // share of b's covered points on a
+  double max_median_mm = 3.0;        // median distance of b's covered points to a
+  double max_rotation_deg = 45.0;    // both come in LPS by their frames; a larger turn means another frame
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("overlap_distance_mm", overlap_distance_mm);
+    v("min_overlap", min_overlap);
+    v("max_median_mm", max_median_mm);
+    v("max_rotation_deg", max_rotation_deg);
+  }
+};
+
 struct CompareOptions {
   double alpha_principal = 40.0;                    // mm; c(K) for k1, k2 and H (thesis: 40)
   double alpha_gaussian = 2000.0;                   // mm^2; c(K) for K (thesis: 2000)
@@ -135,7 +157,8 @@ struct CompareOptions {
   // of the deformity.
   SurfaceRefineOptions refine{.tukey_c = 4.685};
   FeatureOptions features;
-  IndexOptions indices;  // [compare.indices]
+  IndexOptions indices;           // [compare.indices]
+  CompareQualityOptions quality;  // [compare.quality]
 
   // The keys of [compare] itself; the nested sections are visited by the
   // settings tree.
@@ -173,6 +196,7 @@ struct CompareOptions {
     s.section("refine", refine);
     s.shared("features", features);
     s.section("indices", indices);
+    s.section("quality", quality);
   }
 };
 
@@ -606,8 +630,24 @@ struct CompareSeconds {
          indices = 0.0;
 };
 
+// How well b landed on a, and whether that passes [compare.quality].
+struct RegistrationQuality {
+  double overlap = 0.0;       // share of b's covered points within overlap_distance_mm of a
+  double median_mm = 0.0;     // median distance of those points to a
+  Eigen::Index covered = 0;   // b's points whose closest point on a is not on a's rim
+  double rotation_deg = 0.0;  // of the registration (rigid and affine: its linear part's rotation)
+  double scale = 1.0;         // of the registration
+  double rms_mm = 0.0;        // the registration's own rms (a's vertices to their matches)
+  bool passed = true;         // by the limits, whether or not the gate is enabled
+  std::string failures;       // what failed, with the figures; empty when passed
+};
+// `a`: the fixed surface; `r`: b registered onto it (r.moved in a's frame).
+RegistrationQuality registration_quality(const Mesh& a, const RegistrationResult& r,
+                                         const CompareQualityOptions& options = {});
+
 struct Comparison {
   RegistrationResult registration;  // b (moving) onto a (fixed)
+  RegistrationQuality quality;      // of that registration
   Mesh a_head, b_head;              // both surfaces in a's head frame, b after registration
   MeshFeatures a_features, b_features;
   CurvatureDifferences dc;  // per vertex of a

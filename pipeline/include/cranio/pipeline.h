@@ -458,9 +458,10 @@ struct CompareRequest {
   std::string bin;          // the bin; empty: from age and sex
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
-  std::string input_frame = "lps";     // an orientation code (lps, ras, lsa, ...), auto or landmarks:FILE
-  std::string reference;               // LPS reference head for auto; empty: the generated infant head
-  bool accept_low_confidence = false;  // go on when the automatic frame's confidence is low
+  std::string input_frame = "lps";        // an orientation code (lps, ras, lsa, ...), auto or landmarks:FILE
+  std::string reference;                  // LPS reference head for auto; empty: the generated infant head
+  bool accept_low_confidence = false;     // go on when the automatic frame's confidence is low
+  bool accept_poor_registration = false;  // go on when b did not land on a ([compare.quality]); the report says so
   std::filesystem::path out_dir;
   bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.pdf])
   bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
