@@ -120,6 +120,27 @@ TEST(Ingest, OneAndTwoWorkersGiveIdenticalAtlasRevisions) {
   EXPECT_TRUE(a == b) << "the revision files differ between 1 and 2 workers";
 }
 
+// Studies whose faces the store cannot cut (here the brow is searched in
+// only the top 5 % of the height) are recorded as failed with the reason,
+// and nothing of them is stored; the run goes on to the next study.
+TEST(Ingest, AFaceThatCannotBeCutIsRecordedFailedAndNotStored) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  one_bin_archive(run.settings.archive, 2, 0);
+  run.settings.ct_phantom.face = true;
+  run.settings.ct_phantom.face_vertices = 20000;
+  make_archive(dir / "archive", run);
+  run.settings.atlas.face_cut.max_glabella_depth_fraction = 0.05;
+  const IngestRun r = run_ingest({{(dir / "archive").string()}, (dir / "store").string(), false}, run);
+  EXPECT_EQ(r.studies, 2);
+  EXPECT_EQ(r.added, 0);
+  EXPECT_EQ(r.failed, 2);
+  ASSERT_TRUE(r.failed_by_reason.contains("face_cut_failed"));
+  EXPECT_EQ(r.failed_by_reason.at("face_cut_failed"), 2);
+  EXPECT_TRUE(list_store((dir / "store").string()).empty());
+  EXPECT_FALSE(fs::exists(dir / "store" / "surfaces") && !fs::is_empty(dir / "store" / "surfaces"));
+}
+
 TEST(Ingest, ARerunSkipsWhatIsDoneAndKeepsFailures) {
   ScratchDir dir;
   cranio::Run run = small_run();
