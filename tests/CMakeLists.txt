@@ -39,6 +39,7 @@ add_executable(cranio_tests
   test_atlas_spread.cpp
   test_atlas_quality.cpp
   test_compare_quality.cpp
+  test_frame_metrics.cpp
   test_ingest.cpp
   test_series_selection.cpp
   test_pacs.cpp
