@@ -92,7 +92,7 @@ bool section_closed(const Mesh& m, const std::vector<std::pair<int, int>>& rim, 
 double measurement_plane(const Mesh& head, const std::vector<std::pair<int, int>>& rim, const IndexOptions& o) {
   const double y0 = head.V.col(1).minCoeff(), y1 = head.V.col(1).maxCoeff();
   double best = -1.0, plane = std::numeric_limits<double>::quiet_NaN();
-  for (double h = y0 + 0.3 * (y1 - y0); h <= y1 - 0.2 * (y1 - y0); h += o.plane_step_mm) {
+  for (double h = y0 + o.plane_band_bottom * (y1 - y0); h <= y1 - o.plane_band_top * (y1 - y0); h += o.plane_step_mm) {
     if (!section_closed(head, rim, h)) continue;
     const double p = perimeter(slice(head, h));
     if (p > best) {
@@ -181,7 +181,9 @@ HeadIndices head_indices(const Mesh& scan, const IndexOptions& o) {
   // longer than the filled ones) would make it meaningless.
   long long open_above = 0;
   for (const auto& [i, j] : rim)
-    if (head.V(i, 1) > r.plane_height_mm + 1.0 && head.V(j, 1) > r.plane_height_mm + 1.0) ++open_above;
+    if (head.V(i, 1) > r.plane_height_mm + o.open_rim_margin_mm &&
+        head.V(j, 1) > r.plane_height_mm + o.open_rim_margin_mm)
+      ++open_above;
   if (open_above > 0) {
     char why[200];
     std::snprintf(why, sizeof why,

@@ -66,6 +66,12 @@ struct GrowthReferenceOptions {
 struct IndexOptions {
   double diagonal_angle_deg = 30.0;  // CVAI diagonals, from the antero-posterior axis
   double plane_step_mm = 1.0;        // search step for the maximum-circumference plane
+  // The plane is searched between these fractions of the head's height
+  // from its bottom and from its top: below lie the face and neck, above it
+  // sections shrink anyway.
+  double plane_band_bottom = 0.3;
+  double plane_band_top = 0.2;
+  double open_rim_margin_mm = 1.0;   // rim edges this far above the plane leave the vault open (no volume)
   GrowthReferenceOptions reference;  // [compare.indices.reference]
   HoleFillingOptions fill_holes;     // [compare.indices.fill_holes], starting from [fill_holes]
 
@@ -73,6 +79,9 @@ struct IndexOptions {
   void visit(V& v) {
     v("diagonal_angle_deg", diagonal_angle_deg);
     v("plane_step_mm", plane_step_mm);
+    v("plane_band_bottom", plane_band_bottom);
+    v("plane_band_top", plane_band_top);
+    v("open_rim_margin_mm", open_rim_margin_mm);
   }
   template <class S>
   void subsections(S& s) {
