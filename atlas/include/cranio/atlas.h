@@ -412,8 +412,8 @@ struct AddRequest {
 
 // What happened to the face of an added surface.
 struct StoredFace {
-  bool cut = false;    // the store cuts faces (made without --keep-face)
-  bool found = false;  // a face was found and cut off (face_cut)
+  bool cut = false;                                  // the store cuts faces (made without --keep-face)
+  bool found = false;                                // a face was found and cut off (face_cut)
   Eigen::Vector3d nasion = Eigen::Vector3d::Zero();  // where the cut was placed, the surface's frame, mm
   double removed_area_mm2 = 0.0;
 };

@@ -336,13 +336,13 @@ enum class FaceCutStatus {
 struct FaceCut {
   Mesh mesh;  // the cut head (the input unless status is Cut)
   FaceCutStatus status = FaceCutStatus::NoFace;
-  bool face_found = false;  // status == Cut
-  std::string reason;       // why nothing was cut, for the user
+  bool face_found = false;      // status == Cut
+  std::string reason;           // why nothing was cut, for the user
   bool in_given_plane = false;  // the profile was taken in `mid_plane` (else x = the bounding box's centre)
-  Eigen::Vector3d glabella = Eigen::Vector3d::Zero(), nasion = Eigen::Vector3d::Zero();  // mesh frame, mm
+  Eigen::Vector3d glabella = Eigen::Vector3d::Zero(), nasion = Eigen::Vector3d::Zero();           // mesh frame, mm
   Eigen::Vector3d bridge_top = Eigen::Vector3d::Zero(), bridge_bottom = Eigen::Vector3d::Zero();  // forehead, nose
-  double nasion_depth_mm = 0.0;  // behind the bridge
-  Eigen::Vector3d superior = Eigen::Vector3d::UnitZ(), posterior = Eigen::Vector3d::UnitY();  // the head's axes
+  double nasion_depth_mm = 0.0;                                                                   // behind the bridge
+  Eigen::Vector3d superior = Eigen::Vector3d::UnitZ(), posterior = Eigen::Vector3d::UnitY();      // the head's axes
   Eigen::Vector3d plane_point = Eigen::Vector3d::Zero(), plane_normal = Eigen::Vector3d::Zero();  // kept side: +normal
   double removed_area_mm2 = 0.0;
 };
