@@ -7,6 +7,7 @@
 #include <cranio/surface.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -18,6 +19,15 @@ namespace cranio::test {
 // A generated head with a face, noise 0.3 mm, in sizes and egg shapes that
 // grow with `seed` (the automatic frame's scans; its reference is seed 1's
 // defaults).
+// The mesh turned by deg about `axis` through its vertices' centroid.
+inline Mesh turned(const Mesh& m, double deg, const Eigen::Vector3d& axis) {
+  Similarity T;
+  const Eigen::Vector3d c = m.V.colwise().mean().transpose();
+  T.R = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()).toRotationMatrix();
+  T.t = c - T.R * c;
+  return transformed(m, T);
+}
+
 inline HeadOptions face_head(int seed) {
   HeadOptions o;
   o.face = true;

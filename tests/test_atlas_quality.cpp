@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "registration_cases.h"
 #include "test_support.h"
 
 namespace cranio::test {
@@ -25,14 +26,6 @@ Mesh head(int seed, double length_mm) {
   o.length_mm = length_mm;
   o.noise_mm = 0.2;
   return infant_head(o).mesh;
-}
-
-Mesh turned(const Mesh& m, double deg, const Eigen::Vector3d& axis) {
-  Similarity T;
-  const Eigen::Vector3d c = m.V.colwise().mean().transpose();
-  T.R = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()).toRotationMatrix();
-  T.t = c - T.R * c;
-  return transformed(m, T);
 }
 
 AtlasOptions options() {

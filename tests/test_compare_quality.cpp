@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "registration_cases.h"
 #include "test_support.h"
 
 namespace cranio::test {
@@ -24,14 +25,6 @@ HeadOptions head_options() {
   o.vertices = 6000;
   o.noise_mm = 0.1;
   return o;
-}
-
-Mesh turned(const Mesh& m, double deg, const Eigen::Vector3d& axis) {
-  Similarity T;
-  const Eigen::Vector3d c = m.V.colwise().mean().transpose();
-  T.R = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()).toRotationMatrix();
-  T.t = c - T.R * c;
-  return transformed(m, T);
 }
 
 }  // namespace
