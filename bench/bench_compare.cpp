@@ -39,7 +39,7 @@ void run_compare(benchmark::State& state, int b_vertices, int decimate) {
   o.pose_max_rotation_deg = 20.0;
   const HeadResult b = infant_head(o);
   CompareOptions c;
-  c.decimate_vertices = decimate;
+  c.decimation.target_vertices = decimate;
   Comparison cmp;
   for (auto _ : state) cmp = compare_surfaces(a, b.mesh, c);
   state.counters["vertices_a"] = static_cast<double>(a.V.rows());

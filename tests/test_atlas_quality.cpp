@@ -30,8 +30,8 @@ Mesh head(int seed, double length_mm) {
 
 AtlasOptions options() {
   AtlasOptions o;
-  o.template_vertices = 3000;
-  o.member_vertices = 3000;
+  o.template_decimation = decimated_to(3000);
+  o.member_decimation = decimated_to(3000);
   return o;
 }
 

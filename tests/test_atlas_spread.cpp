@@ -100,8 +100,8 @@ KnownPopulation make_known_population(const Mesh& base, int n, std::uint64_t see
 
 AtlasOptions spread_options(int vertices = kVertices) {
   AtlasOptions o;
-  o.template_vertices = vertices;
-  o.member_vertices = vertices;
+  o.template_decimation = decimated_to(vertices);
+  o.member_decimation = decimated_to(vertices);
   // The populations are posed at random (up to 15 degrees each, 30 between
   // two members) for the registration to undo, not placed by a frame: the
   // quality gate's pose limit does not apply (its RMS and overlap do).

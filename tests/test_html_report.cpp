@@ -106,8 +106,8 @@ TEST(HtmlReport, An80kComparisonIsOnePageUnder15MbWithEverythingInline) {
   const auto positions = decoded<float>(sa["positions"]);
   const auto faces = decoded<std::uint32_t>(sa["faces"]);
   const int kept = sa["vertices"].get<int>();
-  EXPECT_LE(kept, HtmlOptions{}.display_vertices * 11 / 10);
-  EXPECT_GT(kept, HtmlOptions{}.display_vertices / 2);
+  EXPECT_LE(kept, HtmlOptions{}.decimation.target_vertices * 11 / 10);
+  EXPECT_GT(kept, HtmlOptions{}.decimation.target_vertices / 2);
   EXPECT_EQ(sa["full_vertices"].get<Eigen::Index>(), a.V.rows());
   ASSERT_EQ(positions.size(), 3u * kept);
   for (std::uint32_t f : faces) ASSERT_LT(f, static_cast<std::uint32_t>(kept));
@@ -167,7 +167,7 @@ TEST(HtmlReport, RefusesAMapOfTheWrongLengthAndWritesNothing) {
   EXPECT_THROW(write_html_report(r, dir / "r.html"), InputError);
   EXPECT_FALSE(fs::exists(dir / "r.html"));
   HtmlOptions o;
-  o.display_vertices = 10;
+  o.decimation.target_vertices = 10;
   r.surfaces[0].maps.clear();
   EXPECT_THROW(write_html_report(r, dir / "r.html", o), InputError);
 }

@@ -83,7 +83,7 @@ TEST(Pipeline, AtlasAddMergesSurfacesIntoTheirBinAndRefusesARepeat) {
   ScratchDir dir;
   const std::string store = (dir / "store").string();
   cranio::Run run = quiet_run();
-  run.settings.atlas.template_vertices = run.settings.atlas.member_vertices = 2000;
+  run.settings.atlas.template_decimation = run.settings.atlas.member_decimation = decimated_to(2000);
   init_store(store, run.settings.atlas);
   for (int i = 0; i < 3; ++i) {
     HeadOptions o;

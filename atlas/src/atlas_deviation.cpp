@@ -93,7 +93,7 @@ Atlas place_atlas(const Atlas& atlas, const Mesh& surface, const AtlasOptions& o
 
 AtlasDeviation measure_against_atlas(const Atlas& atlas, const Mesh& surface_in, const AtlasOptions& o) {
   atlas_detail::check_member(surface_in, "the surface");
-  const Mesh surface = atlas_detail::prepared_member(surface_in, o.member_vertices);
+  const Mesh surface = atlas_detail::prepared_member(surface_in, o.member_decimation);
   return atlas_deviation(place_atlas(atlas, surface, o), surface, o);
 }
 

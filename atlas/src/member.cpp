@@ -18,13 +18,8 @@ void check_member(const Mesh& m, const char* what) {
   require_head_in_mm(m, "member");
 }
 
-Mesh prepared_member(const Mesh& m, int target_vertices) {
-  Mesh out = m;
-  if (target_vertices > 0 && out.V.rows() > target_vertices) {
-    DecimationOptions d;
-    d.target_vertices = target_vertices;
-    out = decimate_mesh(out, d);
-  }
+Mesh prepared_member(const Mesh& m, const DecimationOptions& decimation) {
+  Mesh out = decimate_mesh(m, decimation);  // unchanged below the target
   orient_outward(out);
   out.arrays.clear();
   out.colors.resize(0, 3);

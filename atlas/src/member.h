@@ -11,8 +11,8 @@ namespace cranio::atlas_detail {
 // atlas's per-vertex statistics or is not a head in mm. `what` names it.
 void check_member(const Mesh& m, const char* what);
 
-// Decimated to `target_vertices` (0: kept), faces outward, arrays dropped.
-Mesh prepared_member(const Mesh& m, int target_vertices);
+// Decimated as `decimation` says (no target: kept), faces outward, arrays dropped.
+Mesh prepared_member(const Mesh& m, const DecimationOptions& decimation);
 
 // The quality gate's figures for a member registered onto `atlas`: its
 // registered points `moved` (#points x 3, atlas frame, mm), the

@@ -19,7 +19,7 @@ using atlas_detail::prepared_member;
 Atlas start_atlas(const Mesh& first, const AtlasOptions& options) {
   check_member(first, "the first surface");
   Atlas a;
-  a.mesh = prepared_member(first, options.template_vertices);
+  a.mesh = prepared_member(first, options.template_decimation);
   a.members = 1;
   // The template itself is the first sample: offset 0 with weight 1.
   a.weight = Eigen::VectorXd::Ones(a.mesh.V.rows());
@@ -34,7 +34,7 @@ MergeMeasures merge_into_atlas(Atlas& atlas, const Mesh& member_in, const AtlasO
   const auto t0 = std::chrono::steady_clock::now();
   check_member(member_in, "the surface");
   if (atlas.members < 1) throw InputError("the atlas has no template yet");
-  Mesh member = prepared_member(member_in, o.member_vertices);
+  Mesh member = prepared_member(member_in, o.member_decimation);
 
   // Thesis Algorithm 1: M_i is the source (GMM centroids), R the target.
   CpdOptions r = reg;

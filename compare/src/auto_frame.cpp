@@ -46,7 +46,10 @@ struct Side {
   Eigen::Matrix3d axes;
   double rms_radius = 0.0;      // about the centre, mm
   int closest_pair_normal = 2;  // the principal axis about which the other two spreads are nearest alike
-  Side(const Mesh& m, const AutoFrameOptions& o) : mesh(&m), points(surface_points(m)), closest(m, 6) {
+  Side(const Mesh& m, const AutoFrameOptions& o)
+      : mesh(&m),
+        points(surface_points(m)),
+        closest(m, static_cast<std::size_t>(std::max(o.refine.closest_point_candidates, 1))) {
     coarse = subsample(points, o.coarse_points);
     overlap = subsample(points, o.overlap_points);
     axes = principal_axes(points, &centre);
@@ -129,14 +132,8 @@ struct Pose {
 // Coarse rigid CPD of the reference onto the scan from `start` (scan ->
 // reference); returns the fitted scan -> reference similarity.
 Similarity coarse_fit(const Side& scan, const Side& ref, const Similarity& start, const AutoFrameOptions& o) {
-  CpdOptions c;
-  c.estimate_scale = true;
-  c.max_iterations = o.coarse_max_iterations;
-  c.tolerance = o.coarse_tolerance;
-  c.outlier_weight = o.coarse_outlier_weight;
-  c.anneal = false;
   const Similarity back = start.inverse();
-  const RegistrationResult rr = register_cpd(back.apply(ref.coarse), scan.coarse, c);
+  const RegistrationResult rr = register_cpd(back.apply(ref.coarse), scan.coarse, o.coarse);
   return (rr.similarity * back).inverse();
 }
 
@@ -198,14 +195,12 @@ Eigen::Vector3d fitted_stretch(const MatrixX3d& y, const Side& current, const Ei
 Pose refined(const Side& scan, const Side& ref, const Pose& p, int stretch_rounds, double reach_mm,
              const AutoFrameOptions& o) {
   const MatrixX3d points = subsample(scan.points, o.refine_points);
-  SurfaceRefineOptions r;
-  r.estimate_scale = true;
   Pose out = p;
   std::deque<Mesh> meshes;  // the stretched references; a Side points into its mesh
   std::deque<Side> sides;
   const Side* target = &ref;
   for (int round = 0;; ++round) {
-    out.T = refine_onto_surface(out.T.apply(points), *target->mesh, target->closest, r).similarity * out.T;
+    out.T = refine_onto_surface(out.T.apply(points), *target->mesh, target->closest, o.refine).similarity * out.T;
     if (round >= stretch_rounds) break;
     out.stretch = fitted_stretch(out.T.apply(points), *target, ref.centre, out.stretch, o.max_stretch);
     meshes.push_back(stretched(*ref.mesh, ref.centre, out.stretch));
@@ -305,7 +300,10 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
   // The anatomy is read once, on the whole scan: a crop to the head may
   // cut through the nose.
   const compare_detail::Anatomy anatomy =
-      compare_detail::read_anatomy(scan_mesh, ClosestPoint(scan_mesh, 6), o.anatomy);
+      compare_detail::read_anatomy(
+          scan_mesh,
+          ClosestPoint(scan_mesh, static_cast<std::size_t>(std::max(o.anatomy.mirror.refine.closest_point_candidates, 1))),
+          o.anatomy);
   FrameEstimate first = estimate_once(scan_mesh, references, anatomy, o);
   if (!(first.scan_overlap < o.head_crop_below)) return first;
   // Much of the scan lies off the reference: estimate again on the part
@@ -415,7 +413,7 @@ Choice choose_pose(std::vector<Pose> poses, const Side& scan, const std::deque<S
   std::vector<int> has_face(refs.size(), -1);
   const auto face_reference = [&](const Pose& p) {
     int& known = has_face[static_cast<std::size_t>(p.reference)];
-    if (known < 0) known = face_cut(*refs[static_cast<std::size_t>(p.reference)].mesh).face_found ? 1 : 0;
+    if (known < 0) known = face_cut(*refs[static_cast<std::size_t>(p.reference)].mesh, o.face_cut).face_found ? 1 : 0;
     return known == 1;
   };
   const Similarity fitted_best = poses.front().T;
@@ -456,9 +454,8 @@ Choice choose_pose(std::vector<Pose> poses, const Side& scan, const std::deque<S
 Similarity symmetry_corrected(const Mesh& scan_mesh, const Similarity& T, const Side& ref, const AutoFrameOptions& o,
                               FrameEstimate& out) {
   using namespace compare_detail;
-  const MirrorPlaneOptions mo{o.symmetry_points, o.symmetry_refine_points, o.symmetry_tukey_c};
-  const MirrorPlane ms = mirror_plane(transformed(scan_mesh, T), mo);
-  const MirrorPlane mr = mirror_plane(*ref.mesh, mo);
+  const MirrorPlane ms = mirror_plane(transformed(scan_mesh, T), o.mirror);
+  const MirrorPlane mr = mirror_plane(*ref.mesh, o.mirror);
   out.symmetry_rms_mm = ms.rms_mm;
   out.symmetry_correction_deg = angle_to_x_deg(ms.normal);
   out.symmetry_applied = angle_to_x_deg(mr.normal) <= o.symmetric_reference_deg &&

@@ -49,10 +49,8 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   check_surface(a_in, "a");
   check_surface(b_in, "b");
   Lap lap;
-  DecimationOptions dec;
-  dec.target_vertices = o.decimate_vertices;
-  const Mesh a = o.decimate_vertices > 0 ? decimate_mesh(a_in, dec) : a_in;
-  const Mesh b = o.decimate_vertices > 0 ? decimate_mesh(b_in, dec) : b_in;
+  const Mesh a = decimate_mesh(a_in, o.decimation);  // unchanged without a target
+  const Mesh b = decimate_mesh(b_in, o.decimation);
   Comparison c;
   c.seconds.decimation = lap();
   // b moves onto a: the correspondence then gives a partner in b for every

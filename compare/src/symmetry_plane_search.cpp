@@ -41,9 +41,10 @@ struct Scored {
 
 // The plane through `centre` with this normal refined by the robust mirror
 // fit: the scan is turned so that the normal is x, fitted, turned back.
-SymmetryPlane refined_plane(const Mesh& scan, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal) {
+SymmetryPlane refined_plane(const Mesh& scan, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                            const MirrorPlaneOptions& o) {
   const Similarity turn = turn_about(centre, normal, Eigen::Vector3d::UnitX());
-  const MirrorPlane ms = mirror_plane(transformed(scan, turn));
+  const MirrorPlane ms = mirror_plane(transformed(scan, turn), o);
   SymmetryPlane p;
   p.normal = (turn.R.transpose() * ms.normal).normalized();
   p.centre = turn.inverse().apply(ms.plane_point);
@@ -91,7 +92,7 @@ SymmetryPlane find_symmetry_plane(const Mesh& scan, const ClosestPoint& closest,
     starts.push_back(s.normal);
   }
   std::vector<SymmetryPlane> planes(starts.size());
-  for (std::size_t k = 0; k < starts.size(); ++k) planes[k] = refined_plane(scan, c, starts[k]);
+  for (std::size_t k = 0; k < starts.size(); ++k) planes[k] = refined_plane(scan, c, starts[k], o.mirror);
   std::sort(planes.begin(), planes.end(),
             [](const SymmetryPlane& a, const SymmetryPlane& b) { return a.rms_mm < b.rms_mm; });
   SymmetryPlane best = planes.front();

@@ -141,7 +141,7 @@ PlacedSurface place_input(const Mesh& input, const std::string& file, const Fram
   std::vector<Mesh>& references = reference_cache != nullptr ? *reference_cache : local;
   if (rq.frame == "auto" && references.empty()) {
     if (rq.reference.empty())
-      references = default_frame_references(run.settings.head, run.settings.atlas.face_cut);
+      references = default_frame_references(run.settings.head, run.settings.frame.face_cut);
     else
       references.push_back(read_mesh(rq.reference));
   }

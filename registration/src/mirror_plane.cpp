@@ -18,16 +18,12 @@ MirrorPlane mirror_plane(const Mesh& head, const MirrorPlaneOptions& o) {
   // CPD gets the mirror within about its sigma; the surface refinement
   // then fits it independently of the sampling (mirrored vertices do not
   // fall on vertices) and gives asymmetric regions no pull.
-  CpdOptions sym;
-  sym.estimate_scale = false;
   const MatrixX3d coarse = subsample(P, o.cpd_points);
-  const Similarity fit = register_cpd(mirrored(coarse), coarse, sym).similarity;
-  SurfaceRefineOptions r;
-  r.estimate_scale = false;
-  r.tukey_c = o.tukey_c;
-  const ClosestPoint closest(head, static_cast<std::size_t>(r.closest_point_candidates));
+  const Similarity fit = register_cpd(mirrored(coarse), coarse, o.cpd).similarity;
+  // At least 1 here: refine_onto_surface rejects a bad count with the reason.
+  const ClosestPoint closest(head, static_cast<std::size_t>(std::max(o.refine.closest_point_candidates, 1)));
   const SurfaceRefineResult refined =
-      refine_onto_surface(fit.apply(mirrored(subsample(P, o.refine_points))), head, closest, r);
+      refine_onto_surface(fit.apply(mirrored(subsample(P, o.refine_points))), head, closest, o.refine);
   out.rms_mm = refined.rms_mm;
   // The mirror of the centre (its own mirror about x = centre.x) moved by
   // both fits; the plane passes half-way.

@@ -1,4 +1,4 @@
-// Surfaces for the 3D viewer: decimated to [report.html] display_vertices
+// Surfaces for the 3D viewer: decimated by [report.html.decimation]
 // (maps and colours follow the kept vertices), positions float32, faces
 // uint32, each map quantised to uint16 over its colour-bar range (65535:
 // not measured). Little-endian, base64: about 30 bytes per vertex with
@@ -66,11 +66,9 @@ Mesh display_mesh(const ViewerSurface& s, const HtmlOptions& o) {
     m.arrays[array_name(i)] = s.maps[i].values;
   }
   if (has_photo(s)) m.arrays[kPhotoUv] = s.photo_uv;
-  if (m.V.rows() <= o.display_vertices) return m;
-  DecimationOptions d;
-  d.target_vertices = o.display_vertices;
+  if (m.V.rows() <= o.decimation.target_vertices) return m;
   try {
-    return decimate_mesh(m, d);
+    return decimate_mesh(m, o.decimation);
   } catch (const Error&) {
     // A surface the decimation cannot take is shown whole: a larger page
     // rather than none.
@@ -132,8 +130,9 @@ nlohmann::json surface_json(const ViewerSurface& s, const HtmlOptions& o) {
 }  // namespace
 
 nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& o) {
-  if (o.display_vertices < 1000)
-    throw InputError("display_vertices must be at least 1000", ErrorContext("", "", "[report.html] display_vertices"));
+  if (o.decimation.target_vertices < 1000)
+    throw InputError("the display decimation's target must be at least 1000 vertices",
+                     ErrorContext("", "", "[report.html.decimation] target_vertices"));
   nlohmann::json j;
   j["palette"] = o.palette == Palette::Thesis ? "thesis" : "colour_blind_safe";
   for (const auto& [name, p] : {std::pair{"thesis", Palette::Thesis}, {"colour_blind_safe", Palette::ColourBlindSafe}})

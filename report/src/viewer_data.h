@@ -8,7 +8,7 @@
 namespace cranio::report_detail {
 
 // Throws InputError for a map whose length is not the surface's vertex
-// count or for display_vertices below 1000.
+// count or for a display decimation target below 1000 vertices.
 nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& options);
 
 }  // namespace cranio::report_detail

@@ -287,9 +287,7 @@ FaceCut face_cut(const Mesh& head, const FaceCutOptions& o, const std::optional<
   out.plane_point = out.nasion + o.offset_mm * ax.superior;
   out.plane_normal = std::cos(t) * ax.superior + std::sin(t) * ax.posterior;
   Mesh cut = crop_by_plane(head, out.plane_point, out.plane_normal);
-  CleanupOptions keep_vault;  // pieces the plane cut off from the vault (an ear lobe, the chin's tip)
-  keep_vault.keep_largest_component = true;
-  out.mesh = cleanup_mesh(cut, keep_vault);
+  out.mesh = cleanup_mesh(cut, o.cleanup);
   out.mesh.frame = head.frame;
   out.removed_area_mm2 = surface_area(head) - surface_area(out.mesh);
   return out;

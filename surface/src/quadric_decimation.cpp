@@ -90,7 +90,7 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   // repair, so that the result is always manifold.
   CleanupOptions repair;
   repair.keep_largest_component = false;
-  repair.min_component_fraction = 0.001;  // fragments the split leaves behind
+  repair.min_component_fraction = options.repair_min_fragment;
   Mesh repaired = cleanup_mesh(out, repair);
   // Kept vertices keep their positions: colours and arrays follow them.
   if (mesh.has_colors() || !mesh.arrays.empty()) carry_vertex_attributes(mesh, repaired);

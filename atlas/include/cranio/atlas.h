@@ -96,8 +96,12 @@ struct AtlasOptions {
   // match, n the member count including the new one (docs/atlas.md).
   double alpha = 0.1;  // 1/mm
   AtlasCorrespondence correspondence = AtlasCorrespondence::ClosestPoint;
-  int template_vertices = 10000;  // the first member is decimated to this (0: keep)
-  int member_vertices = 10000;    // later members are decimated to this for registration (0: keep)
+  // [atlas.template_decimation]: the first member, decimated to 10000
+  // vertices (target 0: kept whole).
+  DecimationOptions template_decimation = decimated_to(10000);
+  // [atlas.member_decimation]: later members, and surfaces measured against
+  // the atlas, decimated for their registration.
+  DecimationOptions member_decimation = decimated_to(10000);
   double std_floor_mm = 0.5;      // z-scores divide by max(std, this)
   AtlasSpread spread = AtlasSpread::SecondPass;
   // Prediction z: d / (std sqrt(1 + 1/n)) is Student-t with n - 1 degrees of
@@ -153,8 +157,6 @@ struct AtlasOptions {
              {{"argmax", AtlasCorrespondence::Argmax},
               {"posterior", AtlasCorrespondence::Posterior},
               {"closest_point", AtlasCorrespondence::ClosestPoint}});
-    v("template_vertices", template_vertices);
-    v("member_vertices", member_vertices);
     v("std_floor_mm", std_floor_mm);
     v.choice("spread", spread, {{"streaming", AtlasSpread::Streaming}, {"second_pass", AtlasSpread::SecondPass}});
     v("predictive_z", predictive_z);
@@ -165,6 +167,8 @@ struct AtlasOptions {
   }
   template <class S>
   void subsections(S& s) {
+    s.section("template_decimation", template_decimation);
+    s.section("member_decimation", member_decimation);
     s.section("smoothing", smoothing);
     s.section("refine", refine);
     s.section("store", store);
@@ -251,7 +255,7 @@ struct MergeMeasures {
   MemberQuality quality;
 };
 
-// The first member: decimated to template_vertices, statistics zeroed.
+// The first member: decimated by [atlas.template_decimation], statistics zeroed.
 Atlas start_atlas(const Mesh& first, const AtlasOptions& options = {});
 
 // Registers `member` onto the atlas, updates every atlas vertex by thesis

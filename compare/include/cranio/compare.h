@@ -126,9 +126,9 @@ struct CompareOptions {
   NegativeCurvature negative_curvature = NegativeCurvature::Signed;
   DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
   double dc_epsilon = 0.01;  // denominator floor, relative to the mesh mean of |K(x)| + |K(y)|
-  // > 0: both surfaces are decimated to about this many vertices before the
-  // comparison, as the thesis did (section 3.6.1: about 8000). 0 keeps them.
-  int decimate_vertices = 0;
+  // [compare.decimation]: both surfaces are decimated first when a target
+  // is set, as the thesis did (section 3.6.1: about 8000 vertices). 0 keeps them.
+  DecimationOptions decimation;
   int azimuth_bins = 12;  // thesis: 12 x 12
   int elevation_bins = 12;
   // Elevation bands of the flatness scores, degrees, in the thesis frame
@@ -184,7 +184,6 @@ struct CompareOptions {
     v("dc_epsilon", dc_epsilon);
     v("azimuth_bins", azimuth_bins);
     v("elevation_bins", elevation_bins);
-    v("decimate_vertices", decimate_vertices);
     v("anterior_elevation_min_deg", anterior_elevation_min_deg);
     v("anterior_elevation_max_deg", anterior_elevation_max_deg);
     v("posterior_elevation_min_deg", posterior_elevation_min_deg);
@@ -201,6 +200,7 @@ struct CompareOptions {
   }
   template <class S>
   void subsections(S& s) {
+    s.section("decimation", decimation);
     s.shared("registration", registration);
     s.section("refine", refine);
     s.shared("features", features);
@@ -301,7 +301,12 @@ struct AnatomyOptions {
   // max_nose_anterior_deg of anterior, on the dorsum's side superior.
   double agree_lateral_deg = 10.0;
   double max_nose_anterior_deg = 70.0;
+  MirrorPlaneOptions mirror;  // [frame.anatomy.mirror]: the robust fit that refines each candidate plane
 
+  template <class S>
+  void subsections(S& s) {
+    s.section("mirror", mirror);
+  }
   template <class V>
   void visit(V& v) {
     v("enabled", enabled);
@@ -338,16 +343,25 @@ struct AnatomyOptions {
 // and the mid-sagittal plane comes from the scan's own mirror symmetry
 // (docs/comparison.md). Section [frame].
 struct AutoFrameOptions {
-  int coarse_points = 400;         // points per side in the coarse rigid CPD from each start
-  int coarse_max_iterations = 20;  // EM iterations per start: enough to rank them, not to refine
-  double coarse_tolerance = 1e-6;  // relative likelihood change ending a start's EM
-  // Outlier weight of the coarse CPD, which moves the reference onto the
-  // scan: scan parts the reference lacks (shoulders, hair) go to the outlier
-  // term, reference parts the scan lacks (an open vault, no face) cost nothing.
-  double coarse_outlier_weight = 0.2;
+  int coarse_points = 400;  // points per side in the coarse rigid CPD from each start
+  // [frame.coarse]: that CPD, with scale. 20 EM iterations per start rank
+  // the starts, they need not refine them; no annealing. Its outlier weight
+  // 0.2: the CPD moves the reference onto the scan, so scan parts the
+  // reference lacks (shoulders, hair) go to the outlier term, and reference
+  // parts the scan lacks (an open vault, no face) cost nothing.
+  CpdOptions coarse = [] {
+    CpdOptions c;
+    c.estimate_scale = true;
+    c.max_iterations = 20;
+    c.tolerance = 1e-6;
+    c.outlier_weight = 0.2;
+    c.anneal = false;
+    return c;
+  }();
   int refine_candidates = 4;   // best distinct coarse poses refined onto the reference surface
   double distinct_deg = 20.0;  // poses closer than this are the same candidate
   int refine_points = 3000;    // scan points in the point-to-surface refinement
+  SurfaceRefineOptions refine;  // [frame.refine]: that refinement, with scale
   // The refinement alternates with stretching the reference along its own
   // axes (product 1, each factor within 1 +/- max_stretch), so that heads
   // of other proportions fit: another cephalic index, vault height, face.
@@ -379,13 +393,9 @@ struct AutoFrameOptions {
   double head_crop_below = 0.7;
   double head_crop_radius = 1.6;
   bool refine_symmetry = true;  // mid-sagittal plane from the scan's mirror symmetry
-  // The mirror is fitted onto the surface itself: rigid CPD of this many
-  // points, then point-to-surface refinement of symmetry_refine_points,
-  // Huber then Tukey's biweight (symmetry_tukey_c robust sigmas) so that an
-  // asymmetry (a flattening) does not pull the plane.
-  int symmetry_points = 2000;
-  int symmetry_refine_points = 8000;
-  double symmetry_tukey_c = 4.685;
+  // [frame.mirror]: the mirror fitted onto the surface itself (rigid CPD,
+  // then a robust point-to-surface refinement).
+  MirrorPlaneOptions mirror;
   double max_symmetry_correction_deg = 15.0;  // larger corrections are implausible and not applied
   // The correction is applied only when the fitted reference's own plane
   // lies within this of x = const (the generated heads, not a real one).
@@ -402,20 +412,24 @@ struct AutoFrameOptions {
   double medium_fit_median_mm = 5.0;
   double medium_symmetry_deg = 15.0;
   double medium_margin = 0.015;
+  // [frame.face_cut]: cuts the face off the generated reference head (the
+  // face-less reference) and tells which references have a face.
+  FaceCutOptions face_cut;
   LandmarkFrameOptions landmarks;  // --input-frame landmarks:FILE
   AnatomyOptions anatomy;
 
   template <class S>
   void subsections(S& s) {
+    s.section("coarse", coarse);
+    s.section("refine", refine);
+    s.section("mirror", mirror);
+    s.section("face_cut", face_cut);
     s.section("landmarks", landmarks);
     s.section("anatomy", anatomy);
   }
   template <class V>
   void visit(V& v) {
     v("coarse_points", coarse_points);
-    v("coarse_max_iterations", coarse_max_iterations);
-    v("coarse_tolerance", coarse_tolerance);
-    v("coarse_outlier_weight", coarse_outlier_weight);
     v("refine_candidates", refine_candidates);
     v("distinct_deg", distinct_deg);
     v("refine_points", refine_points);
@@ -429,9 +443,6 @@ struct AutoFrameOptions {
     v("head_crop_below", head_crop_below);
     v("head_crop_radius", head_crop_radius);
     v("refine_symmetry", refine_symmetry);
-    v("symmetry_points", symmetry_points);
-    v("symmetry_refine_points", symmetry_refine_points);
-    v("symmetry_tukey_c", symmetry_tukey_c);
     v("max_symmetry_correction_deg", max_symmetry_correction_deg);
     v("symmetric_reference_deg", symmetric_reference_deg);
     v("high_fit_median_mm", high_fit_median_mm);

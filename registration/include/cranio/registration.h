@@ -261,13 +261,30 @@ RegistrationResult refine_registration(RegistrationResult registration, const Me
 struct MirrorPlaneOptions {
   int cpd_points = 2000;     // mirrored points in the coarse rigid CPD
   int refine_points = 8000;  // mirrored points refined onto the surface
-  double tukey_c = 4.685;    // biweight after Huber in the refinement (0: Huber alone)
+  // [<section>.cpd]: the coarse fit; rigid, as a mirror image has the size of the surface.
+  CpdOptions cpd = [] {
+    CpdOptions c;
+    c.estimate_scale = false;
+    return c;
+  }();
+  // [<section>.refine]: rigid, Huber then Tukey's biweight, so that an
+  // asymmetry (a flattening) does not pull the plane.
+  SurfaceRefineOptions refine = [] {
+    SurfaceRefineOptions r;
+    r.estimate_scale = false;
+    r.tukey_c = 4.685;
+    return r;
+  }();
 
+  template <class S>
+  void subsections(S& s) {
+    s.section("cpd", cpd);
+    s.section("refine", refine);
+  }
   template <class V>
   void visit(V& v) {
     v("cpd_points", cpd_points);
     v("refine_points", refine_points);
-    v("tukey_c", tukey_c);
   }
 };
 struct MirrorPlane {

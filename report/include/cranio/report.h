@@ -170,10 +170,11 @@ struct HtmlReport {
 
 // Section [report.html].
 struct HtmlOptions {
-  // Surfaces larger than this are decimated for display (the numbers are
-  // not: they come from the full surfaces). Keeps an 80k-vertex comparison
+  // [report.html.decimation]: surfaces larger than its target (40000
+  // vertices, at least 1000) are decimated for display; the numbers are
+  // not, they come from the full surfaces. Keeps an 80k-vertex comparison
   // well under 15 MB.
-  int display_vertices = 40000;
+  DecimationOptions decimation = decimated_to(40000);
   Palette palette = Palette::Thesis;  // the page opens with it; a switch changes it
   // A capture's photograph is embedded as a JPEG at most this many pixels on
   // its longer side (a 3dMD texture is 4-8 Mpixel; 2048 keeps it near 1 MB).
@@ -181,16 +182,19 @@ struct HtmlOptions {
   int photo_jpeg_quality = 85;
   template <class V>
   void visit(V& v) {
-    v("display_vertices", display_vertices);
     v("photo_max_pixels", photo_max_pixels);
     v("photo_jpeg_quality", photo_jpeg_quality);
     v.choice("palette", palette, {{"thesis", Palette::Thesis}, {"colour_blind_safe", Palette::ColourBlindSafe}});
   }
+  template <class S>
+  void subsections(S& s) {
+    s.section("decimation", decimation);
+  }
 };
 
 // Written atomically. Text is escaped. Throws InputError for a missing
-// picture, a surface whose map has the wrong length, or display_vertices
-// below 1000.
+// picture, a surface whose map has the wrong length, or a display
+// decimation target below 1000 vertices.
 void write_html_report(const HtmlReport& report, const std::filesystem::path& path, const HtmlOptions& options = {});
 
 // Section [report.pdf]: report.pdf printed by headless Chromium, A4.

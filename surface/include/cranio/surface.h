@@ -153,14 +153,24 @@ struct DecimationOptions {
   int target_vertices = 0;  // 0: keep full resolution. The thesis used about 8000.
   int target_faces = 0;     // > 0: a face count instead (wins over target_vertices)
   double max_error = 0.05;  // bound on the collapse error relative to the mesh extent
+  // The CGAL repair after the collapse splits the few pinched edges left;
+  // it drops the fragments the split leaves behind below this share of the
+  // faces (and nothing larger: no component is dropped for being small).
+  double repair_min_fragment = 0.001;
 
   template <class V>
   void visit(V& v) {
     v("target_vertices", target_vertices);
     v("target_faces", target_faces);
     v("max_error", max_error);
+    v("repair_min_fragment", repair_min_fragment);
   }
 };
+inline DecimationOptions decimated_to(int target_vertices) {
+  DecimationOptions d;
+  d.target_vertices = target_vertices;
+  return d;
+}
 
 // One row of the per-stage report.
 struct StageReport {
@@ -300,7 +310,7 @@ Mesh faces_within_ball(const Mesh& mesh, const Eigen::Vector3d& centre, double r
 // after the forehead (a vault already cut, a phantom without a face) is
 // returned whole (status NoFace); one with a nose-like rise but no brow in
 // the top max_glabella_depth_fraction of its height is NoBrow, also uncut.
-// Section [face_cut].
+// Sections [atlas.face_cut] and [frame.face_cut].
 struct FaceCutOptions {
   double bin_mm = 2.0;                       // profile step, top down
   double dip_mm = 2.0;                       // the profile must fall this far below the glabella ...
@@ -310,7 +320,14 @@ struct FaceCutOptions {
   double max_glabella_depth_fraction = 0.6;  // the glabella is searched in the top fraction of the height
   double bridge_radius_mm = 50.0;            // the bridge's ends are searched within this distance of the dip
   double bridge_angle_deg = 15.0;            // the head's vertical from the bridge, turned forwards (crown anterior)
+  // [<section>.cleanup] after the cut: keeps the vault's component, so that
+  // pieces the plane cuts off (an ear lobe, the chin's tip) go.
+  CleanupOptions cleanup;
 
+  template <class S>
+  void subsections(S& s) {
+    s.section("cleanup", cleanup);
+  }
   template <class V>
   void visit(V& v) {
     v("bin_mm", bin_mm);
