@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cranio/core/civil_date.h>
 #include <cranio/core/privacy.h>
 #include <cranio/pipeline.h>
 
@@ -59,6 +60,17 @@ TEST(Privacy, AgesAreCompletedTenthsOfAMonth) {
   EXPECT_DOUBLE_EQ(completed_tenth_months(90.0 / 30.4375), 2.9);
   EXPECT_DOUBLE_EQ(completed_tenth_months(4.37), 4.3);
   EXPECT_TRUE(std::isnan(completed_tenth_months(std::numeric_limits<double>::quiet_NaN())));
+}
+
+TEST(Privacy, DicomDatesCountDaysOnTheGregorianCalendar) {
+  EXPECT_EQ(days_from_civil(1970, 1, 1), 0);
+  EXPECT_EQ(dicom_date_days("20240301").value() - dicom_date_days("20240228").value(), 2);  // leap year
+  EXPECT_EQ(dicom_date_days("21000301").value() - dicom_date_days("21000228").value(), 1);  // not one
+  EXPECT_EQ(dicom_date_days("20000301").value() - dicom_date_days("20000228").value(), 2);  // 400-year rule
+  for (const char* d : {"19991231", "20000229", "20260401", "18991231"})
+    EXPECT_EQ(civil_from_days(dicom_date_days(d).value()), d);
+  for (const char* bad : {"", "2024", "20241301", "20240100", "2024-03-01"}) EXPECT_FALSE(dicom_date_days(bad)) << bad;
+  EXPECT_DOUBLE_EQ(365.25 / 12.0, kDaysPerMonth);
 }
 
 // A subject key such as an MRN never reaches the store: the subjects and

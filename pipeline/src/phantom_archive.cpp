@@ -7,6 +7,7 @@
 // are ISO 9660 style (DICOMDIR-ready); identifying fields are filled in, as
 // real archives have them, so that tests can check they never leak.
 #include <cranio/core.h>
+#include <cranio/core/civil_date.h>
 #include <cranio/core/hash.h>
 #include <cranio/core/privacy.h>
 #include <cranio/ingest.h>
@@ -20,30 +21,6 @@ namespace cranio {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Civil date <-> days since 1970-01-01 (proleptic Gregorian).
-long days_from_civil(int y, int m, int d) {
-  y -= m <= 2;
-  const long era = (y >= 0 ? y : y - 399) / 400;
-  const long yoe = y - era * 400;
-  const long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  return era * 146097 + yoe * 365 + yoe / 4 - yoe / 100 + doy - 719468;
-}
-
-std::string civil_from_days(long z) {
-  z += 719468;
-  const long era = (z >= 0 ? z : z - 146096) / 146097;
-  const long doe = z - era * 146097;
-  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const long mp = (5 * doy + 2) / 153;
-  const long d = doy - (153 * mp + 2) / 5 + 1;
-  const long m = mp < 10 ? mp + 3 : mp - 9;
-  const long y = yoe + era * 400 + (m <= 2);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%04ld%02ld%02ld", y, m, d);
-  return buf;
-}
 
 struct Kernels {
   const char* soft;
@@ -85,11 +62,11 @@ StudySpec draw_study(int i, const ArchivePhantomOptions& o, std::mt19937_64& rng
     std::snprintf(as, sizeof as, "%03dM", months);
     s.patient_age = as;
     s.age_months = months;
-    s.birth_date = civil_from_days(study_day - static_cast<long>(std::lround(months * 30.4375)) - 3);
+    s.birth_date = civil_from_days(study_day - static_cast<long>(std::lround(months * kDaysPerMonth)) - 3);
   } else {
-    const long days = static_cast<long>(std::floor(age(rng) * 30.4375));
+    const long days = static_cast<long>(std::floor(age(rng) * kDaysPerMonth));
     s.birth_date = civil_from_days(study_day - days);
-    s.age_months = static_cast<double>(days) / 30.4375;
+    s.age_months = static_cast<double>(days) / kDaysPerMonth;
   }
   s.no_eligible = o.no_eligible_every > 0 && i % o.no_eligible_every == 0;
   s.truncated = !s.no_eligible && o.broken_studies_every > 0 && i % o.broken_studies_every == 0;

@@ -2,6 +2,7 @@
 // files a DICOMDIR references.
 #include "dicom_header.h"
 
+#include <cranio/core/civil_date.h>
 #include <cranio/core/error.h>
 #include <cranio/core/privacy.h>
 #include <algorithm>
@@ -34,20 +35,6 @@ bool get_doubles(DcmItem& ds, const DcmTagKey& tag, double* out, int n) {
   return true;
 }
 
-// DICOM dates YYYYMMDD -> days since an epoch (civil calendar).
-bool date_days(const std::string& d, long& days) {
-  if (d.size() < 8) return false;
-  int y = 0, m = 0, dd = 0;
-  if (std::sscanf(d.c_str(), "%4d%2d%2d", &y, &m, &dd) != 3 || m < 1 || m > 12 || dd < 1 || dd > 31) return false;
-  y -= m <= 2;
-  const long era = (y >= 0 ? y : y - 399) / 400;
-  const long yoe = y - era * 400;
-  const long doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + dd - 1;
-  const long doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  days = era * 146097 + doe - 719468;
-  return true;
-}
-
 }  // namespace
 
 std::string get_string(DcmItem& ds, const DcmTagKey& tag) {
@@ -69,10 +56,10 @@ Demographics read_demographics(DcmItem& ds) {
     const double n = std::atof(age.substr(0, 3).c_str());
     switch (age[3]) {
       case 'D':
-        d.age_months = n / 30.4375;
+        d.age_months = n / kDaysPerMonth;
         break;
       case 'W':
-        d.age_months = n * 7.0 / 30.4375;
+        d.age_months = n * 7.0 / kDaysPerMonth;
         break;
       case 'M':
         d.age_months = n;
@@ -86,10 +73,9 @@ Demographics read_demographics(DcmItem& ds) {
   }
   if (std::isnan(d.age_months)) {
     // The birth date is used here and dropped: only the age leaves this function.
-    long birth = 0, study = 0;
-    if (date_days(get_string(ds, DCM_PatientBirthDate), birth) && date_days(get_string(ds, DCM_StudyDate), study) &&
-        study >= birth)
-      d.age_months = static_cast<double>(study - birth) / 30.4375;
+    const std::optional<long> birth = dicom_date_days(get_string(ds, DCM_PatientBirthDate));
+    const std::optional<long> study = dicom_date_days(get_string(ds, DCM_StudyDate));
+    if (birth && study && *study >= *birth) d.age_months = static_cast<double>(*study - *birth) / kDaysPerMonth;
   }
   d.age_months = completed_tenth_months(d.age_months);
   return d;
