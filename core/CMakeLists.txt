@@ -6,6 +6,7 @@ add_library(cranio_core
   src/completed_tenth_months.cpp
   src/durable.cpp
   src/atomic_file.cpp
+  src/civil_date.cpp
   src/closest_point.cpp
   src/config.cpp
   src/error.cpp
@@ -27,6 +28,7 @@ add_library(cranio_core
   src/share_on_surface.cpp
   src/sha256.cpp
   src/similarity_fit.cpp
+  src/text_format.cpp
   src/ply_io.cpp
   src/stl_io.cpp
   src/vtk_io.cpp

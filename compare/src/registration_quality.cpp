@@ -3,6 +3,7 @@
 #include <cranio/compare.h>
 #include <cranio/core/closest_point.h>
 #include <cranio/core/share_on_surface.h>
+#include <cranio/core/text_format.h>
 #include <Eigen/SVD>
 
 #include <algorithm>
@@ -15,9 +16,7 @@ namespace cranio {
 namespace {
 
 std::string num(double x, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
+  return fixed_number(x, digits, "nan");
 }
 
 }  // namespace

@@ -14,10 +14,9 @@ namespace cranio {
 namespace {
 
 namespace fs = std::filesystem;
-using pipeline_detail::strf;
 
 std::string num(double x, int digits) {
-  return std::isfinite(x) ? strf("%.*f", digits, x) : "unknown";
+  return fixed_number(x, digits);
 }
 
 // Members per whole month of age and sex.

@@ -1,5 +1,6 @@
 // report.html of a comparison: the page surgeons read, self-contained.
 #include <cranio/core.h>
+#include <cranio/core/text_format.h>
 
 #include <cstdio>
 #include <tuple>
@@ -13,10 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string num(double x, int digits = 3) {
-  if (!std::isfinite(x)) return "unavailable";
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, x);
-  return text;
+  return fixed_number(x, digits, "unavailable");
 }
 
 HtmlTable scores_table(const Comparison& c, const std::string& b_name, const CompareOptions& o) {

@@ -18,7 +18,6 @@ namespace cranio {
 namespace {
 
 namespace fs = std::filesystem;
-using pipeline_detail::strf;
 
 struct Variant {
   const char* name;

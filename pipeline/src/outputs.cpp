@@ -23,15 +23,6 @@ Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const C
   return c;
 }
 
-std::string strf(const char* format, ...) {
-  char text[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
-  va_end(args);
-  return text;
-}
-
 void make_output_folder(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -1,6 +1,7 @@
 // Helpers the pipeline's output writers share (private to pipeline/).
 #pragma once
 
+#include <cranio/core/text_format.h>
 #include <cranio/pipeline.h>
 
 namespace cranio::pipeline_detail {
@@ -12,9 +13,6 @@ void colour_by(Mesh& mesh, const Eigen::VectorXd& c);
 // c(k) of formula 3.11 per vertex, with the comparison's handling of
 // negative curvature; `alpha` mm (principal, H) or mm^2 (K).
 Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CompareOptions& options);
-
-// printf into a std::string (messages of up to 511 characters).
-std::string strf(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
 // Creates an output folder; throws InputError naming it when it cannot.
 void make_output_folder(const std::filesystem::path& dir);
