@@ -14,6 +14,7 @@ configure_file(src/presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.
 
 add_library(cranio_pipeline
   src/atlas_add.cpp
+  src/atlas_commands.cpp
   src/atlas_report.cpp
   src/compare_metrics.cpp
   src/compare_outputs.cpp

@@ -127,7 +127,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
                        {"b", run.atlas ? (rq.keep_identifiers ? rq.atlas_store + " " : std::string("atlas ")) + "(" +
                                              run.atlas->bin + ")"
                                        : input(rq.b)},
-                       {"input_frame", rq.input_frame}};
+                       {"input_frame", rq.frame.frame}};
   return metrics;
 }
 

@@ -23,8 +23,7 @@ class Placer {
  public:
   Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
   Mesh operator()(const std::string& file, const std::string& role) {
-    PlacedSurface p =
-        read_in_lps(file, {rq_.input_frame, rq_.reference, rq_.accept_low_confidence}, run_, &reference_, role);
+    PlacedSurface p = read_in_lps(file, rq_.frame, run_, &reference_, role);
     out_.frames[role] = p.frame;
     out_.units[role] = p.units;
     if (role == "a" && p.mesh.has_texture()) {
@@ -79,6 +78,7 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   if (!rq.b.empty()) require_input_path(rq.b, "b");
   if (!rq.atlas_store.empty()) require_input_path(rq.atlas_store, "--atlas");
   require_output_folder(rq.out_dir, "--out");
+  check_html_options(s.report.html);
   CompareRun out;
   Placer place(rq, run, out);
   const Mesh a = place(rq.a, "a");

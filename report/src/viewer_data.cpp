@@ -130,9 +130,7 @@ nlohmann::json surface_json(const ViewerSurface& s, const HtmlOptions& o) {
 }  // namespace
 
 nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& o) {
-  if (o.decimation.target_vertices < 1000)
-    throw InputError("the display decimation's target must be at least 1000 vertices",
-                     ErrorContext("", "", "[report.html.decimation] target_vertices"));
+  check_html_options(o);
   nlohmann::json j;
   j["palette"] = o.palette == Palette::Thesis ? "thesis" : "colour_blind_safe";
   for (const auto& [name, p] : {std::pair{"thesis", Palette::Thesis}, {"colour_blind_safe", Palette::ColourBlindSafe}})
@@ -146,3 +144,13 @@ nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const Htm
 }
 
 }  // namespace cranio::report_detail
+
+namespace cranio {
+
+void check_html_options(const HtmlOptions& o) {
+  if (o.decimation.target_vertices < 1000)
+    throw InputError("the display decimation's target must be at least 1000 vertices",
+                     ErrorContext("", "", "[report.html.decimation] target_vertices"));
+}
+
+}  // namespace cranio

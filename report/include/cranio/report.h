@@ -196,6 +196,10 @@ struct HtmlOptions {
 // picture, a surface whose map has the wrong length, or a display
 // decimation target below 1000 vertices.
 void write_html_report(const HtmlReport& report, const std::filesystem::path& path, const HtmlOptions& options = {});
+// Throws InputError for options write_html_report refuses (a display
+// decimation target below 1000 vertices), so that a command can refuse them
+// before it writes anything.
+void check_html_options(const HtmlOptions& options);
 
 // Section [report.pdf]: report.pdf printed by headless Chromium, A4.
 struct PdfOptions {

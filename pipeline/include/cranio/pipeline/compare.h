@@ -1,0 +1,82 @@
+// Comparison (`cranio compare`): thesis chapter 3 plus its outputs.
+// Part of the pipeline stage (cranio/pipeline.h, docs/architecture.md).
+#pragma once
+
+#include <cranio/pipeline/input_frame.h>
+
+namespace cranio {
+
+// ---------------------------------------------------------------------------
+// Comparison (`cranio compare`): thesis chapter 3 plus its outputs.
+
+struct CompareRequest {
+  std::string a;            // pre-surgery or subject surface
+  std::string b;            // post-surgery or reference surface; empty with an atlas
+  std::string atlas_store;  // compare against this store's bin mean instead of b
+  std::string bin;          // the bin; empty: from age and sex
+  double age_months = std::numeric_limits<double>::quiet_NaN();
+  std::string sex;
+  FrameRequest frame;                     // the inputs' frame (both; a CT stays in its headers' LPS)
+  bool accept_poor_registration = false;  // go on when b did not land on a ([compare.quality]); the report says so
+  std::filesystem::path out_dir;
+  bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.pdf])
+  bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
+};
+
+// Scan a's measures on the standards clinics read them against
+// (docs/indices.md): CVAI and its CHOA level, CVA, the cephalic index's
+// class, head circumference on the WHO standard. NaN / 0 / empty where the
+// surface gives no such index.
+struct StandardMeasures {
+  double cvai_percent = std::numeric_limits<double>::quiet_NaN();
+  int choa_level = 0;                                        // 1-5; 0: no CVAI
+  double cva_mm = std::numeric_limits<double>::quiet_NaN();  // |diagonal difference|
+  double cephalic_index = std::numeric_limits<double>::quiet_NaN();
+  std::string cephalic_index_class;
+  StandardPlacement head_circumference_who;  // cm
+};
+StandardMeasures standard_measures(const HeadIndices& indices, double age_months, const std::string& sex);
+nlohmann::json standard_measures_json(const StandardMeasures& measures);
+// One line: "CVAI 7.4 % (CHOA level 3: ...), CVA 9.1 mm; CI 84.0 (...); HC ...".
+std::string standard_measures_text(const StandardMeasures& measures);
+
+// The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
+struct AtlasComparison {
+  std::string bin;
+  int members = 0;
+  Atlas moved;  // the atlas mean moved onto the scan (its vertex order kept)
+  AtlasDeviation deviation;
+};
+
+struct CompareRun {
+  Comparison comparison;
+  std::optional<AtlasComparison> atlas;
+  std::map<std::string, InputFrame> frames;  // "a", "b" (b absent with an atlas)
+  std::map<std::string, UnitsResult> units;  // what each input file was read in
+  // Scan a's texture (a textured capture), for the report's "as
+  // photographed" colouring; a's per-vertex uv is its array kTextureUvArray.
+  Texture a_texture;
+  // Scan a's cephalic index on the reference curve for --age-months and
+  // --sex (not placed, with the reason, when either is unknown).
+  ReferencePlacement ci_reference;
+  StandardMeasures standards;         // scan a's
+  std::vector<std::string> pictures;  // file names in out_dir
+  std::string pictures_skipped;       // why, when no picture was drawn
+  nlohmann::json metrics;             // as written to metrics.json
+};
+
+// The per-vertex (u, v) array a textured scan carries through the comparison.
+inline constexpr const char* kTextureUvArray = "texture_uv";
+
+// Reads, places, compares and writes every output of a comparison:
+// a_features.vtp, b_features.vtp, a_/b_/dc_{k1,k2,H,K}.ply, per_vertex.csv,
+// histogram PNGs, renderings, metrics.json, report.html and config.toml.
+// Errors name the file of the surface they blame.
+CompareRun run_compare(const CompareRequest& request, const Run& run);
+
+// The scan `a_head` against an atlas whose mean became `b_head` by the
+// comparison's registration (b_head keeps the atlas's vertex order).
+AtlasComparison compare_with_atlas(const Atlas& atlas, const std::string& bin, const Comparison& comparison,
+                                   const AtlasOptions& options);
+
+}  // namespace cranio
