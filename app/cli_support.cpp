@@ -16,22 +16,48 @@ Settings& Context::settings() {
     settings_ = resolve_settings(options_.preset, file);
     for (const auto& [flag, apply] : bound_) {
       apply(*settings_);
-      flagged(flag);
+      flags_.push_back(flag);
     }
     apply_runtime(settings_->runtime);
   }
   return *settings_;
 }
 
+void Context::bind(const std::string& flag, std::function<void(Settings&)> apply) {
+  if (settings_) {
+    apply(*settings_);
+    flags_.push_back(flag);
+  } else {
+    bound_.push_back({flag, std::move(apply)});
+  }
+}
+
+CLI::Option* add_setting_flag(CLI::App* command, Context& context, const std::string& name, const std::string& help,
+                              std::function<void(Settings&)> set) {
+  return command->add_flag_callback(
+      name, [&context, name, set] { context.bind(name, set); }, help);
+}
+
 void add_units_option(CLI::App* command, Context& context) {
-  command
-      ->add_option_function<std::string>(
-          "--units",
-          [&context](const std::string& units) {
-            context.bind("--units", [units](Settings& s) { s.input.units = units; });
-          },
-          "Units of the surface files: mm, cm, m, or auto (recognised from a head's size; default)")
+  add_setting<std::string>(command, context, "--units",
+                           "Units of the surface files: mm, cm, m, or auto (recognised from a head's size; default)",
+                           [](Settings& s, const std::string& units) { s.input.units = units; })
       ->check(CLI::IsMember({"mm", "cm", "m", "auto"}));
+}
+
+CLI::Option* add_frame_options(CLI::App* command, FrameRequest& frame, const std::string& name) {
+  CLI::Option* o = command->add_option(
+      name, frame.frame,
+      "Frame of the inputs: an orientation code (lps = DICOM patient, ras, lsa, ...: where +x, +y, +z point), "
+      "landmarks:FILE (.mrk.json, .fcsv, .csv name,x,y,z, .vtp), or auto (3dMD scans: aligned to a reference head); "
+      "outputs are in LPS, and a CT stays in its headers' LPS");
+  if (!frame.frame.empty()) o->capture_default_str();
+  command->add_option("--reference", frame.reference,
+                      "Reference head in LPS for " + name +
+                          " auto (default: generated heads with and without a face, and the bundled template vault)");
+  command->add_flag("--accept-low-confidence", frame.accept_low_confidence,
+                    "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  return o;
 }
 
 Run Context::run(bool progress_at_terminal) {

@@ -31,13 +31,11 @@ class Context {
   // Commands apply their flags to it before they run, so that the record
   // is what ran.
   Settings& settings();
-  // Marks a flag that changed a setting, for the record's source line.
-  void flagged(const std::string& flag) { flags_.push_back(flag); }
   // Binds `flag` to a setting: when the flag is given, `apply` sets it as
-  // the settings are resolved, and the flag is recorded, in one step.
-  void bind(const std::string& flag, std::function<void(Settings&)> apply) {
-    bound_.push_back({flag, std::move(apply)});
-  }
+  // the settings are resolved (at once if they are already), and the flag
+  // is recorded for the record's source line, in one step. Commands use
+  // add_setting and add_setting_flag below rather than calling it.
+  void bind(const std::string& flag, std::function<void(Settings&)> apply);
   // The run: settings as they are now, their source, and sinks: results to
   // stdout; progress to stderr with -v (or, if asked, whenever stderr is a
   // terminal).
@@ -59,8 +57,27 @@ class Context {
   int exit_code_ = 0;
 };
 
+// An option that sets a setting: `name` as CLI11 takes it ("--mode"), and
+// `set` applies the given value to the tree. The flag is recorded whenever
+// it is given; nothing else may change the settings for a flag.
+template <class T>
+CLI::Option* add_setting(CLI::App* command, Context& context, const std::string& name, const std::string& help,
+                         std::function<void(Settings&, const T&)> set) {
+  return command->add_option_function<T>(
+      name, [&context, name, set](const T& value) { context.bind(name, [set, value](Settings& s) { set(s, value); }); },
+      help);
+}
+// A flag without a value that sets a setting.
+CLI::Option* add_setting_flag(CLI::App* command, Context& context, const std::string& name, const std::string& help,
+                              std::function<void(Settings&)> set);
+
 // --units mm|cm|m|auto, bound to [input] units: for every command that
 // reads a surface.
 void add_units_option(CLI::App* command, Context& context);
+
+// The input-frame flags of every command that places a surface in LPS:
+// `name` (--input-frame; `mesh transform` calls it --frame), --reference
+// and --accept-low-confidence. Returns the frame option.
+CLI::Option* add_frame_options(CLI::App* command, FrameRequest& frame, const std::string& name = "--input-frame");
 
 }  // namespace cranio::app

@@ -35,22 +35,13 @@ void add_compare_command(CLI::App& app, Context& context) {
       "Subject age in months: places the indices on the reference curves and picks the atlas bin (with --sex)");
   cmd->add_option("--sex", rq->sex, "Subject sex F or M (with --age-months)")->check(CLI::IsMember({"F", "M"}));
   cmd->add_option("-o,--out", *out, "Output folder (created if missing)")->required();
-  cmd->add_option("--input-frame", rq->input_frame,
-                  "Frame of the inputs: an orientation code (lps = DICOM patient, ras, lsa, ...: where +x, +y, +z "
-                  "point), landmarks:FILE (.mrk.json, .fcsv, .csv name,x,y,z, .vtp), or auto (3dMD scans: aligned to "
-                  "a reference head)")
-      ->capture_default_str();
-  cmd->add_flag("--accept-low-confidence", rq->accept_low_confidence,
-                "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  add_frame_options(cmd, rq->frame);
   cmd->add_flag("--accept-poor-registration", rq->accept_poor_registration,
                 "Go on when b did not land on a ([compare.quality]; otherwise exit 3); the report says so");
   cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, printed by headless Chromium; [report.pdf])");
   cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
                 "Name the input files in the report (by default it says scan a / scan b: file names may identify "
                 "the patient)");
-  cmd->add_option("--reference", rq->reference,
-                  "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
-                  "the bundled template vault)");
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
   cmd->callback([&context, rq, out] {

@@ -18,15 +18,7 @@ void add_features_command(CLI::App& app, Context& context) {
   cmd->add_option("-o,--output", a->output, "Mesh with the features as per-vertex arrays (.vtp recommended)")
       ->required();
   cmd->add_option("--csv", a->csv, "Per-vertex CSV: x, y, z, nx, ny, nz, area, k1, k2, H, K");
-  cmd->add_option("--input-frame", a->frame.frame,
-                  "Frame of the input: an orientation code (lps, ras, lsa, ...: where +x, +y, +z point), "
-                  "landmarks:FILE or auto; outputs are in LPS")
-      ->capture_default_str();
-  cmd->add_option("--reference", a->frame.reference,
-                  "Reference head in LPS for --input-frame auto (default: generated heads with and without a face, and "
-                  "the bundled template vault)");
-  cmd->add_flag("--accept-low-confidence", a->frame.accept_low_confidence,
-                "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  add_frame_options(cmd, a->frame);
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
   cmd->callback([&context, a] {

@@ -50,16 +50,17 @@ void add_ingest_command(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("ingest", "Add every eligible head CT of archive folders or DICOMDIRs to the atlas");
   struct Args {
     IngestRequest request;
-    int workers = 0;
-    bool retry_failed = false, show_paths = false;
+    bool show_paths = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("roots", a->request.roots, "Archive folders (searched recursively) or DICOMDIR files");
   cmd->add_option("--store", a->request.store, "Atlas store (created when missing)");
-  cmd->add_option("--workers", a->workers, "Surface extractions in parallel ([ingest] workers)")
+  add_setting<int>(cmd, context, "--workers", "Surface extractions in parallel ([ingest] workers)",
+                   [](Settings& s, const int& workers) { s.ingest.workers = workers; })
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--dry-run", a->request.dry_run, "Print what would be taken, and why each other series is not");
-  cmd->add_flag("--retry-failed", a->retry_failed, "Process series that failed in an earlier run again");
+  add_setting_flag(cmd, context, "--retry-failed", "Process series that failed in an earlier run again",
+                   [](Settings& s) { s.ingest.retry_failed = true; });
   cmd->add_flag(
       "--show-paths", a->show_paths,
       "List unreadable files, and in a dry run's --json each series' files, by path (paths may identify patients)");
@@ -69,15 +70,6 @@ void add_ingest_command(CLI::App& app, Context& context) {
     if (!cmd->get_subcommands().empty()) return;  // status, extract, merge
     if (a->request.roots.empty() || a->request.store.empty())
       throw CLI::ValidationError("ingest", "give archive folders and --store STORE (or: cranio ingest status STORE)");
-    IngestOptions& o = context.settings().ingest;
-    if (a->workers > 0) {
-      o.workers = a->workers;
-      context.flagged("--workers");
-    }
-    if (a->retry_failed) {
-      o.retry_failed = true;
-      context.flagged("--retry-failed");
-    }
     const IngestRun r = run_ingest(a->request, context.run(), ingest_progress_printer());
     if (a->request.dry_run)
       std::printf("%s", ingest_plan_text(r, a->show_paths).c_str());
@@ -92,25 +84,20 @@ void add_ingest_command(CLI::App& app, Context& context) {
 
 void add_phantom_archive_command(CLI::App& phantom, Context& context) {
   auto* cmd = phantom.add_subcommand("archive", "Write a PACS-like CT archive with the expected choices in truth.json");
-  struct Args {
-    std::string output;
-    int studies = 0, seed = -1;
-    bool dicomdir = false;
-  };
-  auto a = std::make_shared<Args>();
-  cmd->add_option("-o,--output", a->output, "Folder to create (must not exist)")->required();
-  cmd->add_option("--studies", a->studies, "Number of studies ([fixtures.archive] studies)")
+  auto output = std::make_shared<std::string>();
+  cmd->add_option("-o,--output", *output, "Folder to create (must not exist)")->required();
+  add_setting<int>(cmd, context, "--studies", "Number of studies ([fixtures.archive] studies)",
+                   [](Settings& s, const int& n) { s.archive.studies = n; })
       ->check(CLI::Range(1, 9999));
-  cmd->add_option("--seed", a->seed, "Seed of ages, sexes, UIDs and noise");
-  cmd->add_flag("--dicomdir", a->dicomdir, "Also write a DICOMDIR at the top");
-  cmd->callback([&context, a] {
-    ArchivePhantomOptions& o = context.settings().archive;
-    if (a->studies > 0) o.studies = a->studies;
-    if (a->seed >= 0) o.seed = a->seed;
-    if (a->dicomdir) o.dicomdir = true;
-    const ArchivePhantomRun r = run_phantom_archive(a->output, context.run());
-    std::printf("archive: %d studies, %d DICOM files -> %s\n", r.studies, r.files, a->output.c_str());
-    context.write_summary({{"studies", r.studies}, {"files", r.files}, {"output", a->output}});
+  add_setting<int>(cmd, context, "--seed", "Seed of ages, sexes, UIDs and noise ([fixtures.archive] seed)",
+                   [](Settings& s, const int& seed) { s.archive.seed = seed; })
+      ->check(CLI::NonNegativeNumber);
+  add_setting_flag(cmd, context, "--dicomdir", "Also write a DICOMDIR at the top",
+                   [](Settings& s) { s.archive.dicomdir = true; });
+  cmd->callback([&context, output] {
+    const ArchivePhantomRun r = run_phantom_archive(*output, context.run());
+    std::printf("archive: %d studies, %d DICOM files -> %s\n", r.studies, r.files, output->c_str());
+    context.write_summary({{"studies", r.studies}, {"files", r.files}, {"output", *output}});
   });
 }
 

@@ -15,50 +15,35 @@ Eigen::Vector3d triple(const std::vector<double>& v, std::size_t at) {
 void add_resampling_tools(CLI::App& mesh, Context& context) {
   struct DecimateArgs {
     MeshToolRequest rq;
-    int vertices = 0, faces = 0;
   };
   auto d = std::make_shared<DecimateArgs>();
   auto* dec = add_mesh_tool(mesh, context, "decimate", "Quadric edge collapse to a vertex or face count", d->rq);
-  auto* ov = dec->add_option("--vertices", d->vertices, "Target vertex count");
-  dec->add_option("--faces", d->faces, "Target face count")->excludes(ov);
-  dec->callback([&context, d] {
-    DecimationOptions& o = context.settings().surface.decimation;
-    if (d->vertices > 0) {
-      o.target_vertices = d->vertices;
-      o.target_faces = 0;
-      context.flagged("--vertices");
-    }
-    if (d->faces > 0) {
-      o.target_faces = d->faces;
-      context.flagged("--faces");
-    }
-    print_mesh_tool_run(run_mesh_decimate(d->rq, context.run()), d->rq, context);
-  });
+  auto* ov = add_setting<int>(dec, context, "--vertices", "Target vertex count", [](Settings& s, const int& n) {
+               s.surface.decimation.target_vertices = n;
+               s.surface.decimation.target_faces = 0;
+             })->check(CLI::PositiveNumber);
+  add_setting<int>(dec, context, "--faces", "Target face count",
+                   [](Settings& s, const int& n) { s.surface.decimation.target_faces = n; })
+      ->check(CLI::PositiveNumber)
+      ->excludes(ov);
+  dec->callback([&context, d] { print_mesh_tool_run(run_mesh_decimate(d->rq, context.run()), d->rq, context); });
 
   struct SmoothArgs {
     MeshToolRequest rq;
-    std::string method;
-    int iterations = -1;
   };
   auto s = std::make_shared<SmoothArgs>();
   auto* smooth = add_mesh_tool(mesh, context, "smooth", "Smooth vertex positions (Taubin keeps the volume)", s->rq);
-  smooth->add_option("--method", s->method, "taubin, laplacian or windowed-sinc (default [smoothing])")
+  add_setting<std::string>(smooth, context, "--method", "taubin, laplacian or windowed-sinc (default [smoothing])",
+                           [](Settings& st, const std::string& m) {
+                             st.surface.smoothing.method = m == "taubin"      ? SmoothingMethod::Taubin
+                                                           : m == "laplacian" ? SmoothingMethod::Laplacian
+                                                                              : SmoothingMethod::WindowedSinc;
+                           })
       ->check(CLI::IsMember({"taubin", "laplacian", "windowed-sinc", "windowed_sinc"}));
-  smooth->add_option("--iterations", s->iterations, "Iterations (default [smoothing])");
-  smooth->callback([&context, s] {
-    SmoothingOptions& o = context.settings().surface.smoothing;
-    if (!s->method.empty()) {
-      o.method = s->method == "taubin"      ? SmoothingMethod::Taubin
-                 : s->method == "laplacian" ? SmoothingMethod::Laplacian
-                                            : SmoothingMethod::WindowedSinc;
-      context.flagged("--method");
-    }
-    if (s->iterations >= 0) {
-      o.iterations = s->iterations;
-      context.flagged("--iterations");
-    }
-    print_mesh_tool_run(run_mesh_smooth(s->rq, context.run()), s->rq, context);
-  });
+  add_setting<int>(smooth, context, "--iterations", "Iterations (default [smoothing])", [](Settings& st, const int& n) {
+    st.surface.smoothing.iterations = n;
+  })->check(CLI::NonNegativeNumber);
+  smooth->callback([&context, s] { print_mesh_tool_run(run_mesh_smooth(s->rq, context.run()), s->rq, context); });
 }
 
 void add_geometry_tools(CLI::App& mesh, Context& context) {
@@ -88,11 +73,7 @@ void add_geometry_tools(CLI::App& mesh, Context& context) {
   t->frame.frame.clear();  // no default: a matrix or a frame must be named
   auto* tr = add_mesh_tool(mesh, context, "transform", "Apply a 4x4 matrix, or move into LPS by a frame", t->io);
   auto* om = tr->add_option("--matrix", t->matrix, "16 numbers row by row (inline or a file)");
-  tr->add_option("--frame", t->frame.frame, "Any --input-frame value: LPS, RAS, ..., landmarks:FILE, auto")
-      ->excludes(om);
-  tr->add_option("--reference", t->frame.reference, "Reference head in LPS for --frame auto");
-  tr->add_flag("--accept-low-confidence", t->frame.accept_low_confidence,
-               "Go on when the automatic frame's confidence is low (otherwise exit 3)");
+  add_frame_options(tr, t->frame, "--frame")->excludes(om);
   tr->callback([&context, t] { print_mesh_tool_run(run_mesh_transform(*t, context.run()), t->io, context); });
 }
 

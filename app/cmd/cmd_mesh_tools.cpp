@@ -38,44 +38,32 @@ namespace {
 void add_repair_tools(CLI::App& mesh, Context& context) {
   struct CleanArgs {
     MeshToolRequest rq;
-    double min_fraction = -1.0;
   };
   auto c = std::make_shared<CleanArgs>();
   auto* clean = add_mesh_tool(mesh, context, "clean",
                               "Merge duplicate vertices; drop degenerate faces, small components, isolated "
                               "vertices; repair non-manifold edges and vertices",
                               c->rq);
-  clean->add_option("--min-component-fraction", c->min_fraction,
-                    "Keep every component with at least this share of the faces (default: the largest only)");
-  clean->callback([&context, c] {
-    if (c->min_fraction >= 0.0) {
-      context.settings().surface.cleanup.keep_largest_component = false;
-      context.settings().surface.cleanup.min_component_fraction = c->min_fraction;
-      context.flagged("--min-component-fraction");
-    }
-    print_mesh_tool_run(run_mesh_clean(c->rq, context.run()), c->rq, context);
-  });
+  add_setting<double>(clean, context, "--min-component-fraction",
+                      "Keep every component with at least this share of the faces (default: the largest only)",
+                      [](Settings& s, const double& fraction) {
+                        s.surface.cleanup.keep_largest_component = false;
+                        s.surface.cleanup.min_component_fraction = fraction;
+                      })
+      ->check(CLI::Range(0.0, 1.0));
+  clean->callback([&context, c] { print_mesh_tool_run(run_mesh_clean(c->rq, context.run()), c->rq, context); });
 
   struct FillArgs {
     MeshToolRequest rq;
-    double max_perimeter = -1.0;
-    bool flat = false;
   };
   auto f = std::make_shared<FillArgs>();
   auto* fill = add_mesh_tool(mesh, context, "fill-holes", "Close holes up to a perimeter with faired patches", f->rq);
-  fill->add_option("--max-perimeter-mm", f->max_perimeter, "Longest hole boundary filled (default [fill_holes])");
-  fill->add_flag("--flat", f->flat, "Leave the patches flat (no fairing)");
-  fill->callback([&context, f] {
-    if (f->max_perimeter >= 0.0) {
-      context.settings().fill_holes.max_perimeter_mm = f->max_perimeter;
-      context.flagged("--max-perimeter-mm");
-    }
-    if (f->flat) {
-      context.settings().fill_holes.fair = false;
-      context.flagged("--flat");
-    }
-    print_mesh_tool_run(run_mesh_fill_holes(f->rq, context.run()), f->rq, context);
-  });
+  add_setting<double>(fill, context, "--max-perimeter-mm", "Longest hole boundary filled (default [fill_holes])",
+                      [](Settings& s, const double& mm) { s.fill_holes.max_perimeter_mm = mm; })
+      ->check(CLI::NonNegativeNumber);
+  add_setting_flag(fill, context, "--flat", "Leave the patches flat (no fairing)",
+                   [](Settings& s) { s.fill_holes.fair = false; });
+  fill->callback([&context, f] { print_mesh_tool_run(run_mesh_fill_holes(f->rq, context.run()), f->rq, context); });
 
   auto o = std::make_shared<MeshToolRequest>();
   auto* shell = add_mesh_tool(mesh, context, "outer-shell",

@@ -14,39 +14,42 @@ void add_phantom_command(CLI::App& app, Context& context) {
   auto* cmd = phantom->add_subcommand("ct", "Write an infant CT head phantom as a DICOM series");
   struct Args {
     std::string output;
-    std::vector<int> size;
-    std::vector<double> spacing;
-    double tilt = std::numeric_limits<double>::quiet_NaN(), noise = std::numeric_limits<double>::quiet_NaN();
-    int seed = -1;
-    bool reverse = false, ordered_names = false, no_table = false, face = false;
+    bool reverse = false, ordered_names = false;
     std::string encoding = "none";
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("-o,--output", a->output, "Folder to create (must not exist)")->required();
-  cmd->add_option("--size", a->size, "Columns rows slices")->expected(3);
-  cmd->add_option("--spacing", a->spacing, "Voxel spacing in mm (i j k)")->expected(3);
-  cmd->add_option("--tilt", a->tilt, "Slice orientation tilt about the left-right axis, degrees (oblique slices)");
-  cmd->add_option("--noise", a->noise, "Noise standard deviation, HU");
-  cmd->add_option("--seed", a->seed, "Seed of the noise, UIDs and file names");
+  // The phantom's own settings are [fixtures.ct]; the flags set them.
+  add_setting<std::vector<int>>(cmd, context, "--size", "Columns rows slices",
+                                [](Settings& s, const std::vector<int>& n) {
+                                  s.ct_phantom.columns = n[0];
+                                  s.ct_phantom.rows = n[1];
+                                  s.ct_phantom.slices = n[2];
+                                })
+      ->expected(3)
+      ->check(CLI::PositiveNumber);
+  add_setting<std::vector<double>>(cmd, context, "--spacing", "Voxel spacing in mm (i j k)",
+                                   [](Settings& s, const std::vector<double>& mm) { s.ct_phantom.spacing_mm = mm; })
+      ->expected(3)
+      ->check(CLI::PositiveNumber);
+  add_setting<double>(cmd, context, "--tilt",
+                      "Slice orientation tilt about the left-right axis, degrees (oblique slices)",
+                      [](Settings& s, const double& deg) { s.ct_phantom.tilt_deg = deg; });
+  add_setting<double>(cmd, context, "--noise", "Noise standard deviation, HU",
+                      [](Settings& s, const double& hu) { s.ct_phantom.noise_hu = hu; });
+  add_setting<int>(cmd, context, "--seed", "Seed of the noise, UIDs and file names", [](Settings& s, const int& seed) {
+    s.ct_phantom.seed = seed;
+  })->check(CLI::NonNegativeNumber);
   cmd->add_flag("--reverse-instance-numbers", a->reverse, "InstanceNumber runs against the slice order");
   cmd->add_flag("--ordered-names", a->ordered_names, "slice_0000.dcm ... instead of random names");
-  cmd->add_flag("--no-table", a->no_table, "Leave out the CT table");
-  cmd->add_flag("--face", a->face, "A head with a face, ears and a long neck (the skin is written as skin.ply)");
+  add_setting_flag(cmd, context, "--no-table", "Leave out the CT table",
+                   [](Settings& s) { s.ct_phantom.table = false; });
+  add_setting_flag(cmd, context, "--face", "A head with a face, ears and a long neck (the skin is written as skin.ply)",
+                   [](Settings& s) { s.ct_phantom.face = true; });
   cmd->add_option("--compress", a->encoding, "Pixel encoding: none, jpeg-lossless, jpeg-ls, rle")
       ->check(CLI::IsMember({"none", "jpeg-lossless", "jpeg-ls", "rle"}));
   cmd->callback([&context, a] {
-    CtPhantomOptions& o = context.settings().ct_phantom;
-    if (!a->size.empty()) {
-      o.columns = a->size[0];
-      o.rows = a->size[1];
-      o.slices = a->size[2];
-    }
-    if (!a->spacing.empty()) o.spacing_mm = a->spacing;
-    if (!std::isnan(a->tilt)) o.tilt_deg = a->tilt;
-    if (!std::isnan(a->noise)) o.noise_hu = a->noise;
-    if (a->seed >= 0) o.seed = a->seed;
-    if (a->no_table) o.table = false;
-    if (a->face) o.face = true;
+    const CtPhantomOptions& o = context.settings().ct_phantom;
     PhantomRequest rq;
     rq.output = a->output;
     rq.reverse_instance_numbers = a->reverse;

@@ -10,32 +10,28 @@ void add_register_command(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("register", "Register a moving surface onto a fixed one (Coherent Point Drift)");
   struct Args {
     RegisterRequest rq;
-    std::string output, correspondence, mode;
-    int starts = 0;  // 0: from the settings
+    std::string output, correspondence;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("moving", a->rq.moving, "Surface to move (GMM centroids)")->required();
   cmd->add_option("fixed", a->rq.fixed, "Surface to move onto (data)")->required();
   cmd->add_option("-o,--output", a->output, "Moved surface (any writable mesh format)")->required();
-  cmd->add_option("--mode", a->mode, "rigid, affine or nonrigid (sets [registration] mode)")
+  add_setting<std::string>(cmd, context, "--mode", "rigid, affine or nonrigid (sets [registration] mode)",
+                           [](Settings& s, const std::string& mode) {
+                             s.registration.mode = mode == "affine"     ? CpdMode::Affine
+                                                   : mode == "nonrigid" ? CpdMode::Nonrigid
+                                                                        : CpdMode::Rigid;
+                           })
       ->check(CLI::IsMember({"rigid", "affine", "nonrigid"}));
-  cmd->add_option("--starts", a->starts,
-                  "Rigid/affine: coarse-level starts, 1-7 (the given pose, then +-45 deg about x, y, z); for partial "
-                  "surfaces (sets [registration] starts)")
+  add_setting<int>(cmd, context, "--starts",
+                   "Rigid/affine: coarse-level starts, 1-7 (the given pose, then +-45 deg about x, y, z); for partial "
+                   "surfaces (sets [registration] starts)",
+                   [](Settings& s, const int& starts) { s.registration.starts = starts; })
       ->check(CLI::Range(1, 7));
   cmd->add_option("--correspondence", a->correspondence,
                   "CSV with, for each fixed vertex, the matched moving vertex and the distance (mm)");
   add_units_option(cmd, context);
   cmd->callback([&context, a] {
-    CpdOptions& o = context.settings().registration;
-    if (!a->mode.empty()) {
-      o.mode = a->mode == "affine" ? CpdMode::Affine : a->mode == "nonrigid" ? CpdMode::Nonrigid : CpdMode::Rigid;
-      context.flagged("--mode");
-    }
-    if (a->starts > 0) {
-      o.starts = a->starts;
-      context.flagged("--starts");
-    }
     a->rq.output = a->output;
     a->rq.correspondence_csv = a->correspondence;
     const RegistrationResult r = run_register(a->rq, context.run());
