@@ -12,6 +12,7 @@ add_executable(cranio_tests
   test_config.cpp
   test_cli.cpp
   test_recorded_config.cpp
+  test_settings_reach.cpp
   test_pipeline.cpp
   test_privacy.cpp
   test_store_durability.cpp
@@ -83,3 +84,5 @@ add_dependencies(cranio_validation cranio)
 cranio_target(cranio_validation)
 gtest_discover_tests(cranio_validation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} LABELS validation
   ENVIRONMENT "OMP_WAIT_POLICY=passive" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Source checks: no stage builds options of its own (scripts/check_nested_options).
+add_test(NAME Source.EveryStageTakesItsOptionsFromTheTree COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_nested_options)

@@ -442,6 +442,20 @@ TEST(Registration, NonConvergenceIsAResultNotAnError) {
   EXPECT_EQ(r.correspondence.size(), moving.rows());
 }
 
+TEST(Registration, ALargeRegistrationWritesNothingToStderr) {
+  // Libraries never print: an 80k-point fit (past every size-dependent
+  // branch of the M-step) leaves stderr empty.
+  const MatrixX3d moving = head_points(80000);
+  const Similarity T = random_similarity({10.0, 5.0, 1.0, 1.0}, 3);
+  CpdOptions o;
+  o.max_iterations = 5;
+  testing::internal::CaptureStderr();
+  const RegistrationResult r = register_cpd(moving, T.apply(moving), o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.moved.rows(), moving.rows());
+  EXPECT_EQ(err, "");
+}
+
 TEST(Registration, BadInputThrowsInputError) {
   const MatrixX3d good = head_points(2000);
   EXPECT_THROW(register_cpd(MatrixX3d(0, 3), good), InputError);

@@ -94,6 +94,8 @@ std::optional<Mesh> cleanup_clean_manifold(const Mesh& mesh, const CleanupOption
 }  // namespace
 
 Mesh cleanup_mesh(const Mesh& mesh, const CleanupOptions& options, CleanupReport* report) {
+  if (!(options.min_component_fraction >= 0.0 && options.min_component_fraction <= 1.0))
+    throw ConfigError("min_component_fraction must be in [0, 1]", {{}, {}, "cleanup min_component_fraction"});
   CleanupReport r;
   if (std::optional<Mesh> out = cleanup_clean_manifold(mesh, options, r)) {
     if (report != nullptr) *report = r;

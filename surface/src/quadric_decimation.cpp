@@ -13,7 +13,10 @@ namespace cranio {
 
 Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   if (options.target_vertices < 0 || options.target_faces < 0)
-    throw InputError("decimation targets must be >= 0", ErrorContext("", "", "[decimation] target_vertices"));
+    throw InputError("decimation targets must be >= 0", ErrorContext("", "", "decimation target_vertices"));
+  if (!(options.max_error > 0) || !(options.repair_min_fragment >= 0.0 && options.repair_min_fragment <= 1.0))
+    throw ConfigError("decimation: max_error must be positive and repair_min_fragment in [0, 1]",
+                      ErrorContext("", "", "decimation max_error"));
   const bool by_faces = options.target_faces > 0;
   if (by_faces ? options.target_faces >= mesh.F.rows()
                : (options.target_vertices == 0 || options.target_vertices >= mesh.V.rows()))
@@ -22,7 +25,7 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
   if (by_faces ? options.target_faces < 200 : options.target_vertices < 100)
     throw InputError(
         by_faces ? "target_faces must be 0 (off) or at least 200" : "target_vertices must be 0 (off) or at least 100",
-        ErrorContext("", "", by_faces ? "[decimation] target_faces" : "[decimation] target_vertices"));
+        ErrorContext("", "", by_faces ? "decimation target_faces" : "decimation target_vertices"));
   const auto nv = static_cast<std::size_t>(mesh.V.rows());
   const Eigen::RowVector3d centre = mesh.V.colwise().mean();
   std::vector<float> pos(3 * nv);
