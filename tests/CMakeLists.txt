@@ -68,8 +68,27 @@ cranio_target(cranio_tests)
 # Per-test limit, seconds (ctest --timeout does not override it); the
 # sanitizer preset raises it: its build runs several times slower.
 set(CRANIO_TEST_TIMEOUT 600 CACHE STRING "seconds each test may take")
-gtest_discover_tests(cranio_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} ENVIRONMENT "OMP_WAIT_POLICY=passive"
-  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# The suite in three layers (docs/testing.md), as ctest labels:
+#   unit         one stage in process, seconds each: `ctest -L unit`
+#   integration  the cranio binary, Chromium, Orthanc, Snakemake and Slurm
+#   validation   pose matrices, populations and real people's scans
+# A new test is a unit test unless its name matches a filter below.
+set(CRANIO_VALIDATION_TESTS
+  "AutoFrame.*:AtlasSpread.*:FlatnessProfiles.*:*TenPoses:CtFace.*:FrameMetrics.*:SliceSpacing.AReal*:Atlas.RecoversAKnownMean*")
+set(CRANIO_INTEGRATION_TESTS
+  "Cli*:RecordedConfig.*:SettingsReach.*:Pacs.*:Workflow.*:Ingest.*:Privacy.*:StoreDurability.*:AtlasStore.*:Reliability.*:EnvironmentErrors.*:FailFast.*:FuzzTargets.*:MeshCommands.*:Units.*:StoreFace.Keep*:*Chromium*:HtmlReport.FileNames*:Textures.*:GrowthReference.Compare*:LandmarkFrame.*Take*:CompareQuality.CompareRefuses*:AtlasQuality.AtlasAdd*:OpenSurfaces.*:CtSurface.*:CtSurfaceBadInput.*:SliceSpacing.*")
+foreach(layer unit integration validation)
+  if(layer STREQUAL "validation")
+    set(filter "${CRANIO_VALIDATION_TESTS}")
+  elseif(layer STREQUAL "integration")
+    set(filter "${CRANIO_INTEGRATION_TESTS}-${CRANIO_VALIDATION_TESTS}")
+  else()
+    set(filter "*-${CRANIO_INTEGRATION_TESTS}:${CRANIO_VALIDATION_TESTS}")
+  endif()
+  gtest_discover_tests(cranio_tests TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${CRANIO_TEST_TIMEOUT} LABELS ${layer} ENVIRONMENT "OMP_WAIT_POLICY=passive"
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endforeach()
 # Validation on real people's scans (docs/comparison.md, "Calibration on
 # real scans"): its own executable and ctest label, run by .ci/run.
 add_executable(cranio_validation test_main.cpp validation/real_scans.cpp validation/real_heads_frame.cpp
@@ -86,3 +105,4 @@ gtest_discover_tests(cranio_validation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT $
   ENVIRONMENT "OMP_WAIT_POLICY=passive" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Source checks: no stage builds options of its own (scripts/check_nested_options).
 add_test(NAME Source.EveryStageTakesItsOptionsFromTheTree COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_nested_options)
+set_tests_properties(Source.EveryStageTakesItsOptionsFromTheTree PROPERTIES LABELS unit)
