@@ -154,10 +154,7 @@ Mesh generator_base(int vertices = kVertices) {
 }
 
 std::optional<Mesh> template_base(int vertices = kVertices) {
-  if (!has_shared_data()) {
-    std::printf("SKIPPED part: ../shared/data missing, the infant-template population is not tested\n");
-    return std::nullopt;
-  }
+  if (!has_shared_data()) return std::nullopt;  // the caller skips, with the reason
   // RAS on disk (+y anterior, see test_flatness_profiles.cpp): into LPS.
   Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
   t.V.col(0) *= -1.0;

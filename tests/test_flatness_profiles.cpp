@@ -74,8 +74,7 @@ std::vector<std::pair<std::string, Mesh>> shapes() {
     const Mesh raw = read_mesh(dir / "CutExternalHeadSurface.vtp");
     const LandmarkFrame f = landmark_head_frame(read_landmarks(dir / "landmarks_3dphoto_registration.vtp"), &raw);
     out.emplace_back("infant template", transformed(raw, f.to_lps));
-  } else
-    std::printf("SKIPPED part: ../shared/data missing, the infant template is not tested\n");
+  }
   return out;
 }
 
@@ -113,6 +112,8 @@ TEST(FlatnessProfiles, SignIsRightAndGrowsWithDepthForEveryProfile) {
             }
   }
   std::printf("sector-volume flattening matrix: %d cases asserted, smallest |dAS| %.5f\n", cases, weakest);
+  if (!has_shared_data())
+    GTEST_SKIP() << "../shared/data missing: the generated shapes passed, the infant template was not tested";
 }
 
 // The thesis's formula 3.14 (the thesis preset) on the same profiles: the

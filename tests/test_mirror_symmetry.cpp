@@ -50,8 +50,6 @@ std::vector<Case> shapes() {
   if (has_shared_data()) {
     Mesh t = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
     out.push_back({"bundled infant template", t});
-  } else {
-    std::printf("SKIPPED part: ../shared/data missing, the infant template is not tested\n");
   }
   return out;
 }
@@ -72,11 +70,15 @@ void expect_mirror_symmetric(const std::string& preset) {
   }
 }
 
+// Without ../shared/data the generated shapes are tested and the test then
+// reports Skipped for the infant template it could not test.
 TEST(MirrorSymmetry, DefaultPresetSwapsSidesExactly) {
   expect_mirror_symmetric("default");
+  if (!has_shared_data()) GTEST_SKIP() << "../shared/data missing: the bundled infant template was not tested";
 }
 TEST(MirrorSymmetry, ThesisPresetSwapsSidesExactly) {
   expect_mirror_symmetric("thesis");
+  if (!has_shared_data()) GTEST_SKIP() << "../shared/data missing: the bundled infant template was not tested";
 }
 
 TEST(MirrorSymmetry, SymmetricHeadScoresSymmetric) {
