@@ -8,7 +8,12 @@ add_library(cranio_atlas
   src/member.cpp
   src/member_quality.cpp
   src/second_pass_spread.cpp
-  src/store.cpp
+  src/store_add.cpp
+  src/store_check.cpp
+  src/store_common.cpp
+  src/store_init.cpp
+  src/store_read.cpp
+  src/store_rebuild.cpp
   src/stored_face.cpp
   src/streaming_average.cpp)
 add_library(cranio::atlas ALIAS cranio_atlas)
