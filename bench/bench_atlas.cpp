@@ -11,7 +11,7 @@
 
 #include <cranio/atlas.h>
 #include <cranio/core/mesh_io.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <chrono>
 #include <cstdlib>

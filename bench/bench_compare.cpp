@@ -14,8 +14,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cranio/compare.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <chrono>

@@ -9,7 +9,7 @@
 // the input's vertices to the output surface (mm).
 #include <cranio/core.h>
 #include <cranio/core/closest_point.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <algorithm>
 #include <chrono>

@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   {
     std::ofstream cfg(dir / "bench.toml");
-    cfg << "[fixtures.ct]\ncolumns = 512\nrows = 512\nslices = 200\nspacing_mm = [0.4, 0.4, 0.8]\n"
-        << "[fixtures.archive]\nbone_kernel_spacing_factor = 1.0\nbroken_studies_every = 0\nno_eligible_every = 0\n";
+    cfg << "[synth.ct]\ncolumns = 512\nrows = 512\nslices = 200\nspacing_mm = [0.4, 0.4, 0.8]\n"
+        << "[synth.archive]\nbone_kernel_spacing_factor = 1.0\nbroken_studies_every = 0\nno_eligible_every = 0\n";
   }
   const std::string bin = CRANIO_BINARY, cfg = "--config '" + (dir / "bench.toml").string() + "' ";
   const ProcessRun gen = run("'" + bin + "' " + cfg + "phantom archive -o '" + (dir / "archive").string() +

@@ -9,7 +9,7 @@
 
 #include <cranio/core.h>
 #include <cranio/core/closest_point.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <filesystem>
 #include <random>

@@ -22,7 +22,7 @@
 #include <filesystem>
 
 #include <cranio/core/mesh_io.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include "../tests/registration_cases.h"
 #include "estep.h"

@@ -10,9 +10,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cranio/core.h>
-#include <cranio/fixtures.h>
 #include <cranio/segmentation.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <fcntl.h>
 #include <sys/resource.h>

@@ -6,7 +6,7 @@ add_executable(cranio_tests
   test_mesh_io.cpp
   test_mesh_io_errors.cpp
   test_mesh_info.cpp
-  test_fixtures.cpp
+  test_synth.cpp
   test_growth_reference.cpp
   test_clinical_standards.cpp
   test_config.cpp
@@ -48,7 +48,7 @@ add_executable(cranio_tests
   test_workflow.cpp
   orthanc_server.cpp
   ct_cases.cpp)
-target_link_libraries(cranio_tests PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel SQLite::SQLite3 GTest::gtest)
+target_link_libraries(cranio_tests PRIVATE cranio_core cranio_synth cranio_pipeline cranio_app_lib cranio_registration cranio_segmentation cranio_surface cranio_atlas cranio_compare cranio_report VTK::IOImage VTK::CommonDataModel SQLite::SQLite3 GTest::gtest)
 # White-box tests of registration internals (the E-step's radius grid) and
 # of the mask's distance transform.
 target_include_directories(cranio_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src
@@ -93,7 +93,7 @@ endforeach()
 # real scans"): its own executable and ctest label, run by .ci/run.
 add_executable(cranio_validation test_main.cpp validation/real_scans.cpp validation/real_heads_frame.cpp
   validation/real_heads_face_cut.cpp)
-target_link_libraries(cranio_validation PRIVATE cranio_core cranio_fixtures cranio_pipeline cranio_app_lib cranio_atlas cranio_compare cranio_surface GTest::gtest)
+target_link_libraries(cranio_validation PRIVATE cranio_core cranio_synth cranio_pipeline cranio_app_lib cranio_atlas cranio_compare cranio_surface GTest::gtest)
 target_compile_definitions(cranio_validation PRIVATE
   CRANIO_SHARED_DATA_DIR="${CRANIO_SHARED_DATA_DIR}"
   CRANIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -3,9 +3,9 @@
 #pragma once
 
 #include <cranio/core.h>
-#include <cranio/fixtures.h>
 #include <cranio/segmentation.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <filesystem>
 #include <string>

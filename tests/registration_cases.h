@@ -2,9 +2,9 @@
 #pragma once
 
 #include <cranio/core.h>
-#include <cranio/fixtures.h>
 #include <cranio/registration.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>

@@ -6,8 +6,8 @@
 #include <cranio/atlas.h>
 #include <cranio/core.h>
 #include <cranio/core/kd_tree.h>
-#include <cranio/fixtures.h>
 #include <cranio/segmentation.h>
+#include <cranio/synth.h>
 
 #include <cstdlib>
 #include <nlohmann/json.hpp>

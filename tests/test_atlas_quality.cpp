@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/atlas.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>

@@ -8,7 +8,7 @@
 #include <cranio/atlas.h>
 #include <cranio/core.h>
 #include <cranio/core/kd_tree.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <Eigen/QR>
 #include <algorithm>

@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <chrono>

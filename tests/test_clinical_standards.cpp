@@ -6,8 +6,8 @@
 
 #include <cranio/clinical_standards.h>
 #include <cranio/compare.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>

@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include <cranio/compare.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <numbers>
 

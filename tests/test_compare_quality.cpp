@@ -6,7 +6,7 @@
 
 #include <cranio/compare.h>
 #include <cranio/core/mesh_io.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>

@@ -114,7 +114,7 @@ TEST(Config, IntegerIsAcceptedForANumber) {
 
 TEST(Config, FileOverridesPresetKeyByKey) {
   ScratchDir dir;
-  write_file(dir / "c.toml", "[fixtures.head]\nwidth_mm = 100.5\n");
+  write_file(dir / "c.toml", "[synth.head]\nwidth_mm = 100.5\n");
   const Settings s = resolve_settings("default", dir / "c.toml");
   EXPECT_DOUBLE_EQ(s.head.width_mm, 100.5);
   EXPECT_DOUBLE_EQ(s.head.length_mm, HeadOptions{}.length_mm);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 #include <cerrno>
 #include <cstring>
 

@@ -3,8 +3,8 @@
 
 #include <numbers>
 
-#include <cranio/fixtures.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <random>
 

@@ -5,8 +5,8 @@
 
 #include <cranio/compare.h>
 #include <cranio/core/mesh_io.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>

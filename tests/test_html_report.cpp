@@ -3,8 +3,8 @@
 // the pages in a real browser (tests/browser/report_test.mjs in Chromium).
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
 #include <cranio/report.h>
+#include <cranio/synth.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <cmath>

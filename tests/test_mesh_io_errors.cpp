@@ -2,7 +2,7 @@
 // offending element, and nothing crashes.
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include "test_support.h"
 

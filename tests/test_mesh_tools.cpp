@@ -4,8 +4,8 @@
 // duplicate vertices merged; and each `cranio mesh` command end to end.
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>

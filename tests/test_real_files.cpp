@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cranio/core.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
 #include <cranio/segmentation.h>
+#include <cranio/synth.h>
 
 #include <algorithm>
 #include <chrono>

@@ -3,7 +3,7 @@
 // --config <record> and no flags reproduces the numeric outputs byte for byte.
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <nlohmann/json.hpp>
 
@@ -61,13 +61,13 @@ TEST(RecordedConfig, SurfaceFlagsAreRecordedAndTheRecordReproducesTheRun) {
                 .exit_code,
             0);
   const fs::path ph = dir / "ph" / "config.toml";
-  EXPECT_EQ(number(recorded(ph, "fixtures.ct", "columns")), 96.0);
-  EXPECT_EQ(number(recorded(ph, "fixtures.ct", "slices")), 60.0);
-  EXPECT_EQ(std::get<std::vector<double>>(recorded(ph, "fixtures.ct", "spacing_mm")), (std::vector<double>{2, 2, 2.5}));
-  EXPECT_EQ(number(recorded(ph, "fixtures.ct", "noise_hu")), 5.0);
-  EXPECT_EQ(number(recorded(ph, "fixtures.ct", "seed")), 4.0);
-  EXPECT_EQ(number(recorded(ph, "fixtures.ct", "tilt_deg")), 5.0);
-  EXPECT_FALSE(std::get<bool>(recorded(ph, "fixtures.ct", "table")));
+  EXPECT_EQ(number(recorded(ph, "synth.ct", "columns")), 96.0);
+  EXPECT_EQ(number(recorded(ph, "synth.ct", "slices")), 60.0);
+  EXPECT_EQ(std::get<std::vector<double>>(recorded(ph, "synth.ct", "spacing_mm")), (std::vector<double>{2, 2, 2.5}));
+  EXPECT_EQ(number(recorded(ph, "synth.ct", "noise_hu")), 5.0);
+  EXPECT_EQ(number(recorded(ph, "synth.ct", "seed")), 4.0);
+  EXPECT_EQ(number(recorded(ph, "synth.ct", "tilt_deg")), 5.0);
+  EXPECT_FALSE(std::get<bool>(recorded(ph, "synth.ct", "table")));
 
   const RunResult r = run_cranio("surface ph -o s1.ply --threshold -300 --allow-modality MR", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -4,8 +4,8 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
-#include <cranio/fixtures.h>
 #include <cranio/report.h>
+#include <cranio/synth.h>
 
 #include <cstdlib>
 

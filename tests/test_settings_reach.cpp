@@ -4,8 +4,8 @@
 // the values that ran.
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include "test_support.h"
 

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include <cranio/atlas.h>
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include "test_support.h"
 

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cranio/atlas.h>
-#include <cranio/fixtures.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <cmath>
 #include <fstream>

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include <cranio/core.h>
-#include <cranio/fixtures.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include "ct_cases.h"
 

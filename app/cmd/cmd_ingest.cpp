@@ -86,10 +86,10 @@ void add_phantom_archive_command(CLI::App& phantom, Context& context) {
   auto* cmd = phantom.add_subcommand("archive", "Write a PACS-like CT archive with the expected choices in truth.json");
   auto output = std::make_shared<std::string>();
   cmd->add_option("-o,--output", *output, "Folder to create (must not exist)")->required();
-  add_setting<int>(cmd, context, "--studies", "Number of studies ([fixtures.archive] studies)",
+  add_setting<int>(cmd, context, "--studies", "Number of studies ([synth.archive] studies)",
                    [](Settings& s, const int& n) { s.archive.studies = n; })
       ->check(CLI::Range(1, 9999));
-  add_setting<int>(cmd, context, "--seed", "Seed of ages, sexes, UIDs and noise ([fixtures.archive] seed)",
+  add_setting<int>(cmd, context, "--seed", "Seed of ages, sexes, UIDs and noise ([synth.archive] seed)",
                    [](Settings& s, const int& seed) { s.archive.seed = seed; })
       ->check(CLI::NonNegativeNumber);
   add_setting_flag(cmd, context, "--dicomdir", "Also write a DICOMDIR at the top",

@@ -19,7 +19,7 @@ void add_phantom_command(CLI::App& app, Context& context) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("-o,--output", a->output, "Folder to create (must not exist)")->required();
-  // The phantom's own settings are [fixtures.ct]; the flags set them.
+  // The phantom's own settings are [synth.ct]; the flags set them.
   add_setting<std::vector<int>>(cmd, context, "--size", "Columns rows slices",
                                 [](Settings& s, const std::vector<int>& n) {
                                   s.ct_phantom.columns = n[0];

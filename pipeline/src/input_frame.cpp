@@ -3,8 +3,8 @@
 #include <cranio/core/error.h>
 #include <cranio/core/landmarks.h>
 #include <cranio/core/mesh_io.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
+#include <cranio/synth.h>
 
 #include <cctype>
 #include <cstdio>

@@ -6,9 +6,9 @@
 
 #include <cranio/atlas.h>
 #include <cranio/core/mesh_info.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <algorithm>
 #include <cmath>

@@ -16,9 +16,9 @@
 #include <cranio/compare.h>
 #include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
-#include <cranio/fixtures.h>
 #include <cranio/pipeline.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <Eigen/Geometry>
 #include <chrono>

@@ -205,8 +205,8 @@ nlohmann::json pacs_ingest_json(const PacsIngestRun& run);
 // Adds a part's counts to a total (batches of one run).
 void accumulate(IngestRun& total, const IngestRun& part);
 
-// `cranio phantom archive -o DIR`: settings from [fixtures.archive] and
-// [fixtures.ct]. DIR/truth.json names each study's folder, its age, sex,
+// `cranio phantom archive -o DIR`: settings from [synth.archive] and
+// [synth.ct]. DIR/truth.json names each study's folder, its age, sex,
 // bin and the series folder ingest must take (or why none).
 struct ArchivePhantomRun {
   int studies = 0, files = 0;

@@ -7,7 +7,7 @@
 namespace cranio {
 
 // ---------------------------------------------------------------------------
-// CT phantom (`cranio phantom ct`): settings from [fixtures.ct]
+// CT phantom (`cranio phantom ct`): settings from [synth.ct]
 
 struct PhantomRequest {
   std::filesystem::path output;  // a folder that must not exist yet

@@ -9,12 +9,12 @@
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
-#include <cranio/fixtures.h>
 #include <cranio/pacs.h>
 #include <cranio/registration.h>
 #include <cranio/report.h>
 #include <cranio/segmentation.h>
 #include <cranio/surface.h>
+#include <cranio/synth.h>
 
 #include <chrono>
 #include <filesystem>
@@ -91,10 +91,10 @@ struct IngestOptions {
   }
 };
 
-// [fixtures.archive]: `cranio phantom archive`, a PACS-like export of CT
+// [synth.archive]: `cranio phantom archive`, a PACS-like export of CT
 // studies (every study: a scout, a bone and a soft-tissue series, a dose
 // report), some files broken and some not DICOM. The image grid of the
-// axial series comes from [fixtures.ct]; each study's head is scaled to a
+// axial series comes from [synth.ct]; each study's head is scaled to a
 // random age in [min_age_months, max_age_months].
 struct ArchivePhantomOptions {
   int studies = 6;
@@ -129,18 +129,18 @@ struct Settings {
   CompareOptions compare;   // with [compare.registration], [compare.features], [compare.indices]
   AutoFrameOptions frame;   // --input-frame auto
   ReportOptions report;     // with [report.render], [report.heatmap]
-  HeadOptions head;         // [fixtures.head]: base head of the generators (demo, phantoms)
+  HeadOptions head;         // [synth.head]: base head of the generators (demo, phantoms)
   ReadOptions dicom;
   HeadMaskOptions segmentation;
   HeadSurfaceOptions surface;     // [iso_surface], [cleanup], [outer_shell], [smoothing], [decimation]
   HoleFillingOptions fill_holes;  // `cranio mesh fill-holes`; small holes of compared scans
   AtlasOptions atlas;             // with [atlas.smoothing], [atlas.registration], [atlas.features]
-  CtPhantomOptions ct_phantom;    // [fixtures.ct]
+  CtPhantomOptions ct_phantom;    // [synth.ct]
   IngestOptions ingest;
   SeriesSelectionOptions selection;  // [ingest.selection]
   InputOptions input;                // [input]: surface files' units
   PacsOptions pacs;
-  ArchivePhantomOptions archive;  // [fixtures.archive]
+  ArchivePhantomOptions archive;  // [synth.archive]
 
   template <class S>
   void subsections(S& s) {
@@ -152,7 +152,7 @@ struct Settings {
     s.section("compare", compare);
     s.section("frame", frame);
     s.section("report", report);
-    s.section("fixtures.head", head);
+    s.section("synth.head", head);
     s.section("dicom", dicom);
     s.section("segmentation", segmentation);
     s.section("iso_surface", surface.iso);
@@ -162,11 +162,11 @@ struct Settings {
     s.section("decimation", surface.decimation);
     s.section("fill_holes", fill_holes);
     s.section("atlas", atlas);
-    s.section("fixtures.ct", ct_phantom);
+    s.section("synth.ct", ct_phantom);
     s.section("ingest", ingest);
     s.section("ingest.selection", selection);
     s.section("pacs", pacs);
-    s.section("fixtures.archive", archive);
+    s.section("synth.archive", archive);
     s.section("input", input);
   }
 };

@@ -1,7 +1,7 @@
-// Fixtures against their analytic quantities.
+// The synthetic shapes against their analytic quantities.
 #include <gtest/gtest.h>
 
-#include <cranio/fixtures.h>
+#include <cranio/synth.h>
 
 #include <numbers>
 
@@ -22,7 +22,7 @@ Eigen::VectorXd vertex_areas(const Mesh& m) {
   return a;
 }
 
-TEST(Fixtures, IcosphereAreaAndVolumeConverge) {
+TEST(Synth, IcosphereAreaAndVolumeConverge) {
   const double R = 60.0;
   double prev_err = 1.0;
   for (int n : {8, 16, 32}) {
@@ -40,7 +40,7 @@ TEST(Fixtures, IcosphereAreaAndVolumeConverge) {
   EXPECT_LT(prev_err, 2e-3);
 }
 
-TEST(Fixtures, UvSphereAreaVolumeAndNormals) {
+TEST(Synth, UvSphereAreaVolumeAndNormals) {
   const AnalyticMesh s = uv_sphere(25.0, 120, 240);
   const MeshInfo info = mesh_info(s.mesh);
   EXPECT_TRUE(info.closed());
@@ -50,7 +50,7 @@ TEST(Fixtures, UvSphereAreaVolumeAndNormals) {
   EXPECT_NEAR((s.normals.rowwise().norm().array() - 1.0).abs().maxCoeff(), 0.0, 1e-12);
 }
 
-TEST(Fixtures, TorusAreaIsFourPiSquaredRr) {
+TEST(Synth, TorusAreaIsFourPiSquaredRr) {
   const double R = 40.0, r = 15.0;
   const AnalyticMesh t = torus(R, r, 400, 160);
   const MeshInfo info = mesh_info(t.mesh);
@@ -62,7 +62,7 @@ TEST(Fixtures, TorusAreaIsFourPiSquaredRr) {
   EXPECT_EQ(info.vertices - info.edges + info.faces, 0);
 }
 
-TEST(Fixtures, TorusCurvatureSignsAndGaussBonnet) {
+TEST(Synth, TorusCurvatureSignsAndGaussBonnet) {
   const AnalyticMesh t = torus(40.0, 15.0, 200, 80);
   const Eigen::VectorXd A = vertex_areas(t.mesh);
   // Outer equator convex (K > 0), inner equator saddle (K < 0).
@@ -81,7 +81,7 @@ TEST(Fixtures, TorusCurvatureSignsAndGaussBonnet) {
   EXPECT_TRUE(((t.k1 - t.k2).array() >= 0).all());
 }
 
-TEST(Fixtures, EllipsoidCurvatureIntegratesToFourPi) {
+TEST(Synth, EllipsoidCurvatureIntegratesToFourPi) {
   const AnalyticMesh e = ellipsoid(Eigen::Vector3d(60, 75, 65), 40);
   const Eigen::VectorXd A = vertex_areas(e.mesh);
   EXPECT_NEAR(A.dot(e.K), 4 * kPi, 4 * kPi * 2e-3);  // Gauss-Bonnet, genus 0
@@ -93,7 +93,7 @@ TEST(Fixtures, EllipsoidCurvatureIntegratesToFourPi) {
   EXPECT_TRUE(((e.H.array() * e.H.array() - e.K.array()) >= -1e-15).all());
 }
 
-TEST(Fixtures, EllipsoidCurvatureAtAxisPoints) {
+TEST(Synth, EllipsoidCurvatureAtAxisPoints) {
   // At (a, 0, 0) on an ellipsoid with semi-axes a, b, c the principal
   // curvatures are a/b^2 and a/c^2.
   const double a = 60, b = 75, c = 65;
@@ -105,7 +105,7 @@ TEST(Fixtures, EllipsoidCurvatureAtAxisPoints) {
   EXPECT_NEAR(e.k2(i), std::min(a / (b * b), a / (c * c)), 1e-12);
 }
 
-TEST(Fixtures, HeadCephalicIndexMatchesRequest) {
+TEST(Synth, HeadCephalicIndexMatchesRequest) {
   for (const auto& [length, width] : {std::pair{135.0, 112.0}, {150.0, 105.0}, {125.0, 115.0}}) {
     HeadOptions o;
     o.length_mm = length;
@@ -118,7 +118,7 @@ TEST(Fixtures, HeadCephalicIndexMatchesRequest) {
   }
 }
 
-TEST(Fixtures, HeadIsClosedManifoldSingleComponent) {
+TEST(Synth, HeadIsClosedManifoldSingleComponent) {
   for (int n : {2000, 10000, 50000}) {
     HeadOptions o;
     o.vertices = n;
@@ -133,7 +133,7 @@ TEST(Fixtures, HeadIsClosedManifoldSingleComponent) {
   }
 }
 
-TEST(Fixtures, HeadVertexCountSpansTwoToTwoHundredThousand) {
+TEST(Synth, HeadVertexCountSpansTwoToTwoHundredThousand) {
   HeadOptions o;
   o.vertices = 200000;
   const HeadResult big = infant_head(o);
@@ -142,7 +142,7 @@ TEST(Fixtures, HeadVertexCountSpansTwoToTwoHundredThousand) {
   EXPECT_NEAR(static_cast<double>(infant_head(o).mesh.V.rows()), 2e3, 2e2);
 }
 
-TEST(Fixtures, HeadOpenBaseLeavesOneBoundaryLoopInThePlane) {
+TEST(Synth, HeadOpenBaseLeavesOneBoundaryLoopInThePlane) {
   HeadOptions o;
   o.open_base = true;
   const HeadResult h = infant_head(o);
@@ -153,7 +153,7 @@ TEST(Fixtures, HeadOpenBaseLeavesOneBoundaryLoopInThePlane) {
   EXPECT_FALSE(info.volume_mm3.has_value());
 }
 
-TEST(Fixtures, HeadFlatteningHasRequestedDepth) {
+TEST(Synth, HeadFlatteningHasRequestedDepth) {
   for (const char* region : {"left_anterior", "right_anterior", "left_posterior", "right_posterior"}) {
     HeadOptions o;
     const HeadResult plain = infant_head(o);
@@ -183,7 +183,7 @@ TEST(Fixtures, HeadFlatteningHasRequestedDepth) {
   }
 }
 
-TEST(Fixtures, HeadLeftAndRightFlatteningMirrorEachOther) {
+TEST(Synth, HeadLeftAndRightFlatteningMirrorEachOther) {
   HeadOptions o;
   o.flatten_depth_mm = 5.0;
   o.flatten_region = "left_anterior";
@@ -194,7 +194,7 @@ TEST(Fixtures, HeadLeftAndRightFlatteningMirrorEachOther) {
   EXPECT_NEAR(mesh_info(l.mesh).volume_mm3.value(), mesh_info(r.mesh).volume_mm3.value(), 1.0);
 }
 
-TEST(Fixtures, HeadIsDeterministicFromSeed) {
+TEST(Synth, HeadIsDeterministicFromSeed) {
   HeadOptions o;
   o.noise_mm = 0.5;
   o.holes = 2;
@@ -208,7 +208,7 @@ TEST(Fixtures, HeadIsDeterministicFromSeed) {
   EXPECT_NE(infant_head(o).mesh.V.rows() == a.mesh.V.rows() && infant_head(o).mesh.V == a.mesh.V, true);
 }
 
-TEST(Fixtures, HeadNoiseHasRequestedSigma) {
+TEST(Synth, HeadNoiseHasRequestedSigma) {
   HeadOptions o;
   o.vertices = 40000;
   o.noise_mm = 0.7;
@@ -219,7 +219,7 @@ TEST(Fixtures, HeadNoiseHasRequestedSigma) {
   EXPECT_NEAR(d.mean(), 0.0, 0.02);
 }
 
-TEST(Fixtures, HeadOutliersHolesAndSourceIndex) {
+TEST(Synth, HeadOutliersHolesAndSourceIndex) {
   HeadOptions o;
   o.holes = 3;
   o.hole_radius_mm = 10.0;
@@ -238,7 +238,7 @@ TEST(Fixtures, HeadOutliersHolesAndSourceIndex) {
   EXPECT_LT(info.area_mm2, mesh_info(h.clean).area_mm2 - 3 * 0.8 * kPi * 100.0);
 }
 
-TEST(Fixtures, HeadRandomPoseIsRecordedExactly) {
+TEST(Synth, HeadRandomPoseIsRecordedExactly) {
   HeadOptions o;
   o.random_pose = true;
   o.pose_min_scale = 0.8;
@@ -254,7 +254,7 @@ TEST(Fixtures, HeadRandomPoseIsRecordedExactly) {
   EXPECT_EQ(h.clean.frame, Frame::Lps);
 }
 
-TEST(Fixtures, RandomSimilarityRespectsLimits) {
+TEST(Synth, RandomSimilarityRespectsLimits) {
   RandomPoseOptions o{30.0, 20.0, 0.9, 1.1};
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     const Similarity T = random_similarity(o, seed);
@@ -268,7 +268,7 @@ TEST(Fixtures, RandomSimilarityRespectsLimits) {
   }
 }
 
-TEST(Fixtures, HeadAsymmetryShearsTheVault) {
+TEST(Synth, HeadAsymmetryShearsTheVault) {
   HeadOptions o;
   const HeadResult sym = infant_head(o);
   o.asymmetry = 0.15;
@@ -283,7 +283,7 @@ TEST(Fixtures, HeadAsymmetryShearsTheVault) {
   EXPECT_GT(std::abs(diag(asym.mesh, 1) - diag(asym.mesh, -1)), 5.0);
 }
 
-TEST(Fixtures, InvalidHeadOptionsThrowInputError) {
+TEST(Synth, InvalidHeadOptionsThrowInputError) {
   HeadOptions o;
   o.length_mm = -1;
   EXPECT_THROW(infant_head(o), InputError);
