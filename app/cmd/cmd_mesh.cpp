@@ -21,9 +21,7 @@ void add_mesh_commands(CLI::App& app, Context& context) {
   info->callback([&context, info_path] {
     const MeshInfoRun r = run_mesh_info(*info_path, context.run());
     std::printf("%s\n%s", info_path->c_str(), mesh_info_text(r.info).c_str());
-    nlohmann::json j = r.summary;
-    j["file"] = *info_path;
-    context.write_summary(j);
+    context.write_summary(r);
   });
 
   auto* convert =
@@ -40,10 +38,8 @@ void add_mesh_commands(CLI::App& app, Context& context) {
   add_units_option(convert, context);
   convert->callback([&context, rq] {
     const MeshToolRun r = run_mesh_convert(*rq, context.run());
-    std::printf("%s: %lld vertices, %lld faces, texture %s -> %s\n", rq->input.c_str(),
-                static_cast<long long>(r.mesh.num_vertices()), static_cast<long long>(r.mesh.num_faces()),
-                r.summary["texture"].get<std::string>().c_str(), rq->output.c_str());
-    context.write_summary(r.summary);
+    std::printf("%s", mesh_convert_text(r).c_str());
+    context.write_summary(r);
   });
   add_mesh_tool_commands(*mesh, context);
 }

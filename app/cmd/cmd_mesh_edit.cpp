@@ -26,7 +26,7 @@ void add_resampling_tools(CLI::App& mesh, Context& context) {
                    [](Settings& s, const int& n) { s.surface.decimation.target_faces = n; })
       ->check(CLI::PositiveNumber)
       ->excludes(ov);
-  dec->callback([&context, d] { print_mesh_tool_run(run_mesh_decimate(d->rq, context.run()), d->rq, context); });
+  dec->callback([&context, d] { print_mesh_tool_run(run_mesh_decimate(d->rq, context.run()), context); });
 
   struct SmoothArgs {
     MeshToolRequest rq;
@@ -43,7 +43,7 @@ void add_resampling_tools(CLI::App& mesh, Context& context) {
   add_setting<int>(smooth, context, "--iterations", "Iterations (default [smoothing])", [](Settings& st, const int& n) {
     st.surface.smoothing.iterations = n;
   })->check(CLI::NonNegativeNumber);
-  smooth->callback([&context, s] { print_mesh_tool_run(run_mesh_smooth(s->rq, context.run()), s->rq, context); });
+  smooth->callback([&context, s] { print_mesh_tool_run(run_mesh_smooth(s->rq, context.run()), context); });
 }
 
 void add_geometry_tools(CLI::App& mesh, Context& context) {
@@ -66,7 +66,7 @@ void add_geometry_tools(CLI::App& mesh, Context& context) {
       c->rq.point = triple(c->plane, 0);
       c->rq.normal = triple(c->plane, 3);
     }
-    print_mesh_tool_run(run_mesh_crop(c->rq, context.run()), c->rq.io, context);
+    print_mesh_tool_run(run_mesh_crop(c->rq, context.run()), context);
   });
 
   auto t = std::make_shared<MeshTransformRequest>();
@@ -74,7 +74,7 @@ void add_geometry_tools(CLI::App& mesh, Context& context) {
   auto* tr = add_mesh_tool(mesh, context, "transform", "Apply a 4x4 matrix, or move into LPS by a frame", t->io);
   auto* om = tr->add_option("--matrix", t->matrix, "16 numbers row by row (inline or a file)");
   add_frame_options(tr, t->frame, "--frame")->excludes(om);
-  tr->callback([&context, t] { print_mesh_tool_run(run_mesh_transform(*t, context.run()), t->io, context); });
+  tr->callback([&context, t] { print_mesh_tool_run(run_mesh_transform(*t, context.run()), context); });
 }
 
 }  // namespace

@@ -21,16 +21,9 @@ CLI::App* add_mesh_tool(CLI::App& mesh, Context& context, const char* name, cons
   return cmd;
 }
 
-void print_mesh_tool_run(const MeshToolRun& r, const MeshToolRequest& rq, Context& context) {
-  const auto& in = r.summary["in"];
-  const auto& out = r.summary["out"];
-  std::printf("%s %s: %lld -> %lld vertices, %lld -> %lld faces, %lld -> %lld boundary edges -> %s\n",
-              r.summary["operation"].get<std::string>().c_str(), rq.input.c_str(), in["vertices"].get<long long>(),
-              out["vertices"].get<long long>(), in["faces"].get<long long>(), out["faces"].get<long long>(),
-              in["boundary_edges"].get<long long>(), out["boundary_edges"].get<long long>(), rq.output.c_str());
-  for (const auto& [key, value] : r.summary["report"].items())
-    if (!value.is_object()) std::printf("  %s: %s\n", key.c_str(), value.dump().c_str());
-  context.write_summary(r.summary);
+void print_mesh_tool_run(const MeshToolRun& r, Context& context) {
+  std::printf("%s", mesh_tool_text(r).c_str());
+  context.write_summary(r);
 }
 
 namespace {
@@ -51,7 +44,7 @@ void add_repair_tools(CLI::App& mesh, Context& context) {
                         s.surface.cleanup.min_component_fraction = fraction;
                       })
       ->check(CLI::Range(0.0, 1.0));
-  clean->callback([&context, c] { print_mesh_tool_run(run_mesh_clean(c->rq, context.run()), c->rq, context); });
+  clean->callback([&context, c] { print_mesh_tool_run(run_mesh_clean(c->rq, context.run()), context); });
 
   struct FillArgs {
     MeshToolRequest rq;
@@ -63,12 +56,12 @@ void add_repair_tools(CLI::App& mesh, Context& context) {
       ->check(CLI::NonNegativeNumber);
   add_setting_flag(fill, context, "--flat", "Leave the patches flat (no fairing)",
                    [](Settings& s) { s.fill_holes.fair = false; });
-  fill->callback([&context, f] { print_mesh_tool_run(run_mesh_fill_holes(f->rq, context.run()), f->rq, context); });
+  fill->callback([&context, f] { print_mesh_tool_run(run_mesh_fill_holes(f->rq, context.run()), context); });
 
   auto o = std::make_shared<MeshToolRequest>();
   auto* shell = add_mesh_tool(mesh, context, "outer-shell",
                               "Keep the faces seen from outside (ambient occlusion, thesis 4.2.2)", *o);
-  shell->callback([&context, o] { print_mesh_tool_run(run_mesh_outer_shell(*o, context.run()), *o, context); });
+  shell->callback([&context, o] { print_mesh_tool_run(run_mesh_outer_shell(*o, context.run()), context); });
 }
 
 }  // namespace

@@ -51,9 +51,7 @@ void add_surface_command(CLI::App& app, Context& context) {
   cmd->callback([&context, a] {
     a->rq.output = a->output;
     const CtSurface r = run_surface(a->rq, context.run(true));
-    std::printf("%s: %lld vertices, %lld faces in %.1f s (peak %.0f MiB) -> %s\n", a->rq.input.c_str(),
-                static_cast<long long>(r.surface.mesh.V.rows()), static_cast<long long>(r.surface.mesh.F.rows()),
-                r.summary["seconds"].get<double>(), r.summary["peak_rss_mib"].get<double>(), a->output.c_str());
+    std::printf("%s", surface_text(r, a->rq).c_str());
     context.write_summary(r.summary);
   });
 }

@@ -8,7 +8,7 @@ namespace cranio::app {
 // A `mesh <name> <input> <output> [--ascii]` subcommand filling `rq`.
 CLI::App* add_mesh_tool(CLI::App& mesh, Context& context, const char* name, const char* help, MeshToolRequest& rq);
 // One line of counts before and after, the report's scalars, the --json summary.
-void print_mesh_tool_run(const MeshToolRun& r, const MeshToolRequest& rq, Context& context);
+void print_mesh_tool_run(const MeshToolRun& r, Context& context);
 // decimate, smooth, crop, transform.
 void add_mesh_edit_commands(CLI::App& mesh, Context& context);
 

@@ -2,6 +2,7 @@
 // and surface stages chained with the run's settings.
 #include <cranio/core.h>
 #include <cranio/core/privacy.h>
+#include <cranio/core/text_format.h>
 #include <cranio/pipeline.h>
 
 #include <sys/resource.h>
@@ -143,6 +144,12 @@ CtSurface run_surface(const SurfaceRequest& request, const Run& run) {
     r.summary["series_uid"] = r.read.series.uid;
   }
   return r;
+}
+
+std::string surface_text(const CtSurface& r, const SurfaceRequest& request) {
+  return strf("%s: %lld vertices, %lld faces in %.1f s (peak %.0f MiB) -> %s\n", request.input.c_str(),
+              static_cast<long long>(r.surface.mesh.V.rows()), static_cast<long long>(r.surface.mesh.F.rows()),
+              r.summary.value("seconds", 0.0), r.summary.value("peak_rss_mib", 0.0), request.output.string().c_str());
 }
 
 }  // namespace cranio

@@ -19,8 +19,7 @@ namespace {
 // Arrays that are functions of the geometry: stale once vertices move.
 const std::vector<std::string> kGeometryArrays = {"Normals", "area", "k1", "k2", "H", "K"};
 
-nlohmann::json counts(const Mesh& m) {
-  const MeshInfo mi = mesh_info(m);
+nlohmann::json counts(const MeshInfo& mi) {
   nlohmann::json j = {{"vertices", mi.vertices},
                       {"faces", mi.faces},
                       {"boundary_edges", mi.boundary_edges},
@@ -56,9 +55,12 @@ MeshToolRun apply_tool(const MeshToolRequest& rq, const Run& run, const std::str
   run.info(operation + ": " + std::to_string(in.num_vertices()) + " vertices, " + std::to_string(in.num_faces()) +
            " faces");
   MeshToolRun out;
-  nlohmann::json report = nlohmann::json::object();
+  out.operation = operation;
+  out.input = rq.input;
+  out.output = rq.output.string();
+  out.report = nlohmann::json::object();
   try {
-    out.mesh = op(in, report);
+    out.mesh = op(in, out.report);
   } catch (const InputError& e) {
     if (e.context().file.empty()) throw with_file(e, rq.input);
     throw;
@@ -66,15 +68,16 @@ MeshToolRun apply_tool(const MeshToolRequest& rq, const Run& run, const std::str
   if (out.mesh.F.rows() == 0)
     throw InputError(operation + " left no faces", {rq.input, {}, operation},
                      "check the operation's settings (a plane or target that removes everything)");
-  std::string texture = keep_texture(in, out.mesh);
+  out.texture = keep_texture(in, out.mesh);
   if (in.has_texture() && out.mesh.has_texture() && !is_obj(rq.output))
-    texture =
+    out.texture =
         "baked into the vertex colours (" + rq.output.extension().string() + " keeps no texture image; write .obj)";
-  if (in.has_uv() && texture != "kept") run.notify(rq.output.filename().string() + ": texture " + texture);
+  if (in.has_uv() && out.texture != "kept") run.notify(rq.output.filename().string() + ": texture " + out.texture);
   write_mesh(out.mesh, rq.output, {rq.ascii});
   record_config(run, rq.output);
-  out.summary = {{"operation", operation}, {"in", counts(in)},   {"out", counts(out.mesh)},
-                 {"report", report},       {"texture", texture}, {"input_units", units_json(read.units)}};
+  out.in = mesh_info(in);
+  out.out = mesh_info(out.mesh);
+  out.units = read.units;
   return out;
 }
 
@@ -155,11 +158,38 @@ MeshInfoRun run_mesh_info(const std::string& input, const Run& run) {
   require_input_path(input, "mesh");
   SurfaceInput in = read_surface(input, run);
   MeshInfoRun out;
+  out.file = input;
   out.info = mesh_info(in.mesh, run.settings.mesh_info);
   out.units = in.units;
-  out.summary = mesh_info_json(out.info);
-  out.summary["input_units"] = units_json(in.units);
   return out;
+}
+
+void to_json(nlohmann::json& j, const MeshInfoRun& r) {
+  j = mesh_info_json(r.info);
+  j["file"] = r.file;
+  j["input_units"] = units_json(r.units);
+}
+
+void to_json(nlohmann::json& j, const MeshToolRun& r) {
+  j = {{"operation", r.operation}, {"in", counts(r.in)},   {"out", counts(r.out)},
+       {"report", r.report},       {"texture", r.texture}, {"input_units", units_json(r.units)}};
+}
+
+std::string mesh_tool_text(const MeshToolRun& r) {
+  std::string out =
+      strf("%s %s: %lld -> %lld vertices, %lld -> %lld faces, %lld -> %lld boundary edges -> %s\n", r.operation.c_str(),
+           r.input.c_str(), static_cast<long long>(r.in.vertices), static_cast<long long>(r.out.vertices),
+           static_cast<long long>(r.in.faces), static_cast<long long>(r.out.faces),
+           static_cast<long long>(r.in.boundary_edges), static_cast<long long>(r.out.boundary_edges), r.output.c_str());
+  for (const auto& [key, value] : r.report.items())
+    if (!value.is_object()) out += "  " + key + ": " + value.dump() + "\n";
+  return out;
+}
+
+std::string mesh_convert_text(const MeshToolRun& r) {
+  return strf("%s: %lld vertices, %lld faces, texture %s -> %s\n", r.input.c_str(),
+              static_cast<long long>(r.mesh.num_vertices()), static_cast<long long>(r.mesh.num_faces()),
+              r.texture.c_str(), r.output.c_str());
 }
 
 MeshToolRun run_mesh_convert(const MeshToolRequest& rq, const Run& run) {

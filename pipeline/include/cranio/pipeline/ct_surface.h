@@ -35,5 +35,7 @@ struct SurfaceRequest {
 // Writes the surface and its config record; summary["output"] is the output
 // file's name (its path, the input and the series UID with keep_identifiers).
 CtSurface run_surface(const SurfaceRequest& request, const Run& run);
+// `cranio surface`'s line: input, size, time and peak memory, output.
+std::string surface_text(const CtSurface& surface, const SurfaceRequest& request);
 
 }  // namespace cranio

@@ -20,21 +20,32 @@ struct MeshToolRequest {
   std::filesystem::path texture_image;  // --texture: a PNG or JPEG for the input's texture coordinates
 };
 struct MeshToolRun {
-  Mesh mesh;  // as written
-  // {"operation", "in": {...}, "out": {...}, "report": {...}, "texture",
-  // "input_units"}; "texture": "none", "kept", or why it was baked.
-  nlohmann::json summary;
+  Mesh mesh;                     // as written
+  std::string operation;         // "clean", "fill_holes", ...
+  std::string input, output;     // as the request named them (for the text; the summary has no paths)
+  MeshInfo in, out;              // the input's and the output's measures, mm
+  nlohmann::json report;         // the operation's own report (what it changed), from its stage's Report struct
+  std::string texture = "none";  // "none", "kept", or why it was baked into the colours
+  UnitsResult units;             // what the input was read in
 };
+// {"operation", "in": {...}, "out": {...}, "report": {...}, "texture", "input_units"}.
+void to_json(nlohmann::json& j, const MeshToolRun& r);
+// "clean in.ply: 1200 -> 1180 vertices, ... -> out.ply" and the report's lines.
+std::string mesh_tool_text(const MeshToolRun& r);
+// `cranio mesh convert`'s line: counts and what became of the texture.
+std::string mesh_convert_text(const MeshToolRun& r);
 // Textures: kept by the tools that keep the faces (convert, transform,
 // crop, clean, smooth, outer-shell), written as OUT.mtl and OUT.png|jpg
 // beside an OBJ output; the others, and other formats, keep the texture
 // baked into the vertex colours and say so (docs/mesh-tools.md).
 // `cranio mesh info`: the file's measures in mm ([input] units applied).
 struct MeshInfoRun {
+  std::string file;  // as given
   MeshInfo info;
   UnitsResult units;
-  nlohmann::json summary;  // mesh_info_json plus "input_units"
 };
+// mesh_info_json plus "file" and "input_units".
+void to_json(nlohmann::json& j, const MeshInfoRun& r);
 MeshInfoRun run_mesh_info(const std::string& input, const Run& run);
 // `cranio mesh convert`: the input in mm (--units), in another format.
 MeshToolRun run_mesh_convert(const MeshToolRequest& request, const Run& run);
