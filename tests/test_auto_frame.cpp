@@ -87,7 +87,7 @@ TEST(AutoFrame, AHeadWithAFaceComesBackFromAnyRotation) {
     const Mesh head = infant_head(face_head(static_cast<int>(seed))).mesh;
     const Outcome o = run(head, pose(seed, 180.0));
     print("face head", i, o);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_LE(o.error_deg, 0.5) << seed;  // docs/comparison.md: 0.17-0.32 deg
     EXPECT_EQ(o.e.confidence, "high") << seed;
   }
 }
@@ -96,7 +96,7 @@ TEST(AutoFrame, AHeadAlreadyInLpsStaysThere) {
   const Mesh head = infant_head(face_head(2)).mesh;
   const Outcome o = run(head, Similarity{});
   print("face head in LPS", 0, o);
-  EXPECT_LE(o.error_deg, 3.0);
+  EXPECT_LE(o.error_deg, 0.5);  // 0.21 deg
   EXPECT_EQ(o.e.confidence, "high");
 }
 
@@ -108,7 +108,7 @@ TEST(AutoFrame, AFlattenedBackDoesNotTurnTheMidSagittalPlane) {
   HeadOptions h = face_head(2);
   h.flatten_region = "right_posterior";
   h.flatten_depth_mm = 8.0;
-  expect_comes_back(infant_head(h).mesh, "flattened back", 61, 63, 1.0);
+  expect_comes_back(infant_head(h).mesh, "flattened back", 61, 63, 0.5);  // 0.31-0.32 deg
 }
 
 // Adult proportions: a larger head, a relatively taller face and a longer
@@ -125,7 +125,7 @@ TEST(AutoFrame, AnAdultHeadOpenAtTheBase) {
   a.holes = 3;
   a.noise_mm = 0.5;
   a.vertices = 15000;
-  expect_comes_back(infant_head(a).mesh, "adult head", 11, 14, 5.0);
+  expect_comes_back(infant_head(a).mesh, "adult head", 11, 14, 1.0);  // 0.69 deg
 }
 
 // What a head scan also catches: shoulders below the neck (a separate
@@ -157,7 +157,7 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapComesBack) {
     const Outcome o = run(head, pose(seed, 180.0));
     print("shoulders and hair", static_cast<int>(seed), o);
     std::printf("  estimated on %.2f of the vertices (the head is %.2f)\n", o.e.head_share, head_share);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_LE(o.error_deg, 1.0) << seed;  // 0.52-0.60 deg
     EXPECT_EQ(o.e.confidence, "high") << seed;
     EXPECT_LT(o.e.head_share, 0.5 * (1.0 + head_share)) << seed;  // most of the shoulders left out
   }
@@ -212,7 +212,7 @@ TEST(AutoFrame, TheRealAdultCtHeadGetsOneFrameFromAnyPose) {
 TEST(AutoFrame, APartialScanOfTheFaceAndForehead) {
   const Mesh head = infant_head(face_head(3)).mesh;
   const Mesh front = crop_by_plane(head, Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(0, -1, 0));
-  expect_comes_back(front, "face and front", 21, 24, 5.0);
+  expect_comes_back(front, "face and front", 21, 24, 0.5);  // 0.34-0.35 deg
 }
 
 // The bundled template: a real infant vault cut at the brow, open at the
@@ -224,21 +224,18 @@ TEST(AutoFrame, TheBundledTemplateFromAnyRotation) {
   t.V.col(1) *= -1.0;
   const Outcome in_lps = run(t, Similarity{});
   print("template in LPS", 0, in_lps);
-  EXPECT_LE(in_lps.error_deg, 3.0);
+  EXPECT_LE(in_lps.error_deg, 0.2);  // 0.03 deg
   for (std::uint32_t seed = 31; seed <= 34; ++seed) {
     const Outcome o = run(t, pose(seed, 180.0));
     print("template", static_cast<int>(seed), o);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
-    if (o.error_deg > 5.0) {
-      EXPECT_NE(o.e.confidence, "high") << seed;
-    }
+    EXPECT_LE(o.error_deg, 0.2) << seed;
+    EXPECT_EQ(o.e.confidence, "high") << seed;
   }
 }
 
 // A vault alone, as stored surfaces are: a generated head with a face in
 // other proportions, cut below the brow (face_cut), then rotated. It comes
-// back, but its reversed pose fits almost as well (margin about 0.03), so
-// the confidence is medium: compare goes on, and says so.
+// back against the face-less reference, and its confidence is never low.
 TEST(AutoFrame, AVaultCutBelowTheBrow) {
   HeadOptions h = face_head(5);
   h.egg = 0.03;
@@ -246,7 +243,7 @@ TEST(AutoFrame, AVaultCutBelowTheBrow) {
   for (std::uint32_t seed = 41; seed <= 44; ++seed) {
     const Outcome o = run(vault, pose(seed, 180.0));
     print("vault", static_cast<int>(seed), o);
-    EXPECT_LE(o.error_deg, 5.0) << seed;
+    EXPECT_LE(o.error_deg, 3.0) << seed;  // 2.14 deg: within what "high" promises
     EXPECT_NE(o.e.confidence, "low") << seed;
   }
 }

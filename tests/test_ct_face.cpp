@@ -140,7 +140,7 @@ TEST(CtFace, TheOuterSkinKeepsConchaOrbitsAndNoseAndDropsCanalsAndAirway) {
   const double error_deg = rotation_error_deg(T.R.transpose(), e.to_lps.R);  // the angle of to_lps.R * T.R
   std::printf("automatic frame: error %.2f deg, confidence %s, margin %.3f\n", error_deg, e.confidence.c_str(),
               e.margin);
-  EXPECT_LE(error_deg, 5.0);
+  EXPECT_LE(error_deg, 1.0);  // docs/comparison.md: 0.76 deg
   EXPECT_EQ(e.confidence, "high");
 }
 
