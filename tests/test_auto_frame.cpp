@@ -161,8 +161,8 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapComesBack) {
     EXPECT_EQ(o.e.confidence, "high") << seed;
     EXPECT_LT(o.e.head_share, 0.5 * (1.0 + head_share)) << seed;  // most of the shoulders left out
   }
-  // The first estimate alone (no second pass; it was reversed from two of
-  // these poses before session 20) is not "high", so that compare would
+  // The first estimate alone (no second pass; it can come out reversed from
+  // these poses) is not "high", so that compare would
   // stop (exit 3). Wrong starts refined point to
   // surface shrank this scan onto a patch of a reference (scale near 0,
   // every scan point on it); those poses are dropped.

@@ -283,7 +283,7 @@ namespace {
 // --input-frame auto with only the generated faceless head as reference:
 // on the bundled infant template (RAS, turned into LPS), a real vault cut
 // at the brow, the vault alone cannot be told front from back by the
-// generated shape (session 8: 96 degrees off; now about 20). What must hold
+// generated shape (about 20 degrees off). What must hold
 // is that it never claims high confidence when it is wrong, so that compare
 // stops with exit 3. The default references include the template itself
 // (test_auto_frame.cpp).
