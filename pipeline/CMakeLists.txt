@@ -13,31 +13,31 @@ endforeach()
 configure_file(src/presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.cpp @ONLY)
 
 add_library(cranio_pipeline
-  src/atlas_add.cpp
-  src/atlas_commands.cpp
-  src/atlas_report.cpp
-  src/compare_metrics.cpp
-  src/compare_outputs.cpp
-  src/compare_report.cpp
-  src/compare_report_parts.cpp
-  src/compare_run.cpp
-  src/compare_standards.cpp
+  src/atlas/atlas_add.cpp
+  src/atlas/atlas_commands.cpp
+  src/atlas/atlas_report.cpp
+  src/compare/compare_metrics.cpp
+  src/compare/compare_outputs.cpp
+  src/compare/compare_report.cpp
+  src/compare/compare_report_parts.cpp
+  src/compare/compare_run.cpp
+  src/compare/compare_standards.cpp
   src/ct_to_surface.cpp
-  src/demo.cpp
+  src/demo/demo.cpp
   src/features_run.cpp
-  src/ingest_plan.cpp
-  src/ingest_run.cpp
-  src/ingest_status.cpp
-  src/ingest_steps.cpp
-  src/ingest_study.cpp
-  src/ingest_text.cpp
+  src/ingest/ingest_plan.cpp
+  src/ingest/ingest_run.cpp
+  src/ingest/ingest_status.cpp
+  src/ingest/ingest_steps.cpp
+  src/ingest/ingest_study.cpp
+  src/ingest/ingest_text.cpp
   src/input_frame.cpp
   src/io_checks.cpp
   src/mesh_tools.cpp
   src/outputs.cpp
-  src/pacs_ingest.cpp
-  src/pacs_text.cpp
-  src/phantom_archive.cpp
+  src/ingest/pacs_ingest.cpp
+  src/ingest/pacs_text.cpp
+  src/ingest/phantom_archive.cpp
   src/phantom_run.cpp
   src/register_run.cpp
   src/result_json.cpp
