@@ -52,7 +52,7 @@ void add_surface_command(CLI::App& app, Context& context) {
     a->rq.output = a->output;
     const CtSurface r = run_surface(a->rq, context.run(true));
     std::printf("%s", surface_text(r, a->rq).c_str());
-    context.write_summary(r.summary);
+    context.write_summary(r);
   });
 }
 

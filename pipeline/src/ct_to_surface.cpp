@@ -57,14 +57,6 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
   HeadMask mask = head_mask(out.read, s.segmentation);
   progress("head mask: " + std::to_string(mask.voxels_in_mask) + " voxels, " + std::to_string(mask.components_removed) +
            " components removed");
-  nlohmann::json vol = {{"dimensions", {v.size[0], v.size[1], v.size[2]}},
-                        {"spacing_mm", {v.spacing[0], v.spacing[1], v.spacing[2]}},
-                        {"origin_mm", {v.origin[0], v.origin[1], v.origin[2]}},
-                        {"value_range", {out.read.value_min, out.read.value_max}},
-                        {"values_are_hu", out.read.values_are_hu},
-                        {"gantry_tilt_deg", out.read.gantry_tilt_deg},
-                        {"slice_spacing", slice_spacing_json(out.read.slice_spacing)},
-                        {"seconds_read", out.read.seconds}};
   // The full volume is no longer needed; the cropped copy lives in `mask`.
   out.read.volume.voxels.clear();
   out.read.volume.voxels.shrink_to_fit();
@@ -73,61 +65,14 @@ CtSurface surface_from_volume(VolumeRead read, const Run& run, std::chrono::stea
   for (const StageReport& r : out.surface.stages)
     progress(r.stage + ": " + std::to_string(r.faces_after) + " faces (" + std::to_string(r.seconds) + " s)");
 
-  nlohmann::json stages = nlohmann::json::array();
-  stages.push_back({{"stage", "read"}, {"seconds", out.read.seconds}});
-  stages.push_back({{"stage", "threshold"}, {"seconds", mask.seconds_threshold}});
-  stages.push_back({{"stage", "components"}, {"seconds", mask.seconds_components}});
-  stages.push_back({{"stage", "closing"}, {"seconds", mask.seconds_closing}});
-  if (s.segmentation.fill_cavities) stages.push_back({{"stage", "fill_cavities"}, {"seconds", mask.seconds_fill}});
-  for (const StageReport& r : out.surface.stages)
-    stages.push_back(
-        {{"stage", r.stage}, {"faces", r.faces_after}, {"faces_removed", r.faces_removed}, {"seconds", r.seconds}});
-  const CleanupReport& c = out.surface.cleanup;
-  const OuterShellReport& o = out.surface.outer_shell;
-  // No path or UID by default (run_surface adds them on request): the
-  // series is named by a hash of its UID.
-  out.summary = {{"source", out.read.source},
-                 {"series_key", out.read.series.uid.empty() ? std::string() : series_key(out.read.series.uid)},
-                 {"modality", out.read.modality},
-                 {"slices", out.read.series.slices},
-                 {"volume", vol},
-                 {"thresholds",
-                  {{"lower", mask.lower},
-                   {"upper", mask.upper},
-                   {"method", mask.threshold_method},
-                   {"units", out.read.values_are_hu ? "HU" : "volume values"}}},
-                 {"iso_value", out.surface.iso_value},
-                 {"structuring_element",
-                  {{"shape", "ellipsoid"},
-                   {"radii_mm", s.segmentation.closing_radii_mm},
-                   {"radii_voxels", mask.closing_radii_voxels}}},
-                 {"mask",
-                  {{"voxels_thresholded", mask.voxels_thresholded},
-                   {"voxels", mask.voxels_in_mask},
-                   {"components_found", mask.components_found},
-                   {"components_removed", mask.components_removed},
-                   {"voxels_removed", mask.voxels_removed},
-                   {"voxels_filled", mask.voxels_filled}}},
-                 {"cleanup",
-                  {{"degenerate_faces_removed", c.degenerate_faces_removed},
-                   {"non_manifold_vertices_split", c.non_manifold_vertices_split},
-                   {"non_manifold_faces_removed", c.non_manifold_faces_removed},
-                   {"components_removed", c.components_removed},
-                   {"component_faces_removed", c.component_faces_removed},
-                   {"isolated_vertices_removed", c.isolated_vertices_removed}}},
-                 {"outer_shell",
-                  {{"faces_rejected", o.faces_rejected},
-                   {"faces_readmitted", o.faces_readmitted},
-                   {"faces_disconnected", o.faces_disconnected},
-                   {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
-                   {"rays", o.rays}}},
-                 {"stages", stages},
-                 {"slice_spacing", slice_spacing_json(out.read.slice_spacing)},
-                 {"warnings", out.read.warnings},
-                 {"vertices", out.surface.mesh.V.rows()},
-                 {"faces", out.surface.mesh.F.rows()},
-                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-                 {"peak_rss_mib", peak_rss_mib()}};
+  out.mask = std::move(mask);
+  out.mask.volume = Volume{};  // the stats stay, the voxels go
+  out.mask.mask.clear();
+  out.mask.mask.shrink_to_fit();
+  out.closing_radii_mm = s.segmentation.closing_radii_mm;
+  out.cavities_filled = s.segmentation.fill_cavities;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.peak_rss_mib = peak_rss_mib();
   return out;
 }
 
@@ -137,19 +82,86 @@ CtSurface run_surface(const SurfaceRequest& request, const Run& run) {
   CtSurface r = ct_to_surface(request.input, request.series_uid, run);
   write_mesh(r.surface.mesh, request.output);
   record_config(run, request.output);
-  r.summary["output"] = request.output.filename().string();
+  r.output = request.output.filename().string();
   if (request.keep_identifiers) {
-    r.summary["output"] = request.output.string();
-    r.summary["input"] = request.input;
-    r.summary["series_uid"] = r.read.series.uid;
+    r.output = request.output.string();
+    r.input = request.input;
+    r.series_uid = r.read.series.uid;
   }
   return r;
+}
+
+void to_json(nlohmann::json& j, const CtSurface& r) {
+  nlohmann::json vol = {{"dimensions", {r.read.volume.size[0], r.read.volume.size[1], r.read.volume.size[2]}},
+                        {"spacing_mm", {r.read.volume.spacing[0], r.read.volume.spacing[1], r.read.volume.spacing[2]}},
+                        {"origin_mm", {r.read.volume.origin[0], r.read.volume.origin[1], r.read.volume.origin[2]}},
+                        {"value_range", {r.read.value_min, r.read.value_max}},
+                        {"values_are_hu", r.read.values_are_hu},
+                        {"gantry_tilt_deg", r.read.gantry_tilt_deg},
+                        {"slice_spacing", slice_spacing_json(r.read.slice_spacing)},
+                        {"seconds_read", r.read.seconds}};
+  nlohmann::json stages = nlohmann::json::array();
+  stages.push_back({{"stage", "read"}, {"seconds", r.read.seconds}});
+  stages.push_back({{"stage", "threshold"}, {"seconds", r.mask.seconds_threshold}});
+  stages.push_back({{"stage", "components"}, {"seconds", r.mask.seconds_components}});
+  stages.push_back({{"stage", "closing"}, {"seconds", r.mask.seconds_closing}});
+  if (r.cavities_filled) stages.push_back({{"stage", "fill_cavities"}, {"seconds", r.mask.seconds_fill}});
+  for (const StageReport& st : r.surface.stages)
+    stages.push_back(
+        {{"stage", st.stage}, {"faces", st.faces_after}, {"faces_removed", st.faces_removed}, {"seconds", st.seconds}});
+  const CleanupReport& c = r.surface.cleanup;
+  const OuterShellReport& o = r.surface.outer_shell;
+  // No path or UID by default (run_surface adds them on request): the
+  // series is named by a hash of its UID.
+  j = {{"source", r.read.source},
+       {"series_key", r.read.series.uid.empty() ? std::string() : series_key(r.read.series.uid)},
+       {"modality", r.read.modality},
+       {"slices", r.read.series.slices},
+       {"volume", vol},
+       {"thresholds",
+        {{"lower", r.mask.lower},
+         {"upper", r.mask.upper},
+         {"method", r.mask.threshold_method},
+         {"units", r.read.values_are_hu ? "HU" : "volume values"}}},
+       {"iso_value", r.surface.iso_value},
+       {"structuring_element",
+        {{"shape", "ellipsoid"}, {"radii_mm", r.closing_radii_mm}, {"radii_voxels", r.mask.closing_radii_voxels}}},
+       {"mask",
+        {{"voxels_thresholded", r.mask.voxels_thresholded},
+         {"voxels", r.mask.voxels_in_mask},
+         {"components_found", r.mask.components_found},
+         {"components_removed", r.mask.components_removed},
+         {"voxels_removed", r.mask.voxels_removed},
+         {"voxels_filled", r.mask.voxels_filled}}},
+       {"cleanup",
+        {{"degenerate_faces_removed", c.degenerate_faces_removed},
+         {"non_manifold_vertices_split", c.non_manifold_vertices_split},
+         {"non_manifold_faces_removed", c.non_manifold_faces_removed},
+         {"components_removed", c.components_removed},
+         {"component_faces_removed", c.component_faces_removed},
+         {"isolated_vertices_removed", c.isolated_vertices_removed}}},
+       {"outer_shell",
+        {{"faces_rejected", o.faces_rejected},
+         {"faces_readmitted", o.faces_readmitted},
+         {"faces_disconnected", o.faces_disconnected},
+         {"faces_removed", o.faces_rejected - o.faces_readmitted + o.faces_disconnected},
+         {"rays", o.rays}}},
+       {"stages", stages},
+       {"slice_spacing", slice_spacing_json(r.read.slice_spacing)},
+       {"warnings", r.read.warnings},
+       {"vertices", r.surface.mesh.V.rows()},
+       {"faces", r.surface.mesh.F.rows()},
+       {"seconds", r.seconds},
+       {"peak_rss_mib", r.peak_rss_mib}};
+  if (!r.output.empty()) j["output"] = r.output;
+  if (!r.input.empty()) j["input"] = r.input;
+  if (!r.series_uid.empty()) j["series_uid"] = r.series_uid;
 }
 
 std::string surface_text(const CtSurface& r, const SurfaceRequest& request) {
   return strf("%s: %lld vertices, %lld faces in %.1f s (peak %.0f MiB) -> %s\n", request.input.c_str(),
               static_cast<long long>(r.surface.mesh.V.rows()), static_cast<long long>(r.surface.mesh.F.rows()),
-              r.summary.value("seconds", 0.0), r.summary.value("peak_rss_mib", 0.0), request.output.string().c_str());
+              r.seconds, r.peak_rss_mib, request.output.string().c_str());
 }
 
 }  // namespace cranio

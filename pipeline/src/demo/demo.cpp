@@ -164,11 +164,11 @@ CtSurface phantom_surface(const fs::path& dir, int i, const Run& run, nlohmann::
   const double p99 = d[static_cast<std::size_t>(0.99 * static_cast<double>(d.size()))];
   write_mesh(m, dir / (name + "_surface.ply"));
   run.say(strf("%-14s %6.1f %9lld %9lld %12.3f %12.3f %8.2f", name.c_str(), po.tilt_deg,
-               static_cast<long long>(m.V.rows()), static_cast<long long>(m.F.rows()), mean, p99,
-               cs.summary["seconds"].get<double>()));
-  cs.summary["mean_abs_distance_to_truth_mm"] = mean;
-  cs.summary["p99_abs_distance_to_truth_mm"] = p99;
-  summary["ct_phantoms"].push_back(cs.summary);
+               static_cast<long long>(m.V.rows()), static_cast<long long>(m.F.rows()), mean, p99, cs.seconds));
+  nlohmann::json j = cs;
+  j["mean_abs_distance_to_truth_mm"] = mean;
+  j["p99_abs_distance_to_truth_mm"] = p99;
+  summary["ct_phantoms"].push_back(j);
   return cs;
 }
 

@@ -11,10 +11,20 @@ namespace cranio {
 
 struct CtSurface {
   HeadSurface surface;
-  VolumeRead read;         // the volume is released after masking; geometry and stats stay
-  nlohmann::json summary;  // series, thresholds, faces and time per stage, peak memory
+  VolumeRead read;                       // the volume's voxels are released after masking; geometry and stats stay
+  HeadMask mask;                         // thresholds, counts and times; its cropped volume and mask are released
+  std::vector<double> closing_radii_mm;  // the structuring element asked for ([segmentation])
+  bool cavities_filled = false;          // [segmentation] fill_cavities ran
   double seconds_mask = 0.0;
+  double seconds = 0.0;       // from the start of the read to the surface
+  double peak_rss_mib = 0.0;  // of the process, when the surface was done
+  // Set by run_surface: the output file's name, or with keep_identifiers its
+  // path, with the input and the series UID.
+  std::string output, input, series_uid;
 };
+// Series (by key, not UID), thresholds, mask, clean-up, faces and time per
+// stage, peak memory: the `cranio surface --json` summary.
+void to_json(nlohmann::json& j, const CtSurface& surface);
 // `series_uid`: the series to read when the input holds several (empty: the one).
 CtSurface ct_to_surface(const std::string& input, const std::string& series_uid, const Run& run);
 // The reader's options of a run: [dicom], with [segmentation]'s resample step.
