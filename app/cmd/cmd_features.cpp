@@ -23,11 +23,8 @@ void add_features_command(CLI::App& app, Context& context) {
   add_ct_options(cmd, context);
   cmd->callback([&context, a] {
     const FeaturesRun r = run_features({a->input, a->frame, a->output, a->csv}, context.run());
-    if (r.frame.method != "code") std::printf("frame: %s\n", input_frame_text(r.frame).c_str());
-    std::printf("%s: %lld vertices, area %.1f mm^2, mean H %.5f /mm, mean K %.3g /mm^2 -> %s\n", a->input.c_str(),
-                static_cast<long long>(r.mesh.num_vertices()), r.features.total_area_mm2, r.features.H.mean(),
-                r.features.K.mean(), a->output.c_str());
-    context.write_summary(r.summary);
+    std::printf("%s", features_text(r).c_str());
+    context.write_summary(r);
   });
 }
 

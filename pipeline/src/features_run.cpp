@@ -38,18 +38,32 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
     write_text_atomically(request.csv, csv);
   }
   record_config(run, request.output);
+  out.input = request.input;
+  out.output = request.output.string();
+  return out;
+}
+
+void to_json(nlohmann::json& j, const FeaturesRun& r) {
   auto stats = [](const Eigen::VectorXd& x) {
     return nlohmann::json{{"min", x.minCoeff()}, {"max", x.maxCoeff()}, {"mean", x.mean()}};
   };
-  out.summary = {{"vertices", out.mesh.num_vertices()},
-                 {"frame", input_frame_json(out.frame)},
-                 {"input_units", units_json(out.units)},
-                 {"area_mm2", f.total_area_mm2},
-                 {"k1", stats(f.k1)},
-                 {"k2", stats(f.k2)},
-                 {"H", stats(f.H)},
-                 {"K", stats(f.K)}};
-  return out;
+  const MeshFeatures& f = r.features;
+  j = {{"vertices", r.mesh.num_vertices()},
+       {"frame", input_frame_json(r.frame)},
+       {"input_units", units_json(r.units)},
+       {"area_mm2", f.total_area_mm2},
+       {"k1", stats(f.k1)},
+       {"k2", stats(f.k2)},
+       {"H", stats(f.H)},
+       {"K", stats(f.K)}};
+}
+
+std::string features_text(const FeaturesRun& r) {
+  std::string out;
+  if (r.frame.method != "code") out += "frame: " + input_frame_text(r.frame) + "\n";
+  return out + strf("%s: %lld vertices, area %.1f mm^2, mean H %.5f /mm, mean K %.3g /mm^2 -> %s\n", r.input.c_str(),
+                    static_cast<long long>(r.mesh.num_vertices()), r.features.total_area_mm2, r.features.H.mean(),
+                    r.features.K.mean(), r.output.c_str());
 }
 
 }  // namespace cranio
