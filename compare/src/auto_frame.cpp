@@ -299,11 +299,10 @@ FrameEstimate estimate_head_frame(const Mesh& scan_mesh, const std::vector<const
     throw InputError("automatic alignment needs surfaces with at least 100 vertices and faces");
   // The anatomy is read once, on the whole scan: a crop to the head may
   // cut through the nose.
-  const compare_detail::Anatomy anatomy =
-      compare_detail::read_anatomy(
-          scan_mesh,
-          ClosestPoint(scan_mesh, static_cast<std::size_t>(std::max(o.anatomy.mirror.refine.closest_point_candidates, 1))),
-          o.anatomy);
+  const compare_detail::Anatomy anatomy = compare_detail::read_anatomy(
+      scan_mesh,
+      ClosestPoint(scan_mesh, static_cast<std::size_t>(std::max(o.anatomy.mirror.refine.closest_point_candidates, 1))),
+      o.anatomy);
   FrameEstimate first = estimate_once(scan_mesh, references, anatomy, o);
   if (!(first.scan_overlap < o.head_crop_below)) return first;
   // Much of the scan lies off the reference: estimate again on the part

@@ -102,7 +102,7 @@ struct AtlasOptions {
   // [atlas.member_decimation]: later members, and surfaces measured against
   // the atlas, decimated for their registration.
   DecimationOptions member_decimation = decimated_to(10000);
-  double std_floor_mm = 0.5;      // z-scores divide by max(std, this)
+  double std_floor_mm = 0.5;  // z-scores divide by max(std, this)
   AtlasSpread spread = AtlasSpread::SecondPass;
   // Prediction z: d / (std sqrt(1 + 1/n)) is Student-t with n - 1 degrees of
   // freedom for a new subject against n members; it is mapped onto the
