@@ -29,6 +29,7 @@ set(CRANIO_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     CACHE PATH "Folder with the shared real data sets")
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(synth)
 add_subdirectory(segmentation)
 add_subdirectory(surface)

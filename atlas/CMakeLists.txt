@@ -18,6 +18,6 @@ add_library(cranio_atlas
   src/streaming_average.cpp)
 add_library(cranio::atlas ALIAS cranio_atlas)
 target_include_directories(cranio_atlas PUBLIC include PRIVATE src)
-target_link_libraries(cranio_atlas PUBLIC cranio_core cranio_registration cranio_surface
+target_link_libraries(cranio_atlas PUBLIC cranio_core cranio_io cranio_registration cranio_surface
   PRIVATE OpenMP::OpenMP_CXX SQLite::SQLite3)
 cranio_target(cranio_atlas)

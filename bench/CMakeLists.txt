@@ -1,6 +1,6 @@
 # Benchmarks report figures; timing targets live here, never in unit tests.
 add_executable(bench_mesh_io bench_mesh_io.cpp)
-target_link_libraries(bench_mesh_io PRIVATE cranio_core cranio_synth benchmark::benchmark)
+target_link_libraries(bench_mesh_io PRIVATE cranio_core cranio_io cranio_synth benchmark::benchmark)
 cranio_target(bench_mesh_io)
 
 add_executable(bench_registration bench_registration.cpp)
@@ -31,7 +31,7 @@ cranio_target(bench_compare)
 
 # cranio mesh decimate against meshlabserver, both as processes on one file.
 add_executable(bench_decimate_vs_meshlab bench_decimate_vs_meshlab.cpp)
-target_link_libraries(bench_decimate_vs_meshlab PRIVATE cranio_core cranio_synth)
+target_link_libraries(bench_decimate_vs_meshlab PRIVATE cranio_core cranio_io cranio_synth)
 target_compile_definitions(bench_decimate_vs_meshlab PRIVATE CRANIO_BINARY="$<TARGET_FILE:cranio>")
 add_dependencies(bench_decimate_vs_meshlab cranio)
 cranio_target(bench_decimate_vs_meshlab)

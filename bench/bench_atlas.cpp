@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cranio/atlas.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/synth.h>
 
 #include <chrono>

@@ -9,6 +9,7 @@
 // the input's vertices to the output surface (mm).
 #include <cranio/core.h>
 #include <cranio/core/closest_point.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <algorithm>

@@ -9,6 +9,7 @@
 
 #include <cranio/core.h>
 #include <cranio/core/closest_point.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <filesystem>

@@ -21,7 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/synth.h>
 
 #include "../tests/registration_cases.h"

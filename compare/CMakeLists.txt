@@ -32,5 +32,5 @@ add_library(cranio_compare
   ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_reference.cpp)
 add_library(cranio::compare ALIAS cranio_compare)
 target_include_directories(cranio_compare PUBLIC include PRIVATE src)
-target_link_libraries(cranio_compare PUBLIC cranio_core cranio_surface cranio_registration)
+target_link_libraries(cranio_compare PUBLIC cranio_core cranio_io cranio_surface cranio_registration)
 cranio_target(cranio_compare)

@@ -1,4 +1,5 @@
-# cranio_core: plain data types, errors, mesh I/O and measures, config.
+# cranio_core: plain data types, errors, mesh measures, config. It links no
+# VTK: the file formats are the io stage.
 configure_file(src/cranio_version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cranio_version.h @ONLY)
 
 add_library(cranio_core
@@ -12,15 +13,11 @@ add_library(cranio_core
   src/error.cpp
   src/head_size.cpp
   src/kd_tree.cpp
-  src/landmark_io.cpp
+  src/landmarks.cpp
   src/mesh.cpp
   src/mesh_info.cpp
-  src/mesh_io.cpp
   src/mesh_texture.cpp
   src/mesh_units.cpp
-  src/obj_io.cpp
-  src/obj_texture.cpp
-  src/off_io.cpp
   src/parallel_for.cpp
   src/point_samples.cpp
   src/principal_axes.cpp
@@ -28,19 +25,12 @@ add_library(cranio_core
   src/share_on_surface.cpp
   src/sha256.cpp
   src/similarity_fit.cpp
-  src/text_format.cpp
-  src/ply_io.cpp
-  src/stl_io.cpp
-  src/vtk_io.cpp
-  src/vtk_legacy_check.cpp
-  src/vtp_check.cpp
-  src/vtp_strings.cpp)
+  src/text_format.cpp)
 add_library(cranio::core ALIAS cranio_core)
 target_include_directories(cranio_core
   PUBLIC include
   PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cranio_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nanoflann::nanoflann nlohmann_json::nlohmann_json
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy VTK::IOImage ZLIB::ZLIB)
+  PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nanoflann::nanoflann)
 cranio_target(cranio_core)

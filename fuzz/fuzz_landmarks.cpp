@@ -1,8 +1,8 @@
 // The landmark readers (3D Slicer .mrk.json, .fcsv, CSV name,x,y,z, labelled
 // VTP point sets): the first byte picks the format, the rest is the file.
 #include <cranio/core/error.h>
-#include <cranio/core/landmarks.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/landmark_io.h>
+#include <cranio/io/mesh_io.h>
 
 #include <array>
 

@@ -4,7 +4,7 @@
 // survive mesh_info and writing.
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 
 #include <array>
 

@@ -46,7 +46,7 @@ add_library(cranio_pipeline
 add_library(cranio::pipeline ALIAS cranio_pipeline)
 target_include_directories(cranio_pipeline PUBLIC include PRIVATE src)
 target_link_libraries(cranio_pipeline
-  PUBLIC cranio_core cranio_synth cranio_segmentation cranio_surface cranio_registration cranio_atlas
+  PUBLIC cranio_core cranio_io cranio_synth cranio_segmentation cranio_surface cranio_registration cranio_atlas
          cranio_compare cranio_report nlohmann_json::nlohmann_json
   PRIVATE OpenMP::OpenMP_CXX)
 cranio_target(cranio_pipeline)

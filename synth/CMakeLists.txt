@@ -8,5 +8,5 @@ add_library(cranio_synth
   src/infant_head.cpp)
 add_library(cranio::synth ALIAS cranio_synth)
 target_include_directories(cranio_synth PUBLIC include PRIVATE src)
-target_link_libraries(cranio_synth PUBLIC cranio_core PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(cranio_synth PUBLIC cranio_core cranio_io PRIVATE OpenMP::OpenMP_CXX)
 cranio_target(cranio_synth)

@@ -6,6 +6,7 @@
 #include <cranio/atlas.h>
 #include <cranio/core.h>
 #include <cranio/core/kd_tree.h>
+#include <cranio/io.h>
 #include <cranio/segmentation.h>
 #include <cranio/synth.h>
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/atlas.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <Eigen/Geometry>

@@ -8,6 +8,7 @@
 #include <cranio/atlas.h>
 #include <cranio/core.h>
 #include <cranio/core/kd_tree.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <Eigen/QR>

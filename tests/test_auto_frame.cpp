@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 #include <cranio/surface.h>
 #include <cranio/synth.h>

@@ -1,6 +1,7 @@
 // The cranio binary: exit codes, one-line messages, JSON keys, atomic output.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <nlohmann/json.hpp>

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include <cranio/compare.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <numbers>

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/synth.h>
 
 #include <Eigen/Geometry>

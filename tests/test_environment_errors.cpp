@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 #include <cerrno>
 #include <cstring>

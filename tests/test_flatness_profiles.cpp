@@ -6,6 +6,7 @@
 // agrees between 10k and 100k vertices and survives a similarity move.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <cmath>

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/pipeline.h>
 #include <cranio/synth.h>
 

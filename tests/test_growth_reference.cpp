@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <cmath>

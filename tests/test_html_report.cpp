@@ -3,6 +3,7 @@
 // the pages in a real browser (tests/browser/report_test.mjs in Chromium).
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/report.h>
 #include <cranio/synth.h>
 #include <nlohmann/json.hpp>

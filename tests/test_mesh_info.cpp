@@ -1,6 +1,7 @@
 // mesh_info against meshes whose answers are known by construction.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <numbers>

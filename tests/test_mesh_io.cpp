@@ -1,6 +1,7 @@
 // Round trips and format features of mesh I/O.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include "test_support.h"

@@ -2,6 +2,7 @@
 // offending element, and nothing crashes.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include "test_support.h"

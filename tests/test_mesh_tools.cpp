@@ -4,6 +4,7 @@
 // duplicate vertices merged; and each `cranio mesh` command end to end.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 #include <cranio/synth.h>
 

@@ -5,6 +5,7 @@
 // band edges no longer fall to one side).
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <numbers>

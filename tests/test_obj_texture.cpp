@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/core.h>
+#include <cranio/io.h>
 
 #include <vtkImageData.h>
 #include <vtkNew.h>

@@ -2,6 +2,7 @@
 // atlas add, error roles mapped to files, the settings record.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <omp.h>

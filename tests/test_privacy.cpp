@@ -6,6 +6,7 @@
 
 #include <cranio/core/civil_date.h>
 #include <cranio/core/privacy.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include "test_support.h"

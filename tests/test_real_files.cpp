@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 #include <cranio/segmentation.h>
 #include <cranio/synth.h>

@@ -3,6 +3,7 @@
 // --config <record> and no flags reproduces the numeric outputs byte for byte.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include <nlohmann/json.hpp>

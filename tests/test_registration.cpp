@@ -3,6 +3,7 @@
 
 #include <cranio/core/kd_tree.h>
 #include <cranio/core/parallel_for.h>
+#include <cranio/io.h>
 #include <cranio/registration.h>
 
 #include <algorithm>

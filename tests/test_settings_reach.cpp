@@ -4,6 +4,7 @@
 // the values that ran.
 #include <gtest/gtest.h>
 
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 #include <cranio/synth.h>
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <cranio/atlas.h>
+#include <cranio/io.h>
 #include <cranio/synth.h>
 
 #include "test_support.h"

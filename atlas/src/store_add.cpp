@@ -14,6 +14,7 @@
 #include <cranio/core.h>
 #include <cranio/core/durable.h>
 #include <cranio/core/privacy.h>
+#include <cranio/io.h>
 #include <chrono>
 #include <ctime>
 #include <filesystem>

@@ -3,6 +3,7 @@
 #include <cranio/core.h>
 #include <cranio/core/privacy.h>
 #include <cranio/core/text_format.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <sys/resource.h>

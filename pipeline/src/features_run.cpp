@@ -1,6 +1,7 @@
 // `cranio features`: per-vertex normals, areas and curvatures (thesis
 // 3.7-3.9, 3.4.1), with the mean curvature in false colour (3.10, 3.11).
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <cstdio>

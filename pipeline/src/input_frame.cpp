@@ -1,8 +1,8 @@
 // Inputs into patient LPS: a declared orientation code, or the automatic
 // head frame.
 #include <cranio/core/error.h>
-#include <cranio/core/landmarks.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/landmark_io.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/pipeline.h>
 #include <cranio/synth.h>
 

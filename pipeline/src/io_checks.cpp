@@ -1,6 +1,7 @@
 // Fail fast: every command checks its input and output paths before any
 // work, so that a mistyped output name costs a second, not the run.
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <unistd.h>

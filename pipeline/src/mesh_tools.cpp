@@ -2,6 +2,7 @@
 // the MeshLab steps of the thesis's workflow (section 4.2) as commands,
 // each one stage function between a read and an atomic write.
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <Eigen/Eigenvalues>

@@ -2,6 +2,7 @@
 // with its analytic skin in truth.json (with a face: skin.ply and its
 // landmarks).
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 namespace cranio {

@@ -1,6 +1,7 @@
 // `cranio register`: CPD of one surface onto another, the moved surface and
 // the correspondence written.
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 namespace cranio {

@@ -1,5 +1,6 @@
 // The settings tree: defaults <- preset <- config file, and its record.
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <omp.h>

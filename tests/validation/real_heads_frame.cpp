@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 
 #include <cranio/compare.h>
-#include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/pipeline.h>
 #include <cranio/surface.h>
 #include <cranio/synth.h>

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/surface.h>
 
 #include <Eigen/Geometry>

@@ -1,4 +1,5 @@
-// The core stage: plain data types, errors, mesh I/O, mesh measures, config.
+// The core stage: plain data types, errors, mesh measures, config. The file
+// formats are the io stage (cranio/io.h).
 #pragma once
 
 #include <cranio/core/assert.h>
@@ -9,7 +10,6 @@
 #include <cranio/core/landmarks.h>
 #include <cranio/core/mesh.h>
 #include <cranio/core/mesh_info.h>
-#include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
 #include <cranio/core/volume.h>
 

@@ -2,6 +2,7 @@
 // texts of `atlas add` and `atlas report`: the store's commands as typed
 // results (docs/atlas.md).
 #include <cranio/core/text_format.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 namespace cranio {

@@ -3,6 +3,7 @@
 #include "compare_outputs.h"
 
 #include <cranio/core.h>
+#include <cranio/io.h>
 
 #include <algorithm>
 #include <cstdio>

@@ -4,6 +4,7 @@
 // registration and comparison, and the bundled real template. Result lines
 // go to run.output as they are ready.
 #include <cranio/core.h>
+#include <cranio/io.h>
 #include <cranio/pipeline.h>
 
 #include <algorithm>

@@ -5,6 +5,7 @@
 // are ingest's own (ingest_study.cpp).
 #include <cranio/core.h>
 #include <cranio/ingest.h>
+#include <cranio/io.h>
 
 #include <cmath>
 

@@ -1,11 +1,8 @@
-// Anatomical landmarks as users bring them: 3D Slicer markups (.mrk.json),
-// Slicer's older .fcsv, plain CSV (name,x,y,z) and labelled VTK point sets
-// (.vtp/.vtk with a string array of names, as the bundled infant template's
-// landmark files are).
+// Anatomical landmarks: named points placed on a mesh. The readers are in
+// the io stage (cranio/io/landmark_io.h).
 #pragma once
 
 #include <Eigen/Core>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,11 +21,6 @@ struct LandmarkSet {
   // which is how 3D Slicer saves a model and its markups together.
   std::string coordinate_system;
 };
-
-// The format follows the extension (.mrk.json, .json, .fcsv, .csv, .vtp,
-// .vtk). Throws InputError naming the file and the line or field for
-// unreadable files, missing or non-finite coordinates, and empty sets.
-LandmarkSet read_landmarks(const std::filesystem::path& path);
 
 // Names compared the way people write them: case, spaces, '-', '_' and '.'
 // ignored ("Tragion_Left" == "tragion left" == "TRAGIONLEFT").

@@ -3,6 +3,7 @@
 // Part of the pipeline stage (cranio/pipeline.h, docs/architecture.md).
 #pragma once
 
+#include <cranio/io.h>
 #include <cranio/pipeline/settings.h>
 
 namespace cranio {

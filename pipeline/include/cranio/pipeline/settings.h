@@ -7,8 +7,8 @@
 #include <cranio/compare.h>
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
-#include <cranio/core/mesh_io.h>
 #include <cranio/core/mesh_units.h>
+#include <cranio/io/mesh_io.h>
 #include <cranio/pacs.h>
 #include <cranio/registration.h>
 #include <cranio/report.h>

@@ -1,7 +1,7 @@
 // Landmark readers. Text formats are parsed here; labelled VTK point sets go
 // through the VTK reader of vtk_io.cpp.
 #include <cranio/core/error.h>
-#include <cranio/core/landmarks.h>
+#include <cranio/io/landmark_io.h>
 
 #include <algorithm>
 #include <cctype>
@@ -154,13 +154,6 @@ LandmarkSet read_csv_like(const fs::path& path, const std::string& text, bool fc
 }
 
 }  // namespace
-
-std::string normalised_landmark_name(const std::string& name) {
-  std::string out;
-  for (unsigned char c : name)
-    if (std::isalnum(c)) out += static_cast<char>(std::toupper(c));
-  return out;
-}
 
 LandmarkSet read_landmarks(const fs::path& path) {
   const std::string file = lower(path.filename().string());

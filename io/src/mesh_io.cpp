@@ -1,7 +1,7 @@
 // Format dispatch and the validation every reader shares.
 #include <cranio/core/assert.h>
 #include <cranio/core/atomic_file.h>
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 
 #include <algorithm>
 #include <cctype>

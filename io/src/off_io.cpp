@@ -1,6 +1,6 @@
 // Object File Format (OFF, COFF, NOFF): header, counts, vertices, polygons.
 // Parsed line by line so that optional per-face colours are skipped safely.
-#include <cranio/core/mesh_io.h>
+#include <cranio/io/mesh_io.h>
 
 #include "io_common.h"
 
