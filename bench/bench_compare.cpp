@@ -1,13 +1,13 @@
 // Comparison benchmarks on the 2-core reference machine, registration
 // included (compare_surfaces in process; the pictures and report are not
 // part of it):
-//   two 80k-vertex scans decimated to 10k: <= 10 s (issue 5);
-//   80k against 80k at full resolution: <= 6 s (issue 20), once with the
+//   two 80k-vertex scans decimated to 10k: <= 10 s;
+//   80k against 80k at full resolution: <= 6 s, once with the
 //   same sampling on both sides (a surface and its own edited copy) and
 //   once with different samplings (80k against 88k, as two scans are);
 //   the automatic frame of a 12k scan with a face, turned 150 degrees
-//   about an oblique axis, against the three default references: <= 2 s
-//   (issue 20), the references' construction timed beside it.
+//   about an oblique axis, against the three default references: <= 2 s,
+//   the references' construction timed beside it.
 // Accuracy beside each time: b is a's head flattened and posed at random,
 // so the registration's truth is the inverse of that pose.
 // Run: build/bench/bench_compare

@@ -1,5 +1,5 @@
 // `cranio mesh decimate` against MeshLab's quadric edge collapse, both as
-// whole processes on the same PLY file in the same run (issue 15, item 6):
+// whole processes on the same PLY file in the same run:
 // the thesis's 165k -> 16k faces, and 1 M -> 100k.
 //   build/bench/bench_decimate_vs_meshlab [runs]
 // MeshLab is Debian's `meshlab` package, run as `meshlabserver` under

@@ -1,4 +1,4 @@
-// Archive ingest throughput as a whole process (issue 16, item 8):
+// Archive ingest throughput as a whole process:
 //   build/bench/bench_ingest [studies] [workers]   (default 20 and 2)
 // A phantom archive of `studies` studies is written first (512 x 512 x 200
 // soft-tissue series at 0.4 x 0.4 x 0.8 mm, a bone-kernel series on the same

@@ -1,5 +1,5 @@
 // CT -> surface benchmarks (issue 3 targets on the 2-core reference machine):
-//   end to end, 512x512x300 phantom DICOM series   <= 5 s wall as a process (issue 20), from DICOM
+//   end to end, 512x512x300 phantom DICOM series   <= 5 s wall as a process, from DICOM
 //                                                  files not in the page cache to the written
 //                                                  surface; peak RSS <= 1.5 GiB
 //   outer shell on a 1M-face mesh                   <= 2 s

@@ -1,4 +1,4 @@
-// The normative atlas (issue 6): recovering a known mean and its variation,
+// The normative atlas: recovering a known mean and its variation,
 // and the store's behaviour through the CLI (idempotence, privacy, crash
 // safety, concurrency, bad input, comparison against the atlas).
 #include <gtest/gtest.h>

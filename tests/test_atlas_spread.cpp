@@ -1,5 +1,5 @@
-// The atlas's per-vertex spread against a population whose spread is known
-// (issue 14, point 3): the std map within 15 % of the truth with Pearson
+// The atlas's per-vertex spread against a population whose spread is known:
+// the std map within 15 % of the truth with Pearson
 // r >= 0.85, and leave-one-out z-scores calibrated (3-8 % of vertices beyond
 // |z| = 2, under 1 % beyond 3). Two populations: the head generator, and the
 // bundled real infant template (an open cap).

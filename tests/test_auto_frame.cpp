@@ -1,5 +1,5 @@
 // --input-frame auto on heads the generator's reference does not match
-// exactly (issue 15, item 2): heads with a face and neck in other sizes and
+// exactly: heads with a face and neck in other sizes and
 // proportions, partial scans (the face and the front of the head), an open
 // base, shoulders and a hair cap, and the bundled infant template (a real vault cut at the brow);
 // rotated by up to 180 degrees about random axes. Also the face cut that

@@ -190,7 +190,7 @@ TEST(Compare, ChangedAreaLiesInUnitInterval) {
   const MeshFeatures fa = compute_features(a), fb = compute_features(b);
   const Eigen::VectorXi same = Eigen::VectorXi::LinSpaced(a.V.rows(), 0, static_cast<int>(a.V.rows()) - 1);
   for (auto mode : {DifferenceDenominator::AbsSum, DifferenceDenominator::GuardedSum}) {
-    CompareOptions co;
+    CurvatureOptions co;
     co.dc_denominator = mode;
     const ChangedArea ds = changed_area(curvature_differences(fa, fb, same, co), fa, co);
     for (const auto& row : ds.ds)
@@ -333,7 +333,7 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
   EXPECT_NE(e.confidence, "high");
 }
 
-// Open and partial surfaces (issue 15, item 3): small holes are filled
+// Open and partial surfaces: small holes are filled
 // before the indices, a vault open beyond that loses only its volume, and a
 // partial scan keeps its maps and DS while its indices are unavailable.
 Mesh without_faces_near(const Mesh& m, const Eigen::RowVector3d& p, double radius_mm) {

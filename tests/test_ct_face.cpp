@@ -1,4 +1,4 @@
-// CT -> outer skin on a phantom with a face (issue 15): the chain must keep
+// CT -> outer skin on a phantom with a face: the chain must keep
 // what is outer skin however deep it lies (the concha, the orbits, the sides
 // of the nose) and drop what is inside (the ear canals, the nostrils'
 // channels and the airway), against the phantom's skin mesh. The automatic

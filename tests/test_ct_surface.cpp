@@ -1,4 +1,4 @@
-// CT -> outer skin surface (issue 3): phantom accuracy against the analytic
+// CT -> outer skin surface: phantom accuracy against the analytic
 // skin, geometry invariance, compressed input, real CT, the MR series, and
 // bad input through the CLI.
 #include <gtest/gtest.h>

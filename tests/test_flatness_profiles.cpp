@@ -1,4 +1,4 @@
-// Issue 14, point 2: the default preset's flatness measure (sector volumes)
+// The default preset's flatness measure (sector volumes)
 // has the right sign and grows with depth for every flattening profile:
 // planar cuts and gentle indentations, 1-8 mm deep, 20-60 mm across,
 // centred anywhere in the anterior and posterior quadrants of either side,
@@ -48,14 +48,14 @@ Mesh gentle(Mesh m, const Eigen::Vector3d& d, double depth_mm, double width_mm) 
 }
 
 FlatnessScores sectors(const Mesh& lps, const CompareOptions& o = {}) {
-  return sector_scores(transformed(lps, lps_to_head(lps.V.colwise().mean())), o);
+  return sector_scores(transformed(lps, lps_to_head(lps.V.colwise().mean())), o.sectors, o.histogram);
 }
 
 // Formula 3.13/3.14 as the thesis preset computes it, on an LPS surface.
 FlatnessScores thesis_scores(const Mesh& lps, const Settings& s) {
   const Mesh head = transformed(lps, lps_to_head(lps.V.colwise().mean()));
   const MeshFeatures f = compute_features(head, s.compare.features);
-  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare);
+  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, s.compare.histogram, s.compare.curvature);
 }
 
 std::vector<std::pair<std::string, Mesh>> shapes() {
@@ -252,8 +252,8 @@ TEST(FlatnessProfiles, AFlatPatchHasNoCentreToSeeAHeadFrom) {
   Mesh disk = ellipsoid({60.0, 60.0, 60.0}, 40).mesh;
   disk.V.col(2).setConstant(0.0);  // squashed flat: no sphere fits
   EXPECT_THROW(sector_scores(disk), InputError);
-  CompareOptions o;
-  o.sector_posterior_min_deg = o.sector_posterior_max_deg;  // an empty band is a configuration error
+  SectorOptions o;
+  o.posterior_min_deg = o.posterior_max_deg;  // an empty band is a configuration error
   EXPECT_THROW(sector_scores(ellipsoid({56.0, 70.0, 60.0}, 20).mesh, o), InputError);
 }
 

@@ -1,4 +1,4 @@
-// The cephalic index on the reference curve (issue 14, point 4): the curve
+// The cephalic index on the reference curve: the curve
 // read and interpolated in age, the bone-equivalent index, z and percentile
 // against values worked out by hand, the built-in curve equal to the
 // bundled data, and compare saying "not placed" when age or sex is unknown.

@@ -1,4 +1,4 @@
-// Landmark frames (issue 15, item 1): the readers agree on every format,
+// Landmark frames: the readers agree on every format,
 // the frame is exact on synthetic landmarks in any pose, it is built from
 // the bundled template's own landmark files, and bad landmark sets are
 // refused with the reason; --input-frame landmarks:FILE end to end.

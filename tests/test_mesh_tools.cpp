@@ -1,4 +1,4 @@
-// The mesh tools (issue 15, item 4) against ground truth: holes closed on
+// The mesh tools against ground truth: holes closed on
 // the sphere they were cut from, exact plane crops, target counts reached,
 // Taubin keeping the volume, transforms applied to vertices and normals,
 // duplicate vertices merged; and each `cranio mesh` command end to end.

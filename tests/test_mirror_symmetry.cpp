@@ -1,4 +1,4 @@
-// Issue 14, point 1: flatness and asymmetry scores are exactly mirror
+// Flatness and asymmetry scores are exactly mirror
 // symmetric in both presets. A surface and its mirror image (x -> -x in
 // LPS, faces flipped) swap left and right, and AS / PAS negate, to 1e-9;
 // a symmetric head scores |AS| <= 0.005 (normals on the midline and on
@@ -24,9 +24,9 @@ Mesh mirrored(Mesh m) {
 // The preset's measure: the default's sector volumes, the thesis's 3.14.
 FlatnessScores scores(const Mesh& lps, const CompareOptions& o) {
   const Mesh head = transformed(lps, lps_to_head(lps.V.colwise().mean()));
-  if (o.flatness_measure == FlatnessMeasure::SectorVolume) return sector_scores(head, o);
+  if (o.flatness_measure == FlatnessMeasure::SectorVolume) return sector_scores(head, o.sectors, o.histogram);
   const MeshFeatures f = compute_features(head, o.features);
-  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, o);
+  return flatness_scores(f.vertex_normals, f.H, f.vertex_area, o.histogram, o.curvature);
 }
 
 struct Case {
@@ -128,9 +128,9 @@ TEST(MirrorSymmetry, MidlineNormalsSplitBetweenTheSides) {
   MatrixX3d n(2, 3);
   n << 0.0, 0.5, std::sqrt(0.75), 0.0, -0.5, std::sqrt(0.75);  // anterior, one up, one down (head frame)
   const Eigen::VectorXd H = Eigen::VectorXd::Constant(2, 0.02), area = Eigen::VectorXd::Ones(2);
-  const FlatnessScores f = flatness_scores(n, H, area, o);
+  const FlatnessScores f = flatness_scores(n, H, area, o.histogram, o.curvature);
   EXPECT_DOUBLE_EQ(f.histogram.weight.sum(),
-                   2.0 * normalised_curvature(0.02, o.alpha_principal, NegativeCurvature::Clamp));
+                   2.0 * normalised_curvature(0.02, o.curvature.alpha_principal, NegativeCurvature::Clamp));
   EXPECT_EQ(f.AS, 0.0);
   EXPECT_GT(f.LAFS, 0.0);
   EXPECT_DOUBLE_EQ(f.LAFS, f.RAFS);
@@ -143,12 +143,12 @@ TEST(MirrorSymmetry, EquatorNormalsLandAlikeWhateverTheSignOfTheRounding) {
   // half their weight to the band; before, one counted whole and one not.
   CompareOptions o;
   const Eigen::VectorXd H = Eigen::VectorXd::Constant(1, 0.02), area = Eigen::VectorXd::Ones(1);
-  const double w = normalised_curvature(0.02, o.alpha_principal, NegativeCurvature::Clamp);
+  const double w = normalised_curvature(0.02, o.curvature.alpha_principal, NegativeCurvature::Clamp);
   std::vector<double> lpfs;
   for (double y : {1e-17, 0.0, -1e-17}) {
     MatrixX3d n(1, 3);
     n << -std::sqrt(0.5), y, -std::sqrt(0.5);  // posterior, 45 degrees to one side (head frame)
-    const FlatnessScores f = flatness_scores(n, H, area, o);
+    const FlatnessScores f = flatness_scores(n, H, area, o.histogram, o.curvature);
     EXPECT_DOUBLE_EQ(f.histogram.weight.sum(), w) << y;
     EXPECT_EQ(f.RPFS, 0.0) << y;
     lpfs.push_back(f.LPFS);
@@ -160,10 +160,10 @@ TEST(MirrorSymmetry, EquatorNormalsLandAlikeWhateverTheSignOfTheRounding) {
 
 TEST(MirrorSymmetry, OddAzimuthBinsAreRefused) {
   CompareOptions o;
-  o.azimuth_bins = 11;
+  o.histogram.azimuth_bins = 11;
   MatrixX3d n(1, 3);
   n << 0, 0, 1;
-  EXPECT_THROW(flatness_scores(n, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1), o), InputError);
+  EXPECT_THROW(flatness_scores(n, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1), o.histogram), InputError);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// 3dMD-style OBJ exports (issue 15, item 5): pods as groups merged into one
+// 3dMD-style OBJ exports: pods as groups merged into one
 // surface, and the texture image sampled to per-vertex colour.
 #include <gtest/gtest.h>
 

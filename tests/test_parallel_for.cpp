@@ -1,4 +1,4 @@
-// Errors inside parallel regions (issue 18, item 3): an exception thrown by
+// Errors inside parallel regions: an exception thrown by
 // any body of a parallel loop is rethrown after the loop, of its own type,
 // instead of ending the process (std::terminate).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The recorded .config.toml is what ran (issue 13): every flag that
+// The recorded .config.toml is what ran: every flag that
 // overrides a setting is read back from the record, and a re-run with
 // --config <record> and no flags reproduces the numeric outputs byte for byte.
 #include <gtest/gtest.h>

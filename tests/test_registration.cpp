@@ -361,7 +361,7 @@ TEST(Registration, AffineRecoversKnownAffineMap) {
   EXPECT_LT(r.rms, 1e-3);
 }
 
-// Issue 4, item 3: a known smooth deformation of the infant template (bumps
+// A known smooth deformation of the infant template (bumps
 // of up to 8 mm along the normals, free of any similarity) seen in a random
 // pose. Measured at the true displaced position of every point, not as a
 // surface distance, which hides sliding.

@@ -1,4 +1,4 @@
-// Issue 18, item 7: every bad input of the corpus (tests/corpus/reliability,
+// Every bad input of the corpus (tests/corpus/reliability,
 // cases.tsv; the fuzzers' findings among them) and a few generated DICOM
 // cases end with their exit code and one line naming the file and the
 // problem. The table in docs/reliability.md is this test's output: the test

@@ -55,6 +55,11 @@ TEST(SettingsReach, EveryNodeOfTheAutomaticFrameAndTheComparisonReachesItsStage)
                         Case{"frame.face_cut", "bin_mm = -1.0", "face cut"},
                         Case{"frame.face_cut.cleanup", "min_component_fraction = 2.0", "min_component_fraction"}})
     expect_refused(dir, auto_frame, c);
+  for (const Case& c : {Case{"compare.curvature", "beta = -1.0", "beta"},
+                        Case{"compare.curvature", "thresholds = [0.5, 1.5]", "thresholds"},
+                        Case{"compare.histogram", "azimuth_bins = 11", "azimuth_bins"},
+                        Case{"compare.sectors", "reach_deg = 100.0", "reach_deg"}})
+    expect_refused(dir, "compare a.ply b.ply -o out", c);
   expect_refused(dir, "compare a.ply b.ply -o out", {"compare.decimation", "target_vertices = 50", "target_vertices"});
   expect_refused(dir, "compare a.ply b.ply -o out",
                  {"compare.decimation", "target_vertices = 2000\nmax_error = 0.0", "max_error"});
@@ -97,6 +102,7 @@ TEST(SettingsReach, TheRecordListsEveryNodeWithTheValuesThatRan) {
       "[frame.mirror]\ncpd_points = 1900\n[frame.mirror.cpd]\nmax_iterations = 199\n"
       "[frame.mirror.refine]\ntukey_c = 4.5\n[frame.anatomy.mirror.cpd]\nmax_iterations = 198\n"
       "[frame.face_cut.cleanup]\nmin_component_fraction = 0.02\n[compare.decimation]\nmax_error = 0.04\n"
+      "[compare.curvature]\nbeta = 2.4\n[compare.histogram]\nelevation_bins = 10\n[compare.sectors]\nreach_deg = 85.0\n"
       "[report.html.decimation]\ntarget_vertices = 30000\n";
   write_file(dir / "c.toml", config);
   const RunResult r =

@@ -1,4 +1,4 @@
-// Issue 18, item 5: a durable store. An `atlas add` is ended, as a power
+// A durable store. An `atlas add` is ended, as a power
 // loss would end it, right after each of its write and fsync steps in turn
 // (CRANIO_TEST_CRASH_AT, core/durable.h); after each, the store opens
 // consistent and holds the old state or the new one, never a mix, and the

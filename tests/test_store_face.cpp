@@ -1,4 +1,4 @@
-// Stored surfaces leave out the face (issue 18, item 6): a store made by
+// Stored surfaces leave out the face: a store made by
 // `atlas init` cuts every added head below the brow before it is stored
 // and merged; `atlas init --keep-face` keeps it; the policy is the store's,
 // fixed when it is made.

@@ -1,4 +1,4 @@
-// Automatic head frame (issue 15, item 2): 48 starting rotations -> coarse
+// Automatic head frame: 48 starting rotations -> coarse
 // rigid CPD of each reference onto the scan -> poses ranked by overlap ->
 // the best few refined point-to-surface -> mid-sagittal plane from the
 // scan's mirror symmetry. Scan frame: unknown; reference frame: LPS, mm.

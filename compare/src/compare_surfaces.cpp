@@ -69,14 +69,16 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.a_features = compute_features(c.a_head, o.features);
   c.b_features = compute_features(c.b_head, o.features);
   c.seconds.features = lap();
-  c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o);
-  c.changed = changed_area(c.dc, c.a_features, o);
+  c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o.curvature);
+  c.changed = changed_area(c.dc, c.a_features, o.curvature);
   c.seconds.differences = lap();
   c.a_indices = head_indices(c.a_head, o.indices);
   c.b_indices = head_indices(c.b_head, o.indices);
   c.seconds.indices = lap();
-  c.a_thesis_scores = flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o);
-  c.b_thesis_scores = flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o);
+  c.a_thesis_scores =
+      flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o.histogram, o.curvature);
+  c.b_thesis_scores =
+      flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o.histogram, o.curvature);
   c.a_scores = c.a_thesis_scores;
   c.b_scores = c.b_thesis_scores;
   if (o.flatness_measure == FlatnessMeasure::SectorVolume)
@@ -86,7 +88,7 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
       // scan (no closed section) has no whole. The histogram scores need no
       // closed surface and stay, under thesis_3_14.
       if (!ix->unavailable.contains("cephalic_index")) {
-        *scores = sector_scores(*head, o);
+        *scores = sector_scores(*head, o.sectors, o.histogram);
         continue;
       }
       const double nan = std::numeric_limits<double>::quiet_NaN();

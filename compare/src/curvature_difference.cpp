@@ -3,6 +3,7 @@
 #include <cranio/core/error.h>
 
 #include <cmath>
+#include <string>
 
 namespace cranio {
 
@@ -18,8 +19,22 @@ double curvature_difference(double kx, double ky, double beta, DifferenceDenomin
 }
 
 namespace {
+// Throws InputError naming the [compare.curvature] key that cannot work.
+void check_curvature_options(const CurvatureOptions& o) {
+  const auto bad = [](const std::string& key, const std::string& problem) {
+    throw InputError(key + " " + problem, {{}, {}, "[compare.curvature] " + key});
+  };
+  if (!(o.alpha_principal > 0.0)) bad("alpha_principal", "must be positive (mm)");
+  if (!(o.alpha_gaussian > 0.0)) bad("alpha_gaussian", "must be positive (mm^2)");
+  if (!(o.beta > 0.0 && std::isfinite(o.beta))) bad("beta", "must be positive");
+  if (!(o.dc_epsilon >= 0.0 && std::isfinite(o.dc_epsilon))) bad("dc_epsilon", "must be 0 or more");
+  if (o.thresholds.empty()) bad("thresholds", "must list at least one threshold");
+  for (double t : o.thresholds)
+    if (!(t > 0.0 && t < 1.0)) bad("thresholds", "must each lie in (0, 1): DC is in [0, 1)");
+}
+
 Eigen::VectorXd differences(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXi& partner,
-                            const CompareOptions& o) {
+                            const CurvatureOptions& o) {
   Eigen::VectorXd out(a.size());
   double mean_abs = 0.0;
   for (Eigen::Index i = 0; i < a.size(); ++i) mean_abs += std::abs(a(i)) + std::abs(b(partner(i)));
@@ -32,7 +47,8 @@ Eigen::VectorXd differences(const Eigen::VectorXd& a, const Eigen::VectorXd& b, 
 }  // namespace
 
 CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b, const Eigen::VectorXi& partner,
-                                           const CompareOptions& o) {
+                                           const CurvatureOptions& o) {
+  check_curvature_options(o);
   if (partner.size() != a.H.size())
     throw InputError("correspondence has " + std::to_string(partner.size()) + " entries for " +
                      std::to_string(a.H.size()) + " vertices");
@@ -43,7 +59,8 @@ CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeat
           differences(a.K, b.K, partner, o)};
 }
 
-ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CompareOptions& o) {
+ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CurvatureOptions& o) {
+  check_curvature_options(o);
   ChangedArea out;
   out.thresholds = o.thresholds;
   const Eigen::VectorXd* maps[4] = {&dc.k1, &dc.k2, &dc.H, &dc.K};

@@ -10,6 +10,6 @@ namespace cranio {
 void add_to_histogram(NormalHistogram& h, const Eigen::Vector3d& dir_thesis, double w);
 
 // Throws InputError unless azimuth_bins is even and elevation_bins positive.
-void check_bins(const CompareOptions& options);
+void check_bins(const NormalHistogramOptions& options);
 
 }  // namespace cranio

@@ -129,14 +129,14 @@ void add_to_histogram(NormalHistogram& h, const Eigen::Vector3d& dir_thesis, dou
   }
 }
 
-void check_bins(const CompareOptions& o) {
+void check_bins(const NormalHistogramOptions& o) {
   if (o.azimuth_bins < 2 || o.azimuth_bins % 2 != 0 || o.elevation_bins < 1)
     throw InputError("azimuth_bins must be even (left and right mirror each other) and elevation_bins positive",
-                     {{}, {}, "[compare] azimuth_bins"});
+                     {{}, {}, "[compare.histogram] azimuth_bins"});
 }
 
 FlatnessScores flatness_scores(const MatrixX3d& normals, const Eigen::VectorXd& H, const Eigen::VectorXd& area,
-                               const CompareOptions& o) {
+                               const NormalHistogramOptions& o, const CurvatureOptions& curvature) {
   check_bins(o);
   if (H.size() != normals.rows() || area.size() != normals.rows())
     throw InputError("normals, curvature and areas disagree in length");
@@ -150,8 +150,8 @@ FlatnessScores flatness_scores(const MatrixX3d& normals, const Eigen::VectorXd& 
     const Eigen::Vector3d n = head_to_thesis_frame(normals.row(i).transpose());
     if (n.squaredNorm() == 0) continue;
     // The weight is c(H) (3.11) clamped at 0: weights must not be negative.
-    double w = normalised_curvature(H(i), o.alpha_principal, NegativeCurvature::Clamp);
-    if (o.area_weighted_histogram) w *= area(i) / mean_area;
+    double w = normalised_curvature(H(i), curvature.alpha_principal, NegativeCurvature::Clamp);
+    if (o.area_weighted) w *= area(i) / mean_area;
     add_to_histogram(h, n, w);
   }
   const double ae0 = o.anterior_elevation_min_deg, ae1 = o.anterior_elevation_max_deg;

@@ -33,39 +33,39 @@ double soft_box(double u, double lo, double hi, double ramp) {
 // theta is the angle from the anterior midline (z > 0) round to the
 // posterior one, 0..180 degrees, from |x| so that mirror images get exactly
 // mirrored shares; signed towards the patient's right (thesis +x). The
-// anterior sectors reach sector_reach_deg from the anterior midline, the
+// anterior sectors reach reach_deg from the anterior midline, the
 // posterior ones as far from the posterior midline, each in its elevation
 // band (degrees up; the thesis frame's y points down). Both ramps run on
 // across the coronal plane (theta = 90), so a face crossing it hands its
 // volume from one band to the other continuously: a hard switch at z = 0,
 // where the bands differ, made AS jump by 1e-4 as the centre moved with a
-// flattening (issue 14).
-std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const CompareOptions& o) {
+// flattening.
+std::array<double, 4> sector_shares(const Eigen::Vector3d& d, const SectorOptions& o,
+                                    const NormalHistogramOptions& bins) {
   const double r = std::hypot(d.x(), d.z());
   if (r == 0.0) return {0, 0, 0, 0};
   const double theta = std::atan2(std::abs(d.x()), d.z()) * kDeg;
   const double front = std::copysign(theta, d.x()), back = std::copysign(180.0 - theta, d.x());
   const double up = std::atan(-d.y() / r) * kDeg;
-  const double ramp_az = 360.0 / o.azimuth_bins, ramp_el = 180.0 / o.elevation_bins;
-  const double reach = o.sector_reach_deg;
-  const double anterior = soft_box(up, o.sector_anterior_min_deg, o.sector_anterior_max_deg, ramp_el);
-  const double posterior = soft_box(up, o.sector_posterior_min_deg, o.sector_posterior_max_deg, ramp_el);
+  const double ramp_az = 360.0 / bins.azimuth_bins, ramp_el = 180.0 / bins.elevation_bins;
+  const double reach = o.reach_deg;
+  const double anterior = soft_box(up, o.anterior_min_deg, o.anterior_max_deg, ramp_el);
+  const double posterior = soft_box(up, o.posterior_min_deg, o.posterior_max_deg, ramp_el);
   return {soft_box(-front, 0.0, reach, ramp_az) * anterior, soft_box(front, 0.0, reach, ramp_az) * anterior,
           soft_box(-back, 0.0, reach, ramp_az) * posterior, soft_box(back, 0.0, reach, ramp_az) * posterior};
 }
 
 }  // namespace
 
-FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
-  check_bins(o);
-  if (!(o.sector_reach_deg > 0.0 && o.sector_reach_deg <= 90.0))
-    throw InputError("sector_reach_deg must be in (0, 90]", {{}, {}, "[compare] sector_reach_deg"});
-  for (const auto& [lo, hi, key] : {std::tuple{o.sector_anterior_min_deg, o.sector_anterior_max_deg, "anterior"},
-                                    std::tuple{o.sector_posterior_min_deg, o.sector_posterior_max_deg, "posterior"}})
+FlatnessScores sector_scores(const Mesh& head, const SectorOptions& o, const NormalHistogramOptions& bins) {
+  check_bins(bins);
+  if (!(o.reach_deg > 0.0 && o.reach_deg <= 90.0))
+    throw InputError("reach_deg must be in (0, 90]", {{}, {}, "[compare.sectors] reach_deg"});
+  for (const auto& [lo, hi, key] : {std::tuple{o.anterior_min_deg, o.anterior_max_deg, "anterior"},
+                                    std::tuple{o.posterior_min_deg, o.posterior_max_deg, "posterior"}})
     if (!(lo >= -90.0 && lo < hi && hi <= 90.0))
-      throw InputError(
-          std::string("sector_") + key + "_min_deg must be below sector_" + key + "_max_deg, both in [-90, 90]",
-          {{}, {}, std::string("[compare] sector_") + key + "_min_deg"});
+      throw InputError(std::string(key) + "_min_deg must be below " + key + "_max_deg, both in [-90, 90]",
+                       {{}, {}, std::string("[compare.sectors] ") + key + "_min_deg"});
   if (head.F.rows() == 0) throw InputError("the surface has no faces", {{}, {}, "flatness sectors"});
   // The centre of the fitted sphere: the same point for any sampling of the
   // surface, and where the head's centre is even on an open scan.
@@ -79,9 +79,9 @@ FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
   // histogram keeps the volume per direction bin for display.
   FlatnessScores s;
   NormalHistogram& h = s.histogram;
-  h.azimuth_bins = o.azimuth_bins;
-  h.elevation_bins = o.elevation_bins;
-  h.weight.setZero(o.elevation_bins, o.azimuth_bins);
+  h.azimuth_bins = bins.azimuth_bins;
+  h.elevation_bins = bins.elevation_bins;
+  h.weight.setZero(bins.elevation_bins, bins.azimuth_bins);
   double total = 0.0;
   std::array<double, 4> sector{0, 0, 0, 0};
   for (Eigen::Index f = 0; f < head.F.rows(); ++f) {
@@ -93,7 +93,7 @@ FlatnessScores sector_scores(const Mesh& head, const CompareOptions& o) {
     total += v;
     if (g.squaredNorm() == 0.0) continue;
     add_to_histogram(h, g, v);
-    const std::array<double, 4> share = sector_shares(g, o);
+    const std::array<double, 4> share = sector_shares(g, o, bins);
     for (int k = 0; k < 4; ++k) sector[static_cast<std::size_t>(k)] += share[static_cast<std::size_t>(k)] * v;
   }
   if (!(total > 0.0))

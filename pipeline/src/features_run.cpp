@@ -24,7 +24,8 @@ FeaturesRun run_features(const FeaturesRequest& request, const Run& run) {
   out.features = compute_features(out.mesh, s.features);
   const MeshFeatures& f = out.features;
   attach_features(out.mesh, f);
-  pipeline_detail::colour_by(out.mesh, pipeline_detail::curvature_colour(f.H, s.compare.alpha_principal, s.compare));
+  pipeline_detail::colour_by(
+      out.mesh, pipeline_detail::curvature_colour(f.H, s.compare.curvature.alpha_principal, s.compare.curvature));
   write_mesh(out.mesh, request.output);
   if (!request.csv.empty()) {
     std::string csv = "x,y,z,nx,ny,nz,area,k1,k2,H,K\n";

@@ -17,7 +17,7 @@ void colour_by(Mesh& m, const Eigen::VectorXd& c) {
         std::isnan(c(v)) ? grey : (false_color(c(v)) * 255.0).array().round().cast<std::uint8_t>().transpose();
 }
 
-Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CompareOptions& o) {
+Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CurvatureOptions& o) {
   Eigen::VectorXd c(k.size());
   for (Eigen::Index v = 0; v < k.size(); ++v) c(v) = normalised_curvature(k(v), alpha, o.negative_curvature);
   return c;

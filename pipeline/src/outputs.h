@@ -12,7 +12,7 @@ void colour_by(Mesh& mesh, const Eigen::VectorXd& c);
 
 // c(k) of formula 3.11 per vertex, with the comparison's handling of
 // negative curvature; `alpha` mm (principal, H) or mm^2 (K).
-Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CompareOptions& options);
+Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CurvatureOptions& options);
 
 // Creates an output folder; throws InputError naming it when it cannot.
 void make_output_folder(const std::filesystem::path& dir);

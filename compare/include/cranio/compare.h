@@ -118,7 +118,9 @@ struct CompareQualityOptions {
   }
 };
 
-struct CompareOptions {
+// [compare.curvature]: the normalised curvatures and their difference
+// (formulas 3.11, 3.12, 3.15).
+struct CurvatureOptions {
   double alpha_principal = 40.0;                    // mm; c(K) for k1, k2 and H (thesis: 40)
   double alpha_gaussian = 2000.0;                   // mm^2; c(K) for K (thesis: 2000)
   double beta = 2.5;                                // curvature difference 3.12 (thesis: 2.5)
@@ -126,9 +128,24 @@ struct CompareOptions {
   NegativeCurvature negative_curvature = NegativeCurvature::Signed;
   DifferenceDenominator dc_denominator = DifferenceDenominator::AbsSum;
   double dc_epsilon = 0.01;  // denominator floor, relative to the mesh mean of |K(x)| + |K(y)|
-  // [compare.decimation]: both surfaces are decimated first when a target
-  // is set, as the thesis did (section 3.6.1: about 8000 vertices). 0 keeps them.
-  DecimationOptions decimation;
+
+  template <class V>
+  void visit(V& v) {
+    v("alpha_principal", alpha_principal);
+    v("alpha_gaussian", alpha_gaussian);
+    v("beta", beta);
+    v("thresholds", thresholds);
+    v.choice("negative_curvature", negative_curvature,
+             {{"clamp", NegativeCurvature::Clamp}, {"signed", NegativeCurvature::Signed}});
+    v.choice("dc_denominator", dc_denominator,
+             {{"guarded_sum", DifferenceDenominator::GuardedSum}, {"abs_sum", DifferenceDenominator::AbsSum}});
+    v("dc_epsilon", dc_epsilon);
+  }
+};
+
+// [compare.histogram]: the normal histogram (3.13) and the thesis's
+// flatness bands on it (3.14).
+struct NormalHistogramOptions {
   int azimuth_bins = 12;  // thesis: 12 x 12
   int elevation_bins = 12;
   // Elevation bands of the flatness scores, degrees, in the thesis frame
@@ -139,20 +156,53 @@ struct CompareOptions {
   double anterior_elevation_max_deg = -15.0;
   double posterior_elevation_min_deg = -30.0;
   double posterior_elevation_max_deg = 0.0;
-  // How far the sector measure's sectors reach from the anterior (posterior)
-  // midline towards the side, degrees: 90 covers the whole quadrant, so a
-  // flattening anywhere in it counts fully (the thesis bands stop at 60).
-  double sector_reach_deg = 90.0;
-  // Elevation limits of the sector measure, degrees above the horizontal
-  // (head frame), seen from the centre of the sphere fitted to the surface.
-  // Wider than the thesis's normal bands: a sloping forehead faces 15-45
-  // degrees up where it lies 3-50 degrees up from the centre (docs/comparison.md).
-  double sector_anterior_min_deg = 0.0;
-  double sector_anterior_max_deg = 60.0;
-  double sector_posterior_min_deg = -15.0;
-  double sector_posterior_max_deg = 45.0;
-  bool area_weighted_histogram = false;  // weight c(H) by vertex area (density-independent)
+  bool area_weighted = false;  // weight c(H) by vertex area (density-independent)
+
+  template <class V>
+  void visit(V& v) {
+    v("azimuth_bins", azimuth_bins);
+    v("elevation_bins", elevation_bins);
+    v("anterior_elevation_min_deg", anterior_elevation_min_deg);
+    v("anterior_elevation_max_deg", anterior_elevation_max_deg);
+    v("posterior_elevation_min_deg", posterior_elevation_min_deg);
+    v("posterior_elevation_max_deg", posterior_elevation_max_deg);
+    v("area_weighted", area_weighted);
+  }
+};
+
+// [compare.sectors]: the sector-volume flatness measure (docs/comparison.md).
+struct SectorOptions {
+  // How far the sectors reach from the anterior (posterior) midline towards
+  // the side, degrees: 90 covers the whole quadrant, so a flattening
+  // anywhere in it counts fully (the thesis bands stop at 60).
+  double reach_deg = 90.0;
+  // Elevation limits, degrees above the horizontal (head frame), seen from
+  // the centre of the sphere fitted to the surface. Wider than the thesis's
+  // normal bands: a sloping forehead faces 15-45 degrees up where it lies
+  // 3-50 degrees up from the centre (docs/comparison.md).
+  double anterior_min_deg = 0.0;
+  double anterior_max_deg = 60.0;
+  double posterior_min_deg = -15.0;
+  double posterior_max_deg = 45.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("reach_deg", reach_deg);
+    v("anterior_min_deg", anterior_min_deg);
+    v("anterior_max_deg", anterior_max_deg);
+    v("posterior_min_deg", posterior_min_deg);
+    v("posterior_max_deg", posterior_max_deg);
+  }
+};
+
+struct CompareOptions {
   FlatnessMeasure flatness_measure = FlatnessMeasure::SectorVolume;
+  CurvatureOptions curvature;        // [compare.curvature]
+  NormalHistogramOptions histogram;  // [compare.histogram]; its bins also bin the sector volumes for display
+  SectorOptions sectors;             // [compare.sectors]
+  // [compare.decimation]: both surfaces are decimated first when a target
+  // is set, as the thesis did (section 3.6.1: about 8000 vertices). 0 keeps them.
+  DecimationOptions decimation;
   // The stages the comparison runs, each its own config section:
   // [compare.registration] and [compare.features] start from [registration]
   // and [features] and override key by key (docs/architecture.md).
@@ -173,33 +223,15 @@ struct CompareOptions {
   // settings tree.
   template <class V>
   void visit(V& v) {
-    v("alpha_principal", alpha_principal);
-    v("alpha_gaussian", alpha_gaussian);
-    v("beta", beta);
-    v("thresholds", thresholds);
-    v.choice("negative_curvature", negative_curvature,
-             {{"clamp", NegativeCurvature::Clamp}, {"signed", NegativeCurvature::Signed}});
-    v.choice("dc_denominator", dc_denominator,
-             {{"guarded_sum", DifferenceDenominator::GuardedSum}, {"abs_sum", DifferenceDenominator::AbsSum}});
-    v("dc_epsilon", dc_epsilon);
-    v("azimuth_bins", azimuth_bins);
-    v("elevation_bins", elevation_bins);
-    v("anterior_elevation_min_deg", anterior_elevation_min_deg);
-    v("anterior_elevation_max_deg", anterior_elevation_max_deg);
-    v("posterior_elevation_min_deg", posterior_elevation_min_deg);
-    v("posterior_elevation_max_deg", posterior_elevation_max_deg);
-    v("sector_reach_deg", sector_reach_deg);
-    v("sector_anterior_min_deg", sector_anterior_min_deg);
-    v("sector_anterior_max_deg", sector_anterior_max_deg);
-    v("sector_posterior_min_deg", sector_posterior_min_deg);
-    v("sector_posterior_max_deg", sector_posterior_max_deg);
-    v("area_weighted_histogram", area_weighted_histogram);
     v.choice(
         "flatness_measure", flatness_measure,
         {{"sector_volume", FlatnessMeasure::SectorVolume}, {"thesis_histogram", FlatnessMeasure::ThesisHistogram}});
   }
   template <class S>
   void subsections(S& s) {
+    s.section("curvature", curvature);
+    s.section("histogram", histogram);
+    s.section("sectors", sectors);
     s.section("decimation", decimation);
     s.shared("registration", registration);
     s.section("refine", refine);
@@ -549,21 +581,25 @@ struct FlatnessScores {
 // Flatness by sector volumes: the share of the enclosed volume (cones from
 // the centre of the sphere fitted to the surface) whose direction lies in
 // each sector: LAFS left anterior, RAFS right anterior, LPFS left posterior,
-// RPFS right posterior, each reaching sector_reach_deg from its midline, in
-// the options' sector_* elevation limits. Throws InputError when the
+// RPFS right posterior, each reaching reach_deg from its midline, in the
+// sector options' elevation limits. Throws InputError when the
 // surface is too flat to fit a sphere. A flattened side holds less volume, so
 // AS = (LAFS - RAFS) / (LAFS + RAFS) < 0 when the left is flatter, for any
 // flattening profile. `head`: a closed or open surface in the head frame,
-// faces outward. The histogram holds the volumes per direction bin (mm^3).
-FlatnessScores sector_scores(const Mesh& head, const CompareOptions& options = {});
+// faces outward. The histogram holds the volumes per direction bin (mm^3),
+// in `bins`' bins.
+FlatnessScores sector_scores(const Mesh& head, const SectorOptions& options = {},
+                             const NormalHistogramOptions& bins = {});
 
 // Head frame -> thesis histogram frame (x -> -x, y -> -y, z -> z).
 Eigen::Vector3d head_to_thesis_frame(const Eigen::Vector3d& v);
 
 // `normals_head`: #V x 3 unit vertex normals in the head frame; H: mean
 // curvature per vertex; `area`: vertex areas (used when area-weighted).
+// Each normal weighs c(H) (3.11 with the curvature options' alpha_principal),
+// clamped at 0.
 FlatnessScores flatness_scores(const MatrixX3d& normals_head, const Eigen::VectorXd& H, const Eigen::VectorXd& area,
-                               const CompareOptions& options = {});
+                               const NormalHistogramOptions& options = {}, const CurvatureOptions& curvature = {});
 
 // Relative changed surface area (3.15, 3.16) for the four curvatures.
 struct ChangedArea {
@@ -578,8 +614,8 @@ struct CurvatureDifferences {
   Eigen::VectorXd k1, k2, H, K;  // #a.V each, in [0, 1]
 };
 CurvatureDifferences curvature_differences(const MeshFeatures& a, const MeshFeatures& b, const Eigen::VectorXi& partner,
-                                           const CompareOptions& options = {});
-ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CompareOptions& options = {});
+                                           const CurvatureOptions& options = {});
+ChangedArea changed_area(const CurvatureDifferences& dc, const MeshFeatures& a, const CurvatureOptions& options = {});
 
 // ---------------------------------------------------------------------------
 // Indices on published reference curves (docs/indices.md)

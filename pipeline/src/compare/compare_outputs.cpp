@@ -67,14 +67,14 @@ void write_comparison_maps(const CompareRun& run, const fs::path& dir, const Set
     const char* name;
     const Eigen::VectorXd *ka, *kb, *d;
     double alpha;
-  } maps[] = {{"k1", &c.a_features.k1, &c.b_features.k1, &c.dc.k1, o.alpha_principal},
-              {"k2", &c.a_features.k2, &c.b_features.k2, &c.dc.k2, o.alpha_principal},
-              {"H", &c.a_features.H, &c.b_features.H, &c.dc.H, o.alpha_principal},
-              {"K", &c.a_features.K, &c.b_features.K, &c.dc.K, o.alpha_gaussian}};
+  } maps[] = {{"k1", &c.a_features.k1, &c.b_features.k1, &c.dc.k1, o.curvature.alpha_principal},
+              {"k2", &c.a_features.k2, &c.b_features.k2, &c.dc.k2, o.curvature.alpha_principal},
+              {"H", &c.a_features.H, &c.b_features.H, &c.dc.H, o.curvature.alpha_principal},
+              {"K", &c.a_features.K, &c.b_features.K, &c.dc.K, o.curvature.alpha_gaussian}};
   for (const auto& mp : maps) {
     const std::string name(mp.name);
-    write_mesh(coloured(c.a_head, curvature_colour(*mp.ka, mp.alpha, o)), dir / ("a_" + name + ".ply"));
-    write_mesh(coloured(c.b_head, curvature_colour(*mp.kb, mp.alpha, o)), dir / ("b_" + name + ".ply"));
+    write_mesh(coloured(c.a_head, curvature_colour(*mp.ka, mp.alpha, o.curvature)), dir / ("a_" + name + ".ply"));
+    write_mesh(coloured(c.b_head, curvature_colour(*mp.kb, mp.alpha, o.curvature)), dir / ("b_" + name + ".ply"));
     write_mesh(coloured(c.a_head, *mp.d), dir / ("dc_" + name + ".ply"));
   }
   write_per_vertex_csv(c, dir / "per_vertex.csv");
@@ -106,9 +106,9 @@ void draw_comparison_pictures(CompareRun& run, const fs::path& dir, const Settin
     if (!r.rendered) run.pictures_skipped = r.skipped_reason;
     for (const auto& f : r.files) run.pictures.push_back(f.filename().string());
   };
-  const double alpha = s.compare.alpha_principal;
-  render(c.a_head, curvature_colour(c.a_features.H, alpha, s.compare), "a_H", ColourMap::ThesisFalseColour, 0.0, 1.0,
-         "c(H)");
+  const double alpha = s.compare.curvature.alpha_principal;
+  render(c.a_head, curvature_colour(c.a_features.H, alpha, s.compare.curvature), "a_H", ColourMap::ThesisFalseColour,
+         0.0, 1.0, "c(H)");
   render(c.a_head, c.dc.H, "dc_H", ColourMap::ThesisFalseColour, 0.0, 1.0, "DC(H)");
   if (run.atlas) {
     const Mesh& m = run.atlas->moved.mesh;

@@ -13,14 +13,14 @@
 namespace cranio::pipeline_detail {
 namespace {
 
-std::vector<HistogramBand> thesis_bands(const CompareOptions& o) {
+std::vector<HistogramBand> thesis_bands(const NormalHistogramOptions& o) {
   return {{"LAFS", 30, 90, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg},
           {"RAFS", 90, 150, o.anterior_elevation_min_deg, o.anterior_elevation_max_deg},
           {"LPFS", -90, -30, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg},
           {"RPFS", -150, -90, o.posterior_elevation_min_deg, o.posterior_elevation_max_deg}};
 }
 
-HtmlPlot histogram_plot(const std::string& caption, const NormalHistogram& h, const CompareOptions& o) {
+HtmlPlot histogram_plot(const std::string& caption, const NormalHistogram& h, const NormalHistogramOptions& o) {
   return {caption, histogram_svg(h, thesis_bands(o), Palette::Thesis),
           histogram_svg(h, thesis_bands(o), Palette::ColourBlindSafe)};
 }
@@ -85,16 +85,16 @@ ViewerMap unit_map(const std::string& key, const std::string& title, const Eigen
 std::vector<HtmlPlot> comparison_plots(const CompareRun& run, const Settings& s) {
   const Comparison& c = run.comparison;
   const std::string b = run.atlas ? "atlas mean" : "b";
-  return {
-      histogram_plot("Weighted normal histogram of a (thesis 3.13), flatness bands outlined",
-                     c.a_thesis_scores.histogram, s.compare),
-      histogram_plot("Weighted normal histogram of " + b + " (thesis 3.13)", c.b_thesis_scores.histogram, s.compare),
-      changed_area_plot(c.changed), ci_plot(run.ci_reference, s)};
+  return {histogram_plot("Weighted normal histogram of a (thesis 3.13), flatness bands outlined",
+                         c.a_thesis_scores.histogram, s.compare.histogram),
+          histogram_plot("Weighted normal histogram of " + b + " (thesis 3.13)", c.b_thesis_scores.histogram,
+                         s.compare.histogram),
+          changed_area_plot(c.changed), ci_plot(run.ci_reference, s)};
 }
 
 std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Settings& s) {
   const Comparison& c = run.comparison;
-  const CompareOptions& o = s.compare;
+  const CurvatureOptions& o = s.compare.curvature;
   const double ap = o.alpha_principal;
   ViewerSurface a{"a", "scan a", c.a_head, {}, {}, {}, {}};
   a.maps = {unit_map("cH", "mean curvature c(H) (thesis 3.10, 3.11)", curvature_colour(c.a_features.H, ap, o)),
