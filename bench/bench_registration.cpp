@@ -150,8 +150,8 @@ void one_pass(benchmark::State& s, int n_moving, int n_fixed) {
   for (auto _ : s) {
     const auto t0 = std::chrono::steady_clock::now();
     const KdTree tree(c.fixed);
-    const reg::EStep e = reg::estep_truncated(c.fixed, tree, r.moved, r.sigma2, o.outlier_weight, o.truncation,
-                                              64.0 * static_cast<double>(r.moved.rows()));
+    const reg::EStep e = reg::estep_truncated(c.fixed, tree, r.moved, r.sigma2, o.outlier_weight,
+                                              o.acceleration.truncation, 64.0 * static_cast<double>(r.moved.rows()));
     benchmark::DoNotOptimize(e.Np);
     pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
@@ -182,7 +182,7 @@ void BM_rigid_80k(benchmark::State& s) {
 void nonrigid(benchmark::State& s, const Case& c, bool early_stop) {
   CpdOptions o;
   o.mode = CpdMode::Nonrigid;
-  if (!early_stop) o.nonrigid_tolerance = 0.0;
+  if (!early_stop) o.nonrigid.tolerance = 0.0;
   run(s, c, o);
 }
 const Case& deformed_8k() {
@@ -289,10 +289,10 @@ void BM_template_true_positions(benchmark::State& s) {
       seconds = std::max(seconds, r.seconds);
       rigid_lo = std::min(rigid_lo, test::true_position_error(register_cpd(c.moving, c.fixed).moved, c));
       if (seed == 1) {
-        o.beta = 2.0;
-        o.lambda = 3.0;
-        o.similarity_free_deformation = false;
-        o.sliding_penalty = 0.0;
+        o.nonrigid.beta = 2.0;
+        o.nonrigid.lambda = 3.0;
+        o.nonrigid.similarity_free_deformation = false;
+        o.nonrigid.sliding_penalty = 0.0;
         myronenko = test::true_position_error(register_cpd(c.moving, c.fixed, o).moved, c);
       }
     }
@@ -305,8 +305,8 @@ void BM_template_true_positions(benchmark::State& s) {
 void BM_rigid_8k_dense(benchmark::State& s) {
   static const Case c = make_case(8000, 8000, false);
   CpdOptions o;
-  o.accelerate = false;
-  o.squarem = false;  // one E-step per iteration
+  o.acceleration.enabled = false;
+  o.extrapolation.squarem = false;  // one E-step per iteration
   o.max_iterations = 30;
   run(s, c, o);
 }

@@ -8,11 +8,18 @@
 namespace cranio::test {
 namespace {
 
-// Sections that start from a top-level section of the same name; the
-// presets leave them out unless a stage should differ.
+// Sections that start from a top-level section of the same name, and their
+// subsections; the presets leave them out unless a stage should differ.
+// Returns the section they start from, or empty.
+std::string base_of(const std::string& section) {
+  for (const std::string root : {"compare.registration", "compare.features", "atlas.registration", "atlas.features",
+                                 "compare.indices.fill_holes"})
+    if (section == root || section.starts_with(root + "."))
+      return root.substr(root.rfind('.') + 1) + section.substr(root.size());
+  return {};
+}
 bool inherits(const std::string& section) {
-  return section == "compare.registration" || section == "compare.features" || section == "atlas.registration" ||
-         section == "atlas.features" || section == "compare.indices.fill_holes";
+  return !base_of(section).empty();
 }
 
 TEST(Config, DefaultPresetEqualsOptionsDefaults) {
@@ -31,7 +38,7 @@ TEST(Config, DefaultPresetEqualsOptionsDefaults) {
     if (!inherits(section)) continue;
     for (const auto& [key, value] : values) {
       EXPECT_EQ(value, from_structs.sections.at(section).at(key)) << section << "." << key;
-      const std::string base = section.substr(section.rfind('.') + 1);
+      const std::string base = base_of(section);
       EXPECT_NE(value, from_structs.sections.at(base).at(key)) << section << "." << key << " equals its base";
     }
   }

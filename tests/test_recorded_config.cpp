@@ -46,7 +46,7 @@ TEST(RecordedConfig, RegisterFlagsAreRecordedAndTheRecordReproducesTheRun) {
   EXPECT_EQ(number(recorded(dir / "s.ply.config.toml", "registration", "starts")), 3.0);
   // The preset is a flag too: the thesis's values are what ran.
   ASSERT_EQ(run_cranio("--preset thesis register moving.ply fixed.ply -o t.ply", dir.path()).exit_code, 0);
-  EXPECT_EQ(number(recorded(dir / "t.ply.config.toml", "registration", "lambda")), 3.0);
+  EXPECT_EQ(number(recorded(dir / "t.ply.config.toml", "registration.nonrigid", "lambda")), 3.0);
   EXPECT_NE(read_file(dir / "t.ply.config.toml").find("preset thesis"), std::string::npos);
 
   const RunResult again = run_cranio("--config m1.ply.config.toml register moving.ply fixed.ply -o m2.ply", dir.path());

@@ -197,7 +197,7 @@ TEST(Registration, DifferentSamplingsKeepTheFloorAndLandOnTheTruth) {
   };
   const double kept = rms_to_truth(register_cpd(moving.V, fixed));
   CpdOptions released;
-  released.anneal_keep = false;
+  released.anneal.keep = false;
   const double free = rms_to_truth(register_cpd(moving.V, fixed, released));
   std::printf("different samplings: %.3f mm RMS to the truth with the floor kept, %.3f mm released\n", kept, free);
   EXPECT_LT(kept, 0.3);
@@ -269,9 +269,9 @@ TEST(Registration, AcceleratedMatchesExactDenseEStep) {
   // on the full sets.
   const auto [moving, fixed, T] = noisy_pair();
   CpdOptions fast;
-  fast.coarse_points = 400;  // two levels, the finest one truncated
+  fast.acceleration.coarse_points = 400;  // two levels, the finest one truncated
   CpdOptions exact;
-  exact.accelerate = false;
+  exact.acceleration.enabled = false;
   const RegistrationResult a = register_cpd(moving, fixed, fast), b = register_cpd(moving, fixed, exact);
   ASSERT_TRUE(a.converged && b.converged) << a.stop_reason << " / " << b.stop_reason;
   const double rel = (a.transform - b.transform).norm() / b.transform.norm();
@@ -287,10 +287,10 @@ TEST(Registration, AcceleratedMatchesExactDenseEStep) {
 TEST(Registration, InsideAParallelLoopGivesTheSameResult) {
   const NoisyPair p = noisy_pair();  // no structured binding: clang 14 cannot capture one
   std::vector<CpdOptions> runs(3);
-  runs[0].accelerate = false;   // dense E-step
-  runs[1].coarse_points = 400;  // truncated E-step on the finest level
+  runs[0].acceleration.enabled = false;      // dense E-step
+  runs[1].acceleration.coarse_points = 400;  // truncated E-step on the finest level
   runs[2].mode = CpdMode::Nonrigid;
-  runs[2].control_points = 100;
+  runs[2].nonrigid.control_points = 100;
   std::vector<RegistrationResult> inside(runs.size());
   parallel_for(runs.size(), [&](std::size_t i) { inside[i] = register_cpd(p.moving, p.fixed, runs[i]); });
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -392,10 +392,10 @@ TEST(Registration, MyronenkoFieldSlidesAlongTheVault) {
   const DeformedCase c = deformed_template(1);
   CpdOptions o;
   o.mode = CpdMode::Nonrigid;
-  o.beta = 2.0;
-  o.lambda = 3.0;
-  o.similarity_free_deformation = false;
-  o.sliding_penalty = 0.0;
+  o.nonrigid.beta = 2.0;
+  o.nonrigid.lambda = 3.0;
+  o.nonrigid.similarity_free_deformation = false;
+  o.nonrigid.sliding_penalty = 0.0;
   const RegistrationResult r = register_cpd(c.moving, c.fixed, o);
   EXPECT_LT(r.rms, 1.0);
   EXPECT_GT(true_position_error(r.moved, c), 2.0);

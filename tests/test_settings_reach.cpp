@@ -47,6 +47,8 @@ TEST(SettingsReach, EveryNodeOfTheAutomaticFrameAndTheComparisonReachesItsStage)
   write_heads(dir);
   const std::string auto_frame = "compare a.ply b.ply -o out --input-frame auto --accept-low-confidence";
   for (const Case& c : {Case{"frame.coarse", "outlier_weight = 1.5", "outlier_weight"},
+                        Case{"frame.coarse.acceleration", "truncation = 2.0", "truncation"},
+                        Case{"frame.mirror.cpd.extrapolation", "overrelax_max_wait = -1", "overrelax_max_wait"},
                         Case{"frame.refine", "huber_k = -1.0", "huber_k"},
                         Case{"frame.mirror.cpd", "outlier_weight = 1.5", "outlier_weight"},
                         Case{"frame.mirror.refine", "huber_k = -1.0", "huber_k"},
@@ -58,7 +60,9 @@ TEST(SettingsReach, EveryNodeOfTheAutomaticFrameAndTheComparisonReachesItsStage)
   for (const Case& c : {Case{"compare.curvature", "beta = -1.0", "beta"},
                         Case{"compare.curvature", "thresholds = [0.5, 1.5]", "thresholds"},
                         Case{"compare.histogram", "azimuth_bins = 11", "azimuth_bins"},
-                        Case{"compare.sectors", "reach_deg = 100.0", "reach_deg"}})
+                        Case{"compare.sectors", "reach_deg = 100.0", "reach_deg"},
+                        Case{"compare.registration.acceleration", "coarse_points = 2", "coarse_points"},
+                        Case{"compare.registration.anneal", "steps = -1", "steps"}})
     expect_refused(dir, "compare a.ply b.ply -o out", c);
   expect_refused(dir, "compare a.ply b.ply -o out", {"compare.decimation", "target_vertices = 50", "target_vertices"});
   expect_refused(dir, "compare a.ply b.ply -o out",
@@ -102,6 +106,7 @@ TEST(SettingsReach, TheRecordListsEveryNodeWithTheValuesThatRan) {
       "[frame.mirror]\ncpd_points = 1900\n[frame.mirror.cpd]\nmax_iterations = 199\n"
       "[frame.mirror.refine]\ntukey_c = 4.5\n[frame.anatomy.mirror.cpd]\nmax_iterations = 198\n"
       "[frame.face_cut.cleanup]\nmin_component_fraction = 0.02\n[compare.decimation]\nmax_error = 0.04\n"
+      "[compare.registration.anneal]\nsteps = 2\n[frame.coarse.acceleration]\ncoarse_points = 900\n"
       "[compare.curvature]\nbeta = 2.4\n[compare.histogram]\nelevation_bins = 10\n[compare.sectors]\nreach_deg = 85.0\n"
       "[report.html.decimation]\ntarget_vertices = 30000\n";
   write_file(dir / "c.toml", config);

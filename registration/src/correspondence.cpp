@@ -25,7 +25,7 @@ void correspondence(const MatrixX3d& fixed, const CpdOptions& o, RegistrationRes
   if (o.posterior_points) {
     const KdTree tree_fixed(fixed);
     result.posterior_points = posterior_means(fixed, tree_fixed, result.moved, std::max(result.sigma2, 1e-12),
-                                              o.outlier_weight, o.truncation);
+                                              o.outlier_weight, o.acceleration.truncation);
   }
 }
 

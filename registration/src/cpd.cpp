@@ -45,26 +45,30 @@ void validate(const MatrixX3d& P, const char* role) {
 }
 
 void validate(const CpdOptions& o) {
+  // `key` is "key" of the node itself or "subsection] key" of one of its
+  // subsections: the field reads "[registration] key" or "[registration.subsection] key".
   auto bad = [](const std::string& key, const std::string& why) {
-    throw InputError(why, {{}, {}, "[registration] " + key});
+    const bool nested = key.find(']') != std::string::npos;
+    throw InputError(why, {{}, {}, (nested ? "[registration." : "[registration] ") + key});
   };
   if (!(o.outlier_weight >= 0 && o.outlier_weight < 1)) bad("outlier_weight", "must be in [0, 1)");
   if (o.max_iterations < 1) bad("max_iterations", "must be at least 1");
   if (!(o.tolerance > 0)) bad("tolerance", "must be positive");
   if (!(o.parameter_tolerance >= 0)) bad("parameter_tolerance", "must be non-negative");
-  if (o.overrelax_max_wait < 0) bad("overrelax_max_wait", "must be non-negative");
-  if (!(o.beta > 0)) bad("beta", "must be positive");
-  if (!(o.lambda > 0)) bad("lambda", "must be positive");
-  if (o.control_points < 1) bad("control_points", "must be at least 1");
-  if (o.coarse_points < 4) bad("coarse_points", "must be at least 4");
-  if (!(o.level_factor > 1)) bad("level_factor", "must be greater than 1");
-  if (!(o.truncation > 0 && o.truncation < 1)) bad("truncation", "must be in (0, 1)");
-  if (!(o.coarse_tolerance > 0)) bad("coarse_tolerance", "must be positive");
-  if (!(o.nonrigid_tolerance >= 0)) bad("nonrigid_tolerance", "must be non-negative");
-  if (!(o.sliding_penalty >= 0)) bad("sliding_penalty", "must be non-negative");
-  if (o.prealign_points < 0) bad("prealign_points", "must be non-negative");
+  if (o.extrapolation.overrelax_max_wait < 0) bad("extrapolation] overrelax_max_wait", "must be non-negative");
+  if (!(o.nonrigid.beta > 0)) bad("nonrigid] beta", "must be positive");
+  if (!(o.nonrigid.lambda > 0)) bad("nonrigid] lambda", "must be positive");
+  if (o.nonrigid.control_points < 1) bad("nonrigid] control_points", "must be at least 1");
+  if (o.acceleration.coarse_points < 4) bad("acceleration] coarse_points", "must be at least 4");
+  if (!(o.acceleration.level_factor > 1)) bad("acceleration] level_factor", "must be greater than 1");
+  if (!(o.acceleration.truncation > 0 && o.acceleration.truncation < 1))
+    bad("acceleration] truncation", "must be in (0, 1)");
+  if (!(o.acceleration.coarse_tolerance > 0)) bad("acceleration] coarse_tolerance", "must be positive");
+  if (!(o.nonrigid.tolerance >= 0)) bad("nonrigid] tolerance", "must be non-negative");
+  if (!(o.nonrigid.sliding_penalty >= 0)) bad("nonrigid] sliding_penalty", "must be non-negative");
+  if (o.nonrigid.prealign_points < 0) bad("nonrigid] prealign_points", "must be non-negative");
   if (o.linear_points < 0) bad("linear_points", "must be non-negative");
-  if (o.anneal_steps < 0) bad("anneal_steps", "must be non-negative");
+  if (o.anneal.steps < 0) bad("anneal] steps", "must be non-negative");
   if (o.starts < 1 || o.starts > 7) bad("starts", "must be 1 to 7 (the given start, then +- about x, y, z)");
   if (!(o.start_angle_deg > 0 && o.start_angle_deg <= 180)) bad("start_angle_deg", "must be in (0, 180]");
 }
@@ -112,7 +116,7 @@ LinearStage linear_stage(const MatrixX3d& moving, const MatrixX3d& X, const Norm
   const Normalisation ny = normalisation_of(moving);
   MatrixX3d Y = normalised(moving, ny);
   MatrixX3d Xr = X;  // the fixed set of this stage
-  const int subset = o.mode == CpdMode::Nonrigid ? o.prealign_points : o.linear_points;
+  const int subset = o.mode == CpdMode::Nonrigid ? o.nonrigid.prealign_points : o.linear_points;
   if (subset > 0) {
     const Eigen::Index n = subset;
     if (Xr.rows() > n) Xr = rows(X, permutation(X.rows(), stream_seed(o.seed, SampleStream::FixedPrealign)), n);
@@ -155,19 +159,19 @@ EmOutcome nonrigid_stage(MatrixX3d& moved, const MatrixX3d& X, const Normalisati
                          const CpdOptions& o, RegistrationResult& result) {
   const MatrixX3d Y = normalised(moved, nx);
   NonrigidField field;
-  field.lambda = o.lambda;
-  const MatrixX3d ctrl = farthest_points(Y, o.control_points);
+  field.lambda = o.nonrigid.lambda;
+  const MatrixX3d ctrl = farthest_points(Y, o.nonrigid.control_points);
   field.C = Eigen::MatrixX3d::Zero(ctrl.rows(), 3);
-  const Eigen::MatrixXd Gkk = gaussian_kernel(ctrl, ctrl, o.beta);
+  const Eigen::MatrixXd Gkk = gaussian_kernel(ctrl, ctrl, o.nonrigid.beta);
   // Held moments of the field: translation and rotation (6), and scale (7)
   // when the pre-alignment estimated it.
-  const int held = o.rigid_prealign && o.similarity_free_deformation ? (o.estimate_scale ? 7 : 6) : 0;
+  const int held = o.nonrigid.rigid_prealign && o.nonrigid.similarity_free_deformation ? (o.estimate_scale ? 7 : 6) : 0;
   auto prepare = [&](NonrigidField& f, const MatrixX3d& Yl) {
-    f.set_kernel(gaussian_kernel(Yl, ctrl, o.beta), Gkk);
+    f.set_kernel(gaussian_kernel(Yl, ctrl, o.nonrigid.beta), Gkk);
     f.kernel.held_moments = held;
     if (held > 0) set_moments(f.kernel, Yl);
-    f.kernel.sliding = o.sliding_penalty;
-    if (o.sliding_penalty > 0) set_tangent(f.kernel, point_normals(Yl));
+    f.kernel.sliding = o.nonrigid.sliding_penalty;
+    if (o.nonrigid.sliding_penalty > 0) set_tangent(f.kernel, point_normals(Yl));
   };
   const EmOutcome outcome = run_levels(X, Y, sigma2, o, field, prepare, "nonrigid", nx.scale * nx.scale, result.levels);
   // The finest level is the whole of Y in its own order: its kernel is
@@ -204,7 +208,7 @@ RegistrationResult register_cpd(const MatrixX3d& moving, const MatrixX3d& fixed,
   Eigen::Matrix4d linear = Eigen::Matrix4d::Identity();  // moving -> fixed, original units
   double sigma2 = 0.0;                                   // normalised by nx.scale^2
   EmOutcome outcome;
-  if (o.mode != CpdMode::Nonrigid || o.rigid_prealign) {
+  if (o.mode != CpdMode::Nonrigid || o.nonrigid.rigid_prealign) {
     const LinearStage st = linear_stage(moving, X, nx, o, result);
     linear = st.linear;
     outcome = st.outcome;

@@ -37,8 +37,8 @@ bool on_fixed_points(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY
 }
 
 EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double sigma2, const CpdOptions& o) {
-  if (!o.accelerate || !tree) return estep_dense(X, TY, sigma2, o.outlier_weight);
-  const double r2 = 2.0 * sigma2 * std::log(1.0 / o.truncation);
+  if (!o.acceleration.enabled || !tree) return estep_dense(X, TY, sigma2, o.outlier_weight);
+  const double r2 = 2.0 * sigma2 * std::log(1.0 / o.acceleration.truncation);
   const Eigen::Index stride = std::max<Eigen::Index>(1, TY.rows() / kNeighbourSamples);
   std::vector<std::pair<unsigned, double>> found;
   double count = 0, samples = 0;
@@ -50,7 +50,7 @@ EStep estep(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& TY, double 
   if (count / samples > kDenseShare * static_cast<double>(X.rows()))
     return estep_dense(X, TY, sigma2, o.outlier_weight);
   const double per_point = count / samples;
-  return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.truncation,
+  return estep_truncated(X, *tree, TY, sigma2, o.outlier_weight, o.acceleration.truncation,
                          per_point * static_cast<double>(TY.rows()), per_point > kGridNeighbours);
 }
 

@@ -52,7 +52,7 @@ struct AnnealFloor {
   // The floored phase only has to find the basin: the coarse tolerance
   // suffices there; the full tolerance applies once sigma is free.
   [[nodiscard]] double tolerance(double tol, const CpdOptions& o) const {
-    return active() ? std::max(tol, o.coarse_tolerance) : tol;
+    return active() ? std::max(tol, o.acceleration.coarse_tolerance) : tol;
   }
   // EM has converged with the floor in place: halve it while it still
   // binds (sigma^2 within this factor of it) and steps remain, else drop it.
@@ -130,7 +130,7 @@ class OverRelaxedStep {
       r.nll = et.nll + model.penalty(r.sigma2);
       if (r.nll < nll) {
         e = std::move(et);
-        eta_ = std::min(eta_ * o.overrelax_growth, o.overrelax_max);
+        eta_ = std::min(eta_ * o.extrapolation.overrelax_growth, o.extrapolation.overrelax_max);
         failures_ = 0;
         return r;
       }
@@ -138,14 +138,14 @@ class OverRelaxedStep {
       eta_ = 1.0;
       // Each failed stretch costs an E-step. Near convergence they all fail;
       // after repeated failures wait 1, 2, 4, ... plain steps before the next.
-      if (++failures_ >= 2) wait_ = std::min(1 << std::min(failures_ - 2, 30), o.overrelax_max_wait);
+      if (++failures_ >= 2) wait_ = std::min(1 << std::min(failures_ - 2, 30), o.extrapolation.overrelax_max_wait);
     }
     e = estep(pb.X, pb.tree, model.apply(pb.Y), r.sigma2, o);
     r.nll = e.nll + model.penalty(r.sigma2);
     if (wait_ > 0)
       --wait_;
-    else if (o.overrelax_max > 1.0)
-      eta_ = o.overrelax_growth;
+    else if (o.extrapolation.overrelax_max > 1.0)
+      eta_ = o.extrapolation.overrelax_growth;
     return r;
   }
   void restart() {
@@ -252,7 +252,7 @@ EmOutcome drive_em(const MatrixX3d& X, const KdTree* tree, const MatrixX3d& Y, d
     // is done. (sigma must be steady too: early on, a strongly regularised
     // step moves little while the fit is still improving.)
     const bool settled =
-        Model::kDeformable && change < o.nonrigid_tolerance * std::sqrt(sigma2) && sigma2_change < o.nonrigid_tolerance;
+        Model::kDeformable && change < o.nonrigid.tolerance * std::sqrt(sigma2) && sigma2_change < o.nonrigid.tolerance;
     if (small_change || change < o.parameter_tolerance || settled) {
       if (floor.active() && floor.release) {
         // Converged on the smooth mixture: refine towards a free sigma.
@@ -278,8 +278,8 @@ template <class Model>
 EmOutcome run_em(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, double tolerance, AnnealFloor floor,
                  const CpdOptions& o, Model& model) {
   std::unique_ptr<KdTree> tree;
-  if (o.accelerate) tree = std::make_unique<KdTree>(X);
-  if (!Model::kDeformable && o.squarem) {
+  if (o.acceleration.enabled) tree = std::make_unique<KdTree>(X);
+  if (!Model::kDeformable && o.extrapolation.squarem) {
     SquaremStep policy;
     return drive_em(X, tree.get(), Y, sigma2, tolerance, floor, o, model, policy);
   }

@@ -25,10 +25,11 @@ MatrixX3d rows(const MatrixX3d& P, const std::vector<Eigen::Index>& perm, Eigen:
 }
 
 std::vector<std::pair<Eigen::Index, Eigen::Index>> level_sizes(Eigen::Index N, Eigen::Index M, const CpdOptions& o) {
-  if (!o.accelerate) return {{N, M}};
+  if (!o.acceleration.enabled) return {{N, M}};
   std::vector<double> n{static_cast<double>(std::max(N, M))};
-  while (n.front() / o.level_factor >= o.coarse_points) n.insert(n.begin(), n.front() / o.level_factor);
-  if (n.front() > 2.0 * o.coarse_points) n.insert(n.begin(), o.coarse_points);
+  while (n.front() / o.acceleration.level_factor >= o.acceleration.coarse_points)
+    n.insert(n.begin(), n.front() / o.acceleration.level_factor);
+  if (n.front() > 2.0 * o.acceleration.coarse_points) n.insert(n.begin(), o.acceleration.coarse_points);
   std::vector<std::pair<Eigen::Index, Eigen::Index>> levels;
   for (double k : n)
     levels.emplace_back(std::min<Eigen::Index>(N, static_cast<Eigen::Index>(k)),

@@ -102,14 +102,14 @@ EmOutcome run_levels(const MatrixX3d& X, const MatrixX3d& Y, double sigma2, cons
       have_sigma = true;
     }
     const bool finest = l + 1 == levels.size();
-    const double h = o.anneal ? mean_spacing(Xl) : 0.0;
+    const double h = o.anneal.enabled ? mean_spacing(Xl) : 0.0;
     // Stepwise release in the rigid and affine stages only: the nonrigid
     // stage starts from their pose, and its sigma^2 ends above the floor
     // when the fit is good; lowering it there only added iterations
     // (80k: 34 -> 50).
-    const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal_steps : 0, finest,
-                            finest && !Model::kDeformable && o.anneal_keep};
-    const double tol = finest ? o.tolerance : o.coarse_tolerance;
+    const AnnealFloor floor{h * h, finest && !Model::kDeformable ? o.anneal.steps : 0, finest,
+                            finest && !Model::kDeformable && o.anneal.keep};
+    const double tol = finest ? o.tolerance : o.acceleration.coarse_tolerance;
     EmOutcome r;
     std::string start_note;
     if constexpr (!Model::kDeformable) {

@@ -387,7 +387,7 @@ struct AutoFrameOptions {
     c.max_iterations = 20;
     c.tolerance = 1e-6;
     c.outlier_weight = 0.2;
-    c.anneal = false;
+    c.anneal.enabled = false;
     return c;
   }();
   int refine_candidates = 4;    // best distinct coarse poses refined onto the reference surface

@@ -23,27 +23,34 @@ enum class InitialAlignment {
   PrincipalAxes,  // centroids and principal axes; the sign ambiguity is settled by trying all four proper rotations
 };
 
-struct CpdOptions {
-  CpdMode mode = CpdMode::Rigid;
-  bool estimate_scale = true;   // rigid: estimate s in s R y + t (thesis: yes)
-  double outlier_weight = 0.1;  // w in [0, 1): weight of the uniform outlier component
-  int max_iterations = 200;     // EM iterations per resolution level (thesis: 200)
-  double tolerance = 1e-8;      // stop when the negative log-likelihood changes less than this, relative (thesis: 1e-8)
-  double parameter_tolerance = 1e-10;  // ... or when the transform changes less than this (normalised units)
-  InitialAlignment initial_alignment = InitialAlignment::None;
+// [*.anneal]: the sigma floor (docs/registration.md).
+struct CpdAnnealOptions {
   // Hold sigma at or above the fixed set's point spacing until EM converges
-  // there, then release it (docs/registration.md). Off reproduces plain CPD.
-  bool anneal = true;
+  // there, then release it. Off reproduces plain CPD.
+  bool enabled = true;
   // Finest level: halve the floor this many times, converging at each,
-  // before releasing it (0 = release at once) or, with anneal_keep, ending
-  // there (docs/registration.md).
-  int anneal_steps = 3;
+  // before releasing it (0 = release at once) or, with keep, ending there.
+  int steps = 3;
   // Rigid and affine, finest level: end at the last halved floor (h^2 / 8
   // with 3 steps) instead of releasing sigma. Released, sigma falls below
   // the point spacing and each moving point locks onto its nearest fixed
   // one: with moving and fixed sampled differently (8k and 9k points) the
   // pose ended 1.03 mm RMS from the truth, kept 0.13 mm, in half the time.
-  bool anneal_keep = true;
+  bool keep = true;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("steps", steps);
+    v("keep", keep);
+  }
+};
+
+// [*.extrapolation]: longer EM steps.
+struct CpdExtrapolationOptions {
+  // SQUAREM extrapolation of EM (Varadhan & Roland 2008) in the rigid and
+  // affine stages, in place of over-relaxation there (false = over-relaxation).
+  bool squarem = true;
   // Adaptive over-relaxed EM: steps stretched by up to overrelax_max while the
   // likelihood improves (1 = plain EM, as in the thesis's CPD).
   double overrelax_max = 8.0;
@@ -51,22 +58,42 @@ struct CpdOptions {
   // After the second failed stretch in a row, wait 1, 2, 4, ... up to this
   // many plain EM steps before the next (each failure costs an E-step).
   int overrelax_max_wait = 8;
-  // Rigid and affine: EM at the coarsest level from this many starts (the
-  // given one, then +-start_angle_deg about the fixed set's x, y, z axes in
-  // turn, at most 7); the lowest negative log-likelihood continues. For
-  // partial surfaces whose pose is weakly determined; each start costs a
-  // coarse level (rigid 8k: 0.3 s with 1, 1.8 s with 7).
-  int starts = 1;
-  double start_angle_deg = 45.0;
-  // SQUAREM extrapolation of EM (Varadhan & Roland 2008) in the rigid and
-  // affine stages, in place of over-relaxation there (false = as above).
-  bool squarem = true;
 
-  // Nonrigid: displacement v(y) = sum_k G(y, c_k) w_k over control points c_k,
-  // G Gaussian of width beta, penalised by lambda (motion coherence).
-  // Myronenko's 2 and 3 (the thesis preset) are tuned for a few hundred
-  // points: with thousands, the data term outweighs the prior and a kernel
-  // twice the head's radius cannot follow 30-50 mm regional shape changes.
+  template <class V>
+  void visit(V& v) {
+    v("squarem", squarem);
+    v("overrelax_max", overrelax_max);
+    v("overrelax_growth", overrelax_growth);
+    v("overrelax_max_wait", overrelax_max_wait);
+  }
+};
+
+// [*.acceleration]: resolution levels and the truncated E-step. With
+// enabled = false the E-step is exact and dense, O(N M) per iteration, on
+// the full sets.
+struct CpdAccelerationOptions {
+  bool enabled = true;
+  int coarse_points = 1000;        // points per set at the coarsest resolution level
+  double level_factor = 4.0;       // growth of the point count from one level to the next
+  double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
+  double truncation = 1e-4;        // Gaussian terms below this factor of the peak are dropped (KD-tree radius search)
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("coarse_points", coarse_points);
+    v("level_factor", level_factor);
+    v("coarse_tolerance", coarse_tolerance);
+    v("truncation", truncation);
+  }
+};
+
+// [*.nonrigid]: displacement v(y) = sum_k G(y, c_k) w_k over control points
+// c_k, G Gaussian of width beta, penalised by lambda (motion coherence).
+// Myronenko's 2 and 3 (the thesis preset) are tuned for a few hundred
+// points: with thousands, the data term outweighs the prior and a kernel
+// twice the head's radius cannot follow 30-50 mm regional shape changes.
+struct CpdNonrigidOptions {
   double beta = 1.0;           // kernel width, in units of the data's RMS radius after normalisation
   double lambda = 30.0;        // regularisation weight (Myronenko's lambda)
   int control_points = 200;    // rank of the kernel approximation (farthest-point control points)
@@ -77,16 +104,11 @@ struct CpdOptions {
   // the surface as a whole, which the surface alone does not pin down
   // (docs/registration.md). false = Myronenko's unconstrained field.
   bool similarity_free_deformation = true;
-  // Nonrigid: the rigid pre-alignment uses at most this many points per set
-  // (a seeded subsample; 0 = all). On a deformed pair sigma stays at the
-  // deformation's size, and full-resolution rigid E-steps then cost about
-  // 1 s each at 80k points, for a pose the nonrigid stage refines anyway.
+  // The rigid pre-alignment uses at most this many points per set (a seeded
+  // subsample; 0 = all). On a deformed pair sigma stays at the deformation's
+  // size, and full-resolution rigid E-steps then cost about 1 s each at 80k
+  // points, for a pose the nonrigid stage refines anyway.
   int prealign_points = 20000;
-  // Rigid/affine: the transform is fitted on seeded subsets of at most this
-  // many points per set and then applied to every moving point (0 = all).
-  // For callers that refine the pose afterwards on the whole surface
-  // (compare: [compare.refine]); CPD's own optimum is no finer than sigma.
-  int linear_points = 0;
   // Cost of sliding: the tangential part of each displacement costs
   // sliding_penalty times a misfit of the same size. The surface does not
   // say where along itself a point belongs, and the smooth-field prior alone
@@ -96,19 +118,52 @@ struct CpdOptions {
   // The nonrigid stage (not its pre-alignment) also stops when, in one
   // iteration, the moved points change by less than this fraction of sigma
   // (RMS) and sigma^2 by less than this fraction; later EM steps mostly
-  // slide points along the surface. 1e-2 (default) halves the finest
+  // slide points along the surface. 2e-2 (default) halves the finest
   // level's iterations at the same accuracy (docs/registration.md). 0 = off.
-  double nonrigid_tolerance = 2e-2;
+  double tolerance = 2e-2;
 
-  // Acceleration. With accelerate = false the E-step is exact and dense,
-  // O(N M) per iteration, on the full sets.
-  bool accelerate = true;
-  int coarse_points = 1000;        // points per set at the coarsest resolution level
-  double level_factor = 4.0;       // growth of the point count from one level to the next
-  double coarse_tolerance = 1e-6;  // likelihood tolerance that ends a coarse level
-  double truncation = 1e-4;        // Gaussian terms below this factor of the peak are dropped (KD-tree radius search)
-  int seed = 1;                    // subsampling for the coarse levels
-  bool posterior_points = false;   // also return the posterior-weighted point for each fixed point
+  template <class V>
+  void visit(V& v) {
+    v("beta", beta);
+    v("lambda", lambda);
+    v("control_points", control_points);
+    v("rigid_prealign", rigid_prealign);
+    v("similarity_free_deformation", similarity_free_deformation);
+    v("prealign_points", prealign_points);
+    v("sliding_penalty", sliding_penalty);
+    v("tolerance", tolerance);
+  }
+};
+
+// Coherent Point Drift; every node that registers ([registration],
+// [compare.registration], [frame.coarse], ...) is one of these, with its
+// four subsections.
+struct CpdOptions {
+  CpdMode mode = CpdMode::Rigid;
+  bool estimate_scale = true;   // rigid: estimate s in s R y + t (thesis: yes)
+  double outlier_weight = 0.1;  // w in [0, 1): weight of the uniform outlier component
+  int max_iterations = 200;     // EM iterations per resolution level (thesis: 200)
+  double tolerance = 1e-8;      // stop when the negative log-likelihood changes less than this, relative (thesis: 1e-8)
+  double parameter_tolerance = 1e-10;  // ... or when the transform changes less than this (normalised units)
+  InitialAlignment initial_alignment = InitialAlignment::None;
+  // Rigid and affine: EM at the coarsest level from this many starts (the
+  // given one, then +-start_angle_deg about the fixed set's x, y, z axes in
+  // turn, at most 7); the lowest negative log-likelihood continues. For
+  // partial surfaces whose pose is weakly determined; each start costs a
+  // coarse level (rigid 8k: 0.3 s with 1, 1.8 s with 7).
+  int starts = 1;
+  double start_angle_deg = 45.0;
+  // Rigid/affine: the transform is fitted on seeded subsets of at most this
+  // many points per set and then applied to every moving point (0 = all).
+  // For callers that refine the pose afterwards on the whole surface
+  // (compare: [compare.refine]); CPD's own optimum is no finer than sigma.
+  int linear_points = 0;
+  int seed = 1;                             // subsampling for the coarse levels and the subsets
+  bool posterior_points = false;            // also return the posterior-weighted point for each fixed point
+  CpdAnnealOptions anneal{};                // [*.anneal]
+  CpdExtrapolationOptions extrapolation{};  // [*.extrapolation]
+  CpdAccelerationOptions acceleration{};    // [*.acceleration]
+  CpdNonrigidOptions nonrigid{};            // [*.nonrigid]
 
   template <class V>
   void visit(V& v) {
@@ -122,31 +177,18 @@ struct CpdOptions {
              {{"none", InitialAlignment::None},
               {"centroid", InitialAlignment::Centroid},
               {"principal_axes", InitialAlignment::PrincipalAxes}});
-    v("anneal", anneal);
-    v("anneal_steps", anneal_steps);
-    v("anneal_keep", anneal_keep);
-    v("overrelax_max", overrelax_max);
-    v("overrelax_growth", overrelax_growth);
-    v("overrelax_max_wait", overrelax_max_wait);
-    v("squarem", squarem);
     v("starts", starts);
     v("start_angle_deg", start_angle_deg);
-    v("beta", beta);
-    v("lambda", lambda);
-    v("control_points", control_points);
-    v("rigid_prealign", rigid_prealign);
-    v("similarity_free_deformation", similarity_free_deformation);
-    v("prealign_points", prealign_points);
     v("linear_points", linear_points);
-    v("sliding_penalty", sliding_penalty);
-    v("nonrigid_tolerance", nonrigid_tolerance);
-    v("accelerate", accelerate);
-    v("coarse_points", coarse_points);
-    v("level_factor", level_factor);
-    v("coarse_tolerance", coarse_tolerance);
-    v("truncation", truncation);
     v("seed", seed);
     v("posterior_points", posterior_points);
+  }
+  template <class S>
+  void subsections(S& s) {
+    s.section("anneal", anneal);
+    s.section("extrapolation", extrapolation);
+    s.section("acceleration", acceleration);
+    s.section("nonrigid", nonrigid);
   }
 };
 

@@ -121,8 +121,10 @@ void write_section(ConfigDocument& doc, const std::string& section, Options opti
 // A `shared` subsection first takes the values of the top-level section of
 // the same name, then its own keys on top, so that one [registration] tunes
 // every stage that registers and a stage can still differ key by key.
-// walk_tree calls f(section_name, options, base_section) for every node,
-// parents first; base_section is the shared top-level name or empty.
+// The subsections of a shared node share too: [compare.registration.anneal]
+// starts from [registration.anneal]. walk_tree calls f(section_name,
+// options, base_section) for every node, parents first; base_section is the
+// shared top-level name or empty.
 
 template <class Options>
 concept HasKeys = requires(Options& o, ConfigWriter& w) {
@@ -132,6 +134,7 @@ concept HasKeys = requires(Options& o, ConfigWriter& w) {
 template <class F>
 struct TreeWalker {
   const std::string& prefix;
+  const std::string& base;  // the shared top-level section of `prefix`, or empty
   F& f;
   template <class Child>
   void section(const char* name, Child& child);
@@ -143,7 +146,7 @@ template <class Options, class F>
 void walk_tree(const std::string& name, Options& options, F& f, const std::string& base = {}) {
   if constexpr (HasKeys<Options>) f(name, options, base);
   if constexpr (requires(TreeWalker<F> & w) { options.subsections(w); }) {
-    TreeWalker<F> walker{name, f};
+    TreeWalker<F> walker{name, base, f};
     options.subsections(walker);
   }
 }
@@ -151,7 +154,8 @@ void walk_tree(const std::string& name, Options& options, F& f, const std::strin
 template <class F>
 template <class Child>
 void TreeWalker<F>::section(const char* name, Child& child) {
-  walk_tree(prefix.empty() ? std::string(name) : prefix + "." + name, child, f);
+  walk_tree(prefix.empty() ? std::string(name) : prefix + "." + name, child, f,
+            base.empty() ? std::string() : base + "." + name);
 }
 template <class F>
 template <class Child>
