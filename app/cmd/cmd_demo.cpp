@@ -15,7 +15,7 @@ void add_demo_command(CLI::App& app, Context& context) {
   demo->add_option("-o,--out", *out_dir, "Output folder (created if missing)")->capture_default_str();
   demo->callback([&context, out_dir] {
     const DemoRun r = run_demo(*out_dir, CRANIO_SHARED_DATA_DIR, context.run());
-    context.write_summary(r.summary);
+    context.write_summary(r);
   });
 }
 

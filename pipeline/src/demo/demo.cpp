@@ -63,7 +63,7 @@ struct DemoHeads {
   std::optional<HeadResult> normal, flat, scan;
 };
 
-DemoHeads write_heads(const fs::path& dir, const Run& run, nlohmann::json& summary) {
+DemoHeads write_heads(const fs::path& dir, const Run& run, DemoRun& out) {
   const Settings& s = run.settings;
   DemoHeads heads;
   run.say(strf("%-22s %8s %8s %5s %8s %10s %11s %6s", "head", "vertices", "faces", "comp", "boundary", "area_cm2",
@@ -82,12 +82,7 @@ DemoHeads write_heads(const fs::path& dir, const Run& run, nlohmann::json& summa
     run.say(strf("%-22s %8lld %8lld %5lld %8lld %10.1f %11s %6.1f", name.c_str(), static_cast<long long>(mi.vertices),
                  static_cast<long long>(mi.faces), static_cast<long long>(mi.components),
                  static_cast<long long>(mi.boundary_edges), mi.area_mm2 / 100.0, volume.c_str(), ci));
-    nlohmann::json h = mesh_info_json(mi);
-    h["name"] = name;
-    h["description"] = v.description;
-    h["cephalic_index_clean"] = ci;
-    h["file"] = (dir / (name + ".ply")).string();
-    summary["heads"].push_back(h);
+    out.heads.push_back({name, v.description, mi, ci, dir / (name + ".ply")});
     if (i == 0) heads.normal = head;
     if (i == 1) heads.flat = head;
     if (i == 3) heads.scan = head;
@@ -97,7 +92,7 @@ DemoHeads write_heads(const fs::path& dir, const Run& run, nlohmann::json& summa
 
 // The scan-like capture (random pose, open base, holes, noise) back onto
 // the normal head; the pose is known exactly.
-void register_scan(const DemoHeads& h, const Run& run, nlohmann::json& summary) {
+DemoRegistration register_scan(const DemoHeads& h, const Run& run) {
   const RegistrationResult r = register_cpd(h.scan->mesh.V, h.normal->clean.V, run.settings.registration);
   const Similarity truth = h.scan->pose.inverse();
   const double rot = Eigen::AngleAxisd(r.similarity.R.transpose() * truth.R).angle() * 180.0 / std::numbers::pi;
@@ -105,13 +100,11 @@ void register_scan(const DemoHeads& h, const Run& run, nlohmann::json& summary) 
                r.iterations, r.converged ? "converged" : "not converged", r.seconds));
   run.say(strf("  rotation error %.3f deg, scale %.4f (true %.4f), rms %.3f mm", rot, r.similarity.scale, truth.scale,
                r.rms));
-  nlohmann::json reg = registration_json(r);
-  reg["rotation_error_deg"] = rot;
-  summary["registration"] = reg;
+  return {r, rot};
 }
 
 // Thesis chapter 3: the normal head against the one with left frontal flattening.
-void compare_heads(const DemoHeads& h, const Run& run, nlohmann::json& summary) {
+DemoComparison compare_heads(const DemoHeads& h, const Run& run) {
   const Comparison c = compare_surfaces(h.normal->clean, h.flat->clean, run.settings.compare);
   run.say(strf("\ncomparison normal vs left_anterior_flat (%s registration, rms %.3f mm):",
                mode_name(c.registration.mode).c_str(), c.registration.rms));
@@ -121,7 +114,7 @@ void compare_heads(const DemoHeads& h, const Run& run, nlohmann::json& summary) 
   for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
     run.say(strf("  DS(t=%.2f): max %.4f min %.4f mean %.4f gaussian %.4f", c.changed.thresholds[t], c.changed.ds[t][0],
                  c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]));
-  summary["comparison"] = {{"AS_a", c.a_scores.AS}, {"AS_b", c.b_scores.AS}, {"DS_mean_0.25", c.changed.ds[0][2]}};
+  return {c.a_scores.AS, c.b_scores.AS, c.changed.ds[0][2]};
 }
 
 // Phantom i of the demo. The atlas members (i < ct_phantoms) spread in
@@ -145,7 +138,7 @@ CtPhantomOptions phantom_options(const Settings& s, int i) {
 
 // One phantom: written as DICOM, read back, segmented, checked against the
 // analytic skin.
-CtSurface phantom_surface(const fs::path& dir, int i, const Run& run, nlohmann::json& summary) {
+DemoPhantom phantom_surface(const fs::path& dir, int i, const Run& run) {
   const CtPhantomOptions po = phantom_options(run.settings, i);
   const CtPhantom p = ct_phantom(po);
   const std::string name = "ct_phantom_" + std::to_string(i + 1);
@@ -166,16 +159,12 @@ CtSurface phantom_surface(const fs::path& dir, int i, const Run& run, nlohmann::
   write_mesh(m, dir / (name + "_surface.ply"));
   run.say(strf("%-14s %6.1f %9lld %9lld %12.3f %12.3f %8.2f", name.c_str(), po.tilt_deg,
                static_cast<long long>(m.V.rows()), static_cast<long long>(m.F.rows()), mean, p99, cs.seconds));
-  nlohmann::json j = cs;
-  j["mean_abs_distance_to_truth_mm"] = mean;
-  j["p99_abs_distance_to_truth_mm"] = p99;
-  summary["ct_phantoms"].push_back(j);
-  return cs;
+  return {std::move(cs), mean, p99};
 }
 
 // The phantom surfaces build a demo atlas (bin from the DICOM PatientAge
 // and PatientSex); one extra phantom, flattened, is compared against it.
-void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
+void ct_atlas(const fs::path& dir, const Run& run, DemoRun& out) {
   const Settings& s = run.settings;
   run.say("\nCT phantoms -> outer skin surface (DICOM series written, read back, segmented):");
   run.say(strf("%-14s %6s %9s %9s %12s %12s %8s", "phantom", "tilt", "vertices", "faces", "mean|d|_mm", "p99|d|_mm",
@@ -187,7 +176,8 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
   Mesh patient;
   Demographics patient_demographics;
   for (int i = 0; i <= s.demo.ct_phantoms; ++i) {
-    CtSurface cs = phantom_surface(dir, i, run, summary);
+    out.ct_phantoms.push_back(phantom_surface(dir, i, run));
+    CtSurface& cs = out.ct_phantoms.back().surface;
     if (i == s.demo.ct_phantoms) {
       patient = std::move(cs.surface.mesh);  // kept out of the atlas
       patient_demographics = cs.read.demographics;
@@ -200,6 +190,7 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
     req.sex = cs.read.demographics.sex;
     req.software_version = version();
     add_to_store(store.string(), cs.surface.mesh, req, s.atlas);
+    cs.surface.mesh = Mesh{};  // the result keeps the stage reports, not the surfaces
   }
   if (s.demo.ct_phantoms < 1) return;
   const BinSummary bin = list_store(store.string()).front();
@@ -229,16 +220,50 @@ void ct_atlas(const fs::path& dir, const Run& run, nlohmann::json& summary) {
       "patient (%.0f mm right-posterior flattening) vs atlas: most negative signed distance %.2f mm, lowest z %.1f",
       s.demo.flatten_depth_mm, peak, lowest_z));
   run.say(strf("patient report: %s", (rq.out_dir / "report.html").string().c_str()));
-  summary["atlas"] = {{"bin", bin.name},
-                      {"members", bin.members},
-                      {"patient_min_signed_distance_mm", peak},
-                      {"patient_min_z", lowest_z},
-                      // head frame: x left, y superior, z anterior (mm)
-                      {"patient_most_inside_head_frame_mm", cmp.metrics["atlas"]["most_inside_head_frame_mm"]},
-                      {"patient_report", "patient_report/report.html"}};
+  out.atlas = DemoAtlas{bin.name,
+                        bin.members,
+                        peak,
+                        lowest_z,
+                        cmp.metrics["atlas"]["most_inside_head_frame_mm"],
+                        "patient_report/report.html"};
 }
 
 }  // namespace
+
+void to_json(nlohmann::json& j, const DemoRun& r) {
+  j = nlohmann::json::object();
+  j["output"] = r.output.string();
+  for (const DemoHead& h : r.heads) {
+    nlohmann::json e = mesh_info_json(h.info);
+    e["name"] = h.name;
+    e["description"] = h.description;
+    e["cephalic_index_clean"] = h.cephalic_index_clean;
+    e["file"] = h.file.string();
+    j["heads"].push_back(e);
+  }
+  if (r.registration) {
+    j["registration"] = registration_json(r.registration->result);
+    j["registration"]["rotation_error_deg"] = r.registration->rotation_error_deg;
+  }
+  if (r.comparison)
+    j["comparison"] = {
+        {"AS_a", r.comparison->as_a}, {"AS_b", r.comparison->as_b}, {"DS_mean_0.25", r.comparison->ds_mean_first}};
+  for (const DemoPhantom& p : r.ct_phantoms) {
+    nlohmann::json e = p.surface;
+    e["mean_abs_distance_to_truth_mm"] = p.mean_abs_distance_mm;
+    e["p99_abs_distance_to_truth_mm"] = p.p99_abs_distance_mm;
+    j["ct_phantoms"].push_back(e);
+  }
+  if (r.atlas)
+    j["atlas"] = {{"bin", r.atlas->bin},
+                  {"members", r.atlas->members},
+                  {"patient_min_signed_distance_mm", r.atlas->patient_min_signed_distance_mm},
+                  {"patient_min_z", r.atlas->patient_min_z},
+                  {"patient_most_inside_head_frame_mm", r.atlas->patient_most_inside_head_frame_mm},
+                  {"patient_report", r.atlas->patient_report}};
+  if (r.infant_template) j["infant_template"] = mesh_info_json(*r.infant_template);
+  j["seconds"] = r.seconds;
+}
 
 DemoRun run_demo(const fs::path& dir, const fs::path& shared_data, const Run& run) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -248,25 +273,24 @@ DemoRun run_demo(const fs::path& dir, const fs::path& shared_data, const Run& ru
   pipeline_detail::make_output_folder(dir);
   std::error_code ec;
   DemoRun out;
-  nlohmann::json& summary = out.summary;
-  summary["output"] = dir.string();
+  out.output = dir;
   run.say(strf("cranio %s demo: synthetic infant heads -> %s\n", version(), dir.string().c_str()));
-  const DemoHeads heads = write_heads(dir, run, summary);
-  if (heads.normal && heads.scan) register_scan(heads, run, summary);
-  if (heads.normal && heads.flat) compare_heads(heads, run, summary);
-  ct_atlas(dir, run, summary);
+  const DemoHeads heads = write_heads(dir, run, out);
+  if (heads.normal && heads.scan) out.registration = register_scan(heads, run);
+  if (heads.normal && heads.flat) out.comparison = compare_heads(heads, run);
+  ct_atlas(dir, run, out);
   // Real data: the bundled infant template, when the shared folder is present.
   const fs::path template_path = shared_data / "infant-template" / "CutExternalHeadSurface.vtp";
   if (fs::exists(template_path, ec)) {
     const MeshInfo mi = mesh_info(read_mesh(template_path), s.mesh_info);
     run.say(strf("\nreal infant template (%s):", template_path.string().c_str()));
     run.say(mesh_info_text(mi));
-    summary["infant_template"] = mesh_info_json(mi);
+    out.infant_template = mi;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary["seconds"] = seconds;
+  out.seconds = seconds;
   run.say(strf("\nwrote %d heads (PLY as generated, VTP clean) in %.2f s", s.demo.heads, seconds));
-  write_text_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  write_text_atomically(dir / "summary.json", nlohmann::json(out).dump(2) + "\n");
   record_config(run, dir);
   return out;
 }
