@@ -69,6 +69,7 @@ TEST(SettingsReach, EveryNodeOfTheAutomaticFrameAndTheComparisonReachesItsStage)
                  {"compare.decimation", "target_vertices = 2000\nmax_error = 0.0", "max_error"});
   expect_refused(dir, "compare a.ply b.ply -o out",
                  {"report.html.decimation", "target_vertices = 500", "display decimation"});
+  expect_refused(dir, "compare a.ply b.ply -o out", {"report.html.decimation", "max_error = -1.0", "max_error"});
 }
 
 TEST(SettingsReach, EveryNodeOfTheAtlasMergeReachesItsStage) {

@@ -66,7 +66,6 @@ Mesh display_mesh(const ViewerSurface& s, const HtmlOptions& o) {
     m.arrays[array_name(i)] = s.maps[i].values;
   }
   if (has_photo(s)) m.arrays[kPhotoUv] = s.photo_uv;
-  if (m.V.rows() <= o.decimation.target_vertices) return m;
   try {
     return decimate_mesh(m, o.decimation);
   } catch (const Error&) {
@@ -148,6 +147,7 @@ nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const Htm
 namespace cranio {
 
 void check_html_options(const HtmlOptions& o) {
+  check_decimation_options(o.decimation, "[report.html.decimation]");
   if (o.decimation.target_vertices < 1000)
     throw InputError("the display decimation's target must be at least 1000 vertices",
                      ErrorContext("", "", "[report.html.decimation] target_vertices"));

@@ -11,12 +11,19 @@
 
 namespace cranio {
 
+void check_decimation_options(const DecimationOptions& options, const std::string& section) {
+  const auto bad = [&](const std::string& key, const std::string& problem) {
+    throw ConfigError(key + " " + problem, ErrorContext("", "", section + " " + key));
+  };
+  if (options.target_vertices < 0) bad("target_vertices", "must be 0 (off) or more");
+  if (options.target_faces < 0) bad("target_faces", "must be 0 (off) or more");
+  if (!(options.max_error > 0)) bad("max_error", "must be positive");
+  if (!(options.repair_min_fragment >= 0.0 && options.repair_min_fragment <= 1.0))
+    bad("repair_min_fragment", "must be in [0, 1]");
+}
+
 Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options) {
-  if (options.target_vertices < 0 || options.target_faces < 0)
-    throw InputError("decimation targets must be >= 0", ErrorContext("", "", "decimation target_vertices"));
-  if (!(options.max_error > 0) || !(options.repair_min_fragment >= 0.0 && options.repair_min_fragment <= 1.0))
-    throw ConfigError("decimation: max_error must be positive and repair_min_fragment in [0, 1]",
-                      ErrorContext("", "", "decimation max_error"));
+  check_decimation_options(options, "decimation");
   const bool by_faces = options.target_faces > 0;
   if (by_faces ? options.target_faces >= mesh.F.rows()
                : (options.target_vertices == 0 || options.target_vertices >= mesh.V.rows()))

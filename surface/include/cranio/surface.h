@@ -219,6 +219,11 @@ Mesh smooth_mesh(const Mesh& mesh, const SmoothingOptions& options = {});
 
 // Quadric-error edge collapse (meshoptimizer) to a target vertex count.
 Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options = {});
+// The checks decimate_mesh makes of its options before it looks at a mesh
+// (targets not negative, max_error positive, repair_min_fragment in [0, 1]),
+// for callers that validate a settings node before a run; `section` names
+// the node in the error ("[report.html.decimation]"). Throws ConfigError.
+void check_decimation_options(const DecimationOptions& options, const std::string& section = "[decimation]");
 
 // Flips every face when the mesh's normals point inward, judged at the
 // vertex farthest from the centroid (a point of the outer hull).
