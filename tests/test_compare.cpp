@@ -329,7 +329,7 @@ TEST(AutoFrame, RecoversTheOrientationOfARotatedHead) {
       "auto frame: orientation error %.2f deg, confidence %s (margin %.3f), fit %.2f mm, symmetry %.2f mm "
       "(%.2f deg), %.2f s\n",
       angle, e.confidence.c_str(), e.margin, e.fit_median_mm, e.symmetry_rms_mm, e.symmetry_correction_deg, seconds);
-  EXPECT_LE(angle, 3.0);
+  EXPECT_LE(angle, 0.5);  // docs/comparison.md: within 0.43 deg
   EXPECT_NE(e.confidence, "high");
 }
 

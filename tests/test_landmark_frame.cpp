@@ -168,7 +168,7 @@ TEST(LandmarkFrame, FromTheBundledTemplatesLandmarkFiles) {
       "template 3dphoto landmark frame: %.2f deg from RAS, used %zu landmarks, median %.1f mm from the "
       "surface (its tragia lie below the cut)\n",
       angle_deg(fp.to_lps.R, ras), fp.used.size(), fp.surface_median_mm);
-  EXPECT_LT(angle_deg(fp.to_lps.R, ras), 10.0);
+  EXPECT_NEAR(angle_deg(fp.to_lps.R, ras), 5.4, 0.1);  // docs/comparison.md: 5.4 deg
   // The CT set's "EuryonR" and "EuryonL" lie 8.6 mm apart near the middle
   // of the head, 50 mm inside the surface: no left-right axis, refused.
   try {

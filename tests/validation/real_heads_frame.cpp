@@ -174,6 +174,22 @@ TEST(RealHeadFrame, CtHead) {
   EXPECT_GE(count_right(rows), kPoses - 1);
 }
 
+// Colin27: a complete adult head from MRI, in MNI space (read as LPS). The
+// MNI box clips the nose tip and the chin.
+TEST(RealHeadFrame, Colin27Head) {
+  REQUIRE_SHARED_DATA();
+  const Case c{"colin27", "complete head, adult, clipped face", colin27_skin(), Eigen::Matrix3d::Identity(), false};
+  run_case(c);
+}
+
+// VTK's coarse head MRI (4 mm voxels): its axes are not stated, so the
+// frames must agree across poses, or say low.
+TEST(RealHeadFrame, CoarseMriHead) {
+  REQUIRE_SHARED_DATA();
+  const Case c{"vtk_headmr", "complete head, adult, 4 mm MRI", headmr_skin(), std::nullopt, false};
+  run_case(c);
+}
+
 // The DI3D composite face (face toward +z, y up: x is the subject's left).
 TEST(RealHeadFrame, StereophotogrammetryFace) {
   REQUIRE_SHARED_DATA();

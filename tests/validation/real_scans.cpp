@@ -39,6 +39,31 @@ const Mesh& headsq_skin() {
   return skin;
 }
 
+namespace {
+// `cranio surface` of an MR volume at a fixed threshold, as a user runs it.
+Mesh mr_surface(const std::filesystem::path& volume, int threshold, int max_vertices) {
+  ScratchDir dir;
+  const RunResult r = run_cranio("surface '" + volume.string() + "' -o '" + (dir / "skin.ply").string() +
+                                 "' --allow-modality MR --threshold " + std::to_string(threshold));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  DecimationOptions d;
+  d.target_vertices = max_vertices;
+  return decimate_mesh(read_mesh(dir / "skin.ply"), d);
+}
+}  // namespace
+
+// Colin27 is uint8: at 40 the surface is one component, 180 x 210 x 173 mm,
+// open only where the MNI box clips it; at 100 it cuts into the head.
+const Mesh& colin27_skin() {
+  static const Mesh skin = mr_surface(shared_data() / "real-scans" / "mri_colin27" / "ch2.nii.gz", 40, 100000);
+  return skin;
+}
+
+const Mesh& headmr_skin() {
+  static const Mesh skin = mr_surface(shared_data() / "real-scans" / "mri_vtk_headmr" / "HeadMRVolume.mhd", 40, 100000);
+  return skin;
+}
+
 Mesh composite_face() {
   return read_mesh(shared_data() / "real-scans" / "di3d_composite_face" / "m18_composite.ply");
 }

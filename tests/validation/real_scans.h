@@ -14,6 +14,13 @@ const Mesh& mri_skin();
 // The real adult CT head and neck (headsq) through `cranio surface`, in its
 // own axes: RPI (face -y, crown -z), as VTK's example shows it.
 const Mesh& headsq_skin();
+// Colin27 (the average of 27 T1 MRIs of one man, MNI space, RAS on disk)
+// through `cranio surface`, decimated to 100,000 vertices: LPS, its scalp
+// all round, the nose tip and chin clipped by the MNI box.
+const Mesh& colin27_skin();
+// VTK's coarse head MRI (4 mm voxels) through `cranio surface`; its header
+// states no orientation, so its axes are not known.
+const Mesh& headmr_skin();
 // The DI3D composite face: LSA axes (x the subject's left, y up, face +z).
 Mesh composite_face();
 // The laser face scan, scaled from metres to mm; its axes are not stated.
