@@ -112,3 +112,7 @@ set_tests_properties(Source.EveryStageTakesItsOptionsFromTheTree PROPERTIES LABE
 # binary per stage (scripts/check_layering).
 add_test(NAME Source.TheStagesKeepTheirLayers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layering)
 set_tests_properties(Source.TheStagesKeepTheirLayers PROPERTIES LABELS unit)
+# The README and docs/ describe the product: README under 12,000 bytes, no
+# history lines (scripts/check_docs).
+add_test(NAME Source.TheDocsDescribeTheProductNotItsHistory COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs)
+set_tests_properties(Source.TheDocsDescribeTheProductNotItsHistory PROPERTIES LABELS unit)
