@@ -45,32 +45,30 @@ void validate(const MatrixX3d& P, const char* role) {
 }
 
 void validate(const CpdOptions& o) {
-  // `key` is "key" of the node itself or "subsection] key" of one of its
-  // subsections: the field reads "[registration] key" or "[registration.subsection] key".
-  auto bad = [](const std::string& key, const std::string& why) {
-    const bool nested = key.find(']') != std::string::npos;
-    throw InputError(why, {{}, {}, (nested ? "[registration." : "[registration] ") + key});
+  // `sub`: the subsection holding `key`, empty for the node's own keys.
+  auto bad = [](const std::string& sub, const std::string& key, const std::string& why) {
+    throw InputError(why, {{}, {}, (sub.empty() ? "[registration] " : "[registration." + sub + "] ") + key});
   };
-  if (!(o.outlier_weight >= 0 && o.outlier_weight < 1)) bad("outlier_weight", "must be in [0, 1)");
-  if (o.max_iterations < 1) bad("max_iterations", "must be at least 1");
-  if (!(o.tolerance > 0)) bad("tolerance", "must be positive");
-  if (!(o.parameter_tolerance >= 0)) bad("parameter_tolerance", "must be non-negative");
-  if (o.extrapolation.overrelax_max_wait < 0) bad("extrapolation] overrelax_max_wait", "must be non-negative");
-  if (!(o.nonrigid.beta > 0)) bad("nonrigid] beta", "must be positive");
-  if (!(o.nonrigid.lambda > 0)) bad("nonrigid] lambda", "must be positive");
-  if (o.nonrigid.control_points < 1) bad("nonrigid] control_points", "must be at least 1");
-  if (o.acceleration.coarse_points < 4) bad("acceleration] coarse_points", "must be at least 4");
-  if (!(o.acceleration.level_factor > 1)) bad("acceleration] level_factor", "must be greater than 1");
+  if (!(o.outlier_weight >= 0 && o.outlier_weight < 1)) bad({}, "outlier_weight", "must be in [0, 1)");
+  if (o.max_iterations < 1) bad({}, "max_iterations", "must be at least 1");
+  if (!(o.tolerance > 0)) bad({}, "tolerance", "must be positive");
+  if (!(o.parameter_tolerance >= 0)) bad({}, "parameter_tolerance", "must be non-negative");
+  if (o.extrapolation.overrelax_max_wait < 0) bad("extrapolation", "overrelax_max_wait", "must be non-negative");
+  if (!(o.nonrigid.beta > 0)) bad("nonrigid", "beta", "must be positive");
+  if (!(o.nonrigid.lambda > 0)) bad("nonrigid", "lambda", "must be positive");
+  if (o.nonrigid.control_points < 1) bad("nonrigid", "control_points", "must be at least 1");
+  if (o.acceleration.coarse_points < 4) bad("acceleration", "coarse_points", "must be at least 4");
+  if (!(o.acceleration.level_factor > 1)) bad("acceleration", "level_factor", "must be greater than 1");
   if (!(o.acceleration.truncation > 0 && o.acceleration.truncation < 1))
-    bad("acceleration] truncation", "must be in (0, 1)");
-  if (!(o.acceleration.coarse_tolerance > 0)) bad("acceleration] coarse_tolerance", "must be positive");
-  if (!(o.nonrigid.tolerance >= 0)) bad("nonrigid] tolerance", "must be non-negative");
-  if (!(o.nonrigid.sliding_penalty >= 0)) bad("nonrigid] sliding_penalty", "must be non-negative");
-  if (o.nonrigid.prealign_points < 0) bad("nonrigid] prealign_points", "must be non-negative");
-  if (o.linear_points < 0) bad("linear_points", "must be non-negative");
-  if (o.anneal.steps < 0) bad("anneal] steps", "must be non-negative");
-  if (o.starts < 1 || o.starts > 7) bad("starts", "must be 1 to 7 (the given start, then +- about x, y, z)");
-  if (!(o.start_angle_deg > 0 && o.start_angle_deg <= 180)) bad("start_angle_deg", "must be in (0, 180]");
+    bad("acceleration", "truncation", "must be in (0, 1)");
+  if (!(o.acceleration.coarse_tolerance > 0)) bad("acceleration", "coarse_tolerance", "must be positive");
+  if (!(o.nonrigid.tolerance >= 0)) bad("nonrigid", "tolerance", "must be non-negative");
+  if (!(o.nonrigid.sliding_penalty >= 0)) bad("nonrigid", "sliding_penalty", "must be non-negative");
+  if (o.nonrigid.prealign_points < 0) bad("nonrigid", "prealign_points", "must be non-negative");
+  if (o.linear_points < 0) bad({}, "linear_points", "must be non-negative");
+  if (o.anneal.steps < 0) bad("anneal", "steps", "must be non-negative");
+  if (o.starts < 1 || o.starts > 7) bad({}, "starts", "must be 1 to 7 (the given start, then +- about x, y, z)");
+  if (!(o.start_angle_deg > 0 && o.start_angle_deg <= 180)) bad({}, "start_angle_deg", "must be in (0, 180]");
 }
 
 struct Normalisation {

@@ -14,17 +14,21 @@
 
 namespace cranio::test {
 
+namespace {
+// `cranio surface` of an MR volume at a fixed threshold, as a user runs it.
+Mesh mr_surface(const std::filesystem::path& volume, int threshold, int max_vertices) {
+  ScratchDir dir;
+  const RunResult r = run_cranio("surface '" + volume.string() + "' -o '" + (dir / "skin.ply").string() +
+                                 "' --allow-modality MR --threshold " + std::to_string(threshold));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  DecimationOptions d;
+  d.target_vertices = max_vertices;
+  return decimate_mesh(read_mesh(dir / "skin.ply"), d);
+}
+}  // namespace
+
 const Mesh& mri_skin() {
-  static const Mesh skin = [] {
-    ScratchDir dir;
-    const std::string mri = (shared_data() / "real-scans" / "mri_t1_mprage_trio_dicom").string();
-    const RunResult r =
-        run_cranio("surface '" + mri + "' -o '" + (dir / "skin.ply").string() + "' --allow-modality MR --threshold 80");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    DecimationOptions d;
-    d.target_vertices = 100000;
-    return decimate_mesh(read_mesh(dir / "skin.ply"), d);
-  }();
+  static const Mesh skin = mr_surface(shared_data() / "real-scans" / "mri_t1_mprage_trio_dicom", 80, 100000);
   return skin;
 }
 
@@ -38,19 +42,6 @@ const Mesh& headsq_skin() {
   }();
   return skin;
 }
-
-namespace {
-// `cranio surface` of an MR volume at a fixed threshold, as a user runs it.
-Mesh mr_surface(const std::filesystem::path& volume, int threshold, int max_vertices) {
-  ScratchDir dir;
-  const RunResult r = run_cranio("surface '" + volume.string() + "' -o '" + (dir / "skin.ply").string() +
-                                 "' --allow-modality MR --threshold " + std::to_string(threshold));
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  DecimationOptions d;
-  d.target_vertices = max_vertices;
-  return decimate_mesh(read_mesh(dir / "skin.ply"), d);
-}
-}  // namespace
 
 // Colin27 is uint8: at 40 the surface is one component, 180 x 210 x 173 mm,
 // open only where the MNI box clips it; at 100 it cuts into the head.

@@ -214,18 +214,16 @@ void ct_atlas(const fs::path& dir, const Run& run, DemoRun& out) {
   rq.out_dir = dir / "patient_report";
   const CompareRun cmp = run_compare(rq, run);
   const AtlasComparison& dev = *cmp.atlas;
-  const double peak = covered_range(dev.deviation.signed_distance_mm).min;
+  const CoveredRange inside = covered_range(dev.deviation.signed_distance_mm);
+  const double peak = inside.min;
   const double lowest_z = covered_range(dev.deviation.z).min;
   run.say(strf(
       "patient (%.0f mm right-posterior flattening) vs atlas: most negative signed distance %.2f mm, lowest z %.1f",
       s.demo.flatten_depth_mm, peak, lowest_z));
   run.say(strf("patient report: %s", (rq.out_dir / "report.html").string().c_str()));
-  out.atlas = DemoAtlas{bin.name,
-                        bin.members,
-                        peak,
-                        lowest_z,
-                        cmp.metrics["atlas"]["most_inside_head_frame_mm"],
-                        "patient_report/report.html"};
+  std::optional<Eigen::Vector3d> most_inside;
+  if (inside.argmin >= 0) most_inside = cmp.comparison.b_head.V.row(inside.argmin).transpose();
+  out.atlas = DemoAtlas{bin.name, bin.members, peak, lowest_z, most_inside, "patient_report/report.html"};
 }
 
 }  // namespace
@@ -255,12 +253,17 @@ void to_json(nlohmann::json& j, const DemoRun& r) {
     j["ct_phantoms"].push_back(e);
   }
   if (r.atlas)
-    j["atlas"] = {{"bin", r.atlas->bin},
-                  {"members", r.atlas->members},
-                  {"patient_min_signed_distance_mm", r.atlas->patient_min_signed_distance_mm},
-                  {"patient_min_z", r.atlas->patient_min_z},
-                  {"patient_most_inside_head_frame_mm", r.atlas->patient_most_inside_head_frame_mm},
-                  {"patient_report", r.atlas->patient_report}};
+    j["atlas"] = {
+        {"bin", r.atlas->bin},
+        {"members", r.atlas->members},
+        {"patient_min_signed_distance_mm", r.atlas->patient_min_signed_distance_mm},
+        {"patient_min_z", r.atlas->patient_min_z},
+        {"patient_most_inside_head_frame_mm", r.atlas->patient_most_inside_head_frame_mm
+                                                  ? nlohmann::json{r.atlas->patient_most_inside_head_frame_mm->x(),
+                                                                   r.atlas->patient_most_inside_head_frame_mm->y(),
+                                                                   r.atlas->patient_most_inside_head_frame_mm->z()}
+                                                  : nlohmann::json(nullptr)},
+        {"patient_report", r.atlas->patient_report}};
   if (r.infant_template) j["infant_template"] = mesh_info_json(*r.infant_template);
   j["seconds"] = r.seconds;
 }

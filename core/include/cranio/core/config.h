@@ -124,7 +124,7 @@ void write_section(ConfigDocument& doc, const std::string& section, Options opti
 // The subsections of a shared node share too: [compare.registration.anneal]
 // starts from [registration.anneal]. walk_tree calls f(section_name,
 // options, base_section) for every node, parents first; base_section is the
-// shared top-level name or empty.
+// section a shared node (or its subsection) starts from, or empty.
 
 template <class Options>
 concept HasKeys = requires(Options& o, ConfigWriter& w) {
@@ -134,7 +134,7 @@ concept HasKeys = requires(Options& o, ConfigWriter& w) {
 template <class F>
 struct TreeWalker {
   const std::string& prefix;
-  const std::string& base;  // the shared top-level section of `prefix`, or empty
+  const std::string& base;  // the section `prefix` starts from (shared), or empty
   F& f;
   template <class Child>
   void section(const char* name, Child& child);

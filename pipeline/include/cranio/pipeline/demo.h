@@ -42,8 +42,10 @@ struct DemoAtlas {
   std::string bin;
   int members = 0;
   double patient_min_signed_distance_mm = 0.0, patient_min_z = 0.0;
-  nlohmann::json patient_most_inside_head_frame_mm;  // head frame: x left, y superior, z anterior
-  std::string patient_report;                        // relative to the output folder
+  // Where the patient lies most inside the mean: head frame (x left, y
+  // superior, z anterior), mm; absent when no vertex is covered.
+  std::optional<Eigen::Vector3d> patient_most_inside_head_frame_mm;
+  std::string patient_report;  // relative to the output folder
 };
 
 struct DemoRun {
