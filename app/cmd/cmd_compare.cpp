@@ -70,7 +70,7 @@ void add_compare_command(CLI::App& app, Context& context) {
                   c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
     std::printf("  report: %s%s\n", (std::filesystem::path(*out) / "report.html").string().c_str(),
                 rq->pdf ? (", " + (std::filesystem::path(*out) / "report.pdf").string()).c_str() : "");
-    context.write_summary(r.metrics);
+    context.write_summary(r);
   });
 }
 

@@ -87,9 +87,35 @@ nlohmann::json reference_json(const ReferencePlacement& p, const GrowthReference
 
 }  // namespace
 
-nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& rq, const Settings& s) {
+CompareRecord compare_record(const CompareRequest& rq, const CompareRun& run, const Settings& s) {
+  CompareRecord r;
+  // Input paths may name the patient: by default each input is named by
+  // the start of its content's SHA-256 (the same file gives the same key).
+  auto input = [&](const std::string& path) {
+    return rq.keep_identifiers ? path : "sha256:" + sha256_hex(read_file_bytes(path)).substr(0, 16);
+  };
+  r.a = input(rq.a);
+  if (run.atlas) {
+    r.atlas_store = rq.keep_identifiers ? rq.atlas_store : "";
+    r.b = (r.atlas_store.empty() ? std::string("atlas") : r.atlas_store) + " (" + run.atlas->bin + ")";
+  } else {
+    r.b = input(rq.b);
+  }
+  r.input_frame = rq.frame.frame;
+  r.poor_registration_accepted = !run.comparison.quality.passed && rq.accept_poor_registration;
+  r.settings = s;
+  return r;
+}
+
+}  // namespace cranio::pipeline_detail
+
+namespace cranio {
+
+void to_json(nlohmann::json& metrics, const CompareRun& run) {
+  using namespace pipeline_detail;
   const Comparison& c = run.comparison;
-  nlohmann::json metrics;
+  const Settings& s = run.record.settings;
+  metrics = nlohmann::json::object();
   metrics["a"] = side_json(c.a_scores, c.a_thesis_scores, c.a_indices, s.compare);
   metrics["b"] = side_json(c.b_scores, c.b_thesis_scores, c.b_indices, s.compare);
   metrics["a"]["indices"]["cephalic_index_reference"] = reference_json(run.ci_reference, s.compare.indices.reference);
@@ -100,7 +126,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
     std::snprintf(key, sizeof key, "%g", ds.thresholds[t]);
     metrics["DS"][key] = {{"max", ds.ds[t][0]}, {"min", ds.ds[t][1]}, {"mean", ds.ds[t][2]}, {"gaussian", ds.ds[t][3]}};
   }
-  if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, rq.keep_identifiers ? rq.atlas_store : "");
+  if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, run.record.atlas_store);
   metrics["pictures"] = run.pictures;
   for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
   for (const auto& [side, u] : run.units) metrics["input_units"][side] = units_json(u);
@@ -108,7 +134,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
   metrics["registration"] = registration_json(c.registration);
   const RegistrationQuality& q = c.quality;
   metrics["registration"]["quality"] = {{"passed", q.passed},
-                                        {"accepted", !q.passed && rq.accept_poor_registration},
+                                        {"accepted", run.record.poor_registration_accepted},
                                         {"overlap", q.overlap},
                                         {"overlap_distance_mm", s.compare.quality.overlap_distance_mm},
                                         {"median_mm", q.median_mm},
@@ -118,17 +144,7 @@ nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& r
                                         {"rms_mm", q.rms_mm},
                                         {"failures", q.failures}};
   metrics["parameters"] = config_json(to_document(s, "resolved"));
-  // Input paths may name the patient: by default each input is named by
-  // the start of its content's SHA-256 (the same file gives the same key).
-  auto input = [&](const std::string& path) {
-    return rq.keep_identifiers ? path : "sha256:" + sha256_hex(read_file_bytes(path)).substr(0, 16);
-  };
-  metrics["inputs"] = {{"a", input(rq.a)},
-                       {"b", run.atlas ? (rq.keep_identifiers ? rq.atlas_store + " " : std::string("atlas ")) + "(" +
-                                             run.atlas->bin + ")"
-                                       : input(rq.b)},
-                       {"input_frame", rq.frame.frame}};
-  return metrics;
+  metrics["inputs"] = {{"a", run.record.a}, {"b", run.record.b}, {"input_frame", run.record.input_frame}};
 }
 
-}  // namespace cranio::pipeline_detail
+}  // namespace cranio

@@ -14,8 +14,8 @@ void write_comparison_maps(const CompareRun& run, const std::filesystem::path& d
 // run.pictures_skipped.
 void draw_comparison_pictures(CompareRun& run, const std::filesystem::path& dir, const Settings& settings);
 
-// metrics.json's content.
-nlohmann::json comparison_metrics(const CompareRun& run, const CompareRequest& request, const Settings& settings);
+// How metrics.json and the report name the inputs, and what ran.
+CompareRecord compare_record(const CompareRequest& request, const CompareRun& run, const Settings& settings);
 
 // The cephalic index's reference curve: [compare.indices.reference] ci_curve or the built-in one.
 GrowthCurve ci_curve(const GrowthReferenceOptions& options);

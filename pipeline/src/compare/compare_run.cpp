@@ -107,8 +107,8 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
   pipeline_detail::draw_comparison_pictures(out, rq.out_dir, s);
-  out.metrics = pipeline_detail::comparison_metrics(out, rq, s);
-  write_text_atomically(rq.out_dir / "metrics.json", out.metrics.dump(2) + "\n");
+  out.record = pipeline_detail::compare_record(rq, out, s);
+  write_text_atomically(rq.out_dir / "metrics.json", nlohmann::json(out).dump(2) + "\n");
   pipeline_detail::write_comparison_report(out, rq, run);
   record_config(run, rq.out_dir);
   // Last: every other output is written when Chromium is missing or fails.

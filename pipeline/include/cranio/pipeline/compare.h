@@ -48,6 +48,19 @@ struct AtlasComparison {
   AtlasDeviation deviation;
 };
 
+// What metrics.json records beside the numbers: how the inputs are named
+// and the settings that ran.
+struct CompareRecord {
+  // "sha256:<16 hex>" of each input file's content, or its path with
+  // --keep-identifiers; b is "atlas (BIN)" (the store's path first with
+  // --keep-identifiers) for an atlas comparison.
+  std::string a, b;
+  std::string atlas_store;                  // empty unless --keep-identifiers
+  std::string input_frame;                  // --input-frame as given
+  bool poor_registration_accepted = false;  // b did not land on a, and --accept-poor-registration went on
+  Settings settings;                        // as resolved: metrics.json's "parameters"
+};
+
 struct CompareRun {
   Comparison comparison;
   std::optional<AtlasComparison> atlas;
@@ -62,8 +75,11 @@ struct CompareRun {
   StandardMeasures standards;         // scan a's
   std::vector<std::string> pictures;  // file names in out_dir
   std::string pictures_skipped;       // why, when no picture was drawn
-  nlohmann::json metrics;             // as written to metrics.json
+  CompareRecord record;
 };
+// metrics.json: the scores, indices, DS, atlas deviation, frames, units,
+// registration and its quality, the inputs' names and the settings.
+void to_json(nlohmann::json& j, const CompareRun& r);
 
 // The per-vertex (u, v) array a textured scan carries through the comparison.
 inline constexpr const char* kTextureUvArray = "texture_uv";
