@@ -51,8 +51,8 @@ TEST(Features, NormalsAreasMatchAnalyticSphere) {
 TEST(Features, JetCurvatureCleanMeshes) {
   for (const auto& [name, m] : shapes()) {
     const MeshFeatures f = compute_features(m.mesh);
-    EXPECT_LE(relative_rms(f.H, m.H), 0.01) << name;
-    EXPECT_LE(relative_rms(f.K, m.K), 0.02) << name;
+    EXPECT_LE(relative_rms(f.H, m.H), 0.01) << name;  // docs/features.md: at most 0.91 %
+    EXPECT_LE(relative_rms(f.K, m.K), 0.01) << name;  // at most 0.85 %
     EXPECT_LE(relative_rms(f.k1, m.k1), 0.02) << name;
   }
 }
@@ -61,8 +61,8 @@ TEST(Features, JetCurvatureNoisyMeshes) {
   for (const auto& [name, m] : shapes()) {
     const AnalyticMesh noisy = with_noise(m, 0.05, 3);
     const MeshFeatures f = compute_features(noisy.mesh);
-    EXPECT_LE(relative_rms(f.H, m.H), 0.05) << name;
-    EXPECT_LE(relative_rms(f.K, m.K), 0.12) << name;
+    EXPECT_LE(relative_rms(f.H, m.H), 0.05) << name;  // docs/features.md: at most 4.1 %
+    EXPECT_LE(relative_rms(f.K, m.K), 0.07) << name;  // at most 6.1 %
   }
 }
 
