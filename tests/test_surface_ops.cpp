@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <numbers>
+#include <vector>
 
 #include <cranio/core.h>
 #include <cranio/surface.h>
@@ -197,6 +198,59 @@ TEST(OrientOutward, FlipsAnInwardMesh) {
   m.F.col(1).swap(m.F.col(2));
   orient_outward(m);
   EXPECT_GT(*mesh_info(m).volume_mm3, 0.0);
+}
+
+// A head with neck and shoulders cut by the scanner's field of view, as a
+// real T1 MRI's skin is: the vertex farthest from the centroid lies on the
+// shoulders' open rim, where the outward normal (up) faces the centroid.
+// The enclosed volume's sign decides, not that vertex.
+Mesh ring_strip(const std::vector<Eigen::Vector2d>& profile, int n) {  // (radius, z) from top to bottom
+  Mesh m;
+  const int rings = static_cast<int>(profile.size());
+  m.V.resize(n * rings, 3);
+  for (int k = 0; k < rings; ++k)
+    for (int i = 0; i < n; ++i) {
+      const double t = 2.0 * std::numbers::pi * i / n;
+      m.V.row(k * n + i) << profile[k].x() * std::cos(t), profile[k].x() * std::sin(t), profile[k].y();
+    }
+  m.F.resize(2 * n * (rings - 1), 3);
+  for (int k = 0; k + 1 < rings; ++k)
+    for (int i = 0; i < n; ++i) {
+      const int a = k * n + i, b = k * n + (i + 1) % n, c = a + n, d = b + n;
+      m.F.row(2 * (k * n + i)) << a, c, b;  // outward: away from the axis on the neck, up on the shoulders
+      m.F.row(2 * (k * n + i) + 1) << b, c, d;
+    }
+  return m;
+}
+
+TEST(OrientOutward, FlipsAnInwardHeadWithShouldersCutByTheFieldOfView) {
+  const Mesh head = crop_by_plane(icosphere(50.0, 30).mesh, Eigen::Vector3d(0, 0, -30), Eigen::Vector3d(0, 0, 1));
+  std::vector<Eigen::Vector2d> profile;
+  for (int k = 0; k <= 7; ++k) profile.emplace_back(40.0, -30.0 - 10.0 * k);  // the neck, down to z = -100
+  for (int k = 1; k <= 6; ++k) profile.emplace_back(40.0 + 2.5 * k, -100.0);  // the shoulders' top, out to r = 55
+  const Mesh body = ring_strip(profile, 32);
+  Mesh m;
+  m.V.resize(head.V.rows() + body.V.rows(), 3);
+  m.V << head.V, body.V;
+  m.F.resize(head.F.rows() + body.F.rows(), 3);
+  m.F << head.F, (body.F.array() + static_cast<int>(head.V.rows())).matrix();
+  // Outward: the crown's face points up.
+  Eigen::Index crown = 0;
+  m.V.col(2).maxCoeff(&crown);
+  const auto crown_up = [&](const Mesh& x) {
+    for (Eigen::Index f = 0; f < x.F.rows(); ++f)
+      if (x.F(f, 0) == crown || x.F(f, 1) == crown || x.F(f, 2) == crown)
+        return (x.V.row(x.F(f, 1)) - x.V.row(x.F(f, 0))).cross(x.V.row(x.F(f, 2)) - x.V.row(x.F(f, 0))).z() > 0.0;
+    return false;
+  };
+  ASSERT_TRUE(crown_up(m));
+  Mesh inward = m;
+  inward.F.col(1).swap(inward.F.col(2));
+  ASSERT_FALSE(crown_up(inward));
+  orient_outward(inward);
+  EXPECT_TRUE(crown_up(inward));
+  orient_outward(m);
+  EXPECT_TRUE(crown_up(m));  // an outward mesh stays as it is
 }
 
 }  // namespace

@@ -225,8 +225,10 @@ Mesh decimate_mesh(const Mesh& mesh, const DecimationOptions& options = {});
 // the node in the error ("[report.html.decimation]"). Throws ConfigError.
 void check_decimation_options(const DecimationOptions& options, const std::string& section = "[decimation]");
 
-// Flips every face when the mesh's normals point inward, judged at the
-// vertex farthest from the centroid (a point of the outer hull).
+// Flips every face when the mesh's normals point inward: judged by the sign
+// of the volume the faces enclose round the centroid where that is
+// decisive (closed heads, heads open at the neck, faces), else at the vertex
+// farthest from the centroid (a point of the outer hull).
 void orient_outward(Mesh& mesh);
 
 struct HeadSurfaceOptions {
