@@ -227,13 +227,18 @@ NoseTip find_nose_tip(const Mesh& scan, const SymmetryPlane& plane, const Anatom
   if (p.xy.rows() < 20) return out;
   const KdTree tree(p.xy);
   std::vector<std::pair<unsigned, double>> scratch;
+  // Lengths on the face scale with the head's width along the plane's
+  // normal: an infant's nose is as much smaller as its head (a real head
+  // at 0.55 times its size was not found with the adult radii).
+  const Eigen::VectorXd across = (scan.V.rowwise() - plane.centre.transpose()) * plane.normal;
+  const double scale = (across.maxCoeff() - across.minCoeff()) / o.dorsum_reference_width_mm;
   std::vector<double> prominence(static_cast<std::size_t>(p.xy.rows()), 0.0);
   const int steps = std::max(o.nose_radius_steps, 1);
   for (Eigen::Index i = 0; i < p.xy.rows(); ++i)
     for (int k = 0; k < steps; ++k) {
-      const double r = steps == 1
-                           ? o.nose_radius_min_mm
-                           : o.nose_radius_min_mm + (o.nose_radius_max_mm - o.nose_radius_min_mm) * k / (steps - 1);
+      const double r =
+          scale * (steps == 1 ? o.nose_radius_min_mm
+                              : o.nose_radius_min_mm + (o.nose_radius_max_mm - o.nose_radius_min_mm) * k / (steps - 1));
       if (p.rim[static_cast<std::size_t>(i)] < std::min(r, o.rim_clearance_mm)) continue;
       const Sides s = recession(p, tree, i, r, scratch);
       if (s.valid)
@@ -246,8 +251,6 @@ NoseTip find_nose_tip(const Mesh& scan, const SymmetryPlane& plane, const Anatom
   out.prominence = *top;
   // The nose stands out alone: the best point far from it (the chin, the
   // crown of a vault, which stands out about as much everywhere) less so.
-  const Eigen::VectorXd across = (scan.V.rowwise() - plane.centre.transpose()) * plane.normal;
-  const double scale = (across.maxCoeff() - across.minCoeff()) / o.dorsum_reference_width_mm;
   double rival = 0.0;
   for (Eigen::Index i = 0; i < p.xy.rows(); ++i)
     if ((p.xy.row(i) - p.xy.row(best)).norm() > o.nose_isolation_mm * scale)

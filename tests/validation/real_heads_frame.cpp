@@ -140,8 +140,7 @@ int count_right(const std::vector<Row>& rows) {
 TEST(RealHeadFrame, MriHeadWithNeck) {
   REQUIRE_SHARED_DATA();
   const Case c{"mri_head", "complete head with neck, adult", mri_skin(), Eigen::Matrix3d::Identity(), false};
-  const std::vector<Row> rows = run_case(c);
-  EXPECT_GE(count_right(rows), kPoses - 1);
+  EXPECT_EQ(count_right(run_case(c)), kPoses);
 }
 
 // The same head's front only: a face capture of a real person.
@@ -162,7 +161,9 @@ TEST(RealHeadFrame, MriHeadAtInfantSize) {
   small.V = ((small.V.rowwise() - centre) * 0.55).rowwise() + centre;
   const Case c{"mri_head_infant_size", "complete head with neck, infant size", small, Eigen::Matrix3d::Identity(),
                false};
-  run_case(c);
+  // The nose's probe radii scale with the head: with adult radii in mm
+  // this head came back reversed.
+  EXPECT_EQ(count_right(run_case(c)), kPoses);
 }
 
 // The real adult CT head and neck (headsq): face to -y, crown to -z in its

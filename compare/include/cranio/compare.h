@@ -308,7 +308,9 @@ struct AnatomyOptions {
   // of the tip.
   double rim_clearance_mm = 5.0;
   // Probe radii for the nose's prominence: a profile point's recession on
-  // both sides at this distance, over the distance, is its prominence.
+  // both sides at this distance, over the distance, is its prominence. For
+  // a head dorsum_reference_width_mm wide; scaled with the width, like the
+  // isolation distance and the dorsum window.
   double nose_radius_min_mm = 8.0;
   double nose_radius_max_mm = 26.0;
   int nose_radius_steps = 4;
