@@ -196,18 +196,16 @@ std::optional<Bridge> bridge_around(const Profiles& prof, const ProfilePoint& di
     while (hull.size() >= 2 && cross2(hull[hull.size() - 2], hull.back(), q) >= 0.0) hull.pop_back();
     hull.push_back(q);
   }
+  // The chain runs up the face by height: the edge over the dip is the one
+  // whose ends' heights bracket the dip's. (The edge the dip lies farthest
+  // behind, by perpendicular projection, was on a real MRI head the nose's
+  // near-horizontal underside, 44 mm from the nasion: the head's vertical
+  // then came out 70 degrees off.)
   std::optional<std::size_t> over;
-  double behind = 0.0;
-  for (std::size_t i = 0; i + 1 < hull.size(); ++i) {
-    const Eigen::Vector3d e = hull[i + 1].point - hull[i].point, r = dip.point - hull[i].point;
-    const double t = r.dot(e) / e.squaredNorm(), c = cross2(hull[i], hull[i + 1], dip);
-    if (t < 0.0 || t > 1.0 || c > 0.0) continue;
-    const double d = -c / e.norm();
-    if (!over || d > behind) {
+  for (std::size_t i = 0; i + 1 < hull.size() && !over; ++i)
+    if (hull[i].h <= dip.h && dip.h <= hull[i + 1].h && hull[i + 1].h > hull[i].h &&
+        cross2(hull[i], hull[i + 1], dip) <= 0.0)
       over = i;
-      behind = d;
-    }
-  }
   if (!over) return std::nullopt;
   const Bridge b = pocket(pts, hull[*over], hull[*over + 1]);
   if (!(b.depth_mm > 0.0)) return std::nullopt;
