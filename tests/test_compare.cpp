@@ -168,9 +168,9 @@ TEST(Compare, AFlatteningDoesNotPullThePose) {
   const Comparison huber = compare_surfaces(a, b.mesh, huber_only);
   std::printf("pose error, degrees: CPD alone %.4f, Huber refinement %.4f, then biweight %.5f\n", error_deg(plain),
               error_deg(huber), error_deg(refined));
-  EXPECT_GT(error_deg(plain), 0.3);
-  EXPECT_GT(error_deg(huber), 0.1);
-  EXPECT_LT(error_deg(refined), 0.02);
+  EXPECT_GT(error_deg(plain), 1.0);     // docs/comparison.md: 1.55
+  EXPECT_GT(error_deg(huber), 0.3);     // 0.53
+  EXPECT_LT(error_deg(refined), 0.01);  // 0.007
   // The moved points and the correspondence are the refined ones.
   const Eigen::VectorXd err = (refined.registration.moved - truth.apply(b.mesh.V)).rowwise().norm();
   EXPECT_LT(std::sqrt(err.squaredNorm() / static_cast<double>(err.size())), 0.03);
