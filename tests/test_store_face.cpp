@@ -9,6 +9,7 @@
 #include <cranio/surface.h>
 #include <cranio/synth.h>
 
+#include <sqlite3.h>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -119,6 +120,31 @@ TEST(StoreFace, AStoreRefusesOtherFaceCutParametersAndLeavesNothingBehind) {
     FAIL() << "added under other face-cut parameters";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("face_cut"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(stored_surfaces(store).empty());
+  EXPECT_TRUE(check_store(store).consistent);
+}
+
+// A store whose face cut was recorded by an earlier method (its parameters
+// without the method line) refuses adds, naming the fix.
+TEST(StoreFace, AStoreCutByAnEarlierMethodRefusesAddsAndLeavesNothingBehind) {
+  ScratchDir dir;
+  const std::string store = (dir / "store").string();
+  AtlasOptions o;
+  o.store.fsync = false;
+  init_store(store, o);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "store" / "catalog.sqlite").c_str(), &db), SQLITE_OK);
+  // The recorded text with its first line (the method) removed.
+  const char* sql = "UPDATE meta SET value = substr(value, instr(value, char(10)) + 1) WHERE key = 'face_cut'";
+  EXPECT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  try {
+    (void)add_to_store(store, head_with_face().clean, request("b"), o);
+    FAIL() << "added to a store cut by an earlier method";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("earlier face cut"), std::string::npos) << e.what();
+    EXPECT_NE(e.hint().find("atlas init"), std::string::npos) << e.hint();
   }
   EXPECT_TRUE(stored_surfaces(store).empty());
   EXPECT_TRUE(check_store(store).consistent);

@@ -12,11 +12,16 @@
 namespace cranio::atlas_detail {
 namespace {
 
+// The face cut's method, recorded before its parameters: members cut by
+// another method are not alike, so a store made with one refuses adds cut
+// by another. Change it whenever the cut itself changes.
+constexpr const char* kFaceCutMethod = "# face cut: the bridge over the dip by height\n";
+
 std::string face_cut_text(const AtlasOptions& o) {
   ConfigDocument doc;
   write_tree(doc, "atlas.face_cut", o.face_cut);
   write_tree(doc, "atlas.face_plane", o.face_plane);
-  return to_toml(doc);
+  return kFaceCutMethod + to_toml(doc);
 }
 
 std::optional<std::string> meta_value(Catalog& c, const char* key) {
@@ -45,7 +50,12 @@ Mesh surface_to_store(Catalog& c, const Mesh& surface, const AtlasOptions& o, co
   // Stores made before faces were cut have no policy row: they keep faces,
   // so that their members stay alike.
   if (meta_value(c, "face").value_or("kept") == "kept") return surface;
-  if (meta_value(c, "face_cut").value_or("") != face_cut_text(o))
+  const std::string recorded = meta_value(c, "face_cut").value_or("");
+  if (recorded.rfind(kFaceCutMethod, 0) != 0)
+    throw InputError("the store's members were cut by an earlier face cut than this version's",
+                     ErrorContext(source, "", "[atlas.face_cut]"),
+                     "make a new store (cranio atlas init) and add the scans to it");
+  if (recorded != face_cut_text(o))
     throw InputError("the store was made with other [atlas.face_cut] parameters", ErrorContext(source, "", "[atlas]"),
                      "use the preset and config the store was made with");
   report.cut = true;
