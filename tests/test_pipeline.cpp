@@ -49,7 +49,7 @@ TEST(Pipeline, CompareWritesEveryOutputAndMetricsMatchTheResult) {
   EXPECT_DOUBLE_EQ(m["a"]["indices"]["cephalic_index"].get<double>(), r.comparison.a_indices.cephalic_index);
   EXPECT_DOUBLE_EQ(m["DS"]["0.25"]["mean"].get<double>(), r.comparison.changed.ds[0][2]);
   EXPECT_GT(r.comparison.changed.ds[0][2], 0.0);  // the flattening changed the surface
-  EXPECT_EQ(m, nlohmann::json(r));  // the file is to_json of the result
+  EXPECT_EQ(m, nlohmann::json(r));                // the file is to_json of the result
   // The record resolves to the settings that ran.
   const Settings back = resolve_settings("default", dir / "out" / "config.toml");
   EXPECT_EQ(to_document(back, "x").sections, to_document(run.settings, "x").sections);

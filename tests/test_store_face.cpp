@@ -44,6 +44,13 @@ std::vector<Mesh> stored_surfaces(const std::filesystem::path& store) {
   return out;
 }
 
+// A refused add leaves a fresh store as it was made: no surface, a
+// consistent catalog.
+void expect_left_as_made(const std::string& store) {
+  EXPECT_TRUE(stored_surfaces(store).empty());
+  EXPECT_TRUE(check_store(store).consistent);
+}
+
 AddRequest request(const std::string& hash) {
   AddRequest r;
   r.source = "head.ply";
@@ -121,8 +128,7 @@ TEST(StoreFace, AStoreRefusesOtherFaceCutParametersAndLeavesNothingBehind) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("face_cut"), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(stored_surfaces(store).empty());
-  EXPECT_TRUE(check_store(store).consistent);
+  expect_left_as_made(store);
 }
 
 // A store whose face cut was recorded by an earlier method (its parameters
@@ -146,8 +152,7 @@ TEST(StoreFace, AStoreCutByAnEarlierMethodRefusesAddsAndLeavesNothingBehind) {
     EXPECT_NE(std::string(e.what()).find("earlier face cut"), std::string::npos) << e.what();
     EXPECT_NE(e.hint().find("atlas init"), std::string::npos) << e.hint();
   }
-  EXPECT_TRUE(stored_surfaces(store).empty());
-  EXPECT_TRUE(check_store(store).consistent);
+  expect_left_as_made(store);
 }
 
 // A face whose brow is not where it must be (here: the brow is searched in
@@ -169,8 +174,7 @@ TEST(StoreFace, AFaceWithoutABrowIsRefusedAndNothingIsStored) {
     EXPECT_NE(std::string(e.what()).find("no brow was found in the top 5 %"), std::string::npos) << e.what();
     EXPECT_NE(e.hint().find("--keep-face"), std::string::npos) << e.hint();
   }
-  EXPECT_TRUE(stored_surfaces(store).empty());
-  EXPECT_TRUE(check_store(store).consistent);
+  expect_left_as_made(store);
   // A head without a face is stored whole, and says so.
   const AddResult whole = add_to_store(store, infant_head(HeadOptions{}).clean, request("d"), o);
   EXPECT_TRUE(whole.face.cut);
