@@ -11,16 +11,14 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nanoflann 1.4 REQUIRED)
 find_package(ZLIB REQUIRED)  # string arrays of .vtp files are inflated before VTK reads them
 
-# VTK 9.1: polydata I/O now; flying edges and offscreen rendering later.
+# VTK 9.1: polydata and image I/O and mesh filters; nothing renders through
+# VTK (the pictures come from the report's viewer in headless Chromium).
 # FiltersSources must be named explicitly or the link misses a DSO.
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel
-  IOXML IOLegacy IOGeometry IOImage FiltersCore FiltersGeneral FiltersSources
-  FiltersModeling RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType InteractionStyle)
+  IOXML IOLegacy IOGeometry IOImage FiltersCore FiltersGeneral FiltersSources FiltersModeling)
 
 # DCMTK 3.6.7: DICOM parsing and the JPEG, JPEG-LS and RLE codecs.
-# X11: the renderings open the display themselves (report/src/x_display.cpp).
-find_package(X11 REQUIRED)
 find_package(DCMTK REQUIRED CONFIG)
 
 # ITK 5.2: found once with every module used. ITK_USE_FILE is not included:

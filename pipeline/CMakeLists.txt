@@ -22,6 +22,7 @@ add_library(cranio_pipeline
   src/compare/compare_report_parts.cpp
   src/compare/compare_run.cpp
   src/compare/compare_standards.cpp
+  src/compare/compare_findings.cpp
   src/ct_to_surface.cpp
   src/demo/demo.cpp
   src/features_run.cpp

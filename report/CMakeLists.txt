@@ -1,7 +1,7 @@
-# cranio_report: pictures and pages of comparison results (VTK private):
-# histogram heat maps, SVG plots, offscreen surface renderings through X
-# (xvfb-run), the self-contained HTML report with its three.js viewer, and
-# the PDF through headless Chromium.
+# cranio_report: pictures and pages of comparison results (VTK private, for
+# PNG files): histogram heat maps, SVG plots, the self-contained HTML report
+# with its three.js viewer, and, through headless Chromium, the still
+# pictures of the surfaces (drawn by that viewer) and the PDF.
 #
 # The viewer is bundled from report/web (three.js from npm, installed by
 # scripts/bootstrap with `npm ci`) by esbuild at build time and compiled in:
@@ -27,13 +27,10 @@ add_custom_command(
 
 add_library(cranio_report
   src/chromium_pdf.cpp src/histogram_png.cpp src/histogram_svg.cpp src/html_report.cpp src/html_text.cpp
-  src/line_chart_svg.cpp src/palette.cpp src/photo_image.cpp src/png_file.cpp src/render_views.cpp src/viewer_data.cpp src/x_display.cpp
+  src/line_chart_svg.cpp src/palette.cpp src/photo_image.cpp src/png_file.cpp src/render_views.cpp src/viewer_data.cpp src/chromium.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp)
 add_library(cranio::report ALIAS cranio_report)
 target_include_directories(cranio_report PUBLIC include PRIVATE src)
 target_link_libraries(cranio_report PUBLIC cranio_compare
-  PRIVATE cranio_surface nlohmann_json::nlohmann_json X11::X11 VTK::CommonCore VTK::CommonDataModel VTK::IOImage
-          VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingAnnotation VTK::RenderingFreeType
-          VTK::InteractionStyle)
-vtk_module_autoinit(TARGETS cranio_report MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  PRIVATE cranio_surface nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
 cranio_target(cranio_report)

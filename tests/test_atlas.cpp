@@ -384,18 +384,15 @@ TEST(AtlasStore, FlatteningShowsAsTheMostNegativeDeviation) {
   EXPECT_NE(html.find("M_3-6m"), std::string::npos);
   EXPECT_NE(html.find("Deviation from the norm"), std::string::npos);
   EXPECT_NE(html.find("Relative changed surface area"), std::string::npos);
-  // The maps as pictures, where an X display exists (.ci/run: xvfb-run).
-  const char* display = std::getenv("DISPLAY");
-  if (display != nullptr && *display != '\0') {
-    for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"}) {
-      EXPECT_TRUE(fs::exists(dir / "out" / png)) << png;
-      // Embedded in the page (which must open without the files beside it).
-      const std::string stem = fs::path(png).stem().string();
-      EXPECT_NE(html.find("<img src=\"data:image/png;base64,"), std::string::npos);
-      EXPECT_NE(html.find("alt=\"" + stem + "\""), std::string::npos) << png << " not in the report";
-    }
-  } else {
-    EXPECT_TRUE(m.contains("pictures_skipped"));
+  // The maps as pictures (headless Chromium: no X display needed).
+  if (!tool_on_path("chromium")) GTEST_SKIP() << "SKIPPED: chromium not installed, the pictures are not checked";
+  EXPECT_FALSE(m.contains("pictures_skipped")) << m.dump();
+  for (const char* png : {"atlas_signed_distance_front.png", "atlas_z_back.png", "a_H_left.png", "dc_H_top.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / png)) << png;
+    // Embedded in the page (which must open without the files beside it).
+    const std::string stem = fs::path(png).stem().string();
+    EXPECT_NE(html.find("<img src=\"data:image/png;base64,"), std::string::npos);
+    EXPECT_NE(html.find("alt=\"" + stem + "\""), std::string::npos) << png << " not in the report";
   }
 }
 

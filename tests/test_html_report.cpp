@@ -236,8 +236,8 @@ TEST(HtmlReport, PalettesKeepTheThesisColoursAndTheSafeOnesRiseInLightness) {
 TEST(HtmlReport, AMissingChromiumIsAnEnvironmentErrorWithTheFix) {
   ScratchDir dir;
   write_file(dir / "r.html", "<html></html>");
-  PdfOptions o;
-  o.chromium = (dir / "no-chromium").string();
+  ChromiumOptions o;
+  o.executable = (dir / "no-chromium").string();
   try {
     print_pdf(dir / "r.html", dir / "r.pdf", o);
     FAIL() << "no error";
@@ -318,6 +318,94 @@ TEST(HtmlReport, TheAtlasReportWorksInChromiumAndPrintsToPdf) {
   const RunResult bad = run_cranio("atlas report " + store + " --bin F_0-1m -o " + (dir / "rep2").string());
   EXPECT_EQ(bad.exit_code, 3) << bad.err;
   check_in_chromium("atlas", dir / "rep/atlas_F_3-6m.html", dir / "rep/atlas_F_3-6m.pdf", dir / "browser.log");
+}
+
+}  // namespace
+}  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+// The pixels of one PDF page, drawn by pdftoppm (poppler-utils), as RGB.
+struct PageImage {
+  int width = 0, height = 0;
+  std::string rgb;
+};
+PageImage pdf_page(const fs::path& pdf, int page, const fs::path& scratch) {
+  const fs::path stem = scratch / "page";
+  const std::string cmd = "pdftoppm -r 60 -f " + std::to_string(page) + " -l " + std::to_string(page) +
+                          " -singlefile '" + pdf.string() + "' '" + stem.string() + "'";
+  PageImage img;
+  if (std::system(cmd.c_str()) != 0) return img;
+  const std::string ppm = read_file(stem.string() + ".ppm");
+  int maxval = 0, consumed = 0;
+  if (std::sscanf(ppm.c_str(), "P6 %d %d %d%n", &img.width, &img.height, &maxval, &consumed) != 3) return img;
+  img.rgb = ppm.substr(static_cast<std::size_t>(consumed) + 1);
+  return img;
+}
+
+// A girl of 5 months with a sheared head flattened at the right back,
+// compared with a symmetric one, DISPLAY unset: the report opens with the
+// findings (CVAI and its CHOA level first), the measures are in
+// metrics.json as printed, and the PDF's first page alone carries the
+// findings and the head pictures with their map.
+TEST(HtmlReport, TheReportOpensWithTheFindingsAndItsFirstPagePrintsThePicturesWithoutX) {
+  if (!tool_on_path("chromium") || !tool_on_path("pdftoppm"))
+    GTEST_SKIP() << "SKIPPED: chromium or pdftoppm not installed (bash scripts/bootstrap)";
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 12000;
+  write_mesh(infant_head(o).mesh, dir / "b.ply");
+  o.asymmetry = 0.12;
+  o.flatten_region = "right_posterior";
+  o.flatten_depth_mm = 5.0;
+  write_mesh(infant_head(o).mesh, dir / "a.ply");
+  const RunResult r =
+      run_cranio_env("env -u DISPLAY", "compare " + (dir / "a.ply").string() + " " + (dir / "b.ply").string() +
+                                           " --age-months 5 --sex F --pdf -o " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/metrics.json"));
+  ASSERT_TRUE(m.contains("findings")) << m.dump();
+  const nlohmann::json& cvai = m["findings"][0];
+  EXPECT_EQ(cvai["measure"], "CVAI");
+  EXPECT_EQ(cvai["value"].get<double>(), m["a"]["standards"]["cvai_percent"].get<double>());
+  const int level = m["a"]["standards"]["choa_level"].get<int>();
+  EXPECT_GE(level, 2) << "the shear should give a plagiocephaly";
+  const std::string sentence = cvai["sentence"];
+  EXPECT_NE(sentence.find("Right posterior flattening"), std::string::npos) << sentence;
+  EXPECT_NE(sentence.find("CHOA level " + std::to_string(level)), std::string::npos) << sentence;
+  EXPECT_TRUE(cvai["outside_normal"].get<bool>());
+  const nlohmann::json& hc = m["findings"][2];
+  EXPECT_EQ(hc["measure"], "head circumference");
+  EXPECT_NEAR(hc["z"].get<double>(), m["a"]["standards"]["head_circumference_who"]["z"].get<double>(), 1e-12);
+  EXPECT_LT(hc["normal_low"].get<double>(), hc["normal_high"].get<double>());
+  EXPECT_NE(r.out.find(sentence), std::string::npos) << "the command prints the findings:\n" << r.out;
+  // The page: the findings before everything else, the thesis's measures last.
+  const std::string html = read_file(dir / "out/report.html");
+  const std::size_t findings = html.find("<h2>Findings</h2>"), methods = html.find("Methods and measures");
+  ASSERT_NE(findings, std::string::npos);
+  ASSERT_NE(methods, std::string::npos);
+  EXPECT_LT(findings, html.find("3D view"));
+  EXPECT_LT(html.find("3D view"), methods);
+  EXPECT_GT(html.find("Weighted normal histogram of a (thesis 3.13)"), methods);
+  EXPECT_GT(html.find("Relative changed surface area DS"), methods);
+  EXPECT_NE(html.find("alt=\"dc_H_back\""), std::string::npos) << "the first page's pictures";
+  // Page 1 of the PDF: text and coloured head pictures (the DC map's greens and reds), drawn without X.
+  const PageImage page = pdf_page(dir / "out/report.pdf", 1, dir.path());
+  ASSERT_GT(page.width, 0) << "pdftoppm could not draw page 1";
+  long long coloured = 0, dark = 0;
+  for (std::size_t i = 0; i + 2 < page.rgb.size(); i += 3) {
+    const int red = static_cast<unsigned char>(page.rgb[i]), green = static_cast<unsigned char>(page.rgb[i + 1]),
+              blue = static_cast<unsigned char>(page.rgb[i + 2]);
+    if (std::max({red, green, blue}) - std::min({red, green, blue}) > 80) ++coloured;
+    if (std::max({red, green, blue}) < 110) ++dark;
+  }
+  const long long pixels = static_cast<long long>(page.width) * page.height;
+  EXPECT_GT(coloured, pixels / 50) << "page 1 has no head pictures in colour";
+  EXPECT_GT(dark, pixels / 200) << "page 1 has no text";
+  std::printf("page 1: %d x %d px, %.1f %% coloured, %.1f %% dark\n", page.width, page.height,
+              100.0 * static_cast<double>(coloured) / static_cast<double>(pixels),
+              100.0 * static_cast<double>(dark) / static_cast<double>(pixels));
 }
 
 }  // namespace

@@ -41,50 +41,51 @@ TEST(Report, HistogramHeatmapColoursFollowTheWeights) {
   EXPECT_EQ(pixel(0, 0), Eigen::Vector3i(0, 0, 255));
 }
 
-// A sphere coloured by x (head frame: +x patient left): seen from the front
-// the patient's left is on the image's right, so red there, blue on the left.
-TEST(Report, AnUnreachableDisplaySkipsThePicturesInsteadOfAborting) {
-  // VTK aborts the process when it cannot open the display; cranio opens it
-  // first and reports the pictures as skipped. (A display that refuses a
-  // connection now and then is retried: the suite's compares under Xvfb
-  // aborted about one process in 40 before.)
-  ScratchDir dir;
-  const char* old = std::getenv("DISPLAY");
-  const std::string saved = old ? old : "";
-  setenv("DISPLAY", ":54321", 1);  // no server there
-  const Mesh m = icosphere(50, 3).mesh;
-  const RenderResult r = render_views(m, Eigen::VectorXd::Zero(m.V.rows()), dir / "x");
-  if (old)
-    setenv("DISPLAY", saved.c_str(), 1);
-  else
-    unsetenv("DISPLAY");
-  EXPECT_FALSE(r.rendered);
-  EXPECT_TRUE(r.files.empty());
-  EXPECT_NE(r.skipped_reason.find("cannot connect to the X display :54321"), std::string::npos) << r.skipped_reason;
+namespace fs = std::filesystem;
+
+RenderJob job(const std::string& name, const Mesh& m, const Eigen::VectorXd& values) {
+  return {name, m, values, ColourMap::ThesisFalseColour, 0.0, 1.0, "value"};
 }
 
-TEST(Report, RendersFiveViewsWithTheDataColours) {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0') {
-    // .ci/run runs the suite under xvfb-run, so this runs there.
-    RenderResult r = render_views(icosphere(50.0, 4).mesh, Eigen::VectorXd::Zero(icosphere(50.0, 4).mesh.V.rows()),
-                                  "/nonexistent/x");
-    EXPECT_FALSE(r.rendered);
-    EXPECT_NE(r.skipped_reason.find("xvfb-run"), std::string::npos);
-    GTEST_SKIP() << "no X display: run under xvfb-run";
-  }
+// Without Chromium the pictures are skipped with the reason; the numbers
+// are unaffected (the caller goes on).
+TEST(Report, AMissingChromiumSkipsThePicturesWithTheReason) {
+  ScratchDir dir;
+  const Mesh m = icosphere(50, 3).mesh;
+  ChromiumOptions browser;
+  browser.executable = (dir / "no-chromium-here").string();
+  const RenderResult r = render_views({job("x", m, Eigen::VectorXd::Zero(m.V.rows()))}, dir.path(), {}, browser);
+  EXPECT_FALSE(r.rendered);
+  EXPECT_TRUE(r.files.empty());
+  EXPECT_FALSE(fs::exists(dir / "x_front.png"));
+  EXPECT_NE(r.skipped_reason.find("cannot start"), std::string::npos) << r.skipped_reason;
+  EXPECT_THROW(render_views({job("x", m, Eigen::VectorXd::Zero(3))}, dir.path()), InputError);
+  RenderOptions bad;
+  bad.views = {"below"};
+  EXPECT_THROW(render_views({job("x", m, Eigen::VectorXd::Zero(m.V.rows()))}, dir.path(), bad), InputError);
+}
+
+// A sphere coloured by x (head frame: +x patient left): seen from the front
+// the patient's left is on the image's right, so red there, blue on the
+// left. Drawn with DISPLAY unset: no X display is needed.
+TEST(Report, RendersFiveViewsWithTheDataColoursWithoutAnXDisplay) {
+  if (!tool_on_path("chromium")) GTEST_SKIP() << "SKIPPED: chromium not installed (bash scripts/bootstrap)";
   ScratchDir dir;
   const Mesh m = icosphere(50.0, 16).mesh;
-  const Eigen::VectorXd x = m.V.col(0) / 50.0;
   RenderOptions o;
-  o.colours = ColourMap::Diverging;
-  o.range_min = -1.0;
-  o.range_max = 1.0;
-  o.title = "x";
   o.width = o.height = 400;
-  const RenderResult r = render_views(m, x, dir / "sphere", o);
-  ASSERT_TRUE(r.rendered);
-  ASSERT_EQ(r.files.size(), 5u);
+  const char* old = std::getenv("DISPLAY");
+  const std::string saved = old ? old : "";
+  unsetenv("DISPLAY");
+  const RenderResult r = render_views(
+      {{"sphere", m, m.V.col(0) / 50.0, ColourMap::Diverging, -1.0, 1.0, "x"},
+       {"flat", m, Eigen::VectorXd::Constant(m.V.rows(), 0.5), ColourMap::ThesisFalseColour, 0.0, 1.0, "c(H)"}},
+      dir.path(), o);
+  if (old) setenv("DISPLAY", saved.c_str(), 1);
+  ASSERT_TRUE(r.rendered) << r.skipped_reason;
+  ASSERT_EQ(r.files.size(), 10u);
+  EXPECT_EQ(r.files[0].filename(), "sphere_front.png");
+  EXPECT_EQ(r.files[5].filename(), "flat_front.png");
   for (const auto& f : r.files) {
     vtkNew<vtkPNGReader> reader;
     reader->SetFileName(f.c_str());
@@ -93,23 +94,32 @@ TEST(Report, RendersFiveViewsWithTheDataColours) {
     int dims[3];
     img->GetDimensions(dims);
     ASSERT_EQ(dims[0], 400);
-    long long coloured = 0, red = 0, blue = 0;
-    for (int yy = 0; yy < dims[1]; ++yy)
+    ASSERT_EQ(dims[1], 400);
+    // PNG rows run top to bottom; VTK's y runs bottom to top: both halves are read alike here.
+    auto px = [&](int x, int y) { return static_cast<unsigned char*>(img->GetScalarPointer(x, y, 0)); };
+    long long coloured = 0, red = 0, blue = 0, bar = 0;
+    for (int yy = 0; yy < dims[1]; ++yy) {
       for (int xx = 0; xx < dims[0] * 8 / 10; ++xx) {  // the colour bar sits in the right fifth
-        auto* p = static_cast<unsigned char*>(img->GetScalarPointer(xx, yy, 0));
+        const unsigned char* p = px(xx, yy);
         if (p[0] < 250 || p[1] < 250 || p[2] < 250) ++coloured;
-        if (p[0] > 150 && p[1] < 60 && p[2] < 60) ++red;
-        if (p[2] > 150 && p[0] < 60 && p[1] < 60) ++blue;
+        if (p[0] > 150 && p[1] < 90 && p[2] < 90) ++red;
+        if (p[2] > 150 && p[0] < 90 && p[1] < 90) ++blue;
       }
+      for (int xx = dims[0] * 8 / 10; xx < dims[0]; ++xx)
+        if (px(xx, yy)[0] < 250 || px(xx, yy)[2] < 250) ++bar;
+    }
     EXPECT_GT(coloured, 400 * 400 / 10) << f << ": blank";
+    EXPECT_GT(bar, 400) << f << ": no colour bar";
     if (f.filename() == "sphere_front.png") {
       EXPECT_GT(red, 500) << "front view: the patient's left (+x) should be red";
       EXPECT_GT(blue, 500) << "front view: the patient's right should be blue";
-      // Red on the image's right half, blue on the left.
-      auto* left = static_cast<unsigned char*>(img->GetScalarPointer(dims[0] * 2 / 10, dims[1] / 2, 0));
-      auto* right = static_cast<unsigned char*>(img->GetScalarPointer(dims[0] * 6 / 10, dims[1] / 2, 0));
-      EXPECT_GT(left[2], left[0]);
-      EXPECT_GT(right[0], right[2]);
+      const unsigned char* left = px(dims[0] * 2 / 10, dims[1] / 2);
+      const unsigned char* right = px(dims[0] * 6 / 10, dims[1] / 2);
+      EXPECT_GT(left[2], left[0]) << "the image's left (the patient's right) should be blue";
+      EXPECT_GT(right[0], right[2]) << "the image's right (the patient's left) should be red";
+    }
+    if (f.filename() == "flat_front.png") {
+      EXPECT_LT(red + blue, 200) << "a constant 0.5 is one colour, not the ends";
     }
   }
 }

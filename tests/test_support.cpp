@@ -83,6 +83,10 @@ void check_in_chromium(const std::string& test_case, const fs::path& html, const
   EXPECT_NE(text.find("all checks held"), std::string::npos);
 }
 
+bool tool_on_path(const std::string& tool) {
+  return std::system(("command -v '" + tool + "' > /dev/null 2>&1").c_str()) == 0;
+}
+
 Mesh unit_cube() {
   Mesh m;
   m.V.resize(8, 3);

@@ -44,6 +44,10 @@ bool has_shared_data();
 void check_in_chromium(const std::string& test_case, const std::filesystem::path& html,
                        const std::filesystem::path& pdf, const std::filesystem::path& log);
 
+// Whether `tool` is an executable on PATH (bootstrap installs them all;
+// a test that needs a missing one skips with a visible message).
+bool tool_on_path(const std::string& tool);
+
 // A small closed cube (8 vertices, 12 outward faces, side 1 mm).
 Mesh unit_cube();
 

@@ -117,7 +117,7 @@ double standard_value_at(double z, double age_months, const std::string& sex, co
 }
 
 int choa_plagiocephaly_level(double cvai) {
-  if (cvai < 3.5) return 1;
+  if (cvai < kChoaNormalBelowCvai) return 1;
   if (cvai < 6.25) return 2;
   if (cvai < 8.75) return 3;
   if (cvai <= 11.0) return 4;

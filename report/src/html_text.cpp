@@ -48,6 +48,29 @@ std::string base64(const std::uint8_t* bytes, std::size_t size) {
   return out;
 }
 
+std::string base64_decode(const std::string& text) {
+  std::string out;
+  out.reserve(3 * text.size() / 4);
+  std::uint32_t n = 0;
+  int bits = 0;
+  for (const char c : text) {
+    int d = -1;
+    if (c >= 'A' && c <= 'Z') d = c - 'A';
+    if (c >= 'a' && c <= 'z') d = c - 'a' + 26;
+    if (c >= '0' && c <= '9') d = c - '0' + 52;
+    if (c == '+') d = 62;
+    if (c == '/') d = 63;
+    if (d < 0) continue;  // padding, line breaks
+    n = (n << 6) | static_cast<std::uint32_t>(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += static_cast<char>((n >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
 std::string svg_number(double x, int digits) {
   if (!std::isfinite(x)) return "0";
   char text[48];

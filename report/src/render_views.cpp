@@ -1,175 +1,148 @@
-// Offscreen VTK renderings of a scalar field on a head surface, one PNG per
-// standard view, with a colour bar. The camera looks at the head centre
-// along the head frame's axes (+x left, +y superior, +z anterior).
-#include <vtkActor.h>
-#include <vtkCamera.h>
-#include <vtkCellArray.h>
-#include <vtkDoubleArray.h>
-#include <vtkLookupTable.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkPolyDataNormals.h>
-#include <vtkProperty.h>
-#include <vtkRenderWindow.h>
-#include <vtkRenderer.h>
-#include <vtkScalarBarActor.h>
-#include <vtkSmartPointer.h>
-#include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
-
+// Still pictures of scalar fields on head surfaces, drawn by the report's
+// own three.js viewer in headless Chromium: one page holds every job, the
+// viewer draws each from every view (camera on the head frame's axes: +x
+// left, +y superior, +z anterior), and the PNGs come back through the
+// page's DOM. One renderer for the 3D view, the pictures and the PDF, and
+// no X display.
+#include <cranio/core/atomic_file.h>
 #include <cranio/core/error.h>
 #include <cranio/report.h>
-#include <cstdlib>
 
-#include "png_file.h"
-#include "x_display.h"
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "chromium.h"
+#include "html_text.h"
+#include "viewer_data.h"
 
 namespace cranio {
 namespace {
 
-// Connecting to an Xvfb under load fails now and then (measured: about one
-// process in 15 at the suite's pace); a few retries with growing waits make
-// that vanish, and a display that stays away only skips the pictures.
-constexpr int kDisplayAttempts = 6;
-constexpr int kDisplayWaitMs = 50;
+namespace fs = std::filesystem;
 
-template <class T>
-using Ptr = vtkSmartPointer<T>;
+constexpr int kMinPixels = 64;
+constexpr const char* kOutputOpen = "<pre id=\"cranio-stills-out\">";
 
-Ptr<vtkLookupTable> lookup_table(const RenderOptions& o, double lo, double hi) {
-  auto lut = Ptr<vtkLookupTable>::New();
-  constexpr int kColours = 256;
-  lut->SetNumberOfTableValues(kColours);
-  lut->SetRange(lo, hi);
-  for (int i = 0; i < kColours; ++i) {
-    const double t = i / (kColours - 1.0);
-    const Eigen::Vector3d rgb = palette_colour(
-        o.palette, o.colours == ColourMap::ThesisFalseColour ? MapKind::Sequential : MapKind::Diverging, t);
-    lut->SetTableValue(i, rgb.x(), rgb.y(), rgb.z(), 1.0);
-  }
-  lut->SetNanColor(0.63, 0.63, 0.63, 1.0);  // values not measured (NaN): neutral grey
-  lut->Build();
-  return lut;
+void check_request(const std::vector<RenderJob>& jobs, const RenderOptions& o) {
+  static const std::vector<std::string> known{"front", "back", "left", "right", "top"};
+  for (const std::string& v : o.views)
+    if (std::find(known.begin(), known.end(), v) == known.end())
+      throw InputError("unknown view '" + v + "'", ErrorContext("", "", "[report.render] views"),
+                       "use front, back, left, right, top");
+  if (o.width < kMinPixels || o.height < kMinPixels)
+    throw InputError("pictures must be at least 64 x 64 pixels", ErrorContext("", "", "[report.render] width"));
+  check_decimation_options(o.decimation, "[report.render.decimation]");
+  if (o.decimation.target_vertices < 1000)
+    throw InputError("the pictures' decimation target must be at least 1000 vertices",
+                     ErrorContext("", "", "[report.render.decimation] target_vertices"));
+  for (const RenderJob& j : jobs)
+    if (j.values.size() != j.mesh.V.rows())
+      throw InputError("picture values: " + std::to_string(j.values.size()) + " for " +
+                           std::to_string(j.mesh.V.rows()) + " vertices",
+                       ErrorContext("", "", "picture " + j.name));
 }
 
-// The mesh with its per-vertex values, smooth-shaded.
-Ptr<vtkPolyDataNormals> shaded_surface(const Mesh& mesh, const Eigen::VectorXd& values) {
-  auto points = Ptr<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(mesh.V.rows());
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) points->SetPoint(v, mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
-  auto polys = Ptr<vtkCellArray>::New();
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const vtkIdType ids[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
-    polys->InsertNextCell(3, ids);
+ViewerSurface viewer_surface(const RenderJob& j) {
+  ViewerMap m{"value", j.title, "", MapKind::Sequential, j.values, j.range_min, j.range_max};
+  if (j.colours == ColourMap::Diverging) {
+    const double half = std::max({std::abs(j.range_min), std::abs(j.range_max), 1e-9});
+    m.kind = MapKind::Diverging;
+    m.lo = -half;
+    m.hi = half;
   }
-  auto scalars = Ptr<vtkDoubleArray>::New();
-  scalars->SetNumberOfTuples(mesh.V.rows());
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) scalars->SetValue(v, values(v));
-  auto pd = Ptr<vtkPolyData>::New();
-  pd->SetPoints(points);
-  pd->SetPolys(polys);
-  pd->GetPointData()->SetScalars(scalars);
-  auto normals = Ptr<vtkPolyDataNormals>::New();
-  normals->SetInputData(pd);
-  normals->SplittingOff();
-  normals->ConsistencyOff();
-  return normals;
+  ViewerSurface s;
+  s.key = j.name;
+  s.label = j.name;
+  s.mesh.V = j.mesh.V;
+  s.mesh.F = j.mesh.F;
+  s.mesh.frame = j.mesh.frame;
+  s.maps.push_back(std::move(m));
+  return s;
 }
 
-// The coloured surface and its colour bar on a white offscreen window.
-Ptr<vtkRenderWindow> scene(const Mesh& mesh, const Eigen::VectorXd& values, const RenderOptions& o,
-                           Ptr<vtkRenderer>& renderer) {
-  double lo = o.range_min, hi = o.range_max;
-  if (o.colours == ColourMap::Diverging) {
-    const double m = std::max({std::abs(lo), std::abs(hi), 1e-9});
-    lo = -m;
-    hi = m;
-  }
-  const Ptr<vtkLookupTable> lut = lookup_table(o, lo, hi);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(shaded_surface(mesh, values)->GetOutputPort());
-  mapper->SetLookupTable(lut);
-  mapper->SetScalarRange(lo, hi);
-  mapper->SetScalarModeToUsePointData();
-  mapper->ScalarVisibilityOn();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetAmbient(0.25);
-  actor->GetProperty()->SetDiffuse(0.75);
-  auto bar = Ptr<vtkScalarBarActor>::New();
-  bar->SetLookupTable(lut);
-  bar->SetTitle(o.title.c_str());
-  bar->SetNumberOfLabels(5);
-  bar->SetWidth(0.12);
-  bar->SetHeight(0.6);
-  bar->SetPosition(0.86, 0.2);
-  bar->GetTitleTextProperty()->SetColor(0, 0, 0);
-  bar->GetLabelTextProperty()->SetColor(0, 0, 0);
-  renderer = Ptr<vtkRenderer>::New();
-  renderer->AddActor(actor);
-  renderer->AddActor2D(bar);
-  renderer->SetBackground(1, 1, 1);
-  auto window = Ptr<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
-  window->SetSize(o.width, o.height);
-  window->AddRenderer(renderer);
-  return window;
+std::string stills_page(const std::vector<RenderJob>& jobs, const RenderOptions& o) {
+  std::vector<ViewerSurface> surfaces;
+  for (const RenderJob& j : jobs) surfaces.push_back(viewer_surface(j));
+  HtmlOptions html;
+  html.decimation = o.decimation;
+  html.palette = o.palette;
+  const nlohmann::json spec{{"width", o.width}, {"height", o.height}, {"views", o.views}};
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"></head><body>" << kOutputOpen << "</pre>\n"
+    << "<script type=\"application/json\" id=\"cranio-stills\">" << spec.dump() << "</script>\n"
+    << report_detail::viewer_scripts(surfaces, html) << "</body></html>\n";
+  return h.str();
 }
 
-// Camera direction (from the centre towards the eye) and up vector of a
-// named view, head frame (+x left, +y superior, +z anterior).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> view_direction(const std::string& view,
-                                                           const std::filesystem::path& prefix) {
-  if (view == "front") return {{0, 0, 1}, {0, 1, 0}};
-  if (view == "back") return {{0, 0, -1}, {0, 1, 0}};
-  if (view == "left") return {{1, 0, 0}, {0, 1, 0}};
-  if (view == "right") return {{-1, 0, 0}, {0, 1, 0}};
-  if (view == "top") return {{0, 1, 0}, {0, 0, 1}};
-  throw InputError("unknown view '" + view + "'", {prefix.string(), "", "views"}, "use front, back, left, right, top");
+// "name base64" lines from the dumped DOM; the viewer writes "failed why"
+// when it could not draw.
+std::map<std::string, std::string> read_stills(const fs::path& dom, std::string& failure) {
+  std::ifstream in(dom, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::map<std::string, std::string> out;
+  const std::size_t at = text.find(kOutputOpen);
+  if (at == std::string::npos) {
+    failure = "Chromium returned no page";
+    return out;
+  }
+  const std::size_t begin = at + std::string(kOutputOpen).size(), end = text.find("</pre>", begin);
+  std::istringstream lines(text.substr(begin, end - begin));
+  std::string line;
+  while (std::getline(lines, line)) {
+    const std::size_t space = line.find(' ');
+    if (space == std::string::npos) continue;
+    if (line.rfind("failed ", 0) == 0) {
+      failure = "the viewer could not draw: " + line.substr(7);
+      return {};
+    }
+    out[line.substr(0, space)] = report_detail::base64_decode(line.substr(space + 1));
+  }
+  return out;
 }
 
 }  // namespace
 
-RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
-                          const RenderOptions& o) {
-  RenderResult result;
-  if (values.size() != mesh.V.rows())
-    throw InputError("one value per vertex is needed to render", {prefix.string(), "", "values"});
-  // Declared first, so that it outlives the window that draws through it.
-  const report_detail::XDisplay display(kDisplayAttempts, kDisplayWaitMs);
-  if (display.get() == nullptr) {
-    result.skipped_reason = display.error();
-    return result;
+RenderResult render_views(const std::vector<RenderJob>& jobs, const fs::path& dir, const RenderOptions& o,
+                          const ChromiumOptions& chromium) {
+  check_request(jobs, o);
+  RenderResult r;
+  if (jobs.empty() || o.views.empty()) return r;
+  const report_detail::TempDir tmp;
+  const fs::path page = tmp.path() / "stills.html", dom = tmp.path() / "dom.html";
+  write_text_atomically(page, stills_page(jobs, o));
+  report_detail::ChromiumRun run;
+  try {
+    run = report_detail::run_chromium(chromium, {"--dump-dom"}, page, dom, tmp, "run without pictures");
+  } catch (const EnvironmentError& e) {
+    r.skipped_reason = std::string("no pictures: ") + e.what();
+    return r;
   }
-  Ptr<vtkRenderer> renderer;
-  const Ptr<vtkRenderWindow> window = scene(mesh, values, o, renderer);
-  window->SetDisplayId(display.get());
-  const Eigen::RowVector3d c = (mesh.V.colwise().maxCoeff() + mesh.V.colwise().minCoeff()) / 2.0;
-  const double extent = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
-  for (const std::string& view : o.views) {
-    const auto [dir, up] = view_direction(view, prefix);
-    vtkCamera* cam = renderer->GetActiveCamera();
-    cam->SetFocalPoint(c.x(), c.y(), c.z());
-    const Eigen::Vector3d eye = c.transpose() + 3.0 * extent * dir;
-    cam->SetPosition(eye.x(), eye.y(), eye.z());
-    cam->SetViewUp(up.x(), up.y(), up.z());
-    cam->SetViewAngle(30.0);
-    renderer->ResetCameraClippingRange();
-    window->Render();
-    auto grab = Ptr<vtkWindowToImageFilter>::New();
-    grab->SetInput(window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->Update();
-    const std::filesystem::path file = prefix.string() + "_" + view + ".png";
-    report_detail::write_png(grab->GetOutputPort(), file);
-    result.files.push_back(file);
+  if (run.status != 0) {
+    r.skipped_reason =
+        run.status == -1 ? "no pictures: Chromium did not finish within [report.chromium] timeout_s"
+                         : "no pictures: Chromium failed (exit " + std::to_string(run.status) + "): " + run.last_error;
+    return r;
   }
-  result.rendered = true;
-  return result;
+  std::string failure;
+  const std::map<std::string, std::string> stills = read_stills(dom, failure);
+  for (const RenderJob& j : jobs)
+    for (const std::string& v : o.views)
+      if (failure.empty() && stills.count(j.name + "_" + v) == 0) failure = "the viewer drew no " + j.name + "_" + v;
+  if (!failure.empty()) {
+    r.skipped_reason = "no pictures: " + failure;
+    return r;
+  }
+  for (const RenderJob& j : jobs)
+    for (const std::string& v : o.views) {
+      const fs::path file = dir / (j.name + "_" + v + ".png");
+      write_text_atomically(file, stills.at(j.name + "_" + v));
+      r.files.push_back(file);
+    }
+  r.rendered = true;
+  return r;
 }
 
 }  // namespace cranio

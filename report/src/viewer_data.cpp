@@ -16,6 +16,9 @@
 #include "viewer_data.h"
 
 namespace cranio::report_detail {
+
+extern const char kViewerScript[];  // the bundled viewer (viewer_script.cpp, generated)
+
 namespace {
 
 constexpr int kPaletteSize = 256;
@@ -140,6 +143,15 @@ nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const Htm
   j["default_map"] = surfaces.empty() || surfaces.front().maps.empty() ? "" : surfaces.front().maps.front().key;
   j["side_by_side"] = surfaces.size() > 1;
   return j;
+}
+
+std::string viewer_scripts(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& o) {
+  std::string data = viewer_data(surfaces, o).dump();
+  // JSON reads \u003c as "<".
+  for (std::size_t at = data.find('<'); at != std::string::npos; at = data.find('<', at))
+    data.replace(at, 1, "\\u003c");
+  return "<script type=\"application/json\" id=\"cranio-data\">" + data + "</script>\n<script>" + kViewerScript +
+         "</script>\n";
 }
 
 }  // namespace cranio::report_detail

@@ -11,4 +11,8 @@ namespace cranio::report_detail {
 // count or for a display decimation target below 1000 vertices.
 nlohmann::json viewer_data(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& options);
 
+// The data block and the bundled viewer as two <script> elements (no "<"
+// inside the data: nothing in it can end the element).
+std::string viewer_scripts(const std::vector<ViewerSurface>& surfaces, const HtmlOptions& options);
+
 }  // namespace cranio::report_detail

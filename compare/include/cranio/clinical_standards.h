@@ -54,6 +54,8 @@ double standard_value_at(double z, double age_months, const std::string& sex, co
 // CHOA plagiocephaly severity level (1-5) of a cranial vault asymmetry
 // index in %: 1 below 3.5, 2 from 3.5, 3 from 6.25, 4 from 8.75, 5 above 11.
 int choa_plagiocephaly_level(double cvai_percent);
+// Level 1 ("within normal limits") ends here: the normal range of CVAI.
+inline constexpr double kChoaNormalBelowCvai = 3.5;
 // "level 3 (moderate)"-style text of a level, with CHOA's recommendation.
 std::string choa_level_text(int level);
 

@@ -149,7 +149,7 @@ AtlasReportRun run_atlas_report(const AtlasReportRequest& rq, const Run& run) {
     out.pages.push_back(page);
     if (rq.pdf) {
       const fs::path pdf = rq.out_dir / ("atlas_" + bin + ".pdf");
-      print_pdf(page, pdf, run.settings.report.pdf);
+      print_pdf(page, pdf, run.settings.report.chromium);
       out.pages.push_back(pdf);
     }
   }

@@ -120,6 +120,7 @@ void to_json(nlohmann::json& metrics, const CompareRun& run) {
   metrics["b"] = side_json(c.b_scores, c.b_thesis_scores, c.b_indices, s.compare);
   metrics["a"]["indices"]["cephalic_index_reference"] = reference_json(run.ci_reference, s.compare.indices.reference);
   metrics["a"]["standards"] = standard_measures_json(run.standards);
+  metrics["findings"] = run.findings;
   const ChangedArea& ds = c.changed;
   for (std::size_t t = 0; t < ds.thresholds.size(); ++t) {
     char key[32];

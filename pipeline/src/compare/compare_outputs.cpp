@@ -93,30 +93,26 @@ void draw_comparison_pictures(CompareRun& run, const fs::path& dir, const Settin
   const Comparison& c = run.comparison;
   write_histogram_png(c.a_thesis_scores.histogram, dir / "a_normal_histogram.png", s.report.heatmap);
   write_histogram_png(c.b_thesis_scores.histogram, dir / "b_normal_histogram.png", s.report.heatmap);
-  // Five views each, offscreen (needs X: xvfb-run on servers).
-  auto render = [&](const Mesh& m, const Eigen::VectorXd& values, const std::string& name, ColourMap colours, double lo,
-                    double hi, const std::string& title) {
-    RenderOptions ro = s.report.render;
-    ro.palette = s.report.html.palette;
-    ro.colours = colours;
-    ro.range_min = lo;
-    ro.range_max = hi;
-    ro.title = title;
-    const RenderResult r = render_views(m, values, dir / name, ro);
-    if (!r.rendered) run.pictures_skipped = r.skipped_reason;
-    for (const auto& f : r.files) run.pictures.push_back(f.filename().string());
-  };
+  // Five views each, all in one headless Chromium run (no X display needed).
+  std::vector<RenderJob> jobs;
   const double alpha = s.compare.curvature.alpha_principal;
-  render(c.a_head, curvature_colour(c.a_features.H, alpha, s.compare.curvature), "a_H", ColourMap::ThesisFalseColour,
-         0.0, 1.0, "c(H)");
-  render(c.a_head, c.dc.H, "dc_H", ColourMap::ThesisFalseColour, 0.0, 1.0, "DC(H)");
+  jobs.push_back({"a_H", c.a_head, curvature_colour(c.a_features.H, alpha, s.compare.curvature),
+                  ColourMap::ThesisFalseColour, 0.0, 1.0, "c(H)"});
+  jobs.push_back({"dc_H", c.a_head, c.dc.H, ColourMap::ThesisFalseColour, 0.0, 1.0, "DC(H)"});
   if (run.atlas) {
     const Mesh& m = run.atlas->moved.mesh;
     const Eigen::VectorXd& sd = run.atlas->deviation.signed_distance_mm;
     const CoveredRange r = covered_range(sd);
-    if (r.count > 0) render(m, sd, "atlas_signed_distance", ColourMap::Diverging, r.min, r.max, "signed distance (mm)");
-    render(m, run.atlas->deviation.z, "atlas_z", ColourMap::Diverging, -s.report.z_clamp, s.report.z_clamp, "z-score");
+    if (r.count > 0)
+      jobs.push_back({"atlas_signed_distance", m, sd, ColourMap::Diverging, r.min, r.max, "signed distance (mm)"});
+    jobs.push_back(
+        {"atlas_z", m, run.atlas->deviation.z, ColourMap::Diverging, -s.report.z_clamp, s.report.z_clamp, "z-score"});
   }
+  RenderOptions ro = s.report.render;
+  ro.palette = s.report.html.palette;
+  const RenderResult r = render_views(jobs, dir, ro, s.report.chromium);
+  if (!r.rendered) run.pictures_skipped = r.skipped_reason;
+  for (const auto& f : r.files) run.pictures.push_back(f.filename().string());
 }
 
 }  // namespace cranio::pipeline_detail

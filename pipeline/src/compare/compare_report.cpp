@@ -2,6 +2,7 @@
 #include <cranio/core.h>
 #include <cranio/core/text_format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <tuple>
 
@@ -107,6 +108,42 @@ std::vector<std::pair<std::string, std::string>> warnings(const CompareRun& run,
   return top;
 }
 
+std::vector<HtmlFinding> findings_rows(const std::vector<Finding>& findings) {
+  std::vector<HtmlFinding> out;
+  for (const Finding& f : findings) {
+    const int digits = f.unit == "mL" ? 0 : (f.measure.find("asymmetry") != std::string::npos ? 3 : 1);
+    HtmlFinding h{f.sentence,
+                  std::isfinite(f.value) ? num(f.value, digits) + (f.unit.empty() ? "" : " " + f.unit) : "",
+                  f.normal_range,
+                  std::isfinite(f.z) ? num(f.z, 2) : "",
+                  std::isfinite(f.percentile) ? "P" + num(f.percentile, 0) : "",
+                  f.severity,
+                  f.outside_normal};
+    out.push_back(h);
+  }
+  return out;
+}
+
+// The first page's pictures: the map that shows the finding, from the back,
+// the front and the top (the deviation from the atlas mean, or the
+// curvature change from b).
+HtmlFigureGroup summary_group(const CompareRun& run, const fs::path& dir) {
+  const std::string map = run.atlas ? "atlas_signed_distance_" : "dc_H_";
+  HtmlFigureGroup g{run.atlas ? "Signed distance to the atlas mean (mm; negative: flatter)"
+                              : "Curvature difference DC(H) between a and b (thesis 3.12)",
+                    {}};
+  for (const char* view : {"back", "front", "top"})
+    for (const auto& p : run.pictures)
+      if (p == map + view + ".png") g.images.push_back(dir / p);
+  return g;
+}
+
+std::string subtitle(const CompareRequest& rq, const CompareRun& run, const std::string& b_text) {
+  std::string who = rq.sex == "F" ? "girl" : rq.sex == "M" ? "boy" : "sex not given";
+  who += std::isfinite(rq.age_months) ? ", " + num(rq.age_months, 1) + " months" : ", age not given";
+  return who + "; compared with " + b_text + (run.atlas ? "" : " (the second surface)");
+}
+
 std::vector<HtmlFigureGroup> figure_groups(const CompareRun& run, const fs::path& dir) {
   std::vector<HtmlFigureGroup> out;
   auto group = [&](const std::string& caption, const std::string& prefix) {
@@ -136,7 +173,10 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                 : (rq.keep_identifiers ? fs::path(rq.b).filename().string() : "scan b");
   HtmlReport rep;
   rep.title = "cranio comparison: " + a_text + " vs " + b_text;
+  rep.subtitle = subtitle(rq, run, b_text);
   rep.warnings = warnings(run, b_name);
+  rep.findings = findings_rows(run.findings);
+  rep.summary = summary_group(run, rq.out_dir);
   rep.facts = {{"a", a_text},
                {"b", b_text},
                {"registration", mode_name(reg.mode) + " CPD, rms " + num(reg.rms) + " mm, " +
@@ -145,12 +185,13 @@ void write_comparison_report(const CompareRun& run, const CompareRequest& rq, co
                {"settings", settings_run.source},
                {"frame", "head frame: +x the patient's left, +y superior, +z anterior; millimetres"},
                {"cranio", version()}};
-  rep.tables = {standards_table(run.standards), scores_table(c, b_name, s.compare), ci_table(run.ci_reference),
-                changed_area_table(c.changed)};
+  rep.tables = {standards_table(run.standards)};
   if (run.atlas) rep.tables.push_back(deviation_table(run.atlas->deviation));
-  rep.plots = comparison_plots(run, s);
+  rep.plots = measure_plots(run, s);
   rep.surfaces = comparison_surfaces(run, s);
   rep.figures = figure_groups(run, rq.out_dir);
+  rep.method_tables = {scores_table(c, b_name, s.compare), ci_table(run.ci_reference), changed_area_table(c.changed)};
+  rep.method_plots = method_plots(run, s);
   write_html_report(rep, rq.out_dir / "report.html", s.report.html);
 }
 

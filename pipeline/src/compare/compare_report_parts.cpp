@@ -82,14 +82,18 @@ ViewerMap unit_map(const std::string& key, const std::string& title, const Eigen
 
 }  // namespace
 
-std::vector<HtmlPlot> comparison_plots(const CompareRun& run, const Settings& s) {
+std::vector<HtmlPlot> measure_plots(const CompareRun& run, const Settings& s) {
+  return {ci_plot(run.ci_reference, s)};
+}
+
+std::vector<HtmlPlot> method_plots(const CompareRun& run, const Settings& s) {
   const Comparison& c = run.comparison;
   const std::string b = run.atlas ? "atlas mean" : "b";
   return {histogram_plot("Weighted normal histogram of a (thesis 3.13), flatness bands outlined",
                          c.a_thesis_scores.histogram, s.compare.histogram),
           histogram_plot("Weighted normal histogram of " + b + " (thesis 3.13)", c.b_thesis_scores.histogram,
                          s.compare.histogram),
-          changed_area_plot(c.changed), ci_plot(run.ci_reference, s)};
+          changed_area_plot(c.changed)};
 }
 
 std::vector<ViewerSurface> comparison_surfaces(const CompareRun& run, const Settings& s) {

@@ -6,9 +6,11 @@
 
 namespace cranio::pipeline_detail {
 
-// The weighted normal histograms with their bands, the DS chart, and the
-// cephalic index on its reference curve.
-std::vector<HtmlPlot> comparison_plots(const CompareRun& run, const Settings& settings);
+// The measures on their reference curves: the cephalic index on the CI curve.
+std::vector<HtmlPlot> measure_plots(const CompareRun& run, const Settings& settings);
+// For "Methods and measures": the weighted normal histograms with their
+// bands (thesis 3.13) and the DS chart (3.16).
+std::vector<HtmlPlot> method_plots(const CompareRun& run, const Settings& settings);
 
 // Scan a with c(H), DC of k1, k2, H, K and its texture; b (or the atlas
 // mean placed on a) with c(H), and against an atlas the signed distance and

@@ -105,6 +105,7 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   out.standards = standard_measures(ix, rq.age_months, rq.sex);
   pipeline_detail::make_output_folder(rq.out_dir);
   if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
+  out.findings = comparison_findings(out);
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
   pipeline_detail::draw_comparison_pictures(out, rq.out_dir, s);
   out.record = pipeline_detail::compare_record(rq, out, s);
@@ -112,7 +113,7 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   pipeline_detail::write_comparison_report(out, rq, run);
   record_config(run, rq.out_dir);
   // Last: every other output is written when Chromium is missing or fails.
-  if (rq.pdf) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.pdf);
+  if (rq.pdf) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.chromium);
   return out;
 }
 

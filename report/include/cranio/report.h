@@ -1,6 +1,6 @@
-// The report stage: pictures of comparison results. Images are written as
-// PNG (8-bit RGB). Surface renderings use VTK offscreen; Debian's VTK needs
-// an X display for that, so on a headless machine run under `xvfb-run`.
+// The report stage: pictures and pages of comparison results. Images are
+// PNG (8-bit RGB). Surfaces are drawn by the report's own three.js viewer in
+// headless Chromium, which needs no X display.
 #pragma once
 
 #include <cranio/compare.h>
@@ -39,40 +39,73 @@ enum class MapKind { Sequential, Diverging };
 // RGB in [0, 1] at t in [0, 1] (clamped).
 Eigen::Vector3d palette_colour(Palette palette, MapKind kind, double t);
 
-enum class ColourMap {
-  ThesisFalseColour,  // formula 3.10 over [0, 1] (curvature maps, DC maps)
-  Diverging,          // blue - white - red, symmetric about 0 (signed distance, z-scores)
+// Section [report.chromium]: headless Chromium, which draws the still
+// pictures (with the report's own viewer) and prints the PDF. It needs no X
+// display.
+struct ChromiumOptions {
+  std::string executable = "chromium";  // looked up on PATH
+  double timeout_s = 120.0;             // per run: one for all pictures of a command, one per PDF
+  template <class V>
+  void visit(V& v) {
+    v("executable", executable);
+    v("timeout_s", timeout_s);
+  }
 };
 
+// Section [report.render]: the still pictures.
 struct RenderOptions {
-  int width = 800;  // pixels
+  int width = 800;  // pixels, colour bar included (its fifth on the right)
   int height = 800;
   // Any of front, back, left, right, top (head frame: +x left, +y superior, +z anterior).
   std::vector<std::string> views{"front", "back", "left", "right", "top"};
-  ColourMap colours = ColourMap::ThesisFalseColour;
-  double range_min = 0.0;  // value shown by the first colour; Diverging uses -max(|min|, |max|) .. +
-  double range_max = 1.0;
-  std::string title;                  // colour-bar title, e.g. "c(H)" or "signed distance (mm)"
   Palette palette = Palette::Thesis;  // from [report.html] palette
+  // [report.render.decimation]: surfaces are drawn decimated to this
+  // many vertices (at least 1000), as in the 3D view; 40000 vertices look
+  // the same at 800 px.
+  DecimationOptions decimation = decimated_to(40000);
 
   template <class V>
   void visit(V& v) {
     v("width", width);
     v("height", height);
   }
+  template <class S>
+  void subsections(S& s) {
+    s.section("decimation", decimation);
+  }
+};
+
+enum class ColourMap {
+  ThesisFalseColour,  // sequential, formula 3.10 over [0, 1] (curvature maps, DC maps)
+  Diverging,          // blue - white - red, symmetric about 0 (signed distance, z-scores)
+};
+
+// One set of pictures: a surface in the head frame (mm) coloured by
+// per-vertex values (NaN: not measured, grey), seen from every view.
+struct RenderJob {
+  std::string name;  // the files are <dir>/<name>_<view>.png
+  Mesh mesh;
+  Eigen::VectorXd values;  // #V
+  ColourMap colours = ColourMap::ThesisFalseColour;
+  double range_min = 0.0;  // value shown by the first colour; Diverging uses -max(|min|, |max|) .. +
+  double range_max = 1.0;
+  std::string title;  // the colour bar's title, units included: "c(H)", "signed distance (mm)"
 };
 
 struct RenderResult {
-  std::vector<std::filesystem::path> files;  // one PNG per view: <prefix>_<view>.png
+  std::vector<std::filesystem::path> files;  // one PNG per job and view, in order
   bool rendered = false;
-  std::string skipped_reason;  // why nothing was rendered (no X display)
+  std::string skipped_reason;  // why nothing was drawn (Chromium missing or failing)
 };
 
-// Renders `mesh` (in the head frame, mm) coloured by per-vertex `values`,
-// with a colour bar, once per view. Without an X display nothing is drawn
-// and skipped_reason says so: pictures are optional, numbers are not.
-RenderResult render_views(const Mesh& mesh, const Eigen::VectorXd& values, const std::filesystem::path& prefix,
-                          const RenderOptions& options = {});
+// Draws every job from every view with the L / R marks and a colour bar,
+// in one headless Chromium run through the report's three.js viewer (no X
+// display needed). When Chromium is missing or fails nothing is written
+// and skipped_reason says why: pictures are optional, numbers are not.
+// Throws InputError for an unknown view, a size below 64 px, values of the
+// wrong length or a decimation target below 1000 vertices.
+RenderResult render_views(const std::vector<RenderJob>& jobs, const std::filesystem::path& dir,
+                          const RenderOptions& options = {}, const ChromiumOptions& chromium = {});
 
 // ---------------------------------------------------------------------------
 // Plots as inline SVG (no scripts: they print and render anywhere).
@@ -155,16 +188,31 @@ struct HtmlPlot {
   std::string svg;                    // from histogram_svg or line_chart_svg
   std::string svg_colour_blind_safe;  // the same plot in the other palette, when colours carry meaning
 };
+// A line of the findings block, as printed.
+struct HtmlFinding {
+  std::string sentence;  // "Right posterior flattening, moderate: CVAI 7.4 % (CHOA level 3) ..."
+  std::string value, normal_range, z, percentile, severity;
+  bool outside_normal = false;  // highlighted
+};
 struct HtmlReport {
   std::string title;
+  std::string subtitle;  // who is measured against what: "girl, 5 months; against atlas F_3-6m (12 members)"
   // Stated at the top, before any number: the frames' confidence, what
   // could not be measured and why.
   std::vector<std::pair<std::string, std::string>> warnings;
+  // The first page, which stands alone when printed: the findings, then
+  // these pictures. Empty: no findings block (the atlas pages).
+  std::vector<HtmlFinding> findings;
+  HtmlFigureGroup summary;
   std::vector<std::pair<std::string, std::string>> facts;  // label, value
   std::vector<HtmlTable> tables;
   std::vector<HtmlPlot> plots;
   std::vector<ViewerSurface> surfaces;  // empty: no 3D viewer
   std::vector<HtmlFigureGroup> figures;
+  // "Methods and measures", last: the thesis's measures with their formula
+  // references.
+  std::vector<HtmlTable> method_tables;
+  std::vector<HtmlPlot> method_plots;
   std::string note;  // e.g. why pictures are missing
 };
 
@@ -201,29 +249,20 @@ void write_html_report(const HtmlReport& report, const std::filesystem::path& pa
 // before it writes anything.
 void check_html_options(const HtmlOptions& options);
 
-// Section [report.pdf]: report.pdf printed by headless Chromium, A4.
-struct PdfOptions {
-  std::string chromium = "chromium";  // executable, looked up on PATH
-  double timeout_s = 120.0;
-  template <class V>
-  void visit(V& v) {
-    v("chromium", chromium);
-    v("timeout_s", timeout_s);
-  }
-};
-// Prints `html` to `pdf` (atomically). Throws EnvironmentError when
+// Prints `html` to `pdf` (A4, atomically). Throws EnvironmentError when
 // Chromium is missing, fails or times out.
-void print_pdf(const std::filesystem::path& html, const std::filesystem::path& pdf, const PdfOptions& options = {});
+void print_pdf(const std::filesystem::path& html, const std::filesystem::path& pdf,
+               const ChromiumOptions& options = {});
 
 // Section [report], with [report.render], [report.heatmap], [report.html]
-// and [report.pdf]: how the comparison's pictures and pages are made.
+// and [report.chromium]: how the comparison's pictures and pages are made.
 struct ReportOptions {
   // z-score maps are coloured over [-z_clamp, +z_clamp]; beyond reads as the end colour.
   double z_clamp = 3.0;
   RenderOptions render;
   HeatmapOptions heatmap;
   HtmlOptions html;
-  PdfOptions pdf;
+  ChromiumOptions chromium;
 
   template <class V>
   void visit(V& v) {
@@ -234,7 +273,7 @@ struct ReportOptions {
     s.section("render", render);
     s.section("heatmap", heatmap);
     s.section("html", html);
-    s.section("pdf", pdf);
+    s.section("chromium", chromium);
   }
 };
 

@@ -372,6 +372,98 @@ class Viewer {
   }
 }
 
+// Still pictures for report.html's printed figures and the PNG files: cranio
+// writes a page with <script id="cranio-stills"> (the views and size) and
+// runs it in headless Chromium, which needs no X display; each surface (one
+// map each) is drawn from every view with the L / R marks and a colour bar,
+// and its PNG goes into <pre id="cranio-stills-out"> as "name base64" lines.
+function colourBarStrip(g, x, y, w, h, table) {
+  const n = table.length / 3;
+  for (let k = 0; k < h; ++k) {
+    const i = 3 * Math.round((1 - k / (h - 1)) * (n - 1));
+    g.fillStyle = `rgb(${255 * table[i]},${255 * table[i + 1]},${255 * table[i + 2]})`;
+    g.fillRect(x, y + k, w, 1);
+  }
+  g.strokeStyle = '#555555';
+  g.strokeRect(x - 0.5, y - 0.5, w + 1, h + 1);
+}
+
+function barLabels(g, x, y, h, m) {
+  g.fillStyle = '#000000';
+  g.textAlign = 'left';
+  g.textBaseline = 'middle';
+  for (let k = 0; k <= 4; ++k) {
+    const value = m.hi - (k / 4) * (m.hi - m.lo);
+    g.fillText(`${+value.toPrecision(3)}`, x, y + (k / 4) * h);
+  }
+}
+
+function stillOf(surface, view, palettes, palette, spec, renderer, camera) {
+  const width = spec.width, height = spec.height;
+  const barWidth = Math.round(0.2 * width);
+  const box = surface.geometry.boundingBox;
+  const centre = box.getCenter(new Vector3());
+  const radius = 0.5 * box.getSize(new Vector3()).length();
+  const v = VIEWS[view];
+  camera.position.copy(centre).addScaledVector(new Vector3(...v.dir), 4 * radius);
+  camera.up.set(...v.up);
+  camera.near = 0.1;
+  camera.far = 10 * radius;
+  camera.lookAt(centre);
+  const aspect = (width - barWidth) / height;
+  const half = 0.85 * radius; // wider than the 3D view's 0.75: the L / R marks stay inside the picture
+  camera.left = -half * Math.max(aspect, 1);
+  camera.right = half * Math.max(aspect, 1);
+  camera.top = half / Math.min(aspect, 1);
+  camera.bottom = -half / Math.min(aspect, 1);
+  camera.updateProjectionMatrix();
+  surface.light.position.copy(camera.position).addScaledVector(camera.up, radius);
+  surface.light.target.position.copy(centre);
+  // Seen from a side, the L or R mark would sit on the head itself: the
+  // view's name says which side it is.
+  for (const l of surface.labels) l.visible = view !== 'left' && view !== 'right';
+  renderer.setSize(width - barWidth, height, false);
+  renderer.render(surface.scene, camera);
+  const out = document.createElement('canvas');
+  out.width = width;
+  out.height = height;
+  const g = out.getContext('2d');
+  g.fillStyle = '#ffffff';
+  g.fillRect(0, 0, width, height);
+  g.drawImage(renderer.domElement, 0, 0);
+  const m = Object.values(surface.maps)[0];
+  if (m && m.kind !== 'rgb' && m.kind !== 'photo') {
+    const fontPx = Math.max(10, Math.round(height / 40));
+    g.font = `${fontPx}px sans-serif`;
+    const barX = width - barWidth + Math.round(0.1 * barWidth), barY = Math.round(0.2 * height);
+    const barH = Math.round(0.6 * height), stripW = Math.round(0.25 * barWidth);
+    colourBarStrip(g, barX, barY, stripW, barH, palettes[palette][m.kind]);
+    barLabels(g, barX + stripW + 4, barY, barH, m);
+    g.textBaseline = 'bottom';
+    g.fillText(m.title + (m.unit ? ` (${m.unit})` : ''), width - barWidth, barY - fontPx);
+  }
+  return out.toDataURL('image/png').slice('data:image/png;base64,'.length);
+}
+
+function renderStills() {
+  const spec = JSON.parse(document.getElementById('cranio-stills').textContent);
+  const data = JSON.parse(document.getElementById('cranio-data').textContent);
+  const palettes = {};
+  for (const [name, p] of Object.entries(data.palettes))
+    palettes[name] = { sequential: lut(p.sequential), diverging: lut(p.diverging) };
+  const renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  const camera = new OrthographicCamera(-1, 1, 1, -1, 0.1, 10000);
+  const lines = [];
+  for (const s of data.surfaces) {
+    const surface = new Surface(s);
+    surface.paint(Object.keys(surface.maps)[0], palettes[data.palette]);
+    for (const view of spec.views)
+      lines.push(`${surface.key}_${view} ${stillOf(surface, view, palettes, data.palette, spec, renderer, camera)}`);
+  }
+  document.getElementById('cranio-stills-out').textContent = lines.join('\n');
+}
+
 function start() {
   const root = document.getElementById('viewer');
   const status = root && root.querySelector('.viewer-status');
@@ -388,4 +480,10 @@ function start() {
   }
 }
 
-if (document.getElementById('cranio-data')) start();
+if (document.getElementById('cranio-stills')) {
+  try {
+    renderStills();
+  } catch (e) {
+    document.getElementById('cranio-stills-out').textContent = `failed ${e.message}`;
+  }
+} else if (document.getElementById('cranio-data')) start();

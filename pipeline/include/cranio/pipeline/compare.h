@@ -19,7 +19,7 @@ struct CompareRequest {
   FrameRequest frame;                     // the inputs' frame (both; a CT stays in its headers' LPS)
   bool accept_poor_registration = false;  // go on when b did not land on a ([compare.quality]); the report says so
   std::filesystem::path out_dir;
-  bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.pdf])
+  bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.chromium])
   bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
 };
 
@@ -39,6 +39,25 @@ StandardMeasures standard_measures(const HeadIndices& indices, double age_months
 nlohmann::json standard_measures_json(const StandardMeasures& measures);
 // One line: "CVAI 7.4 % (CHOA level 3: ...), CVA 9.1 mm; CI 84.0 (...); HC ...".
 std::string standard_measures_text(const StandardMeasures& measures);
+
+// One line of the report's findings block (docs/report.md): a measure of
+// scan a with the normal range for the child's age and sex, its z-score and
+// percentile there, its severity class and one plain sentence. Numbers are
+// NaN and texts empty where the measure has none (the sentence says why).
+struct Finding {
+  std::string measure;  // "CVAI", "cephalic index", "head circumference", ...
+  double value = std::numeric_limits<double>::quiet_NaN();
+  std::string unit;                                              // "%", "cm", "mm", "mL", "" (dimensionless)
+  double normal_low = std::numeric_limits<double>::quiet_NaN();  // the normal range, in `unit`
+  double normal_high = std::numeric_limits<double>::quiet_NaN();
+  std::string normal_range;  // as read: "below 3.5 % (CHOA level 1)", "P3-P97 for girls of 5 months"
+  double z = std::numeric_limits<double>::quiet_NaN();
+  double percentile = std::numeric_limits<double>::quiet_NaN();
+  std::string severity;  // "moderate (CHOA level 3)", "within P3-P97", ...
+  bool outside_normal = false;
+  std::string sentence;  // "Right posterior flattening, moderate: CVAI 7.4 % (CHOA level 3) ..."
+};
+void to_json(nlohmann::json& j, const Finding& f);
 
 // The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
 struct AtlasComparison {
@@ -73,6 +92,7 @@ struct CompareRun {
   // --sex (not placed, with the reason, when either is unknown).
   ReferencePlacement ci_reference;
   StandardMeasures standards;         // scan a's
+  std::vector<Finding> findings;      // scan a's, in the report's order (comparison_findings)
   std::vector<std::string> pictures;  // file names in out_dir
   std::string pictures_skipped;       // why, when no picture was drawn
   CompareRecord record;
@@ -89,6 +109,12 @@ inline constexpr const char* kTextureUvArray = "texture_uv";
 // histogram PNGs, renderings, metrics.json, report.html and config.toml.
 // Errors name the file of the surface they blame.
 CompareRun run_compare(const CompareRequest& request, const Run& run);
+
+// The findings block of a comparison: asymmetry (CVAI), head shape (CI),
+// head circumference, the flatness and asymmetry scores, the volume above
+// the measurement plane, and the deviation from the atlas mean or the change
+// from b. `percentiles` bounds the normal range (P3-P97 by default).
+std::vector<Finding> comparison_findings(const CompareRun& run, const StandardOptions& percentiles = {});
 
 // The scan `a_head` against an atlas whose mean became `b_head` by the
 // comparison's registration (b_head keeps the atlas's vertex order).
