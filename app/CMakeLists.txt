@@ -7,6 +7,7 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_compare.cpp
   cmd/cmd_demo.cpp
   cmd/cmd_features.cpp
+  cmd/cmd_follow_up.cpp
   cmd/cmd_ingest.cpp
   cmd/cmd_ingest_steps.cpp
   cmd/cmd_mesh.cpp

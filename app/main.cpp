@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app::add_mesh_commands(app, context);
   app::add_features_command(app, context);
   app::add_compare_command(app, context);
+  app::add_follow_up_command(app, context);
   app::add_register_command(app, context);
   app::add_surface_command(app, context);
   app::add_phantom_command(app, context);

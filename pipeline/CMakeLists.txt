@@ -26,6 +26,8 @@ add_library(cranio_pipeline
   src/ct_to_surface.cpp
   src/demo/demo.cpp
   src/features_run.cpp
+  src/follow_up/follow_up_report.cpp
+  src/follow_up/follow_up_run.cpp
   src/ingest/ingest_plan.cpp
   src/ingest/ingest_run.cpp
   src/ingest/ingest_status.cpp

@@ -42,7 +42,7 @@ void add_atlas_inspect_commands(CLI::App& atlas, Context& context) {
   rep->add_option("store", report->store, "Atlas store")->required();
   rep->add_option("--bin", report->bin, "One bin, e.g. F_3-6m (default: every bin with members)");
   rep->add_option("-o,--out", *report_dir, "Output folder (created if missing)")->required();
-  rep->add_flag("--pdf", report->pdf, "Also write each page as PDF (A4, headless Chromium; [report.pdf])");
+  rep->add_flag("--pdf", report->pdf, "Also write each page as PDF (A4, headless Chromium; [report.chromium])");
   rep->callback([&context, report, report_dir] {
     report->out_dir = *report_dir;
     const AtlasReportRun r = run_atlas_report(*report, context.run());

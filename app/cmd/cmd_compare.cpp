@@ -38,7 +38,7 @@ void add_compare_command(CLI::App& app, Context& context) {
   add_frame_options(cmd, rq->frame);
   cmd->add_flag("--accept-poor-registration", rq->accept_poor_registration,
                 "Go on when b did not land on a ([compare.quality]; otherwise exit 3); the report says so");
-  cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, printed by headless Chromium; [report.pdf])");
+  cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, printed by headless Chromium; [report.chromium])");
   cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
                 "Name the input files in the report (by default it says scan a / scan b: file names may identify "
                 "the patient)");

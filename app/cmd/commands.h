@@ -16,6 +16,7 @@ void add_demo_command(CLI::App& app, Context& context);
 void add_register_command(CLI::App& app, Context& context);
 void add_features_command(CLI::App& app, Context& context);
 void add_compare_command(CLI::App& app, Context& context);
+void add_follow_up_command(CLI::App& app, Context& context);
 void add_surface_command(CLI::App& app, Context& context);
 void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);

@@ -14,6 +14,11 @@ void colour_by(Mesh& mesh, const Eigen::VectorXd& c);
 // negative curvature; `alpha` mm (principal, H) or mm^2 (K).
 Eigen::VectorXd curvature_colour(const Eigen::VectorXd& k, double alpha, const CurvatureOptions& options);
 
+// How outputs name an input: by default "sha256:<16 hex>" of its content
+// (a folder: of its files' names and contents), since a path may name the
+// patient; the path itself with keep_identifiers.
+std::string input_name(const std::string& path, bool keep_identifiers);
+
 // Creates an output folder; throws InputError naming it when it cannot.
 void make_output_folder(const std::filesystem::path& dir);
 

@@ -13,6 +13,7 @@
 #include <cranio/pipeline/ct_surface.h>
 #include <cranio/pipeline/demo.h>
 #include <cranio/pipeline/features.h>
+#include <cranio/pipeline/follow_up.h>
 #include <cranio/pipeline/input_frame.h>
 #include <cranio/pipeline/io_checks.h>
 #include <cranio/pipeline/mesh_tools.h>

@@ -145,8 +145,11 @@ Finding score_finding(const std::string& name, double value, const char* flatter
                       const char* flatter_if_positive) {
   Finding f = finding(name, value, "");
   f.normal_range = "no published range";
-  f.sentence = name + format(" %+.3f: ", value) + (value < 0 ? flatter_if_negative : flatter_if_positive) +
-               " is flatter (thesis 3.14's sign).";
+  // Below the printed precision no side is named.
+  f.sentence = std::abs(value) < 0.0005
+                   ? name + format(" %+.3f: neither side is flatter.", value)
+                   : name + format(" %+.3f: ", value) + (value < 0 ? flatter_if_negative : flatter_if_positive) +
+                         " is flatter (thesis 3.14's sign).";
   return f;
 }
 

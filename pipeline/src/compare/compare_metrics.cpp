@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "compare_outputs.h"
+#include "outputs.h"
 
 namespace cranio::pipeline_detail {
 namespace {
@@ -91,9 +92,7 @@ CompareRecord compare_record(const CompareRequest& rq, const CompareRun& run, co
   CompareRecord r;
   // Input paths may name the patient: by default each input is named by
   // the start of its content's SHA-256 (the same file gives the same key).
-  auto input = [&](const std::string& path) {
-    return rq.keep_identifiers ? path : "sha256:" + sha256_hex(read_file_bytes(path)).substr(0, 16);
-  };
+  auto input = [&](const std::string& path) { return input_name(path, rq.keep_identifiers); };
   r.a = input(rq.a);
   if (run.atlas) {
     r.atlas_store = rq.keep_identifiers ? rq.atlas_store : "";

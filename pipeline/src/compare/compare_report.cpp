@@ -108,22 +108,6 @@ std::vector<std::pair<std::string, std::string>> warnings(const CompareRun& run,
   return top;
 }
 
-std::vector<HtmlFinding> findings_rows(const std::vector<Finding>& findings) {
-  std::vector<HtmlFinding> out;
-  for (const Finding& f : findings) {
-    const int digits = f.unit == "mL" ? 0 : (f.measure.find("asymmetry") != std::string::npos ? 3 : 1);
-    HtmlFinding h{f.sentence,
-                  std::isfinite(f.value) ? num(f.value, digits) + (f.unit.empty() ? "" : " " + f.unit) : "",
-                  f.normal_range,
-                  std::isfinite(f.z) ? num(f.z, 2) : "",
-                  std::isfinite(f.percentile) ? "P" + num(f.percentile, 0) : "",
-                  f.severity,
-                  f.outside_normal};
-    out.push_back(h);
-  }
-  return out;
-}
-
 // The first page's pictures: the map that shows the finding, from the back,
 // the front and the top (the deviation from the atlas mean, or the
 // curvature change from b).

@@ -82,6 +82,19 @@ ViewerMap unit_map(const std::string& key, const std::string& title, const Eigen
 
 }  // namespace
 
+std::vector<HtmlFinding> findings_rows(const std::vector<Finding>& findings) {
+  auto num = [](double x, int digits) { return fixed_number(x, digits, ""); };
+  std::vector<HtmlFinding> out;
+  for (const Finding& f : findings) {
+    const int digits = f.unit == "mL" ? 0 : (f.measure.find("asymmetry") != std::string::npos ? 3 : 1);
+    out.push_back({f.sentence,
+                   std::isfinite(f.value) ? num(f.value, digits) + (f.unit.empty() ? "" : " " + f.unit) : "",
+                   f.normal_range, std::isfinite(f.z) ? num(f.z, 2) : "",
+                   std::isfinite(f.percentile) ? "P" + num(f.percentile, 0) : "", f.severity, f.outside_normal});
+  }
+  return out;
+}
+
 std::vector<HtmlPlot> measure_plots(const CompareRun& run, const Settings& s) {
   return {ci_plot(run.ci_reference, s)};
 }

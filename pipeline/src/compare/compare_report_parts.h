@@ -6,6 +6,10 @@
 
 namespace cranio::pipeline_detail {
 
+// The findings block's rows as printed (value with its unit, z to 2
+// decimals, percentile as "P52").
+std::vector<HtmlFinding> findings_rows(const std::vector<Finding>& findings);
+
 // The measures on their reference curves: the cephalic index on the CI curve.
 std::vector<HtmlPlot> measure_plots(const CompareRun& run, const Settings& settings);
 // For "Methods and measures": the weighted normal histograms with their
