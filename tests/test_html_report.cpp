@@ -410,3 +410,32 @@ TEST(HtmlReport, TheReportOpensWithTheFindingsAndItsFirstPagePrintsThePicturesWi
 
 }  // namespace
 }  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+// Three visits through `cranio follow-up --pdf`, then the page in headless
+// Chromium: the findings with the CVAI trend, the four plots, the PDF.
+TEST(HtmlReport, TheFollowUpReportWorksInChromium) {
+  ScratchDir dir;
+  std::string visits;
+  const double ages[] = {4.0, 8.0, 12.0}, shears[] = {0.14, 0.08, 0.02};
+  for (int k = 0; k < 3; ++k) {
+    HeadOptions o;
+    o.vertices = 5000;
+    o.asymmetry = shears[k];
+    const double grow = 1.0 + 0.04 * k;
+    o.length_mm *= grow;
+    o.width_mm *= grow;
+    o.height_mm *= grow;
+    const fs::path file = dir / ("v" + std::to_string(k + 1) + ".ply");
+    write_mesh(infant_head(o).mesh, file);
+    visits += " --visit " + file.string() + ":" + std::to_string(ages[k]);
+  }
+  const RunResult r = run_cranio("follow-up" + visits + " --sex M --pdf -o " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  check_in_chromium("follow-up", dir / "out/report.html", dir / "out/report.pdf", dir / "browser.log");
+}
+
+}  // namespace
+}  // namespace cranio::test

@@ -108,6 +108,16 @@ StandardPlacement place_on_standard(double value, double age_months, const std::
   return p;
 }
 
+double z_of_percentile(double percentile) {
+  // Bisection on Phi: exact to 1e-12 in 100 steps, no table.
+  double lo = -10.0, hi = 10.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (100.0 * normal_cdf(mid) < percentile ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double standard_value_at(double z, double age_months, const std::string& sex, const LmsTable& table) {
   const auto rows = table.by_sex.find(sex);
   LmsRow lms;
@@ -117,10 +127,10 @@ double standard_value_at(double z, double age_months, const std::string& sex, co
 }
 
 int choa_plagiocephaly_level(double cvai) {
-  if (cvai < kChoaNormalBelowCvai) return 1;
-  if (cvai < 6.25) return 2;
-  if (cvai < 8.75) return 3;
-  if (cvai <= 11.0) return 4;
+  if (cvai < kChoaLevelStarts[0]) return 1;
+  if (cvai < kChoaLevelStarts[1]) return 2;
+  if (cvai < kChoaLevelStarts[2]) return 3;
+  if (cvai <= kChoaLevelStarts[3]) return 4;
   return 5;
 }
 

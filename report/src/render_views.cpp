@@ -109,6 +109,10 @@ RenderResult render_views(const std::vector<RenderJob>& jobs, const fs::path& di
                           const ChromiumOptions& chromium) {
   check_request(jobs, o);
   RenderResult r;
+  if (!o.enabled) {
+    r.skipped_reason = "pictures off ([report.render] enabled = false)";
+    return r;
+  }
   if (jobs.empty() || o.views.empty()) return r;
   const report_detail::TempDir tmp;
   const fs::path page = tmp.path() / "stills.html", dom = tmp.path() / "dom.html";

@@ -91,7 +91,8 @@ void expect_no_spread(const std::string& name, const Mesh& scan) {
 // laser face refused in all (its frame is low throughout).
 void expect_unchanged(const std::string& name, const Mesh& scan, int max_refused) {
   ScratchDir dir;
-  const Run run = default_run();
+  Run run = default_run();
+  run.settings.report.render.enabled = false;  // the numbers are measured here, not the pictures
   const std::string a = posed_copy(scan, 0, dir, name).string();
   int refused = 0;
   for (int k = 1; k < kPoses; ++k) {

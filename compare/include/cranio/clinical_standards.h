@@ -48,14 +48,18 @@ struct StandardPlacement {
 // sex, or outside the table's ages; nothing is extrapolated.
 StandardPlacement place_on_standard(double value, double age_months, const std::string& sex, const LmsTable& table,
                                     const StandardOptions& options = {});
+// z of a percentile (0-100) of the standard normal: the inverse of 100 Phi.
+double z_of_percentile(double percentile);
 // The value at z for this age and sex (the standard's own centiles).
 double standard_value_at(double z, double age_months, const std::string& sex, const LmsTable& table);
 
 // CHOA plagiocephaly severity level (1-5) of a cranial vault asymmetry
 // index in %: 1 below 3.5, 2 from 3.5, 3 from 6.25, 4 from 8.75, 5 above 11.
 int choa_plagiocephaly_level(double cvai_percent);
-// Level 1 ("within normal limits") ends here: the normal range of CVAI.
-inline constexpr double kChoaNormalBelowCvai = 3.5;
+// Where levels 2, 3, 4 and 5 start (CVAI %; level 5 is above 11, level 4
+// includes 11). Level 1 ("within normal limits") ends at the first.
+inline constexpr double kChoaLevelStarts[4] = {3.5, 6.25, 8.75, 11.0};
+inline constexpr double kChoaNormalBelowCvai = kChoaLevelStarts[0];
 // "level 3 (moderate)"-style text of a level, with CHOA's recommendation.
 std::string choa_level_text(int level);
 

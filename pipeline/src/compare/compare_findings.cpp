@@ -17,16 +17,6 @@ std::string format(const char* pattern, double a, double b = 0.0, double c = 0.0
   return text;
 }
 
-// z of a percentile, by bisection on Phi (exact to 1e-9, no table).
-double z_of_percentile(double percentile) {
-  double lo = -10.0, hi = 10.0;
-  for (int i = 0; i < 100; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (50.0 * std::erfc(-mid / std::sqrt(2.0)) < percentile ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 Finding finding(const std::string& measure, double value, const std::string& unit) {
   Finding f;
   f.measure = measure;

@@ -17,6 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The band the plots shade: P3-P97, the findings' normal range.
+const double kBandZ = z_of_percentile(StandardOptions{}.high_percentile);
+
 std::string num(double x, int digits) {
   return fixed_number(x, digits, "n/a");
 }
@@ -61,8 +64,8 @@ HtmlPlot hc_plot(const FollowUpRun& r) {
   ChartLine median{"P50", {}, {}, true};
   const double top = std::min(60.0, last_age(r) + 6.0);
   for (double m = std::max(0.0, r.visits.front().age_months - 3.0); m <= top + 1e-9; m += 0.5) {
-    const double lo = standard_value_at(-1.880794, m, r.sex, builtin_who_head_circumference());
-    const double hi = standard_value_at(1.880794, m, r.sex, builtin_who_head_circumference());
+    const double lo = standard_value_at(-kBandZ, m, r.sex, builtin_who_head_circumference());
+    const double hi = standard_value_at(kBandZ, m, r.sex, builtin_who_head_circumference());
     if (!std::isfinite(lo)) continue;
     band.x.push_back(m), band.lo.push_back(lo), band.hi.push_back(hi);
     median.x.push_back(m), median.y.push_back(standard_value_at(0.0, m, r.sex, builtin_who_head_circumference()));
@@ -88,7 +91,7 @@ HtmlPlot ci_plot(const FollowUpRun& r) {
   for (double m = std::max(0.0, r.visits.front().age_months - 3.0); m <= last_age(r) + 6.0; m += 0.5) {
     const double mu = curve.mean_at(m / 12.0, r.sex);
     if (!std::isfinite(mu)) continue;
-    band.x.push_back(m), band.lo.push_back(mu - 1.880794 * o.ci_sd), band.hi.push_back(mu + 1.880794 * o.ci_sd);
+    band.x.push_back(m), band.lo.push_back(mu - kBandZ * o.ci_sd), band.hi.push_back(mu + kBandZ * o.ci_sd);
     mean.x.push_back(m), mean.y.push_back(mu);
   }
   c.bands = {band};
@@ -101,11 +104,11 @@ HtmlPlot ci_plot(const FollowUpRun& r) {
 HtmlPlot cvai_plot(const FollowUpRun& r) {
   LineChart c{"CVAI against the CHOA levels", "age (months)", "CVAI (%)", {}, {}, {}};
   const std::vector<double> x{std::max(0.0, r.visits.front().age_months - 1.0), last_age(r) + 1.0};
-  for (const auto& [name, at] : {std::pair{"level 2 from 3.5 %", 3.5},
-                                 {"level 3 from 6.25 %", 6.25},
-                                 {"level 4 from 8.75 %", 8.75},
-                                 {"level 5 above 11 %", 11.0}})
-    c.lines.push_back({name, x, {at, at}, true});
+  for (int level = 2; level <= 5; ++level) {
+    const double at = kChoaLevelStarts[level - 2];
+    c.lines.push_back(
+        {strf(level == 5 ? "level %d above %g %%" : "level %d from %g %%", level, at), x, {at, at}, true});
+  }
   auto cvai = [](const VisitMeasures& v) { return v.standards.cvai_percent; };
   c.lines.push_back(series(r, "this child", cvai));
   points(c, r, cvai);

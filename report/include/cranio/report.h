@@ -54,7 +54,8 @@ struct ChromiumOptions {
 
 // Section [report.render]: the still pictures.
 struct RenderOptions {
-  int width = 800;  // pixels, colour bar included (its fifth on the right)
+  bool enabled = true;  // false: no pictures (batch runs that read only the numbers; one Chromium run less)
+  int width = 800;      // pixels, colour bar included (its fifth on the right)
   int height = 800;
   // Any of front, back, left, right, top (head frame: +x left, +y superior, +z anterior).
   std::vector<std::string> views{"front", "back", "left", "right", "top"};
@@ -66,6 +67,7 @@ struct RenderOptions {
 
   template <class V>
   void visit(V& v) {
+    v("enabled", enabled);
     v("width", width);
     v("height", height);
   }
