@@ -21,6 +21,13 @@ void print_side(const char* name, const FlatnessScores& f, const HeadIndices& ix
 
 }  // namespace
 
+void print_findings_and_report(const std::vector<Finding>& findings, const std::string& out, bool pdf) {
+  for (const Finding& f : findings)
+    std::printf("  %s %s\n", f.outside_normal ? "finding:" : "measure:", f.sentence.c_str());
+  std::printf("  report: %s%s\n", (std::filesystem::path(out) / "report.html").string().c_str(),
+              pdf ? (", " + (std::filesystem::path(out) / "report.pdf").string()).c_str() : "");
+}
+
 void add_compare_command(CLI::App& app, Context& context) {
   auto* cmd =
       app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
@@ -68,10 +75,7 @@ void add_compare_command(CLI::App& app, Context& context) {
     for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
       std::printf("  DS(t=%.2f): max %.4f  min %.4f  mean %.4f  gaussian %.4f\n", c.changed.thresholds[t],
                   c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
-    for (const Finding& f : r.findings)
-      std::printf("  %s %s\n", f.outside_normal ? "finding:" : "measure:", f.sentence.c_str());
-    std::printf("  report: %s%s\n", (std::filesystem::path(*out) / "report.html").string().c_str(),
-                rq->pdf ? (", " + (std::filesystem::path(*out) / "report.pdf").string()).c_str() : "");
+    print_findings_and_report(r.findings, *out, rq->pdf);
     context.write_summary(r);
   });
 }

@@ -50,10 +50,7 @@ void add_follow_up_command(CLI::App& app, Context& context) {
     const FollowUpRun r = run_follow_up(*rq, context.run());
     std::printf("follow-up of %zu visits -> %s\n", r.visits.size(), out->c_str());
     for (const std::string& t : r.trend) std::printf("  trend: %s\n", t.c_str());
-    for (const Finding& f : r.latest_findings)
-      std::printf("  %s %s\n", f.outside_normal ? "finding:" : "measure:", f.sentence.c_str());
-    std::printf("  report: %s%s\n", (std::filesystem::path(*out) / "report.html").string().c_str(),
-                rq->pdf ? (", " + (std::filesystem::path(*out) / "report.pdf").string()).c_str() : "");
+    print_findings_and_report(r.latest_findings, *out, rq->pdf);
     context.write_summary(r);
   });
 }

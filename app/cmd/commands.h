@@ -17,6 +17,9 @@ void add_register_command(CLI::App& app, Context& context);
 void add_features_command(CLI::App& app, Context& context);
 void add_compare_command(CLI::App& app, Context& context);
 void add_follow_up_command(CLI::App& app, Context& context);
+// The findings' sentences ("finding:" outside the normal range, else
+// "measure:") and the report's path(s), for compare and follow-up (cmd_compare.cpp).
+void print_findings_and_report(const std::vector<Finding>& findings, const std::string& out, bool pdf);
 void add_surface_command(CLI::App& app, Context& context);
 void add_phantom_command(CLI::App& app, Context& context);
 void add_atlas_commands(CLI::App& app, Context& context);
