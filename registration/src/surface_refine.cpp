@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace cranio {
@@ -54,12 +55,28 @@ double weight(double r, double threshold, bool tukey) {
   return a <= threshold ? 1.0 : threshold / a;
 }
 
+// The stall rule (SurfaceRefineOptions::stall_iterations) within a phase.
+struct Stall {
+  double best = std::numeric_limits<double>::infinity();
+  int since = 0;  // iterations since the RMS last fell below best - stall_mm
+  bool stalls(double rms, const SurfaceRefineOptions& o) {
+    if (rms < best - o.stall_mm) {
+      best = rms;
+      since = 0;
+      return false;
+    }
+    best = std::min(best, rms);
+    return o.stall_iterations > 0 && ++since >= o.stall_iterations;
+  }
+};
+
 void check(const Mesh& target, const SurfaceRefineOptions& o) {
   if (target.F.rows() == 0) throw InputError("the surface to refine onto has no faces");
   if (o.max_iterations < 0 || !(o.tolerance_mm > 0) || !(o.huber_k > 0) || !(o.tukey_c >= 0) ||
-      o.closest_point_candidates < 1)
+      o.closest_point_candidates < 1 || o.stall_iterations < 0 || !(o.stall_mm >= 0))
     throw ConfigError(
-        "[refine]: max_iterations >= 0, tolerance_mm > 0, huber_k > 0, tukey_c >= 0, closest_point_candidates >= 1");
+        "[refine]: max_iterations >= 0, tolerance_mm > 0, huber_k > 0, tukey_c >= 0, closest_point_candidates >= 1, "
+        "stall_iterations >= 0, stall_mm >= 0");
 }
 
 }  // namespace
@@ -80,6 +97,7 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
   std::vector<Eigen::Vector3d> q(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
   std::vector<char> inside(static_cast<std::size_t>(n));
   bool tukey = false;  // the second, redescending phase
+  Stall stall;
   for (int it = 0; it < o.max_iterations; ++it) {
 #pragma omp parallel for schedule(static)
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -133,12 +151,16 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
     out.iterations = it + 1;
     out.used = static_cast<Eigen::Index>(abs_r.size());
     out.rms_mm = std::sqrt(sum2 / static_cast<double>(abs_r.size()));
-    if (moved_by < o.tolerance_mm) {
+    const bool converged = moved_by < o.tolerance_mm;
+    const bool stalled = !converged && stall.stalls(out.rms_mm, o);
+    if (converged || stalled) {
       if (!tukey && o.tukey_c > 0) {
         tukey = true;  // the Huber pose is the start the redescending phase needs
+        stall = {};
         continue;
       }
-      out.converged = true;
+      out.converged = converged;
+      out.stalled = stalled;
       break;
     }
   }

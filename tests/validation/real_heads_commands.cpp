@@ -75,8 +75,8 @@ void expect_no_spread(const std::string& name, const Mesh& scan) {
       "atlas of posed copies | %s | %d members | spread median %.3f, p95 %.3f, p99 %.3f, max %.3f mm | %td of %zu "
       "vertices at 0.5 mm or more |\n",
       name.c_str(), atlas.members, p50, p95, p99, top, over, v.size());
-  // Measured on the MRI head: p95 0.16 mm, p99 0.25 mm, one vertex of
-  // 12,631 at 0.54 mm (the target is 0.5 mm).
+  // Measured on the MRI head: p95 0.17 mm, p99 0.26 mm, 4 vertices of
+  // 12,633 at 0.5 mm or more, the largest 0.67 mm (the target is 0.5 mm).
   EXPECT_LT(p95, 0.25) << name;
   EXPECT_LT(p99, 0.5) << name;
   EXPECT_LE(static_cast<std::size_t>(over), v.size() / 1000) << name;
@@ -168,10 +168,20 @@ TEST(RealHeadAtlas, PosedCopiesOfTheMriHeadHaveNoSpread) {
   expect_no_spread("mri_head", mri_skin());
 }
 
-TEST(RealHeadCompare, PosedCopiesOfRealHeadsCompareAsUnchanged) {
+// One test per head: each is 4 comparisons with an automatic frame on both
+// scans, a few minutes on 2 cores.
+TEST(RealHeadCompare, PosedCopiesOfTheMriHeadCompareAsUnchanged) {
   REQUIRE_SHARED_DATA();
   expect_unchanged("mri_head", mri_skin(), 0);
+}
+
+TEST(RealHeadCompare, PosedCopiesOfTheCtHeadCompareAsUnchanged) {
+  REQUIRE_SHARED_DATA();
   expect_unchanged("headsq", headsq_skin(), 0);
+}
+
+TEST(RealHeadCompare, PosedCopiesOfColin27CompareAsUnchangedOrAreRefused) {
+  REQUIRE_SHARED_DATA();
   // Colin27's frame is low in some poses (docs/comparison.md, calibration):
   // measured, 3 of these 4 are refused.
   expect_unchanged("colin27", colin27_skin(), 3);

@@ -392,10 +392,10 @@ struct AutoFrameOptions {
     c.anneal.enabled = false;
     return c;
   }();
-  int refine_candidates = 4;    // best distinct coarse poses refined onto the reference surface
-  double distinct_deg = 20.0;   // poses closer than this are the same candidate
-  int refine_points = 3000;     // scan points in the point-to-surface refinement
-  SurfaceRefineOptions refine;  // [frame.refine]: that refinement, with scale
+  int refine_candidates = 4;                           // best distinct coarse poses refined onto the reference surface
+  double distinct_deg = 20.0;                          // poses closer than this are the same candidate
+  int refine_points = 3000;                            // scan points in the point-to-surface refinement
+  SurfaceRefineOptions refine{.stall_iterations = 3};  // [frame.refine]: that refinement, with scale
   // The refinement alternates with stretching the reference along its own
   // axes (product 1, each factor within 1 +/- max_stretch), so that heads
   // of other proportions fit: another cephalic index, vault height, face.

@@ -256,6 +256,13 @@ struct SurfaceRefineOptions {
   double tukey_c = 0.0;
   bool estimate_scale = true;  // similarity (true) or rigid
   int closest_point_candidates = 6;
+  // > 0: a phase also ends when its RMS residual has not fallen below its
+  // best by stall_mm for this many iterations in a row. A pose that fits
+  // poorly (a wrong candidate, another head's shape) slides along a flat
+  // optimum with steps of 0.05-0.5 mm that never reach tolerance_mm, and
+  // would otherwise run all max_iterations. 0: off.
+  int stall_iterations = 0;
+  double stall_mm = 0.005;
 
   template <class V>
   void visit(V& v) {
@@ -265,6 +272,8 @@ struct SurfaceRefineOptions {
     v("tukey_c", tukey_c);
     v("estimate_scale", estimate_scale);
     v("closest_point_candidates", closest_point_candidates);
+    v("stall_iterations", stall_iterations);
+    v("stall_mm", stall_mm);
   }
 };
 
@@ -272,9 +281,10 @@ struct SurfaceRefineResult {
   MatrixX3d moved;        // #moving x 3, in the target's frame
   Similarity similarity;  // moving (as given) -> moved
   int iterations = 0;
-  bool converged = false;
-  double rms_mm = 0.0;    // RMS point-to-plane residual over the points used, mm
-  Eigen::Index used = 0;  // points with a closest point inside the target
+  bool converged = false;  // the steps fell below tolerance_mm
+  bool stalled = false;    // ended by the stall rule instead
+  double rms_mm = 0.0;     // RMS point-to-plane residual over the points used, mm
+  Eigen::Index used = 0;   // points with a closest point inside the target
 };
 
 // `moving`: #points x 3 already roughly on `target` (mm, the target's frame).
