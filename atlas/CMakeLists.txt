@@ -13,6 +13,7 @@ add_library(cranio_atlas
   src/store_common.cpp
   src/store_init.cpp
   src/store_read.cpp
+  src/member_measures.cpp
   src/store_rebuild.cpp
   src/stored_face.cpp
   src/streaming_average.cpp)

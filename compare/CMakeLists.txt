@@ -17,6 +17,7 @@ add_library(cranio_compare
   src/nose_tip.cpp
   src/symmetry_plane_search.cpp
   src/compare_surfaces.cpp
+  src/measure_head.cpp
   src/registration_quality.cpp
   src/curvature_difference.cpp
   src/false_color.cpp

@@ -14,6 +14,7 @@ configure_file(src/presets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/presets.
 
 add_library(cranio_pipeline
   src/atlas/atlas_add.cpp
+  src/atlas/member_measures.cpp
   src/atlas/atlas_commands.cpp
   src/atlas/atlas_report.cpp
   src/compare/compare_metrics.cpp

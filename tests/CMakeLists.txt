@@ -58,8 +58,8 @@ cranio_test_binary(cranio_pipeline_tests DICOM SOURCES test_config.cpp test_pipe
   test_ct_surface.cpp test_mesh_tools.cpp test_findings.cpp
   LIBS cranio_pipeline cranio_test_ct_cases SQLite::SQLite3)
 cranio_test_binary(cranio_cli_tests DICOM SOURCES test_cli.cpp test_recorded_config.cpp test_environment_errors.cpp
-  test_fuzz_targets.cpp test_workflow.cpp test_follow_up.cpp
-  LIBS cranio_pipeline)
+  test_fuzz_targets.cpp test_workflow.cpp test_follow_up.cpp test_member_ranges.cpp
+  LIBS cranio_pipeline SQLite::SQLite3)
 # White-box tests of registration internals (the E-step's radius grid) and
 # of the mask's distance transform.
 target_include_directories(cranio_registration_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)

@@ -29,7 +29,8 @@ std::string parameters_text(const AtlasOptions& o) {
   // The face cut and its plane are the store's (meta), not a bin's.
   std::erase_if(doc.sections, [](const auto& kv) {
     const std::string& name = kv.first;
-    return name == "atlas.store" || name.rfind("atlas.face_cut", 0) == 0 || name.rfind("atlas.face_plane", 0) == 0;
+    return name == "atlas.store" || name == "atlas.member_measures" || name.rfind("atlas.face_cut", 0) == 0 ||
+           name.rfind("atlas.face_plane", 0) == 0;
   });
   return to_toml(doc);
 }

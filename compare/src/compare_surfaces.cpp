@@ -5,7 +5,6 @@
 #include <cranio/core/mesh_info.h>
 
 #include <chrono>
-#include <limits>
 
 namespace cranio {
 namespace {
@@ -72,32 +71,17 @@ Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOpt
   c.dc = curvature_differences(c.a_features, c.b_features, c.registration.correspondence, o.curvature);
   c.changed = changed_area(c.dc, c.a_features, o.curvature);
   c.seconds.differences = lap();
-  c.a_indices = head_indices(c.a_head, o.indices);
-  c.b_indices = head_indices(c.b_head, o.indices);
-  c.seconds.indices = lap();
-  c.a_thesis_scores =
-      flatness_scores(c.a_features.vertex_normals, c.a_features.H, c.a_features.vertex_area, o.histogram, o.curvature);
-  c.b_thesis_scores =
-      flatness_scores(c.b_features.vertex_normals, c.b_features.H, c.b_features.vertex_area, o.histogram, o.curvature);
-  c.a_scores = c.a_thesis_scores;
-  c.b_scores = c.b_thesis_scores;
-  if (o.flatness_measure == FlatnessMeasure::SectorVolume)
-    for (auto [scores, ix, head] :
-         {std::tuple{&c.a_scores, &c.a_indices, &c.a_head}, std::tuple{&c.b_scores, &c.b_indices, &c.b_head}}) {
-      // Sector volumes are shares of the whole head's volume: a partial
-      // scan (no closed section) has no whole. The histogram scores need no
-      // closed surface and stay, under thesis_3_14.
-      if (!ix->unavailable.contains("cephalic_index")) {
-        *scores = sector_scores(*head, o.sectors, o.histogram);
-        continue;
-      }
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      scores->LAFS = scores->RAFS = scores->LPFS = scores->RPFS = scores->AS = scores->PAS = nan;
-      ix->unavailable["flatness"] =
-          "the sector-volume flatness needs a closed head (no closed cross-section); the thesis 3.14 histogram "
-          "scores are given";
-    }
-  c.seconds.scores = lap();
+  for (auto [head, features, indices, scores, thesis] :
+       {std::tuple{&c.a_head, &c.a_features, &c.a_indices, &c.a_scores, &c.a_thesis_scores},
+        std::tuple{&c.b_head, &c.b_features, &c.b_indices, &c.b_scores, &c.b_thesis_scores}}) {
+    HeadMeasures m = measure_head(*head, *features, o);
+    *indices = std::move(m.indices);
+    *scores = std::move(m.scores);
+    *thesis = std::move(m.thesis_scores);
+    c.seconds.indices += m.indices_seconds;
+    c.seconds.scores += m.scores_seconds;
+  }
+  (void)lap();
   return c;
 }
 

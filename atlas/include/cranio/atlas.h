@@ -14,6 +14,7 @@
 #include <cranio/surface.h>
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,6 +92,19 @@ struct AtlasQualityOptions {
   }
 };
 
+// A patient's measures placed among the bin's members' (the store keeps
+// each member's indices and scores; docs/indices.md, "Among the atlas bin").
+struct MemberMeasureOptions {
+  // A measure is placed when at least this many members give it: a mean and
+  // an SD of fewer say nothing.
+  int min_members = 3;
+
+  template <class V>
+  void visit(V& v) {
+    v("min_members", min_members);
+  }
+};
+
 struct AtlasOptions {
   // theta = exp(-alpha * d) / n, d in mm between the atlas vertex and its
   // match, n the member count including the new one (docs/atlas.md).
@@ -146,7 +160,8 @@ struct AtlasOptions {
   // taken in, so that the cut follows the head and not the scan's pose
   // (docs/atlas.md, "Face cut"). Part of the store's face-cut parameters.
   MirrorPlaneOptions face_plane;
-  AtlasQualityOptions quality;  // [atlas.quality]
+  AtlasQualityOptions quality;           // [atlas.quality]
+  MemberMeasureOptions member_measures;  // [atlas.member_measures]: not part of a bin's parameters
 
   // The keys of [atlas] itself; the nested sections are visited by the
   // settings tree.
@@ -175,6 +190,7 @@ struct AtlasOptions {
     s.section("face_cut", face_cut);
     s.section("face_plane", face_plane);
     s.section("quality", quality);
+    s.section("member_measures", member_measures);
     s.shared("registration", registration);
     s.shared("features", features);
   }
@@ -457,6 +473,29 @@ std::vector<BinSummary> list_store(const std::string& folder);
 BinSummary show_bin(const std::string& folder, const std::string& bin);
 Atlas load_atlas(const std::string& folder, const std::string& bin);
 CheckReport check_store(const std::string& folder);
+
+// The measures of a bin's members (indices, flatness and asymmetry scores),
+// kept so that a patient's can be placed among them. The pipeline measures
+// (the atlas stage measures no heads); `method` names how (a digest of the
+// measuring settings), and rows of another method count as missing.
+struct MemberMeasures {
+  int position = 0;                      // merge order, 1 = the template
+  std::map<std::string, double> values;  // by measure name; one the member does not give is absent
+};
+// The bin's members' positions and stored surfaces (LPS, mm; without the
+// face when the store cuts faces), in merge order, for `positions` (empty:
+// every member). Throws InputError for an unknown bin.
+std::vector<std::pair<int, Mesh>> read_bin_surfaces(const std::string& folder, const std::string& bin,
+                                                    const std::vector<int>& positions = {});
+// Every member's measures of this method, in merge order (none in a store
+// that has never kept any).
+std::vector<MemberMeasures> read_member_measures(const std::string& folder, const std::string& bin,
+                                                 const std::string& method);
+// Replaces the members' rows, in one transaction. Throws InputError for a
+// position the bin does not have; EnvironmentError when the catalog cannot
+// be written (a read-only store).
+void record_member_measures(const std::string& folder, const std::string& bin, const std::string& method,
+                            const std::vector<MemberMeasures>& measures, const StoreOptions& store = {});
 
 // Re-merges the bin's recorded members in their recorded order and stores
 // the result as a new revision. Returns the largest vertex difference to the

@@ -716,6 +716,23 @@ struct Comparison {
   CompareSeconds seconds;
 };
 
+// The measures of one head surface that the comparison reports for each
+// scan: its indices and its flatness and asymmetry scores
+// (options.flatness_measure; the thesis 3.13/3.14 scores always).
+struct HeadMeasures {
+  HeadIndices indices;
+  FlatnessScores scores, thesis_scores;
+  double indices_seconds = 0.0, scores_seconds = 0.0;  // wall time of each part
+};
+// `head`: a surface in the head frame, `features` its own. A partial scan
+// (no closed section) has no sector-volume scores: they are NaN and
+// indices.unavailable["flatness"] says why.
+HeadMeasures measure_head(const Mesh& head, const MeshFeatures& features, const CompareOptions& options = {});
+// The same for a surface in LPS (mm), decimated by options.decimation and
+// its features computed by options.features, as compare_surfaces treats
+// scan a: what an atlas member is measured with.
+HeadMeasures measure_head(const Mesh& lps, const CompareOptions& options = {});
+
 // Throws InputError for meshes that are not heads in mm or otherwise
 // unusable; its context's role says which surface ("a" or "b").
 Comparison compare_surfaces(const Mesh& a_lps, const Mesh& b_lps, const CompareOptions& options = {});

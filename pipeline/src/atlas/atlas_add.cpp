@@ -54,6 +54,9 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
     if (e.context().role == "member" && e.context().file.empty()) throw with_file(e, rq.input);
     throw;
   }
+  // The new member's indices and scores, kept for placing patients among
+  // the bin's members (and any earlier member's the store lacks).
+  out.members_measured = bin_member_measures(rq.store, out.result.bin, run).measured_now;
   return out;
 }
 

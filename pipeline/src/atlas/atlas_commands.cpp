@@ -39,7 +39,8 @@ void to_json(nlohmann::json& j, const AtlasAddRun& run) {
        {"members", r.members},
        {"frame", input_frame_json(run.frame)},
        {"measures", merge_measures_json(r.measures)},
-       {"face", {{"cut", r.face.cut}, {"found", r.face.found}, {"removed_area_mm2", r.face.removed_area_mm2}}}};
+       {"face", {{"cut", r.face.cut}, {"found", r.face.found}, {"removed_area_mm2", r.face.removed_area_mm2}}},
+       {"members_measured", run.members_measured}};
 }
 std::string atlas_add_text(const AtlasAddRun& run) {
   const AddResult& r = run.result;
@@ -145,14 +146,18 @@ std::string atlas_export_text(const AtlasExportRun& r) {
 
 AtlasRebuildRun run_atlas_rebuild(const std::string& store, const std::string& bin, const Run& run) {
   (void)parse_bin(bin, run.settings.atlas);
-  return {bin, rebuild_bin(store, bin, run.settings.atlas)};
+  AtlasRebuildRun out{bin, rebuild_bin(store, bin, run.settings.atlas)};
+  out.members_measured = bin_member_measures(store, bin, run, true).measured_now;
+  return out;
 }
 void to_json(nlohmann::json& j, const AtlasRebuildRun& r) {
-  j = {{"bin", r.bin}, {"max_difference_mm", r.max_difference_mm}};
+  j = {{"bin", r.bin}, {"max_difference_mm", r.max_difference_mm}, {"members_measured", r.members_measured}};
 }
 std::string atlas_rebuild_text(const AtlasRebuildRun& r) {
-  return strf("bin %s rebuilt; largest vertex difference to the previous revision %.3g mm\n", r.bin.c_str(),
-              r.max_difference_mm);
+  return strf(
+      "bin %s rebuilt; largest vertex difference to the previous revision %.3g mm; %d members' indices and scores "
+      "measured\n",
+      r.bin.c_str(), r.max_difference_mm, r.members_measured);
 }
 
 void to_json(nlohmann::json& j, const AtlasReportRun& r) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 namespace cranio {
 namespace {
@@ -200,6 +201,53 @@ Finding change_finding(const Comparison& c) {
   return f;
 }
 
+// The finding's measure among the atlas bin's members (docs/indices.md,
+// "Among the atlas bin"). A measure without a published range (PAS, AS)
+// takes the bin's as its normal range.
+void add_bin_range(Finding& f, const BinPlacement& p, const char* pattern, const StandardOptions& o) {
+  f.bin = p;
+  if (!p.placed()) {
+    f.sentence += " The atlas bin " + p.bin + " has " + std::to_string(p.members) +
+                  " member(s) that give it: too few for a range (at least " +
+                  std::to_string(std::max(p.min_members, 2)) + ").";
+    return;
+  }
+  const std::string unit = f.unit.empty() ? "" : (f.unit == "%" ? " %" : " " + f.unit);
+  std::string text = " Among the " + std::to_string(p.members) + " members of the atlas bin " + p.bin + ": mean " +
+                     format(pattern, p.mean) + " +/- " + format(pattern, p.sd) + unit + ", z " + format("%+.1f", p.z) +
+                     ", above " + std::to_string(p.below) + " of them";
+  if (std::isfinite(f.value) && format(pattern, f.value) != format(pattern, p.value))
+    text += " (" + format(pattern, p.value) + unit + " as they are measured, without the face)";
+  f.sentence += text + ".";
+  if (std::isfinite(f.normal_low) || std::isfinite(f.z)) return;  // the published range stays the normal range
+  const double z_low = z_of_percentile(o.low_percentile), z_high = z_of_percentile(o.high_percentile);
+  f.normal_low = p.mean + z_low * p.sd;
+  f.normal_high = p.mean + z_high * p.sd;
+  f.normal_range = format(pattern, f.normal_low) + " to " + format(pattern, f.normal_high) + unit + " (atlas bin " +
+                   p.bin + ", P" + format("%.0f", o.low_percentile) + "-P" + format("%.0f", o.high_percentile) + ")";
+  f.z = p.z;
+  f.percentile = p.percentile;
+  f.outside_normal = p.z < z_low || p.z > z_high;
+  f.severity = f.outside_normal ? "outside the atlas bin's range" : "within the atlas bin's range";
+}
+
+void add_bin_ranges(std::vector<Finding>& findings, const AtlasComparison& a, const StandardOptions& o) {
+  static const std::map<std::string, std::pair<std::string, const char*>> kKeys{
+      {"CVAI", {"cvai_percent", "%.1f"}},
+      {"cephalic index", {"cephalic_index", "%.1f"}},
+      {"head circumference", {"head_circumference_cm", "%.1f"}},
+      {"Posterior asymmetry PAS", {"PAS", "%+.3f"}},
+      {"Anterior asymmetry AS", {"AS", "%+.3f"}},
+      {"volume above the measurement plane", {"volume_ml", "%.0f"}},
+  };
+  for (Finding& f : findings) {
+    const auto key = kKeys.find(f.measure);
+    if (key == kKeys.end()) continue;
+    const auto p = a.ranges.find(key->second.first);
+    if (p != a.ranges.end()) add_bin_range(f, p->second, key->second.second, o);
+  }
+}
+
 }  // namespace
 
 std::vector<Finding> comparison_findings(const CompareRun& run, const StandardOptions& o) {
@@ -209,6 +257,7 @@ std::vector<Finding> comparison_findings(const CompareRun& run, const StandardOp
   out.push_back(score_finding("Anterior asymmetry AS", c.a_scores.AS, "the left front", "the right front"));
   out.push_back(volume_finding(c.a_indices));
   out.push_back(run.atlas ? atlas_finding(*run.atlas, o) : change_finding(c));
+  if (run.atlas) add_bin_ranges(out, *run.atlas, o);
   return out;
 }
 
@@ -225,6 +274,7 @@ void to_json(nlohmann::json& j, const Finding& f) {
        {"severity", f.severity},
        {"outside_normal", f.outside_normal},
        {"sentence", f.sentence}};
+  if (f.bin) j["atlas_bin"] = *f.bin;
 }
 
 }  // namespace cranio

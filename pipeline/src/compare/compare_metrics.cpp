@@ -56,7 +56,13 @@ nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const st
       {"signed_distance_mm", {{"min", number(sd.min)}, {"max", number(sd.max)}, {"mean", number(sd.mean)}}},
       {"z", {{"min", number(z.min)}, {"max", number(z.max)}}},
       {"most_inside_head_frame_mm", at(sd.argmin)},
-      {"lowest_z_head_frame_mm", at(z.argmin)}};
+      {"lowest_z_head_frame_mm", at(z.argmin)},
+      {"member_ranges", a.ranges},
+      {"member_measures",
+       {{"members", a.member_measures.members.size()},
+        {"measured_now", a.member_measures.measured_now},
+        {"recorded", a.member_measures.recorded},
+        {"not_recorded", a.member_measures.not_recorded}}}};
   if (!store.empty()) j["store"] = store;  // a path: only with --keep-identifiers
   return j;
 }

@@ -42,6 +42,22 @@ class Placer {
   std::vector<Mesh> reference_;
 };
 
+// Scan a's measures among the bin's members': measured as they are, without
+// the face when the store cuts faces (the comparison's own otherwise).
+void place_among_bin(const std::string& store, const Mesh& a_lps, const Run& run, AtlasComparison& out,
+                     const Comparison& c) {
+  const Settings& s = run.settings;
+  out.member_measures = bin_member_measures(store, out.bin, run);
+  HeadMeasures a;
+  if (store_keeps_face(store)) {
+    a.indices = c.a_indices;
+    a.scores = c.a_scores;
+  } else {
+    a = measure_head(store_face_cut(a_lps, s.atlas).mesh, s.compare);
+  }
+  out.ranges = place_among_members(head_measure_values(a), out.member_measures, s.atlas.member_measures);
+}
+
 }  // namespace
 
 GrowthCurve pipeline_detail::ci_curve(const GrowthReferenceOptions& o) {
@@ -104,7 +120,10 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
                            pipeline_detail::ci_curve(s.compare.indices.reference), s.compare.indices.reference);
   out.standards = standard_measures(ix, rq.age_months, rq.sex);
   pipeline_detail::make_output_folder(rq.out_dir);
-  if (atlas) out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
+  if (atlas) {
+    out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
+    place_among_bin(rq.atlas_store, a, run, *out.atlas, out.comparison);
+  }
   out.findings = comparison_findings(out);
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
   pipeline_detail::draw_comparison_pictures(out, rq.out_dir, s);

@@ -35,6 +35,7 @@ struct AtlasAddRun {
   AddResult result;
   InputFrame frame;
   Eigen::Index vertices = 0;  // of the added surface
+  int members_measured = 0;   // the bin's members whose indices and scores were measured and kept (the new one)
 };
 AtlasAddRun run_atlas_add(const AtlasAddRequest& request, const Run& run);
 void to_json(nlohmann::json& j, const AtlasAddRun& r);
@@ -88,6 +89,7 @@ std::string atlas_export_text(const AtlasExportRun& r);
 struct AtlasRebuildRun {
   std::string bin;
   double max_difference_mm = 0.0;  // to the previous revision
+  int members_measured = 0;        // every member's indices and scores measured again and kept
 };
 AtlasRebuildRun run_atlas_rebuild(const std::string& store, const std::string& bin, const Run& run);
 void to_json(nlohmann::json& j, const AtlasRebuildRun& r);

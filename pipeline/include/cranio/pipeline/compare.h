@@ -4,6 +4,9 @@
 
 #include <cranio/pipeline/input_frame.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace cranio {
 
 // ---------------------------------------------------------------------------
@@ -40,6 +43,51 @@ nlohmann::json standard_measures_json(const StandardMeasures& measures);
 // One line: "CVAI 7.4 % (CHOA level 3: ...), CVA 9.1 mm; CI 84.0 (...); HC ...".
 std::string standard_measures_text(const StandardMeasures& measures);
 
+// A measure of scan a placed among an atlas bin's members' (docs/indices.md,
+// "Among the atlas bin"): NaN / 0 where too few members give it.
+struct BinPlacement {
+  std::string bin;
+  int members = 0;      // members that give the measure
+  int min_members = 3;  // fewer: no range ([atlas.member_measures])
+  // Scan a's value measured as the members are: without its face when the
+  // store cuts faces (it may then differ from the finding's value).
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double sd = std::numeric_limits<double>::quiet_NaN();  // sample SD of the members
+  double z = std::numeric_limits<double>::quiet_NaN();   // (value - mean) / sd
+  // Mid-rank percentile among the members: 100 (below + equal / 2) / members.
+  double percentile = std::numeric_limits<double>::quiet_NaN();
+  int below = 0;  // members below the value
+  [[nodiscard]] bool placed() const { return members >= std::max(min_members, 2) && std::isfinite(z); }
+};
+void to_json(nlohmann::json& j, const BinPlacement& p);
+
+// A bin's members' measures, by the settings of this run.
+struct BinMemberMeasures {
+  std::string bin;
+  std::vector<MemberMeasures> members;  // every member's, in merge order
+  int measured_now = 0;                 // members measured by this call (none kept, or kept by other settings)
+  bool recorded = true;                 // false: the store could not be written; measured for this run only
+  std::string not_recorded;             // why
+};
+// The measures the store keeps per member and places scan a's among:
+// cvai_percent, cva_mm, cephalic_index, head_circumference_cm, volume_ml,
+// PAS, AS (NaN ones absent).
+std::map<std::string, double> head_measure_values(const HeadMeasures& measures);
+// The settings' digest that names how members are measured ([compare] but
+// its registration, refinement and quality gate).
+std::string member_measure_method(const Settings& settings);
+// The bin's members' measures: read from the store, and measured from their
+// stored surfaces (as measure_head does) where the store has none by these
+// settings, or for every member with `remeasure`; then recorded. A store
+// that cannot be written keeps them for this run only (`recorded` false).
+BinMemberMeasures bin_member_measures(const std::string& store, const std::string& bin, const Run& run,
+                                      bool remeasure = false);
+// Each of scan a's measures among the members'.
+std::map<std::string, BinPlacement> place_among_members(const std::map<std::string, double>& values,
+                                                        const BinMemberMeasures& bin,
+                                                        const MemberMeasureOptions& options);
+
 // One line of the report's findings block (docs/report.md): a measure of
 // scan a with the normal range for the child's age and sex, its z-score and
 // percentile there, its severity class and one plain sentence. Numbers are
@@ -56,15 +104,21 @@ struct Finding {
   std::string severity;  // "moderate (CHOA level 3)", "within P3-P97", ...
   bool outside_normal = false;
   std::string sentence;  // "Right posterior flattening, moderate: CVAI 7.4 % (CHOA level 3) ..."
+  // With an atlas: the measure among the bin's members. For a measure with
+  // no published range (PAS, AS) this range is its normal range.
+  std::optional<BinPlacement> bin;
 };
 void to_json(nlohmann::json& j, const Finding& f);
 
-// The deviation of a scan from an atlas bin's mean, on the atlas's vertices.
+// The deviation of a scan from an atlas bin's mean, on the atlas's vertices,
+// and scan a's measures among the bin's members'.
 struct AtlasComparison {
   std::string bin;
   int members = 0;
   Atlas moved;  // the atlas mean moved onto the scan (its vertex order kept)
   AtlasDeviation deviation;
+  BinMemberMeasures member_measures;
+  std::map<std::string, BinPlacement> ranges;  // by head_measure_values' names
 };
 
 // What metrics.json records beside the numbers: how the inputs are named
