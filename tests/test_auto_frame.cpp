@@ -177,38 +177,6 @@ TEST(AutoFrame, AHeadWithShouldersAndAHairCapComesBack) {
   EXPECT_GT(o.e.fit_median_mm, 0.5);
 }
 
-// Real data: the skin of the adult head and neck CT in ../shared/data/headsq
-// (64 x 64 x 93 voxels of 3.2 x 3.2 x 1.5 mm, cut by the field of view at
-// the crown and below the chin), through the CT chain. Its orientation is
-// not documented; VTK's example that renders it (Medical1) looks at the face
-// from -y with -z up, so the face points to -y and the crown to -z. The
-// estimate must be the same frame from any pose, put the face anterior and
-// the crown superior, and not claim more than it knows: an adult head
-// against infant references, and a third of the scan (neck, cut faces)
-// off them.
-TEST(AutoFrame, TheRealAdultCtHeadGetsOneFrameFromAnyPose) {
-  if (!has_shared_data()) GTEST_SKIP() << "SKIPPED: ../shared/data missing, the real CT head is not tested";
-  const Mesh skin = run_ct_pipeline((shared_data() / "headsq" / "headsq.nhdr").string()).surface.mesh;
-  const Outcome base = run(skin, Similarity{});
-  print("headsq as read", 0, base);
-  const Eigen::Matrix3d R0 = base.e.to_lps.R;
-  const Eigen::Vector3d anterior = R0 * Eigen::Vector3d(0, -1, 0), superior = R0 * Eigen::Vector3d(0, 0, -1);
-  std::printf("  the data's face direction in the estimate's LPS: %.2f %.2f %.2f, its crown: %.2f %.2f %.2f\n",
-              anterior.x(), anterior.y(), anterior.z(), superior.x(), superior.y(), superior.z());
-  EXPECT_GT(anterior.dot(Eigen::Vector3d(0, -1, 0)), std::cos(30.0 * std::numbers::pi / 180.0));  // LPS: -y anterior
-  EXPECT_GT(superior.dot(Eigen::Vector3d(0, 0, 1)), std::cos(30.0 * std::numbers::pi / 180.0));
-  EXPECT_NE(base.e.confidence, "low");
-  for (std::uint32_t seed = 71; seed <= 73; ++seed) {
-    const Similarity T = pose(seed, 180.0);
-    const Outcome o = run(skin, T);
-    print("headsq", static_cast<int>(seed), o);
-    const double apart = angle_deg(o.e.to_lps.R * T.R * R0.transpose());
-    std::printf("  frame %.2f deg from the unmoved scan's\n", apart);
-    EXPECT_LE(apart, 1.0) << seed;
-    EXPECT_EQ(o.e.confidence, base.e.confidence) << seed;
-  }
-}
-
 // A 3dMD-like partial scan: the face and the front of the head only.
 TEST(AutoFrame, APartialScanOfTheFaceAndForehead) {
   const Mesh head = infant_head(face_head(3)).mesh;

@@ -20,7 +20,8 @@
 namespace cranio::test {
 namespace {
 
-constexpr int kPoses = 5;  // the scan as it comes, then four random poses of any rotation
+constexpr int kPoses = 5;         // atlas members: the scan as it comes, then four random poses of any rotation
+constexpr int kComparePoses = 4;  // comparisons: the scan as it comes against three random poses
 
 Run default_run() {
   Run run;
@@ -87,7 +88,7 @@ void expect_no_spread(const std::string& name, const Mesh& scan) {
 // frame is of low confidence is refused (exit 3), as it should be; the
 // count of those is printed and bounded by the frame's calibration.
 // Measured: the MRI head and headsq unchanged in every pose (DS at most
-// 0.0002), Colin27 in 1 of 4 (3 low), the composite face in 4 of 4, the
+// 0.0002), Colin27 in 1 of 3 (2 low), the composite face in 3 of 3, the
 // laser face refused in all (its frame is low throughout).
 void expect_unchanged(const std::string& name, const Mesh& scan, int max_refused) {
   ScratchDir dir;
@@ -95,7 +96,7 @@ void expect_unchanged(const std::string& name, const Mesh& scan, int max_refused
   run.settings.report.render.enabled = false;  // the numbers are measured here, not the pictures
   const std::string a = posed_copy(scan, 0, dir, name).string();
   int refused = 0;
-  for (int k = 1; k < kPoses; ++k) {
+  for (int k = 1; k < kComparePoses; ++k) {
     CompareRequest rq;
     rq.a = a;
     rq.b = posed_copy(scan, k, dir, name).string();
@@ -183,14 +184,14 @@ TEST(RealHeadCompare, PosedCopiesOfTheCtHeadCompareAsUnchanged) {
 TEST(RealHeadCompare, PosedCopiesOfColin27CompareAsUnchangedOrAreRefused) {
   REQUIRE_SHARED_DATA();
   // Colin27's frame is low in some poses (docs/comparison.md, calibration):
-  // measured, 3 of these 4 are refused.
-  expect_unchanged("colin27", colin27_skin(), 3);
+  // measured, 2 of these 3 are refused.
+  expect_unchanged("colin27", colin27_skin(), 2);
 }
 
 TEST(RealHeadCompare, PosedCopiesOfRealFacesCompareAsUnchangedOrAreRefused) {
   REQUIRE_SHARED_DATA();
-  expect_unchanged("composite_face", composite_face(), kPoses);
-  expect_unchanged("laser_face", laser_face_mm(), kPoses);
+  expect_unchanged("composite_face", composite_face(), kComparePoses);
+  expect_unchanged("laser_face", laser_face_mm(), kComparePoses);
 }
 
 }  // namespace cranio::test

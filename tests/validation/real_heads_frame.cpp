@@ -50,6 +50,10 @@ struct Case {
 };
 
 constexpr int kPoses = 7;  // the scan as it comes, then six random poses
+// The bundled template and the generated heads carry their frame exactly
+// and are posed from any rotation by the AutoFrame tests already: three
+// poses here put them in the calibration table.
+constexpr int kKnownFramePoses = 3;
 
 const std::vector<Mesh>& references() {
   static const std::vector<Mesh> refs = default_frame_references(HeadOptions{}, FaceCutOptions{});
@@ -64,12 +68,12 @@ struct Row {
 
 // Runs the frame on the case in kPoses poses and checks the calibration:
 // "high" only within 3 degrees, "medium" only within 5.
-std::vector<Row> run_case(const Case& c) {
+std::vector<Row> run_case(const Case& c, int poses = kPoses) {
   std::vector<const Mesh*> refs;
   for (const Mesh& r : references()) refs.push_back(&r);
   std::vector<Row> rows;
   Eigen::Matrix3d first = Eigen::Matrix3d::Identity();
-  for (int k = 0; k < kPoses; ++k) {
+  for (int k = 0; k < poses; ++k) {
     const Similarity T =
         k == 0 ? Similarity{}
                : random_pose(900 + 17 * static_cast<std::uint32_t>(k), 180.0, 60.0, Eigen::Vector3d::Zero());
@@ -172,7 +176,14 @@ TEST(RealHeadFrame, CtHead) {
   REQUIRE_SHARED_DATA();
   const Case c{"headsq", "CT head and neck, adult", headsq_skin(), orientation_to_lps("RPI"), false};
   const std::vector<Row> rows = run_case(c);
-  EXPECT_GE(count_right(rows), kPoses - 1);
+  // Measured: right, medium and within 0.1 degrees of the unposed frame in
+  // every pose.
+  EXPECT_EQ(count_right(rows), kPoses);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_NE(rows[k].confidence, "low") << "pose " << k;
+    EXPECT_EQ(rows[k].confidence, rows[0].confidence) << "pose " << k;
+    EXPECT_LE(rows[k].consistency_deg, 1.0) << "pose " << k;
+  }
 }
 
 // Colin27: a complete adult head from MRI, in MNI space (read as LPS). The
@@ -212,8 +223,8 @@ TEST(RealHeadFrame, InfantTemplateVault) {
   REQUIRE_SHARED_DATA();
   const Mesh m = read_mesh(shared_data() / "infant-template" / "CutExternalHeadSurface.vtp");
   const Case c{"infant_template", "vault only, infant", m, orientation_to_lps("RAS"), true};
-  const std::vector<Row> rows = run_case(c);
-  EXPECT_GE(count_right(rows), kPoses - 1);
+  const std::vector<Row> rows = run_case(c, kKnownFramePoses);
+  EXPECT_EQ(count_right(rows), kKnownFramePoses);
 }
 
 // Generated: a head with a face and a vault cut at the brow, in LPS.
@@ -225,11 +236,12 @@ TEST(RealHeadFrame, GeneratedHeadAndVault) {
   h.width_mm = 112.0;
   const Mesh head = infant_head(h).mesh;
   const std::vector<Row> a =
-      run_case({"generated_head", "complete head, infant", head, Eigen::Matrix3d::Identity(), true});
-  EXPECT_EQ(count_right(a), kPoses);
+      run_case({"generated_head", "complete head, infant", head, Eigen::Matrix3d::Identity(), true}, kKnownFramePoses);
+  EXPECT_EQ(count_right(a), kKnownFramePoses);
   const std::vector<Row> b =
-      run_case({"generated_vault", "vault only, infant", face_cut(head).mesh, Eigen::Matrix3d::Identity(), true});
-  EXPECT_GE(count_right(b), kPoses - 1);
+      run_case({"generated_vault", "vault only, infant", face_cut(head).mesh, Eigen::Matrix3d::Identity(), true},
+               kKnownFramePoses);
+  EXPECT_EQ(count_right(b), kKnownFramePoses);
 }
 
 }  // namespace cranio::test
