@@ -98,6 +98,53 @@ TEST(CliFollowUp, FourVisitsGiveTheTrajectoryTheyWereMadeWith) {
   EXPECT_TRUE(fs::exists(dir / "out/config.toml"));
 }
 
+// With --atlas, the latest visit's findings place it among its bin's
+// members (docs/indices.md, "Among the atlas bin"): three girls of 10
+// months, 106 to 110 mm wide; the child's last visit is wider than all.
+TEST(CliFollowUp, WithAnAtlasTheLatestVisitIsPlacedAmongItsBinsMembers) {
+  ScratchDir dir;
+  const std::string store = (dir / "store").string();
+  ASSERT_EQ(run_cranio("atlas init " + store).exit_code, 0);
+  for (int i = 0; i < 3; ++i) {
+    HeadOptions o;
+    o.vertices = 6000;
+    o.seed = 30 + i;
+    o.width_mm = 106.0 + 2.0 * i;
+    write_mesh(infant_head(o).mesh, dir / "m.ply");
+    const RunResult add =
+        run_cranio("atlas add " + store + " " + (dir / "m.ply").string() + " --age-months 10 --sex F");
+    ASSERT_EQ(add.exit_code, 0) << add.err;
+  }
+  for (int k = 0; k < 2; ++k) {
+    HeadOptions o;
+    o.vertices = 6000;
+    o.seed = 40;
+    o.width_mm = 118.0 + 2.0 * k;
+    write_mesh(infant_head(o).mesh, dir / ("v" + std::to_string(k + 1) + ".ply"));
+  }
+  write_file(dir / "c.toml", "[report.render]\nenabled = false\n");  // numbers, not pictures
+  const RunResult r = run_cranio("--config " + (dir / "c.toml").string() + " follow-up --visit " +
+                                 (dir / "v1.ply").string() + ":9.5 --visit " + (dir / "v2.ply").string() +
+                                 ":11 --sex F --atlas " + store + " -o " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json m = nlohmann::json::parse(read_file(dir / "out/metrics.json"));
+  bool placed = false;
+  for (const nlohmann::json& f : m["latest_findings"])
+    if (f["measure"] == "cephalic index") {
+      placed = true;
+      std::printf("latest visit: %s\n", f["sentence"].get<std::string>().c_str());
+      ASSERT_TRUE(f.contains("atlas_bin")) << f.dump();
+      EXPECT_EQ(f["atlas_bin"]["bin"], "F_9-12m");
+      EXPECT_EQ(f["atlas_bin"]["members"], 3);
+      EXPECT_EQ(f["atlas_bin"]["below"], 3);
+      EXPECT_GT(f["atlas_bin"]["z"].get<double>(), 1.0);
+      EXPECT_NE(f["sentence"].get<std::string>().find("Among the 3 members of the atlas bin F_9-12m"),
+                std::string::npos)
+          << f["sentence"];
+    }
+  EXPECT_TRUE(placed) << m["latest_findings"].dump();
+}
+
 TEST(CliFollowUp, OneVisitOrABadVisitIsRefusedWithTheFix) {
   ScratchDir dir;
   HeadOptions o;
