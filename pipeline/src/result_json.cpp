@@ -1,6 +1,8 @@
 // JSON (and text) forms of stage results: the --json summaries and metrics.json.
 #include <cranio/pipeline.h>
 
+#include "outputs.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -103,11 +105,10 @@ nlohmann::json merge_measures_json(const MergeMeasures& m) {
 }
 
 nlohmann::json member_quality_json(const MemberQuality& q) {
-  const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   return {{"passed", q.passed},
           {"rms_mm", q.rms_mm},
           {"rms_limit_mm", q.rms_limit_mm},
-          {"bin_median_rms_mm", finite(q.bin_median_rms_mm)},
+          {"bin_median_rms_mm", pipeline_detail::finite_or_null(q.bin_median_rms_mm)},
           {"overlap", q.overlap},
           {"overlap_distance_mm", q.overlap_distance_mm},
           {"rotation_deg", q.rotation_deg},

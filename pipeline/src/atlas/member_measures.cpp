@@ -4,6 +4,8 @@
 #include <cranio/core.h>
 #include <cranio/pipeline.h>
 
+#include "outputs.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -20,13 +22,11 @@ std::map<std::string, double> head_measure_values(const HeadMeasures& m) {
       {"PAS", m.scores.PAS},
       {"AS", m.scores.AS},
   };
+  // An index the surface does not give is NaN (HeadIndices), and so is
+  // every one derived from it.
   std::map<std::string, double> out;
-  for (const auto& [name, value] : all) {
-    const bool unavailable = (name == "cvai_percent" || name == "cva_mm") ? ix.unavailable.contains("cvai")
-                             : name == "head_circumference_cm" ? ix.unavailable.contains("head_circumference_mm")
-                                                               : ix.unavailable.contains(name);
-    if (std::isfinite(value) && !unavailable) out[name] = value;
-  }
+  for (const auto& [name, value] : all)
+    if (std::isfinite(value)) out[name] = value;
   return out;
 }
 
@@ -116,15 +116,14 @@ std::map<std::string, BinPlacement> place_among_members(const std::map<std::stri
 }
 
 void to_json(nlohmann::json& j, const BinPlacement& p) {
-  auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   j = {{"bin", p.bin},
        {"members", p.members},
        {"min_members", p.min_members},
-       {"value", finite(p.value)},
-       {"mean", finite(p.mean)},
-       {"sd", finite(p.sd)},
-       {"z", finite(p.z)},
-       {"percentile", finite(p.percentile)},
+       {"value", pipeline_detail::finite_or_null(p.value)},
+       {"mean", pipeline_detail::finite_or_null(p.mean)},
+       {"sd", pipeline_detail::finite_or_null(p.sd)},
+       {"z", pipeline_detail::finite_or_null(p.z)},
+       {"percentile", pipeline_detail::finite_or_null(p.percentile)},
        {"below", p.below},
        {"placed", p.placed()}};
 }

@@ -3,6 +3,8 @@
 // one plain sentence, in the order a clinic reads them.
 #include <cranio/pipeline.h>
 
+#include "outputs.h"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -202,9 +204,10 @@ Finding change_finding(const Comparison& c) {
 }
 
 // The finding's measure among the atlas bin's members (docs/indices.md,
-// "Among the atlas bin"). A measure without a published range (PAS, AS)
-// takes the bin's as its normal range.
-void add_bin_range(Finding& f, const BinPlacement& p, const char* pattern, const StandardOptions& o) {
+// "Among the atlas bin"). A measure without a published range (PAS, AS,
+// the volume: `normal_range_from_bin`) takes the bin's as its normal range.
+void add_bin_range(Finding& f, const BinPlacement& p, const char* pattern, bool normal_range_from_bin,
+                   const StandardOptions& o) {
   f.bin = p;
   if (!p.placed()) {
     f.sentence += " The atlas bin " + p.bin + " has " + std::to_string(p.members) +
@@ -219,7 +222,7 @@ void add_bin_range(Finding& f, const BinPlacement& p, const char* pattern, const
   if (std::isfinite(f.value) && format(pattern, f.value) != format(pattern, p.value))
     text += " (" + format(pattern, p.value) + unit + " as they are measured, without the face)";
   f.sentence += text + ".";
-  if (std::isfinite(f.normal_low) || std::isfinite(f.z)) return;  // the published range stays the normal range
+  if (!normal_range_from_bin) return;  // the published range stays the normal range
   const double z_low = z_of_percentile(o.low_percentile), z_high = z_of_percentile(o.high_percentile);
   f.normal_low = p.mean + z_low * p.sd;
   f.normal_high = p.mean + z_high * p.sd;
@@ -232,19 +235,24 @@ void add_bin_range(Finding& f, const BinPlacement& p, const char* pattern, const
 }
 
 void add_bin_ranges(std::vector<Finding>& findings, const AtlasComparison& a, const StandardOptions& o) {
-  static const std::map<std::string, std::pair<std::string, const char*>> kKeys{
-      {"CVAI", {"cvai_percent", "%.1f"}},
-      {"cephalic index", {"cephalic_index", "%.1f"}},
-      {"head circumference", {"head_circumference_cm", "%.1f"}},
-      {"Posterior asymmetry PAS", {"PAS", "%+.3f"}},
-      {"Anterior asymmetry AS", {"AS", "%+.3f"}},
-      {"volume above the measurement plane", {"volume_ml", "%.0f"}},
+  struct Key {
+    std::string name;            // head_measure_values' name
+    const char* pattern;         // as the value is printed
+    bool normal_range_from_bin;  // no published range
+  };
+  static const std::map<std::string, Key> kKeys{
+      {"CVAI", {"cvai_percent", "%.1f", false}},
+      {"cephalic index", {"cephalic_index", "%.1f", false}},
+      {"head circumference", {"head_circumference_cm", "%.1f", false}},
+      {"Posterior asymmetry PAS", {"PAS", "%+.3f", true}},
+      {"Anterior asymmetry AS", {"AS", "%+.3f", true}},
+      {"volume above the measurement plane", {"volume_ml", "%.0f", true}},
   };
   for (Finding& f : findings) {
     const auto key = kKeys.find(f.measure);
     if (key == kKeys.end()) continue;
-    const auto p = a.ranges.find(key->second.first);
-    if (p != a.ranges.end()) add_bin_range(f, p->second, key->second.second, o);
+    const auto p = a.ranges.find(key->second.name);
+    if (p != a.ranges.end()) add_bin_range(f, p->second, key->second.pattern, key->second.normal_range_from_bin, o);
   }
 }
 
@@ -262,15 +270,14 @@ std::vector<Finding> comparison_findings(const CompareRun& run, const StandardOp
 }
 
 void to_json(nlohmann::json& j, const Finding& f) {
-  auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   j = {{"measure", f.measure},
-       {"value", finite(f.value)},
+       {"value", pipeline_detail::finite_or_null(f.value)},
        {"unit", f.unit},
-       {"normal_low", finite(f.normal_low)},
-       {"normal_high", finite(f.normal_high)},
+       {"normal_low", pipeline_detail::finite_or_null(f.normal_low)},
+       {"normal_high", pipeline_detail::finite_or_null(f.normal_high)},
        {"normal_range", f.normal_range},
-       {"z", finite(f.z)},
-       {"percentile", finite(f.percentile)},
+       {"z", pipeline_detail::finite_or_null(f.z)},
+       {"percentile", pipeline_detail::finite_or_null(f.percentile)},
        {"severity", f.severity},
        {"outside_normal", f.outside_normal},
        {"sentence", f.sentence}};

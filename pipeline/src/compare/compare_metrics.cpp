@@ -24,14 +24,13 @@ nlohmann::json side_json(const FlatnessScores& f, const FlatnessScores& thesis, 
   j["flatness_measure"] = sectors ? "sector_volume" : "thesis_histogram";
   j["flatness_units"] = sectors ? "share of the head volume" : "sum of c(H) weights (thesis 3.13)";
   j["thesis_3_14"] = scores_json(thesis);
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j.update(nlohmann::json{{"indices",
-                           {{"cephalic_index", number(ix.cephalic_index)},
-                            {"cvai", number(ix.cvai)},
-                            {"head_circumference_mm", number(ix.head_circumference_mm)},
-                            {"volume_ml", number(ix.volume_ml)},
-                            {"width_mm", number(ix.width_mm)},
-                            {"length_mm", number(ix.length_mm)},
+                           {{"cephalic_index", pipeline_detail::finite_or_null(ix.cephalic_index)},
+                            {"cvai", pipeline_detail::finite_or_null(ix.cvai)},
+                            {"head_circumference_mm", pipeline_detail::finite_or_null(ix.head_circumference_mm)},
+                            {"volume_ml", pipeline_detail::finite_or_null(ix.volume_ml)},
+                            {"width_mm", pipeline_detail::finite_or_null(ix.width_mm)},
+                            {"length_mm", pipeline_detail::finite_or_null(ix.length_mm)},
                             {"unavailable", ix.unavailable},
                             {"holes_filled", ix.holes_filled},
                             {"filled_area_mm2", ix.filled_area_mm2}}}});
@@ -46,15 +45,17 @@ nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const st
   auto at = [&](Eigen::Index v) {
     return v < 0 ? nlohmann::json(nullptr) : nlohmann::json{b_head.V(v, 0), b_head.V(v, 1), b_head.V(v, 2)};
   };
-  auto number = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
   const auto nv = static_cast<double>(a.deviation.signed_distance_mm.size());
   nlohmann::json j = {
       {"bin", a.bin},
       {"members", a.members},
       {"statistic", spread_name(a.moved.statistic)},
       {"covered_fraction", nv > 0 ? static_cast<double>(sd.count) / nv : 0.0},
-      {"signed_distance_mm", {{"min", number(sd.min)}, {"max", number(sd.max)}, {"mean", number(sd.mean)}}},
-      {"z", {{"min", number(z.min)}, {"max", number(z.max)}}},
+      {"signed_distance_mm",
+       {{"min", pipeline_detail::finite_or_null(sd.min)},
+        {"max", pipeline_detail::finite_or_null(sd.max)},
+        {"mean", pipeline_detail::finite_or_null(sd.mean)}}},
+      {"z", {{"min", pipeline_detail::finite_or_null(z.min)}, {"max", pipeline_detail::finite_or_null(z.max)}}},
       {"most_inside_head_frame_mm", at(sd.argmin)},
       {"lowest_z_head_frame_mm", at(z.argmin)},
       {"member_ranges", a.ranges},

@@ -3,6 +3,8 @@
 // circumference on the WHO standard for age and sex.
 #include <cranio/pipeline.h>
 
+#include "outputs.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -25,14 +27,13 @@ StandardMeasures standard_measures(const HeadIndices& ix, double age_months, con
 }
 
 nlohmann::json standard_measures_json(const StandardMeasures& m) {
-  auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-  nlohmann::json j = {{"cvai_percent", finite(m.cvai_percent)},
-                      {"cva_mm", finite(m.cva_mm)},
+  nlohmann::json j = {{"cvai_percent", pipeline_detail::finite_or_null(m.cvai_percent)},
+                      {"cva_mm", pipeline_detail::finite_or_null(m.cva_mm)},
                       {"choa_level", m.choa_level > 0 ? nlohmann::json(m.choa_level) : nlohmann::json()},
                       {"choa_scale",
                        "Children's Healthcare of Atlanta plagiocephaly severity: 1 < 3.5 <= 2 < 6.25 <= 3 < 8.75 <= 4 "
                        "<= 11 < 5 (CVAI %)"},
-                      {"cephalic_index", finite(m.cephalic_index)},
+                      {"cephalic_index", pipeline_detail::finite_or_null(m.cephalic_index)},
                       {"cephalic_index_class", m.cephalic_index_class},
                       {"cephalic_index_classes",
                        "dolichocephalic < 76 <= mesocephalic < 81 <= brachycephalic < 85.5 <= "

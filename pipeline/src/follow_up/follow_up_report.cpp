@@ -10,6 +10,7 @@
 #include "../compare/compare_outputs.h"
 #include "../compare/compare_report_parts.h"
 #include "follow_up_internal.h"
+#include "outputs.h"
 
 namespace cranio {
 namespace pipeline_detail {
@@ -219,32 +220,32 @@ void write_follow_up_report(const FollowUpRun& r, const FollowUpRequest& rq, con
 }  // namespace pipeline_detail
 
 void to_json(nlohmann::json& j, const FollowUpRun& r) {
-  auto finite = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   j = {{"sex", r.sex}, {"visits", nlohmann::json::array()}, {"changes", nlohmann::json::array()}};
   for (std::size_t k = 0; k < r.visits.size(); ++k) {
     const VisitMeasures& v = r.visits[k];
     const HeadIndices& ix = v.indices;
-    j["visits"].push_back({{"visit", k + 1},
-                           {"age_months", v.age_months},
-                           {"surface", v.surface},
-                           {"cephalic_index", finite(ix.cephalic_index)},
-                           {"cvai_percent", finite(ix.cvai)},
-                           {"head_circumference_mm", finite(ix.head_circumference_mm)},
-                           {"volume_ml", finite(ix.volume_ml)},
-                           {"AS", v.scores.AS},
-                           {"PAS", v.scores.PAS},
-                           {"standards", standard_measures_json(v.standards)},
-                           {"cephalic_index_reference",
-                            {{"placed", v.ci_reference.placed},
-                             {"z", finite(v.ci_reference.placed ? v.ci_reference.z : NAN)},
-                             {"percentile", finite(v.ci_reference.placed ? v.ci_reference.percentile : NAN)}}},
-                           {"findings", v.findings}});
+    j["visits"].push_back(
+        {{"visit", k + 1},
+         {"age_months", v.age_months},
+         {"surface", v.surface},
+         {"cephalic_index", pipeline_detail::finite_or_null(ix.cephalic_index)},
+         {"cvai_percent", pipeline_detail::finite_or_null(ix.cvai)},
+         {"head_circumference_mm", pipeline_detail::finite_or_null(ix.head_circumference_mm)},
+         {"volume_ml", pipeline_detail::finite_or_null(ix.volume_ml)},
+         {"AS", v.scores.AS},
+         {"PAS", v.scores.PAS},
+         {"standards", standard_measures_json(v.standards)},
+         {"cephalic_index_reference",
+          {{"placed", v.ci_reference.placed},
+           {"z", pipeline_detail::finite_or_null(v.ci_reference.placed ? v.ci_reference.z : NAN)},
+           {"percentile", pipeline_detail::finite_or_null(v.ci_reference.placed ? v.ci_reference.percentile : NAN)}}},
+         {"findings", v.findings}});
   }
   for (const VisitChange& c : r.changes)
     j["changes"].push_back({{"from", c.from},
                             {"to", c.to},
                             {"folder", "changes/" + c.folder},
-                            {"changed_area_percent", finite(c.changed_area_percent)},
+                            {"changed_area_percent", pipeline_detail::finite_or_null(c.changed_area_percent)},
                             {"registration_rms_mm", c.registration_rms_mm}});
   j["trend"] = r.trend;
   j["latest_findings"] = r.latest_findings;
