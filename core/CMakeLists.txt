@@ -10,6 +10,7 @@ add_library(cranio_core
   src/civil_date.cpp
   src/closest_point.cpp
   src/config.cpp
+  src/dicom_uid.cpp
   src/error.cpp
   src/head_size.cpp
   src/kd_tree.cpp

@@ -25,6 +25,8 @@ add_library(cranio_pipeline
   src/compare/compare_standards.cpp
   src/compare/compare_findings.cpp
   src/ct_to_surface.cpp
+  src/dicom/results_codes.cpp
+  src/dicom/results_dicom.cpp
   src/demo/demo.cpp
   src/features_run.cpp
   src/follow_up/follow_up_report.cpp

@@ -1,5 +1,5 @@
 # cranio_report: pictures and pages of comparison results (VTK private, for
-# PNG files): histogram heat maps, SVG plots, the self-contained HTML report
+# PNG files; DCMTK private, for the results as DICOM objects): histogram heat maps, SVG plots, the self-contained HTML report
 # with its three.js viewer, and, through headless Chromium, the still
 # pictures of the surfaces (drawn by that viewer) and the PDF.
 #
@@ -26,11 +26,13 @@ add_custom_command(
   DEPENDS ${CRANIO_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake)
 
 add_library(cranio_report
-  src/chromium_pdf.cpp src/histogram_png.cpp src/histogram_svg.cpp src/html_report.cpp src/html_text.cpp
+  src/chromium_pdf.cpp src/dicom_modules.cpp src/dicom_pdf.cpp src/dicom_results.cpp src/dicom_sr.cpp
+  src/histogram_png.cpp src/histogram_svg.cpp src/html_report.cpp src/html_text.cpp
   src/line_chart_svg.cpp src/palette.cpp src/photo_image.cpp src/png_file.cpp src/render_views.cpp src/viewer_data.cpp src/chromium.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp)
 add_library(cranio::report ALIAS cranio_report)
 target_include_directories(cranio_report PUBLIC include PRIVATE src)
 target_link_libraries(cranio_report PUBLIC cranio_compare
-  PRIVATE cranio_surface nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
+  PRIVATE cranio_surface nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOImage
+  DCMTK::dcmsr DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
 cranio_target(cranio_report)

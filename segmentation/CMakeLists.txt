@@ -13,6 +13,9 @@ add_library(cranio_segmentation
   src/head_mask.cpp
   src/otsu_threshold.cpp
   src/pacs_client.cpp
+  src/pacs_commitment.cpp
+  src/pacs_store.cpp
+  src/patient_study.cpp
   src/pacs_storage_scp.cpp
   src/read_volume.cpp
   src/series_selection.cpp

@@ -55,8 +55,8 @@ cranio_test_binary(cranio_report_tests SOURCES test_report.cpp test_html_report.
   LIBS cranio_report cranio_io cranio_synth VTK::IOImage VTK::CommonDataModel)
 cranio_test_binary(cranio_pipeline_tests DICOM SOURCES test_config.cpp test_pipeline.cpp test_privacy.cpp
   test_settings_reach.cpp test_ingest.cpp test_pacs.cpp orthanc_server.cpp test_reliability.cpp test_real_files.cpp
-  test_ct_surface.cpp test_mesh_tools.cpp test_findings.cpp
-  LIBS cranio_pipeline cranio_test_ct_cases SQLite::SQLite3)
+  test_ct_surface.cpp test_mesh_tools.cpp test_findings.cpp test_dicom_results.cpp
+  LIBS cranio_pipeline cranio_test_ct_cases SQLite::SQLite3 DCMTK::dcmsr DCMTK::dcmdata)
 cranio_test_binary(cranio_cli_tests DICOM SOURCES test_cli.cpp test_recorded_config.cpp test_environment_errors.cpp
   test_fuzz_targets.cpp test_workflow.cpp test_follow_up.cpp test_member_ranges.cpp
   LIBS cranio_pipeline SQLite::SQLite3)

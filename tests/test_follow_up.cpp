@@ -166,5 +166,29 @@ TEST(CliFollowUp, OneVisitOrABadVisitIsRefusedWithTheFix) {
   EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written for a refused request";
 }
 
+// --dicom-out with surfaces needs the study named, and its lookup the PACS:
+// both are refused with the flag to add before any comparison runs.
+TEST(CliFollowUp, DicomResultsWithoutTheirStudyAreRefusedBeforeAnyWork) {
+  ScratchDir dir;
+  HeadOptions o;
+  o.vertices = 3000;
+  write_mesh(infant_head(o).mesh, dir / "v1.ply");
+  const std::string v = (dir / "v1.ply").string();
+  const std::string visits = "--visit " + v + ":4 --visit " + v + ":7 --sex F -o " + (dir / "out").string();
+  const RunResult none = run_cranio("follow-up " + visits + " --dicom-out " + (dir / "dicom").string());
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_NE(none.err.find("--study ACCESSION or --patient-id ID"), std::string::npos) << none.err;
+  const RunResult no_pacs =
+      run_cranio("follow-up " + visits + " --dicom-out " + (dir / "dicom").string() + " --study A1");
+  EXPECT_EQ(no_pacs.exit_code, 3);
+  EXPECT_NE(no_pacs.err.find("--pacs HOST:PORT:AE"), std::string::npos) << no_pacs.err;
+  const RunResult compare = run_cranio("compare " + v + " " + v + " -o " + (dir / "out").string() + " --dicom-out " +
+                                       (dir / "dicom").string() + " --pacs nowhere:104");
+  EXPECT_EQ(compare.exit_code, 3);
+  EXPECT_NE(compare.err.find("HOST:PORT:AE"), std::string::npos) << compare.err;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written for a refused request";
+  EXPECT_FALSE(fs::exists(dir / "dicom"));
+}
+
 }  // namespace
 }  // namespace cranio::test

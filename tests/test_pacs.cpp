@@ -1,20 +1,29 @@
 // PACS ingest against a real Orthanc on loopback: C-FIND with ages, C-GET
 // and C-MOVE retrieval of the chosen series only, the same atlas as the
 // folder ingest, re-runs, a PACS that refuses or goes away, and an
-// unreachable one. Skips visibly when Orthanc is not installed.
+// unreachable one; the results of a comparison stored into the CT's study
+// and read back. Skips visibly when Orthanc is not installed.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cranio/ingest.h>
+#include <cranio/pipeline.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "archive_support.h"
 #include "orthanc_server.h"
+#include "test_support.h"
+// DCMTK: osconfig.h first.
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
 
 namespace cranio::test {
 namespace {
@@ -143,6 +152,172 @@ TEST(Pacs, ARefusingVanishingOrUnreachablePacsGivesReasonsAndResumes) {
       run_cranio("pacs find --host 127.0.0.1 --port " + std::to_string(pacs.port()) + " --called-ae ORTHANC");
   EXPECT_EQ(unreachable.exit_code, 3);
   EXPECT_EQ(std::count(unreachable.err.begin(), unreachable.err.end(), '\n'), 1) << unreachable.err;
+}
+
+}  // namespace
+}  // namespace cranio::test
+
+namespace cranio::test {
+namespace {
+
+// A small CT phantom series of its own study (seed: noise and UIDs).
+fs::path small_ct(const fs::path& folder, int seed) {
+  cranio::Run run;
+  run.settings = resolve_settings("default", std::nullopt);
+  CtPhantomOptions& ct = run.settings.ct_phantom;
+  ct.columns = ct.rows = 128;
+  ct.slices = 80;
+  ct.spacing_mm = {1.4, 1.4, 2.0};
+  ct.seed = seed;
+  run_phantom_ct({folder}, run);
+  return folder;
+}
+
+// stdout and stderr of a shell command.
+std::string command_output(const std::string& command) {
+  std::string out;
+  if (FILE* p = popen((command + " 2>&1").c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, got);
+    pclose(p);
+  }
+  return out;
+}
+
+std::string dataset_string(DcmItem& ds, const DcmTagKey& tag) {
+  OFString v;
+  ds.findAndGetOFString(tag, v);
+  return v.c_str();
+}
+
+// The SR's NUMs that a container CONTAINS (the findings; not their
+// properties): concept meaning -> value, read item by item with dcmdata.
+void sr_numbers(DcmItem& item, std::map<std::string, double>& out) {
+  DcmSequenceOfItems* content = nullptr;
+  if (item.findAndGetSequence(DCM_ContentSequence, content).bad() || content == nullptr) return;
+  for (unsigned long i = 0; i < content->card(); ++i) {
+    DcmItem& child = *content->getItem(i);
+    if (dataset_string(child, DCM_ValueType) == "NUM" && dataset_string(child, DCM_RelationshipType) == "CONTAINS") {
+      DcmItem* name = nullptr;
+      DcmItem* measured = nullptr;
+      child.findAndGetSequenceItem(DCM_ConceptNameCodeSequence, name);
+      const bool has_value = child.findAndGetSequenceItem(DCM_MeasuredValueSequence, measured).good() &&
+                             measured != nullptr && !dataset_string(*measured, DCM_NumericValue).empty();
+      out[name ? dataset_string(*name, DCM_CodeMeaning) : ""] =
+          has_value ? std::atof(dataset_string(*measured, DCM_NumericValue).c_str()) : std::nan("");
+    }
+    sr_numbers(child, out);
+  }
+}
+
+std::map<std::string, double> sr_numbers(const fs::path& file) {
+  DcmFileFormat ff;
+  EXPECT_TRUE(ff.loadFile(OFFilename(file.c_str())).good());
+  EXPECT_EQ(dataset_string(*ff.getDataset(), DCM_SOPClassUID), UID_ComprehensiveSRStorage);
+  std::map<std::string, double> out;
+  sr_numbers(*ff.getDataset(), out);
+  return out;
+}
+
+TEST(Pacs, TheResultsJoinTheCtsStudyAndComeBackUnchanged) {
+  if (!OrthancServer::installed()) GTEST_SKIP() << "Orthanc is not installed: bash scripts/bootstrap installs it";
+  ScratchDir dir;
+  const fs::path a = small_ct(dir / "ct_a", 3), b = small_ct(dir / "ct_b", 4);
+  const int commit_port = free_port();
+  OrthancServer pacs(dir / "orthanc", commit_port);
+  pacs.start();
+  pacs.load({a});
+  const PacsNode node{"127.0.0.1", pacs.port(), "ORTHANC"};
+
+  cranio::Run run = pacs_run();
+  CompareRequest rq;
+  rq.a = a.string();
+  rq.b = b.string();
+  rq.out_dir = dir / "out";
+  rq.dicom.out_dir = dir / "dicom";
+  rq.dicom.pacs = node;
+  rq.dicom.store = true;
+  rq.dicom.commit_port = commit_port;
+  const CompareRun r = run_compare(rq, run);
+  ASSERT_TRUE(r.dicom && r.dicom->stored);
+  const PacsStoreResult& stored = *r.dicom->stored;
+  EXPECT_EQ(r.dicom->study_source, "CT header");
+  EXPECT_EQ(stored.sent, 2);
+  EXPECT_EQ(stored.verified, 2);
+  EXPECT_EQ(stored.commitment, "committed");
+  EXPECT_EQ(stored.committed, 2);
+
+  // The study of the CT now holds the CT, the PDF's and the SR's series.
+  const PatientStudy ct = read_patient_study(discover_series(a.string()).series.front().files.front());
+  PacsQuery any;
+  any.modality = "";
+  const std::vector<PacsStudy> studies = pacs_find(node, any, run.settings.pacs);
+  ASSERT_EQ(studies.size(), 1u) << "nothing went into a study of its own";
+  EXPECT_EQ(studies[0].study_uid, ct.study_uid);
+  std::map<std::string, std::string> series_of;  // modality -> series UID
+  for (const PacsSeries& s : studies[0].series) series_of[s.modality] = s.series_uid;
+  ASSERT_EQ(series_of.size(), 3u);
+  ASSERT_TRUE(series_of.count("DOC") && series_of.count("SR"));
+
+  // Retrieved by C-GET: the PDF byte for byte, the SR with metrics.json's numbers.
+  for (const char* m : {"DOC", "SR"}) {
+    RetrieveRequest get;
+    get.study_uid = ct.study_uid;
+    get.series_uid = series_of[m];
+    get.folder = (dir / "back" / m).string();
+    pacs_retrieve(node, get, run.settings.pacs);
+  }
+  DcmFileFormat pdf;
+  ASSERT_TRUE(pdf.loadFile(OFFilename((dir / "back" / "DOC" / "I0000001").c_str())).good());
+  const Uint8* bytes = nullptr;
+  unsigned long n = 0;
+  Uint32 length = 0;
+  DcmDataset& pds = *pdf.getDataset();
+  ASSERT_TRUE(pds.findAndGetUint8Array(DCM_EncapsulatedDocument, bytes, &n).good());
+  ASSERT_TRUE(pds.findAndGetUint32(DCM_EncapsulatedDocumentLength, length).good());
+  EXPECT_TRUE(std::string(reinterpret_cast<const char*>(bytes), length) == read_file(rq.out_dir / "report.pdf"))
+      << "the retrieved PDF differs from report.pdf";
+  EXPECT_EQ(dataset_string(pds, DCM_PatientID), ct.patient_id);
+  EXPECT_EQ(dataset_string(pds, DCM_PatientName), ct.patient_name);
+  EXPECT_EQ(dataset_string(pds, DCM_AccessionNumber), ct.accession_number);
+
+  const nlohmann::json metrics = nlohmann::json::parse(read_file(rq.out_dir / "metrics.json"));
+  const std::map<std::string, double> numbers = sr_numbers(dir / "back" / "SR" / "I0000001");
+  int compared = 0;
+  for (const nlohmann::json& f : metrics["findings"]) {
+    const std::string meaning = finding_code(f["measure"]).meaning;
+    ASSERT_EQ(numbers.count(meaning), 1u) << meaning;
+    if (f["value"].is_null()) {
+      EXPECT_TRUE(std::isnan(numbers.at(meaning))) << meaning;
+      continue;
+    }
+    const double v = f["value"];
+    EXPECT_NEAR(numbers.at(meaning), v, 1e-5 * std::max(1.0, std::abs(v))) << meaning;
+    ++compared;
+  }
+  EXPECT_GE(compared, 5);
+
+  // No identifier outside the DICOM objects.
+  for (const char* file : {"metrics.json", "report.html", "config.toml"})
+    EXPECT_EQ(read_file(rq.out_dir / file).find(ct.patient_id), std::string::npos) << file;
+
+  // dciodvfy (dicom3tools) finds no error in either object.
+  if (!tool_on_path("dciodvfy")) {
+    ADD_FAILURE() << "dciodvfy is not installed: bash scripts/bootstrap installs dicom3tools";
+  } else {
+    for (const DicomObject& o : r.dicom->objects.objects) {
+      const std::string v = command_output("dciodvfy '" + o.file.string() + "'");
+      EXPECT_EQ(v.find("Error"), std::string::npos) << o.kind << ":\n" << v;
+      EXPECT_NE(v.find(o.kind == "pdf" ? "EncapsulatedPDF" : "ComprehensiveSR"), std::string::npos) << v;
+    }
+  }
+
+  // `cranio pacs store` again sends nothing twice.
+  const RunResult again = run_cranio("pacs store '" + rq.dicom.out_dir.string() +
+                                     "' --pacs 127.0.0.1:" + std::to_string(pacs.port()) + ":ORTHANC");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("2 instances: 0 sent, 2 already on the PACS, 2 found there"), std::string::npos)
+      << again.out;
 }
 
 }  // namespace

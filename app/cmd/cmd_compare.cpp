@@ -33,6 +33,7 @@ void add_compare_command(CLI::App& app, Context& context) {
       app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
   auto rq = std::make_shared<CompareRequest>();
   auto out = std::make_shared<std::string>();
+  auto pacs = std::make_shared<std::string>();
   cmd->add_option("a", rq->a, "Pre-surgery (or subject) surface")->required();
   cmd->add_option("b", rq->b, "Post-surgery (or reference) surface; omit with --atlas");
   cmd->add_option("--atlas", rq->atlas_store, "Compare against the mean of this atlas store's bin instead of b");
@@ -51,8 +52,10 @@ void add_compare_command(CLI::App& app, Context& context) {
                 "the patient)");
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
-  cmd->callback([&context, rq, out] {
+  add_dicom_out_options(cmd, context, rq->dicom, *pacs);
+  cmd->callback([&context, rq, out, pacs] {
     rq->out_dir = *out;
+    finish_dicom_flags(rq->dicom, *pacs);
     const CompareRun r = run_compare(*rq, context.run());
     const Comparison& c = r.comparison;
     const std::string b = r.atlas ? rq->atlas_store + " " + r.atlas->bin : rq->b;
@@ -75,7 +78,8 @@ void add_compare_command(CLI::App& app, Context& context) {
     for (std::size_t t = 0; t < c.changed.thresholds.size(); ++t)
       std::printf("  DS(t=%.2f): max %.4f  min %.4f  mean %.4f  gaussian %.4f\n", c.changed.thresholds[t],
                   c.changed.ds[t][0], c.changed.ds[t][1], c.changed.ds[t][2], c.changed.ds[t][3]);
-    print_findings_and_report(r.findings, *out, rq->pdf);
+    print_findings_and_report(r.findings, *out, rq->pdf || rq->dicom.wanted());
+    if (r.dicom) std::printf("  %s\n", results_dicom_text(*r.dicom).c_str());
     context.write_summary(r);
   });
 }

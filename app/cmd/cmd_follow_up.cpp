@@ -30,6 +30,7 @@ void add_follow_up_command(CLI::App& app, Context& context) {
   auto rq = std::make_shared<FollowUpRequest>();
   auto visits = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
+  auto pacs = std::make_shared<std::string>();
   cmd->add_option("--visit", *visits, "A visit as FILE:AGE_MONTHS (repeat it; two or more)");
   cmd->add_option("--visits", rq->visits_file,
                   "A visits file: CSV (surface,age_months) or TOML ([visit.N] with surface and age_months)");
@@ -44,13 +45,16 @@ void add_follow_up_command(CLI::App& app, Context& context) {
                 "Name the visits' files in the outputs (by default their content hashes)");
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
-  cmd->callback([&context, rq, visits, out] {
+  add_dicom_out_options(cmd, context, rq->dicom, *pacs);
+  cmd->callback([&context, rq, visits, out, pacs] {
     rq->out_dir = *out;
+    finish_dicom_flags(rq->dicom, *pacs);
     for (const std::string& v : *visits) rq->visits.push_back(parse_visit(v));
     const FollowUpRun r = run_follow_up(*rq, context.run());
     std::printf("follow-up of %zu visits -> %s\n", r.visits.size(), out->c_str());
     for (const std::string& t : r.trend) std::printf("  trend: %s\n", t.c_str());
-    print_findings_and_report(r.latest_findings, *out, rq->pdf);
+    print_findings_and_report(r.latest_findings, *out, rq->pdf || rq->dicom.wanted());
+    if (r.dicom) std::printf("  %s\n", results_dicom_text(*r.dicom).c_str());
     context.write_summary(r);
   });
 }

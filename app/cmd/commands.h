@@ -30,6 +30,10 @@ void add_pacs_commands(CLI::App& app, Context& context);                // pacs 
 // Ingest progress: one line rewritten at a terminal, finished studies on stdout (cmd_ingest.cpp).
 IngestProgressSink ingest_progress_printer();
 void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, check, show, export
+// --dicom-out, --study, --patient-id, --pacs, --store-to-pacs, --commit-port
+// (cmd_pacs.cpp); `pacs` receives --pacs's text, parsed by finish_dicom_flags.
+void add_dicom_out_options(CLI::App* command, Context& context, ResultsDicomRequest& request, std::string& pacs);
+void finish_dicom_flags(ResultsDicomRequest& request, const std::string& pacs);
 // CT flags shared by `surface`, `atlas add` and `compare` (cmd_surface.cpp).
 void add_ct_options(CLI::App* command, Context& context);
 

@@ -57,3 +57,11 @@ std::vector<std::string> dicomdir_files(const std::string& dicomdir);
 bool is_dicomdir(const std::string& path);
 
 }  // namespace cranio::segmentation_detail
+
+namespace cranio::segmentation_detail {
+
+// The patient and study attributes of a dataset, in UTF-8 (converted from
+// its SpecificCharacterSet). Throws InputError when they cannot be converted.
+PatientStudy read_patient_study(DcmItem& ds, const std::string& where);
+
+}  // namespace cranio::segmentation_detail

@@ -32,37 +32,23 @@ OFList<OFString> offered_transfer_syntaxes() {
 }
 
 const std::vector<const char*>& retrieved_storage_classes() {
-  static const std::vector<const char*> classes{UID_CTImageStorage, UID_EnhancedCTImageStorage, UID_MRImageStorage,
-                                                UID_SecondaryCaptureImageStorage, UID_XRayRadiationDoseSRStorage};
+  static const std::vector<const char*> classes{UID_CTImageStorage,
+                                                UID_EnhancedCTImageStorage,
+                                                UID_MRImageStorage,
+                                                UID_SecondaryCaptureImageStorage,
+                                                UID_XRayRadiationDoseSRStorage,
+                                                UID_EncapsulatedPDFStorage,
+                                                UID_ComprehensiveSRStorage};
   return classes;
 }
 
 }  // namespace segmentation_detail
 
-namespace {
-
-using segmentation_detail::offered_transfer_syntaxes;
+namespace segmentation_detail {
 
 ErrorContext where(const PacsNode& n) {
   return ErrorContext(n.called_ae + "@" + n.host + ":" + std::to_string(n.port), "", "", "pacs");
 }
-
-// DcmSCU that writes received instances as I0000001, I0000002, ... in one folder.
-class SpoolScu : public DcmSCU {
- public:
-  explicit SpoolScu(std::string folder = {}) : folder_(std::move(folder)) {}
-  int written = 0;
-
- protected:
-  OFString createStorageFilename(DcmDataset*) override {
-    char name[16];
-    std::snprintf(name, sizeof name, "I%07d", ++written);
-    return (std::filesystem::path(folder_) / name).string().c_str();
-  }
-
- private:
-  std::string folder_;
-};
 
 void connect(DcmSCU& scu, const PacsNode& n, const PacsOptions& o,
              const std::vector<std::pair<const char*, T_ASC_SC_ROLE>>& contexts) {
@@ -91,23 +77,6 @@ T_ASC_PresentationContextID context_for(DcmSCU& scu, const char* uid, const Pacs
   return id;
 }
 
-// Runs `f` and, while it throws InputError, again after a growing wait.
-template <class F>
-auto with_retries(const PacsOptions& o, const PacsNode& n, const std::string& what, F f) {
-  double wait = o.retry_backoff_s;
-  for (int attempt = 1;; ++attempt) {
-    try {
-      return f(attempt);
-    } catch (const InputError& e) {
-      if (attempt > o.retries)
-        throw InputError(what + " failed after " + std::to_string(attempt) + " attempts: " + e.problem(), where(n),
-                         e.hint());
-    }
-    std::this_thread::sleep_for(std::chrono::duration<double>(wait));
-    wait *= 2.0;
-  }
-}
-
 // One C-FIND; returns the matches (each dataset owned by the caller).
 std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptions& o, DcmDataset& keys) {
   return with_retries(o, n, "C-FIND", [&](int) {
@@ -130,6 +99,33 @@ std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptio
     return out;
   });
 }
+
+}  // namespace segmentation_detail
+
+namespace {
+
+using segmentation_detail::connect;
+using segmentation_detail::context_for;
+using segmentation_detail::find;
+using segmentation_detail::where;
+using segmentation_detail::with_retries;
+
+// DcmSCU that writes received instances as I0000001, I0000002, ... in one folder.
+class SpoolScu : public DcmSCU {
+ public:
+  explicit SpoolScu(std::string folder = {}) : folder_(std::move(folder)) {}
+  int written = 0;
+
+ protected:
+  OFString createStorageFilename(DcmDataset*) override {
+    char name[16];
+    std::snprintf(name, sizeof name, "I%07d", ++written);
+    return (std::filesystem::path(folder_) / name).string().c_str();
+  }
+
+ private:
+  std::string folder_;
+};
 
 int number(DcmItem& ds, const DcmTagKey& tag) {
   const std::string s = segmentation_detail::get_string(ds, tag);

@@ -1,10 +1,13 @@
-// Internals of the PACS client shared by pacs_client.cpp and
-// pacs_storage_scp.cpp. DCMTK types appear only here and in those files.
+// Internals of the PACS client shared by pacs_client.cpp, pacs_store.cpp
+// and pacs_storage_scp.cpp. DCMTK types appear only here and in those files.
 #pragma once
 
 #include <cranio/pacs.h>
 
+#include <cranio/core/error.h>
+
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <thread>
@@ -12,6 +15,7 @@
 
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmnet/scu.h>
 #include <dcmtk/ofstd/oflist.h>
 #include <dcmtk/ofstd/ofstring.h>
 
@@ -22,6 +26,38 @@ namespace cranio::segmentation_detail {
 OFList<OFString> offered_transfer_syntaxes();
 // The storage SOP classes cranio accepts from a PACS (C-GET sub-operations, C-MOVE).
 const std::vector<const char*>& retrieved_storage_classes();
+
+// The node as messages name it: "AE@host:port", role "pacs".
+ErrorContext where(const PacsNode& n);
+
+// Opens an association offering `contexts`; throws InputError when the PACS
+// cannot be reached or refuses it.
+void connect(DcmSCU& scu, const PacsNode& n, const PacsOptions& o,
+             const std::vector<std::pair<const char*, T_ASC_SC_ROLE>>& contexts);
+
+// The accepted presentation context of a SOP class; throws InputError when
+// the PACS refused it.
+T_ASC_PresentationContextID context_for(DcmSCU& scu, const char* uid, const PacsNode& n);
+
+// Runs `f` and, while it throws InputError, again after a growing wait.
+template <class F>
+auto with_retries(const PacsOptions& o, const PacsNode& n, const std::string& what, F f) {
+  double wait = o.retry_backoff_s;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      return f(attempt);
+    } catch (const InputError& e) {
+      if (attempt > o.retries)
+        throw InputError(what + " failed after " + std::to_string(attempt) + " attempts: " + e.problem(), where(n),
+                         e.hint());
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+    wait *= 2.0;
+  }
+}
+
+// One C-FIND (Study Root), with retries; the matches, owned by the caller.
+std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptions& o, DcmDataset& keys);
 
 class SpoolScp;
 

@@ -135,6 +135,7 @@ void to_json(nlohmann::json& metrics, const CompareRun& run) {
   }
   if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, run.record.atlas_store);
   metrics["pictures"] = run.pictures;
+  if (run.dicom) metrics["dicom"] = *run.dicom;  // the CLI's summary (metrics.json is written before the objects)
   for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
   for (const auto& [side, u] : run.units) metrics["input_units"][side] = units_json(u);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;

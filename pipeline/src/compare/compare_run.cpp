@@ -22,10 +22,13 @@ std::string resolve_bin(const CompareRequest& rq, const AtlasOptions& options) {
 class Placer {
  public:
   Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
+  PatientStudy a_patient;  // scan a's DICOM CT header; identifying, for --dicom-out only
+
   Mesh operator()(const std::string& file, const std::string& role) {
     PlacedSurface p = read_in_lps(file, rq_.frame, run_, &reference_, role);
     out_.frames[role] = p.frame;
     out_.units[role] = p.units;
+    if (role == "a") a_patient = std::move(p.patient);
     if (role == "a" && p.mesh.has_texture()) {
       // The photograph rides along as per-vertex uv through decimation and
       // the head frame; the report offers it as a colouring.
@@ -95,6 +98,8 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   if (!rq.atlas_store.empty()) require_input_path(rq.atlas_store, "--atlas");
   require_output_folder(rq.out_dir, "--out");
   check_html_options(s.report.html);
+  std::error_code ec;
+  check_results_dicom_request(rq.dicom, std::filesystem::is_directory(rq.a, ec));
   CompareRun out;
   Placer place(rq, run, out);
   const Mesh a = place(rq.a, "a");
@@ -132,7 +137,10 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   pipeline_detail::write_comparison_report(out, rq, run);
   record_config(run, rq.out_dir);
   // Last: every other output is written when Chromium is missing or fails.
-  if (rq.pdf) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.chromium);
+  if (rq.pdf || rq.dicom.wanted()) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.chromium);
+  if (rq.dicom.wanted())
+    out.dicom = write_results_dicom(rq.dicom, place.a_patient, out.findings, rq.out_dir / "report.pdf",
+                                    atlas ? "Head shape against the atlas" : "Head shape comparison", run);
   return out;
 }
 

@@ -252,6 +252,7 @@ void to_json(nlohmann::json& j, const FollowUpRun& r) {
   nlohmann::json w = nlohmann::json::array();
   for (const auto& [what, why] : r.warnings) w.push_back({{"what", what}, {"why", why}});
   j["warnings"] = w;
+  if (r.dicom) j["dicom"] = *r.dicom;  // the CLI's summary (metrics.json is written before the objects)
   j["parameters"] = config_json(to_document(r.settings, "resolved"));
 }
 

@@ -138,6 +138,9 @@ FollowUpRun run_follow_up(const FollowUpRequest& rq, const Run& run) {
     throw InputError("a follow-up needs the child's sex", {"", "", "--sex"}, "pass --sex F or --sex M");
   const std::vector<Visit> visits = visits_of(rq);
   require_output_folder(rq.out_dir, "--out");
+  std::error_code ec;
+  const bool latest_ct = fs::is_directory(visits.back().surface, ec);
+  check_results_dicom_request(rq.dicom, latest_ct);
   pipeline_detail::make_output_folder(rq.out_dir);
   FollowUpRun out;
   out.sex = rq.sex;
@@ -183,7 +186,12 @@ FollowUpRun run_follow_up(const FollowUpRequest& rq, const Run& run) {
   write_text_atomically(rq.out_dir / "metrics.json", nlohmann::json(out).dump(2) + "\n");
   pipeline_detail::write_follow_up_report(out, rq, run);
   record_config(run, rq.out_dir);
-  if (rq.pdf) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", run.settings.report.chromium);
+  if (rq.pdf || rq.dicom.wanted())
+    print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", run.settings.report.chromium);
+  if (rq.dicom.wanted())
+    out.dicom =
+        write_results_dicom(rq.dicom, latest_ct ? ct_series_patient(visits.back().surface, run) : PatientStudy{},
+                            out.latest_findings, rq.out_dir / "report.pdf", "Head shape follow-up", run);
   return out;
 }
 

@@ -7,6 +7,7 @@
 // keep them in memory and never write them out (docs/ingest.md).
 #pragma once
 
+#include <cranio/core/patient_study.h>
 #include <cranio/segmentation.h>
 
 #include <string>
@@ -85,6 +86,39 @@ struct RetrieveResult {
   int failed = 0;     // and failed
   int attempts = 0;
 };
+
+// The study the results of a comparison join, found by C-FIND at study
+// level: by accession number, or by patient ID (then the patient must have
+// exactly one study). Throws InputError unless exactly one study matches.
+struct StudyLookup {
+  std::string accession_number;  // --study
+  std::string patient_id;        // --patient-id
+};
+PatientStudy pacs_find_patient_study(const PacsNode& node, const StudyLookup& lookup, const PacsOptions& options = {});
+
+struct PacsStoreResult {
+  int instances = 0;      // DICOM files given
+  int sent = 0;           // stored by C-STORE in this call
+  int already_there = 0;  // found on the PACS before sending: not sent again
+  int verified = 0;       // found by C-FIND after sending
+  int attempts = 0;       // associations opened for C-STORE
+  // Storage Commitment (Push Model): requested when the PACS accepts the
+  // SOP class and a port for its answer is given.
+  std::string commitment = "not offered";  // "committed", "not offered", "no answer", "refused: ..."
+  int committed = 0;                       // instances the PACS took responsibility for
+};
+
+struct PacsStoreRequest {
+  std::vector<std::string> files;  // DICOM files (Part 10)
+  int commit_port = 0;             // cranio's port for the commitment's N-EVENT-REPORT; 0: none asked
+  double commit_wait_s = 30.0;     // how long to wait for it
+};
+
+// Sends the files by C-STORE (retried with back-off), skipping instances
+// the PACS already holds, then checks by C-FIND at image level that every
+// instance arrived, and asks for Storage Commitment where offered. Throws
+// InputError when an instance cannot be stored or is missing afterwards.
+PacsStoreResult pacs_store(const PacsNode& node, const PacsStoreRequest& request, const PacsOptions& options = {});
 
 // Retrieves a series (or one instance) into request.folder. Throws
 // InputError when, after the retries, the association fails, the PACS

@@ -9,6 +9,7 @@
 // into any result here: `Demographics` carries only sex and age in months.
 #pragma once
 
+#include <cranio/core/patient_study.h>
 #include <cranio/core/volume.h>
 
 #include <cstdint>
@@ -107,6 +108,11 @@ struct VolumeRead {
   std::vector<std::string> warnings;
   double seconds = 0.0;
 };
+
+// The patient and study attributes of one DICOM file, for the results'
+// DICOM objects only (identifying: cranio/core/patient_study.h). Throws
+// InputError when the file is not DICOM or has no StudyInstanceUID.
+PatientStudy read_patient_study(const std::string& dicom_file);
 
 // ---------------------------------------------------------------------------
 // Archives (`cranio ingest`): every study and series under some roots

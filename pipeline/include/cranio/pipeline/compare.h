@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cranio/pipeline/input_frame.h>
+#include <cranio/pipeline/results_dicom.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,6 +25,9 @@ struct CompareRequest {
   std::filesystem::path out_dir;
   bool pdf = false;               // also report.pdf, printed by headless Chromium ([report.chromium])
   bool keep_identifiers = false;  // the input file names in the report (default: "scan a", "scan b")
+  // --dicom-out: the report (printed, as with --pdf) and the findings as
+  // DICOM objects in the patient's study; --store-to-pacs sends them.
+  ResultsDicomRequest dicom;
 };
 
 // Scan a's measures on the standards clinics read them against
@@ -150,6 +154,7 @@ struct CompareRun {
   std::vector<std::string> pictures;  // file names in out_dir
   std::string pictures_skipped;       // why, when no picture was drawn
   CompareRecord record;
+  std::optional<ResultsDicomRun> dicom;  // with --dicom-out
 };
 // metrics.json: the scores, indices, DS, atlas deviation, frames, units,
 // registration and its quality, the inputs' names and the settings.

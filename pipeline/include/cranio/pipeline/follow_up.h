@@ -25,6 +25,9 @@ struct FollowUpRequest {
   std::filesystem::path out_dir;
   bool pdf = false;
   bool keep_identifiers = false;
+  // --dicom-out: the follow-up report and the latest visit's findings as
+  // DICOM objects in the patient's study (docs/dicom.md).
+  ResultsDicomRequest dicom;
 };
 
 // One visit's measures, as `compare` gives them for a scan at that age.
@@ -57,6 +60,7 @@ struct FollowUpRun {
   std::vector<std::string> trend;
   std::vector<Finding> latest_findings;                       // the last visit's findings block
   std::vector<std::pair<std::string, std::string>> warnings;  // from the comparisons: frames, quality, pictures
+  std::optional<ResultsDicomRun> dicom;                       // with --dicom-out
   Settings settings;
 };
 void to_json(nlohmann::json& j, const FollowUpRun& r);

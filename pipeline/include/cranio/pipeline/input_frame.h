@@ -38,6 +38,8 @@ struct PlacedSurface {
   InputFrame frame;
   UnitsResult units;     // what the file was read in ("mm" for a CT)
   bool from_ct = false;  // a CT turned into its skin surface (placed by its headers)
+  // A DICOM CT's patient and study (identifying: for --dicom-out only, never written elsewhere).
+  PatientStudy patient;
 };
 PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const std::vector<Mesh>* references_lps,
                            const AutoFrameOptions& options);

@@ -8,6 +8,7 @@
 #include <cranio/core/config.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/mesh_units.h>
+#include <cranio/dicom_results.h>
 #include <cranio/io/mesh_io.h>
 #include <cranio/pacs.h>
 #include <cranio/registration.h>
@@ -131,6 +132,7 @@ struct Settings {
   ReportOptions report;     // with [report.render], [report.heatmap]
   HeadOptions head;         // [synth.head]: base head of the generators (demo, phantoms)
   ReadOptions dicom;
+  DicomOutputOptions dicom_output;  // [dicom.output]: the results as DICOM objects (--dicom-out)
   HeadMaskOptions segmentation;
   HeadSurfaceOptions surface;     // [iso_surface], [cleanup], [outer_shell], [smoothing], [decimation]
   HoleFillingOptions fill_holes;  // `cranio mesh fill-holes`; small holes of compared scans
@@ -154,6 +156,7 @@ struct Settings {
     s.section("report", report);
     s.section("synth.head", head);
     s.section("dicom", dicom);
+    s.section("dicom.output", dicom_output);
     s.section("segmentation", segmentation);
     s.section("iso_surface", surface.iso);
     s.section("cleanup", surface.cleanup);
