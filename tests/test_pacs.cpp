@@ -312,6 +312,30 @@ TEST(Pacs, TheResultsJoinTheCtsStudyAndComeBackUnchanged) {
     }
   }
 
+  // A surface's results join the study the PACS finds by accession number
+  // or patient ID; a lookup that matches no study is refused.
+  EXPECT_EQ(pacs_find_patient_study(node, {ct.accession_number, ""}, run.settings.pacs).study_uid, ct.study_uid);
+  EXPECT_EQ(pacs_find_patient_study(node, {"", ct.patient_id}, run.settings.pacs).patient_name, ct.patient_name);
+  EXPECT_THROW(pacs_find_patient_study(node, {"NO-SUCH-ACCESSION", ""}, run.settings.pacs), InputError);
+  HeadOptions head;
+  head.vertices = 3000;
+  write_mesh(infant_head(head).mesh, dir / "head.ply");
+  CompareRequest surface;
+  surface.a = surface.b = (dir / "head.ply").string();
+  surface.out_dir = dir / "surface_out";
+  surface.dicom.out_dir = dir / "surface_dicom";
+  surface.dicom.pacs = node;
+  surface.dicom.study.accession_number = ct.accession_number;
+  const CompareRun s = run_compare(surface, run);
+  ASSERT_TRUE(s.dicom);
+  EXPECT_EQ(s.dicom->study_source, "C-FIND");
+  for (const DicomObject& o : s.dicom->objects.objects) {
+    DcmFileFormat ff;
+    ASSERT_TRUE(ff.loadFile(OFFilename(o.file.c_str())).good());
+    EXPECT_EQ(dataset_string(*ff.getDataset(), DCM_StudyInstanceUID), ct.study_uid) << o.kind;
+    EXPECT_EQ(dataset_string(*ff.getDataset(), DCM_PatientID), ct.patient_id) << o.kind;
+  }
+
   // `cranio pacs store` again sends nothing twice.
   const RunResult again = run_cranio("pacs store '" + rq.dicom.out_dir.string() +
                                      "' --pacs 127.0.0.1:" + std::to_string(pacs.port()) + ":ORTHANC");
