@@ -301,9 +301,11 @@ TEST(CliCompare, IdenticalHeadsGiveZeroChangeAndFixedKeys) {
   EXPECT_TRUE(m.contains("registration"));
   EXPECT_TRUE(m.contains("parameters"));
   EXPECT_NEAR(m["a"]["indices"]["cephalic_index"].get<double>(), 100.0 * o.width_mm / o.length_mm, 0.5);
-  for (const char* f :
-       {"a_features.vtp", "b_features.vtp", "a_H.ply", "dc_H.ply", "dc_K.ply", "per_vertex.csv", "config.toml"})
+  for (const char* f : {"a_features.vtp", "metrics.json", "report.html", "config.toml"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  // The per-map files only on request (--outputs all, [compare.outputs]).
+  for (const char* f : {"b_features.vtp", "a_H.ply", "dc_H.ply", "per_vertex.csv"})
+    EXPECT_FALSE(fs::exists(dir / "out" / f)) << f;
   const Mesh va = read_mesh(dir / "out" / "a_features.vtp");
   EXPECT_LT(va.arrays.at("DC_H").cwiseAbs().maxCoeff(), 1e-9);  // rounding of the 1e-14 mm registration residual
 }

@@ -39,6 +39,7 @@ TEST(Pipeline, CompareWritesEveryOutputAndMetricsMatchTheResult) {
   rq.out_dir = dir / "out";
   cranio::Run run = quiet_run();
   run.source = "test";
+  run.settings.compare_outputs.all = true;  // --outputs all
   const CompareRun r = run_compare(rq, run);
   for (const char* f : {"a_features.vtp", "b_features.vtp", "a_k1.ply", "b_K.ply", "dc_H.ply", "per_vertex.csv",
                         "a_normal_histogram.png", "metrics.json", "report.html", "config.toml"})

@@ -90,7 +90,8 @@ TEST(RecordedConfig, CompareRecordReproducesTheNumbers) {
   o.flatten_region = "right_posterior";
   o.flatten_depth_mm = 5.0;
   write_mesh(infant_head(o).clean, dir / "b.ply");
-  ASSERT_EQ(run_cranio("--preset thesis compare a.ply b.ply -o out1", dir.path()).exit_code, 0);
+  // --outputs all is recorded: the second run writes the same files from config.toml alone.
+  ASSERT_EQ(run_cranio("--preset thesis compare a.ply b.ply -o out1 --outputs all", dir.path()).exit_code, 0);
   const RunResult again = run_cranio("--config out1/config.toml compare a.ply b.ply -o out2", dir.path());
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const char* f : {"per_vertex.csv", "a_features.vtp", "b_features.vtp", "dc_H.ply"})

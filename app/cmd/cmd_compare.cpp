@@ -28,6 +28,15 @@ void print_findings_and_report(const std::vector<Finding>& findings, const std::
               pdf ? (", " + (std::filesystem::path(out) / "report.pdf").string()).c_str() : "");
 }
 
+void add_outputs_option(CLI::App* cmd, Context& context) {
+  add_setting<std::string>(cmd, context, "--outputs",
+                           "default: a_features.vtp (every map and feature) besides metrics.json and the report; "
+                           "all: also b_features.vtp, the per-map PLYs for MeshLab and per_vertex.csv "
+                           "([compare.outputs] all)",
+                           [](Settings& s, const std::string& v) { s.compare_outputs.all = v == "all"; })
+      ->check(CLI::IsMember({"default", "all"}));
+}
+
 void add_compare_command(CLI::App& app, Context& context) {
   auto* cmd =
       app.add_subcommand("compare", "Compare two head surfaces: curvature maps, flatness, changed area, indices");
@@ -50,6 +59,7 @@ void add_compare_command(CLI::App& app, Context& context) {
   cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
                 "Name the input files in the report (by default it says scan a / scan b: file names may identify "
                 "the patient)");
+  add_outputs_option(cmd, context);
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
   add_dicom_out_options(cmd, context, rq->dicom, *pacs);

@@ -43,6 +43,7 @@ void add_follow_up_command(CLI::App& app, Context& context) {
   cmd->add_flag("--pdf", rq->pdf, "Also write report.pdf (A4, headless Chromium; [report.chromium])");
   cmd->add_flag("--keep-identifiers", rq->keep_identifiers,
                 "Name the visits' files in the outputs (by default their content hashes)");
+  add_outputs_option(cmd, context);
   add_units_option(cmd, context);
   add_ct_options(cmd, context);
   add_dicom_out_options(cmd, context, rq->dicom, *pacs);

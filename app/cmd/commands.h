@@ -34,6 +34,8 @@ void add_atlas_inspect_commands(CLI::App& atlas, Context& context);  // list, ch
 // (cmd_pacs.cpp); `pacs` receives --pacs's text, parsed by finish_dicom_flags.
 void add_dicom_out_options(CLI::App* command, Context& context, ResultsDicomRequest& request, std::string& pacs);
 void finish_dicom_flags(ResultsDicomRequest& request, const std::string& pacs);
+// --outputs default|all ([compare.outputs] all), for compare and follow-up (cmd_compare.cpp).
+void add_outputs_option(CLI::App* command, Context& context);
 // CT flags shared by `surface`, `atlas add` and `compare` (cmd_surface.cpp).
 void add_ct_options(CLI::App* command, Context& context);
 

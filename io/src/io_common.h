@@ -129,6 +129,8 @@ Mesh read_vtk(const std::filesystem::path& path);  // .vtp and legacy .vtk
 // Points of a .vtp/.vtk file and their labels (a string array of the point
 // data; empty when it has none).
 MatrixX3d read_vtk_labelled_points(const std::filesystem::path& path, std::vector<std::string>& labels);
-void write_vtk(const Mesh& mesh, const std::filesystem::path& tmp, const std::filesystem::path& target);
+// float_arrays: per-vertex arrays as 32-bit floats (MeshWriteOptions).
+void write_vtk(const Mesh& mesh, const std::filesystem::path& tmp, const std::filesystem::path& target,
+               bool float_arrays = false);
 
 }  // namespace cranio::io

@@ -136,7 +136,7 @@ void write_mesh(const Mesh& mesh, const fs::path& path, const MeshWriteOptions& 
     else if (ext == ".stl")
       io::write_stl(mesh, tmp, options.ascii, path);
     else
-      io::write_vtk(mesh, tmp, path);
+      io::write_vtk(mesh, tmp, path, options.float_arrays);
   });
 }
 

@@ -8,6 +8,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
 #include <vtkFieldData.h>
+#include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -203,7 +204,7 @@ MatrixX3d read_vtk_labelled_points(const fs::path& path, std::vector<std::string
   return P;
 }
 
-void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
+void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target, bool float_arrays) {
   vtkNew<vtkPolyData> pd;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -211,6 +212,7 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) points->SetPoint(i, mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
   pd->SetPoints(points);
   vtkNew<vtkCellArray> polys;
+  if (mesh.V.rows() < std::numeric_limits<std::int32_t>::max()) polys->Use32BitStorage();  // half the bytes
   polys->AllocateExact(mesh.F.rows(), 3 * mesh.F.rows());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     const vtkIdType ids[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
@@ -218,7 +220,9 @@ void write_vtk(const Mesh& mesh, const fs::path& tmp, const fs::path& target) {
   }
   pd->SetPolys(polys);
   for (const auto& [name, values] : mesh.arrays) {
-    vtkNew<vtkDoubleArray> arr;
+    vtkSmartPointer<vtkDataArray> arr = float_arrays
+                                            ? vtkSmartPointer<vtkDataArray>(vtkSmartPointer<vtkFloatArray>::New())
+                                            : vtkSmartPointer<vtkDataArray>(vtkSmartPointer<vtkDoubleArray>::New());
     arr->SetName(name.c_str());
     arr->SetNumberOfComponents(static_cast<int>(values.cols()));
     arr->SetNumberOfTuples(values.rows());

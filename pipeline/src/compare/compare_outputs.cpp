@@ -61,8 +61,14 @@ void write_comparison_maps(const CompareRun& run, const fs::path& dir, const Set
   va.arrays["DC_H"] = c.dc.H;
   va.arrays["DC_K"] = c.dc.K;
   va.arrays["partner_distance_mm"] = c.registration.match_distance;
-  write_mesh(va, dir / "a_features.vtp");
-  write_mesh(with_features(c.b_head, c.b_features), dir / "b_features.vtp");
+  // The maps as 32-bit floats: 7 digits are more than a curvature carries,
+  // and the file a user opens is half the size ([compare.outputs] float_maps).
+  const MeshWriteOptions vtp{false, s.compare_outputs.float_maps};
+  write_mesh(va, dir / "a_features.vtp", vtp);
+  if (run.atlas) write_mesh(deviation_mesh(*run.atlas), dir / "atlas_deviation.vtp", vtp);
+  if (!s.compare_outputs.all) return;
+  // On request: the per-map files of the thesis's MeshLab workflow.
+  write_mesh(with_features(c.b_head, c.b_features), dir / "b_features.vtp", vtp);
   const struct {
     const char* name;
     const Eigen::VectorXd *ka, *kb, *d;
@@ -79,7 +85,6 @@ void write_comparison_maps(const CompareRun& run, const fs::path& dir, const Set
   }
   write_per_vertex_csv(c, dir / "per_vertex.csv");
   if (run.atlas) {
-    write_mesh(deviation_mesh(*run.atlas), dir / "atlas_deviation.vtp");
     // z mapped onto [0, 1] over [-z_clamp, z_clamp] for the false colour.
     const double zc = s.report.z_clamp;
     const Eigen::VectorXd colour =

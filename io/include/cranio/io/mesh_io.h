@@ -35,6 +35,9 @@ struct MeshReadOptions {
 
 struct MeshWriteOptions {
   bool ascii = false;  // PLY and STL: write text instead of binary
+  // VTP and VTK: per-vertex arrays as 32-bit floats (7 significant digits)
+  // instead of doubles; the vertex positions stay double.
+  bool float_arrays = false;
 };
 
 Mesh read_mesh(const std::filesystem::path& path, const MeshReadOptions& options = {});

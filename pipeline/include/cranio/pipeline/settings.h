@@ -44,6 +44,24 @@ struct RuntimeOptions {
   }
 };
 
+// [compare.outputs]: which files a comparison writes beside metrics.json,
+// report.html (and report.pdf) and its pictures (docs/report.md, "Files").
+struct CompareOutputOptions {
+  // false: a_features.vtp (scan a with every feature and map) and, with an
+  // atlas, atlas_deviation.vtp. true (--outputs all): also b_features.vtp,
+  // the per-map coloured PLYs for MeshLab, per_vertex.csv and atlas_z.ply.
+  bool all = false;
+  // The VTPs' per-vertex maps as 32-bit floats (7 significant digits; half
+  // the size); false: doubles. Vertex positions stay double.
+  bool float_maps = true;
+
+  template <class V>
+  void visit(V& v) {
+    v("all", all);
+    v("float_maps", float_maps);
+  }
+};
+
 // [demo]: what `cranio demo` generates and runs.
 struct DemoOptions {
   int ct_phantoms = 4;                      // CT phantom series written, segmented and merged into a demo atlas
@@ -125,12 +143,13 @@ struct Settings {
   RuntimeOptions runtime;
   MeshInfoOptions mesh_info;
   DemoOptions demo;
-  CpdOptions registration;  // `cranio register`; the base of [compare.registration], [atlas.registration]
-  FeatureOptions features;  // `cranio features`; the base of [compare.features], [atlas.features]
-  CompareOptions compare;   // with [compare.registration], [compare.features], [compare.indices]
-  AutoFrameOptions frame;   // --input-frame auto
-  ReportOptions report;     // with [report.render], [report.heatmap]
-  HeadOptions head;         // [synth.head]: base head of the generators (demo, phantoms)
+  CpdOptions registration;               // `cranio register`; the base of [compare.registration], [atlas.registration]
+  FeatureOptions features;               // `cranio features`; the base of [compare.features], [atlas.features]
+  CompareOptions compare;                // with [compare.registration], [compare.features], [compare.indices]
+  CompareOutputOptions compare_outputs;  // [compare.outputs]
+  AutoFrameOptions frame;                // --input-frame auto
+  ReportOptions report;                  // with [report.render], [report.heatmap]
+  HeadOptions head;                      // [synth.head]: base head of the generators (demo, phantoms)
   ReadOptions dicom;
   DicomOutputOptions dicom_output;  // [dicom.output]: the results as DICOM objects (--dicom-out)
   HeadMaskOptions segmentation;
@@ -152,6 +171,7 @@ struct Settings {
     s.section("registration", registration);
     s.section("features", features);
     s.section("compare", compare);
+    s.section("compare.outputs", compare_outputs);
     s.section("frame", frame);
     s.section("report", report);
     s.section("synth.head", head);
