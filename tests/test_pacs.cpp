@@ -192,6 +192,9 @@ std::string dataset_string(DcmItem& ds, const DcmTagKey& tag) {
 
 // The SR's NUMs that a container CONTAINS (the findings; not their
 // properties): concept meaning -> value, read item by item with dcmdata.
+// (DSRDocument::read refuses the SOP Class UID as a VR violation in this
+// test's process, after the comparison and retrievals, although the same
+// file reads cleanly in a process of its own and in DicomResults.*.)
 void sr_numbers(DcmItem& item, std::map<std::string, double>& out) {
   DcmSequenceOfItems* content = nullptr;
   if (item.findAndGetSequence(DCM_ContentSequence, content).bad() || content == nullptr) return;
