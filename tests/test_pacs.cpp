@@ -339,6 +339,26 @@ TEST(Pacs, TheResultsJoinTheCtsStudyAndComeBackUnchanged) {
     EXPECT_EQ(dataset_string(*ff.getDataset(), DCM_PatientID), ct.patient_id) << o.kind;
   }
 
+  // A follow-up's objects: the same study, and the latest visit's findings.
+  FollowUpRequest follow;
+  follow.visits = {{(dir / "head.ply").string(), 4.0}, {(dir / "head.ply").string(), 7.0}};
+  follow.sex = "F";
+  follow.out_dir = dir / "follow_out";
+  follow.dicom.out_dir = dir / "follow_dicom";
+  follow.dicom.pacs = node;
+  follow.dicom.study.patient_id = ct.patient_id;
+  const FollowUpRun fu = run_follow_up(follow, run);
+  ASSERT_TRUE(fu.dicom);
+  ASSERT_EQ(fu.dicom->objects.objects.size(), 2u);
+  const std::map<std::string, double> latest = sr_numbers(fu.dicom->objects.objects[1].file);
+  for (const Finding& f : fu.latest_findings)
+    if (std::isfinite(f.value))
+      EXPECT_NEAR(latest.at(finding_code(f.measure).meaning), f.value, 1e-5 * std::max(1.0, std::abs(f.value)))
+          << f.measure;
+  DcmFileFormat fpdf;
+  ASSERT_TRUE(fpdf.loadFile(OFFilename(fu.dicom->objects.objects[0].file.c_str())).good());
+  EXPECT_EQ(dataset_string(*fpdf.getDataset(), DCM_StudyInstanceUID), ct.study_uid);
+
   // `cranio pacs store` again sends nothing twice.
   const RunResult again = run_cranio("pacs store '" + rq.dicom.out_dir.string() +
                                      "' --pacs 127.0.0.1:" + std::to_string(pacs.port()) + ":ORTHANC");
