@@ -15,6 +15,7 @@ add_library(cranio_app_lib STATIC
   cmd/cmd_mesh_edit.cpp
   cmd/cmd_pacs.cpp
   cmd/cmd_phantom.cpp
+  cmd/cmd_results_dicom.cpp
   cmd/cmd_register.cpp
   cmd/cmd_surface.cpp)
 target_include_directories(cranio_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -351,10 +351,11 @@ TEST(Pacs, TheResultsJoinTheCtsStudyAndComeBackUnchanged) {
   ASSERT_TRUE(fu.dicom);
   ASSERT_EQ(fu.dicom->objects.objects.size(), 2u);
   const std::map<std::string, double> latest = sr_numbers(fu.dicom->objects.objects[1].file);
-  for (const Finding& f : fu.latest_findings)
-    if (std::isfinite(f.value))
-      EXPECT_NEAR(latest.at(finding_code(f.measure).meaning), f.value, 1e-5 * std::max(1.0, std::abs(f.value)))
-          << f.measure;
+  for (const Finding& f : fu.latest_findings) {
+    if (!std::isfinite(f.value)) continue;
+    EXPECT_NEAR(latest.at(finding_code(f.measure).meaning), f.value, 1e-5 * std::max(1.0, std::abs(f.value)))
+        << f.measure;
+  }
   DcmFileFormat fpdf;
   ASSERT_TRUE(fpdf.loadFile(OFFilename(fu.dicom->objects.objects[0].file.c_str())).good());
   EXPECT_EQ(dataset_string(*fpdf.getDataset(), DCM_StudyInstanceUID), ct.study_uid);

@@ -127,8 +127,7 @@ PlacedSurface read_in_lps(const std::string& file, const FrameRequest& rq, const
     p.frame.code = "LPS";
     p.units.units = "mm";
     p.from_ct = true;
-    if (cs.read.source == "dicom" && !cs.read.series.files.empty())
-      p.patient = read_patient_study(cs.read.series.files.front());
+    if (cs.read.source == "dicom" && !cs.read.series.files.empty()) p.dicom_file = cs.read.series.files.front();
     return p;
   }
   SurfaceInput in = read_surface(file, run, {}, role);

@@ -31,6 +31,10 @@ void put_code(DcmItem& item, const DcmTagKey& sequence, const SrCode& code) {
   put(*entry, DCM_CodeMeaning, code.meaning);
 }
 
+namespace {
+
+// The patient and study attributes exactly as found, so that the PACS files
+// the object into that patient's study.
 void put_patient_and_study(DcmItem& ds, const PatientStudy& p) {
   put(ds, DCM_PatientName, p.patient_name);
   put(ds, DCM_PatientID, p.patient_id);
@@ -47,14 +51,27 @@ void put_patient_and_study(DcmItem& ds, const PatientStudy& p) {
   if (!p.study_description.empty()) put(ds, DCM_StudyDescription, p.study_description);
 }
 
-void put_series_equipment_and_sop(DcmItem& ds, const SeriesIds& series, const std::string& modality,
-                                  const std::string& sop_class, const std::string& sop_instance,
-                                  const DicomOutputOptions& o, const std::string& software_version,
-                                  const DicomNow& now) {
+}  // namespace
+
+DicomObject new_object(const std::string& kind, const std::string& sop_class, const std::filesystem::path& file,
+                       const SeriesIds& series, const DicomOutputOptions& o) {
+  DicomObject out;
+  out.kind = kind;
+  out.sop_class_uid = sop_class;
+  out.sop_instance_uid = new_dicom_uid(o.uid_root);
+  out.file = file;
+  out.series_uid = series.series_uid;
+  out.series_number = series.series_number;
+  return out;
+}
+
+void put_common_modules(DcmItem& ds, const DicomResultsInput& in, const SeriesIds& series, const std::string& modality,
+                        const DicomObject& object, const DicomOutputOptions& o, const DicomNow& now) {
+  put_patient_and_study(ds, in.patient);
   // UTF-8: names in the patient module may hold any script.
   put(ds, DCM_SpecificCharacterSet, "ISO_IR 192");
-  put(ds, DCM_SOPClassUID, sop_class);
-  put(ds, DCM_SOPInstanceUID, sop_instance);
+  put(ds, DCM_SOPClassUID, object.sop_class_uid);
+  put(ds, DCM_SOPInstanceUID, object.sop_instance_uid);
   put(ds, DCM_InstanceCreationDate, now.date);
   put(ds, DCM_InstanceCreationTime, now.time);
   put(ds, DCM_Modality, modality);
@@ -65,7 +82,7 @@ void put_series_equipment_and_sop(DcmItem& ds, const SeriesIds& series, const st
   put(ds, DCM_SeriesDescription, series.series_description);
   put(ds, DCM_Manufacturer, "cranio");
   put(ds, DCM_ManufacturerModelName, "cranio");
-  put(ds, DCM_SoftwareVersions, software_version);
+  put(ds, DCM_SoftwareVersions, in.software_version);
   if (!o.institution_name.empty()) put(ds, DCM_InstitutionName, o.institution_name);
   put(ds, DCM_InstanceNumber, "1");
 }

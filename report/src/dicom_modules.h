@@ -23,20 +23,18 @@ void put(DcmItem& item, const DcmTagKey& tag, const std::string& value);
 // One code sequence item (CodeValue, CodingSchemeDesignator, CodeMeaning).
 void put_code(DcmItem& item, const DcmTagKey& sequence, const SrCode& code);
 
-// The patient and study attributes exactly as found, so that the PACS files
-// the object into that patient's study.
-void put_patient_and_study(DcmItem& ds, const PatientStudy& p);
-
 struct SeriesIds {
   std::string series_uid;
   int series_number = 0;
   std::string series_description;
 };
-// Series, General Equipment and SOP Common attributes.
-void put_series_equipment_and_sop(DcmItem& ds, const SeriesIds& series, const std::string& modality,
-                                  const std::string& sop_class, const std::string& sop_instance,
-                                  const DicomOutputOptions& o, const std::string& software_version,
-                                  const DicomNow& now);
+// A results object of `kind` in `series`, with a new SOP instance UID.
+DicomObject new_object(const std::string& kind, const std::string& sop_class, const std::filesystem::path& file,
+                       const SeriesIds& series, const DicomOutputOptions& o);
+// The modules every results object carries: Patient and General Study (the
+// patient's), its series, General Equipment and SOP Common.
+void put_common_modules(DcmItem& ds, const DicomResultsInput& in, const SeriesIds& series, const std::string& modality,
+                        const DicomObject& object, const DicomOutputOptions& o, const DicomNow& now);
 
 // Saves atomically (temporary file, then rename) as Explicit VR Little
 // Endian with a meta header.

@@ -13,18 +13,10 @@ DicomObject write_encapsulated_pdf(const DicomResultsInput& in, const SeriesIds&
   if (pdf.size() < 5 || pdf.compare(0, 5, "%PDF-") != 0)
     throw InputError("not a PDF file", ErrorContext(in.pdf.string(), "", "", "report.pdf"),
                      "run the comparison again with --pdf, so that report.pdf is printed");
-  DicomObject out;
-  out.kind = "pdf";
-  out.sop_class_uid = UID_EncapsulatedPDFStorage;
-  out.sop_instance_uid = new_dicom_uid(o.uid_root);
-  out.file = in.out_dir / "results_pdf.dcm";
-
-  out.series_uid = series.series_uid;
-  out.series_number = series.series_number;
+  const DicomObject out = new_object("pdf", UID_EncapsulatedPDFStorage, in.out_dir / "results_pdf.dcm", series, o);
   DcmFileFormat file;
   DcmDataset& ds = *file.getDataset();
-  put_patient_and_study(ds, in.patient);
-  put_series_equipment_and_sop(ds, series, "DOC", out.sop_class_uid, out.sop_instance_uid, o, in.software_version, now);
+  put_common_modules(ds, in, series, "DOC", out, o, now);
   // SC Equipment: made by a workstation, not scanned.
   put(ds, DCM_ConversionType, "WSD");
   // Encapsulated Document module.

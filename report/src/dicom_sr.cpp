@@ -153,20 +153,13 @@ DicomObject write_measurement_report(const DicomResultsInput& in, const SeriesId
   put_coding_schemes(doc);
   doc.completeDocument();
 
-  DicomObject out;
-  out.kind = "sr";
-  out.sop_class_uid = UID_ComprehensiveSRStorage;
-  out.sop_instance_uid = new_dicom_uid(o.uid_root);
-  out.file = in.out_dir / "results_sr.dcm";
-  out.series_uid = series.series_uid;
-  out.series_number = series.series_number;
+  const DicomObject out = new_object("sr", UID_ComprehensiveSRStorage, in.out_dir / "results_sr.dcm", series, o);
   DcmFileFormat file;
   DcmDataset& ds = *file.getDataset();
   if (doc.write(ds).bad()) throw ComputationError("cannot write the structured report");
   // DSRDocument made its own UIDs and dates: the patient's study and
   // cranio's series replace them.
-  put_patient_and_study(ds, in.patient);
-  put_series_equipment_and_sop(ds, series, "SR", out.sop_class_uid, out.sop_instance_uid, o, in.software_version, now);
+  put_common_modules(ds, in, series, "SR", out, o, now);
   put(ds, DCM_ContentDate, now.date);
   put(ds, DCM_ContentTime, now.time);
   save_dicom(file, out.file);

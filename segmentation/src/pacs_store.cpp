@@ -48,14 +48,13 @@ std::set<std::string> held(const PacsNode& n, const std::vector<Instance>& insta
 }
 
 // One association: every instance not yet held, by C-STORE.
-int store_once(const PacsNode& n, const std::vector<const Instance*>& todo, const PacsOptions& o) {
+void store_once(const PacsNode& n, const std::vector<const Instance*>& todo, const PacsOptions& o) {
   std::set<std::string> classes;
   for (const Instance* i : todo) classes.insert(i->sop_class);
   std::vector<std::pair<const char*, T_ASC_SC_ROLE>> contexts;
   for (const std::string& c : classes) contexts.push_back({c.c_str(), ASC_SC_ROLE_DEFAULT});
   DcmSCU scu;
   segmentation_detail::connect(scu, n, o, contexts);
-  int sent = 0;
   for (const Instance* i : todo) {
     Uint16 status = 0;
     const OFCondition c = scu.sendSTORERequest(segmentation_detail::context_for(scu, i->sop_class.c_str(), n),
@@ -66,10 +65,8 @@ int store_once(const PacsNode& n, const std::vector<const Instance*>& todo, cons
                        ErrorContext(i->file, "", "", "pacs"),
                        "check that the PACS accepts cranio's AE title and SR/PDF objects");
     }
-    ++sent;
   }
   scu.releaseAssociation();
-  return sent;
 }
 
 }  // namespace
@@ -82,17 +79,18 @@ PacsStoreResult pacs_store(const PacsNode& n, const PacsStoreRequest& rq, const 
   PacsStoreResult out;
   out.instances = static_cast<int>(instances.size());
   const std::set<std::string> before = held(n, instances, o);
-  out.sent = segmentation_detail::with_retries(o, n, "C-STORE", [&](int attempt) {
+  segmentation_detail::with_retries(o, n, "C-STORE", [&](int attempt) {
     out.attempts = attempt;
     // After a broken association, what arrived is not sent again.
     const std::set<std::string> now = attempt == 1 ? before : held(n, instances, o);
     std::vector<const Instance*> todo;
     for (const Instance& i : instances)
       if (now.count(i.sop_instance) == 0) todo.push_back(&i);
-    return todo.empty() ? 0 : store_once(n, todo, o);
+    if (!todo.empty()) store_once(n, todo, o);
+    return attempt;
   });
   for (const Instance& i : instances) out.already_there += static_cast<int>(before.count(i.sop_instance));
-  out.sent = out.instances - out.already_there;
+  out.sent = out.instances - out.already_there;  // the rest, over however many attempts
   const std::set<std::string> after = held(n, instances, o);
   for (const Instance& i : instances) {
     if (after.count(i.sop_instance) == 0)

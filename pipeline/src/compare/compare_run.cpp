@@ -22,13 +22,13 @@ std::string resolve_bin(const CompareRequest& rq, const AtlasOptions& options) {
 class Placer {
  public:
   Placer(const CompareRequest& rq, const Run& run, CompareRun& out) : rq_(rq), run_(run), out_(out) {}
-  PatientStudy a_patient;  // scan a's DICOM CT header; identifying, for --dicom-out only
+  std::string a_dicom_file;  // scan a's DICOM CT: a file of the series read (--dicom-out's study)
 
   Mesh operator()(const std::string& file, const std::string& role) {
     PlacedSurface p = read_in_lps(file, rq_.frame, run_, &reference_, role);
     out_.frames[role] = p.frame;
     out_.units[role] = p.units;
-    if (role == "a") a_patient = std::move(p.patient);
+    if (role == "a") a_dicom_file = p.dicom_file;
     if (role == "a" && p.mesh.has_texture()) {
       // The photograph rides along as per-vertex uv through decimation and
       // the head frame; the report offers it as a colouring.
@@ -139,8 +139,9 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   // Last: every other output is written when Chromium is missing or fails.
   if (rq.pdf || rq.dicom.wanted()) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.chromium);
   if (rq.dicom.wanted())
-    out.dicom = write_results_dicom(rq.dicom, place.a_patient, out.findings, rq.out_dir / "report.pdf",
-                                    atlas ? "Head shape against the atlas" : "Head shape comparison", run);
+    out.dicom = write_results_dicom(
+        rq.dicom, place.a_dicom_file.empty() ? PatientStudy{} : read_patient_study(place.a_dicom_file), out.findings,
+        rq.out_dir / "report.pdf", atlas ? "Head shape against the atlas" : "Head shape comparison", run);
   return out;
 }
 

@@ -108,10 +108,17 @@ void to_json(nlohmann::json& j, const ResultsDicomRun& r) {
   for (const DicomObject& o : r.objects.objects)
     objects.push_back({{"file", o.file.filename().string()}, {"kind", o.kind}});
   j = {{"objects", objects}, {"study_from", r.study_source}};
-  if (r.stored)
-    j["pacs_store"] = {{"instances", r.stored->instances},         {"sent", r.stored->sent},
-                       {"already_there", r.stored->already_there}, {"verified", r.stored->verified},
-                       {"commitment", r.stored->commitment},       {"committed", r.stored->committed}};
+  if (r.stored) j["pacs_store"] = *r.stored;
+}
+
+void to_json(nlohmann::json& j, const PacsStoreResult& r) {
+  j = {{"instances", r.instances},         {"sent", r.sent},
+       {"already_there", r.already_there}, {"verified", r.verified},
+       {"commitment", r.commitment},       {"committed", r.committed}};
+}
+
+void to_json(nlohmann::json& j, const PacsStoreRun& r) {
+  j = {{"pacs_store", r.result}, {"files", r.files}};
 }
 
 std::string pacs_store_text(const PacsStoreResult& r) {

@@ -38,8 +38,9 @@ struct PlacedSurface {
   InputFrame frame;
   UnitsResult units;     // what the file was read in ("mm" for a CT)
   bool from_ct = false;  // a CT turned into its skin surface (placed by its headers)
-  // A DICOM CT's patient and study (identifying: for --dicom-out only, never written elsewhere).
-  PatientStudy patient;
+  // A DICOM CT: the first file of the series read, whose header names the
+  // patient's study for --dicom-out (read only then; never written out).
+  std::string dicom_file;
 };
 PlacedSurface place_in_lps(const Mesh& input, const std::string& frame, const std::vector<Mesh>* references_lps,
                            const AutoFrameOptions& options);

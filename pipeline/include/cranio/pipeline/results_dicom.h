@@ -72,6 +72,9 @@ struct PacsStoreRun {
   std::vector<std::string> files;  // names inside dir
 };
 PacsStoreRun run_pacs_store(const PacsStoreCommand& command, const Run& run);
+// The counts and the file names: the `pacs store --json` summary.
+void to_json(nlohmann::json& j, const PacsStoreResult& r);
+void to_json(nlohmann::json& j, const PacsStoreRun& r);
 std::string pacs_store_text(const PacsStoreResult& r);
 
 }  // namespace cranio
