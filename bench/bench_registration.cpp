@@ -27,6 +27,7 @@
 #include "../tests/registration_cases.h"
 #include "estep.h"
 #include "process_seconds.h"
+#include "real_cases.h"
 
 namespace {
 using namespace cranio;
@@ -108,21 +109,70 @@ void run_process(benchmark::State& state, int n_moving, int n_fixed) {
   const std::string cmd = std::string(CRANIO_BINARY) + " register '" + (dir / "moving.ply").string() + "' '" +
                           (dir / "fixed.ply").string() + "' -o '" + (dir / "moved.ply").string() +
                           "' --mode rigid > /dev/null";
+  bench::ProcessTimes t;
   for (auto _ : state) {
     fs::remove(dir / "moved.ply");
-    const double s = bench::process_seconds(cmd);
-    if (s < 0) {
+    t = bench::process_times(cmd);
+    if (!t.ok) {
       state.SkipWithError("cranio register failed");
       return;
     }
-    state.SetIterationTime(s);
+    state.SetIterationTime(t.wall_s);
   }
+  bench::report_process_times(state, t);
   const Mesh moved = read_mesh(dir / "moved.ply");
   const Eigen::VectorXd err = (moved.V - true_positions).rowwise().norm();
   state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
   state.counters["mean_err_mm"] = err.mean();
   state.counters["N"] = static_cast<double>(fixed.V.rows());
   state.counters["M"] = static_cast<double>(moving.V.rows());
+}
+// The held-out real cases: the real MRI skin decimated to 8.8k vertices,
+// subdivided once (about 35k, moving) and twice (about 141k, fixed); the
+// fixed copy posed by 40 degrees, scale 1.1, and 0.1 mm noise. The moving
+// vertices are fixed vertices before the pose, so their true positions are
+// the pose applied to them. `subdivisions` 0/0: the 8.8k scan onto itself.
+void run_real_process(benchmark::State& state, int moving_subdivisions, int fixed_subdivisions) {
+  namespace fs = std::filesystem;
+  const Mesh base = bench::mri_skin(8800);
+  Mesh moving = base, fixed = base;
+  for (int i = 0; i < moving_subdivisions; ++i) moving = test::subdivide_midpoint(moving);
+  for (int i = 0; i < fixed_subdivisions; ++i) fixed = test::subdivide_midpoint(fixed);
+  const Similarity pose = bench::held_out_pose(fixed.V);
+  fixed.V = pose.apply(fixed.V);
+  bench::add_noise(fixed.V, 0.1, 7);
+  const MatrixX3d true_positions = pose.apply(moving.V);
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("cranio_bench_real_register_" + std::to_string(moving_subdivisions) + std::to_string(fixed_subdivisions));
+  fs::create_directories(dir);
+  write_mesh(moving, dir / "moving.ply");
+  write_mesh(fixed, dir / "fixed.ply");
+  const std::string cmd = std::string(CRANIO_BINARY) + " register '" + (dir / "moving.ply").string() + "' '" +
+                          (dir / "fixed.ply").string() + "' -o '" + (dir / "moved.ply").string() +
+                          "' --mode rigid > /dev/null";
+  bench::ProcessTimes p;
+  for (auto _ : state) {
+    fs::remove(dir / "moved.ply");
+    p = bench::process_times(cmd);
+    if (!p.ok) {
+      state.SkipWithError("cranio register failed");
+      return;
+    }
+    state.SetIterationTime(p.wall_s);
+  }
+  bench::report_process_times(state, p);
+  const Mesh moved = read_mesh(dir / "moved.ply");
+  const Eigen::VectorXd err = (moved.V - true_positions).rowwise().norm();
+  state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
+  state.counters["N"] = static_cast<double>(fixed.V.rows());
+  state.counters["M"] = static_cast<double>(moving.V.rows());
+}
+void BM_rigid_real_35k_141k_process(benchmark::State& s) {
+  run_real_process(s, 1, 2);
+}
+void BM_rigid_real_8k_process(benchmark::State& s) {
+  run_real_process(s, 0, 0);
 }
 void BM_rigid_8k_process(benchmark::State& s) {
   run_process(s, 8000, 8800);
@@ -327,6 +377,8 @@ int main(int argc, char** argv) {
       {"cpd_rigid_35k_141k_process", BM_rigid_35k_141k_process, 2},
       {"cpd_rigid_8k_process", BM_rigid_8k_process, 3},
       {"cpd_rigid_80k_88k_process", BM_rigid_80k_88k_process, 1},
+      {"cpd_rigid_real_35k_141k_process", BM_rigid_real_35k_141k_process, 2},
+      {"cpd_rigid_real_8k_process", BM_rigid_real_8k_process, 3},
       {"cpd_one_pass_80k", BM_one_pass_80k, 3},
       {"cpd_one_pass_35k_141k", BM_one_pass_35k_141k, 3},
       {"cpd_nonrigid_8k", BM_nonrigid_8k, 3},

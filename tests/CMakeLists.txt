@@ -98,7 +98,7 @@ endforeach()
 # Validation on real people's scans (docs/comparison.md, "Calibration on
 # real scans"): its own executable and ctest label, run by .ci/run.
 add_executable(cranio_validation test_main.cpp validation/real_scans.cpp validation/real_heads_frame.cpp
-  validation/real_heads_face_cut.cpp validation/real_heads_commands.cpp)
+  validation/real_heads_face_cut.cpp validation/real_heads_commands.cpp validation/real_heads_register.cpp)
 target_compile_definitions(cranio_validation PRIVATE CRANIO_TEST_DICOM)
 target_link_libraries(cranio_validation PRIVATE cranio_test_support cranio_pipeline)
 add_dependencies(cranio_validation cranio)

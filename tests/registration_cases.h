@@ -9,12 +9,42 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <numeric>
 #include <random>
 #include <vector>
 
 namespace cranio::test {
+
+// Midpoint subdivision: every edge gains its midpoint and every triangle
+// becomes four. The old vertices keep their rows and positions, so a
+// subdivided copy holds the original's vertices exactly (the true targets).
+inline Mesh subdivide_midpoint(const Mesh& m) {
+  std::map<std::pair<int, int>, int> mid;
+  std::vector<Eigen::RowVector3d> added;
+  const int n = static_cast<int>(m.V.rows());
+  auto midpoint = [&](int a, int b) {
+    const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+    const auto [it, inserted] = mid.try_emplace(key, n + static_cast<int>(added.size()));
+    if (inserted) added.push_back(0.5 * (m.V.row(a) + m.V.row(b)));
+    return it->second;
+  };
+  Mesh out;
+  out.F.resize(4 * m.F.rows(), 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+    out.F.row(4 * f) << a, ab, ca;
+    out.F.row(4 * f + 1) << ab, b, bc;
+    out.F.row(4 * f + 2) << ca, bc, c;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  out.V.resize(n + static_cast<Eigen::Index>(added.size()), 3);
+  out.V.topRows(n) = m.V;
+  for (std::size_t i = 0; i < added.size(); ++i) out.V.row(n + static_cast<Eigen::Index>(i)) = added[i];
+  return out;
+}
 
 // A generated head with a face, noise 0.3 mm, in sizes and egg shapes that
 // grow with `seed` (the automatic frame's scans; its reference is seed 1's

@@ -34,11 +34,15 @@ void add_register_command(CLI::App& app, Context& context) {
   cmd->callback([&context, a] {
     a->rq.output = a->output;
     a->rq.correspondence_csv = a->correspondence;
-    const RegistrationResult r = run_register(a->rq, context.run());
+    const RegisterRun run = run_register(a->rq, context.run());
+    const RegistrationResult& r = run.registration;
     std::printf("%s -> %s: %s, %d iterations, %s (%s), rms %.4f mm, sigma2 %.4g mm^2, %.2f s\n", a->rq.moving.c_str(),
                 a->rq.fixed.c_str(), mode_name(r.mode).c_str(), r.iterations,
                 r.converged ? "converged" : "NOT converged", r.stop_reason.c_str(), r.rms, r.sigma2, r.seconds);
-    context.write_summary(registration_json(r));
+    if (run.refined)
+      std::printf("refined onto the fixed surface: %d iterations, %.4f mm RMS point to plane\n", run.refine_iterations,
+                  run.refine_rms_mm);
+    context.write_summary(to_json(run));
   });
 }
 

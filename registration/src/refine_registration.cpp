@@ -7,9 +7,10 @@
 namespace cranio {
 
 RegistrationResult refine_registration(RegistrationResult r, const Mesh& fixed, const SurfaceRefineOptions& o,
-                                       const CpdOptions& cpd) {
+                                       const CpdOptions& cpd, SurfaceRefineResult* report) {
   if (o.max_iterations == 0) return r;
   const SurfaceRefineResult s = refine_onto_surface(r.moved, fixed, o);
+  if (report) *report = s;
   r.moved = s.moved;
   r.similarity = s.similarity * r.similarity;
   r.transform = s.similarity.matrix() * r.transform;

@@ -144,7 +144,7 @@ struct AtlasOptions {
   SmoothingOptions smoothing{SmoothingMethod::Taubin, 2, 0.1, 0.5, -0.53};
   // [atlas.registration] and [atlas.features] start from [registration]
   // and [features] and override key by key (docs/architecture.md).
-  CpdOptions registration;
+  CpdOptions registration{.linear_points = 10000};  // as [registration]: the refinement uses every point
   FeatureOptions features;
   // [atlas.refine]: after the registration, the atlas mean's pose on a
   // surface it is measured against (members, patients) is refined point to

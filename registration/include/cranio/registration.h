@@ -300,9 +300,11 @@ SurfaceRefineResult refine_onto_surface(const MatrixX3d& moving, const Mesh& tar
 // refine_onto_surface: moved, similarity and transform take the refinement,
 // and the correspondence, match distances and rms (with posterior points
 // when `cpd` asks for them) are recomputed. options.max_iterations = 0
-// returns it unchanged. Throws what refine_onto_surface throws.
+// returns it unchanged. `report`, when given, receives the refinement's
+// diagnostics (its moved points too). Throws what refine_onto_surface throws.
 RegistrationResult refine_registration(RegistrationResult registration, const Mesh& fixed,
-                                       const SurfaceRefineOptions& options = {}, const CpdOptions& cpd = {});
+                                       const SurfaceRefineOptions& options = {}, const CpdOptions& cpd = {},
+                                       SurfaceRefineResult* report = nullptr);
 
 // Mirror-symmetry (mid-sagittal) plane of a surface roughly in LPS (mm),
 // within about 20 degrees: the surface is mirrored about x = its centre's x

@@ -14,7 +14,16 @@ struct RegisterRequest {
   std::filesystem::path output;
   std::filesystem::path correspondence_csv;  // empty: none
 };
+struct RegisterRun {
+  RegistrationResult registration;  // after the refinement when it ran
+  // The rigid pose was refined point to plane onto the fixed surface
+  // ([registration.refine]); not for point clouds, affine or nonrigid.
+  bool refined = false;
+  int refine_iterations = 0;
+  double refine_rms_mm = 0.0;  // RMS point-to-plane residual of the refinement
+};
 // Errors name the file of the point set they blame.
-RegistrationResult run_register(const RegisterRequest& request, const Run& run);
+RegisterRun run_register(const RegisterRequest& request, const Run& run);
+nlohmann::json to_json(const RegisterRun& run);
 
 }  // namespace cranio

@@ -143,7 +143,12 @@ struct Settings {
   RuntimeOptions runtime;
   MeshInfoOptions mesh_info;
   DemoOptions demo;
-  CpdOptions registration;               // `cranio register`; the base of [compare.registration], [atlas.registration]
+  // `cranio register`; the base of [compare.registration], [atlas.registration].
+  // Rigid fits on 10k-point subsets (docs/registration.md, "Subsets").
+  CpdOptions registration{.linear_points = 10000};
+  // [registration.refine]: `cranio register` refines a rigid pose point to
+  // plane onto the fixed surface when it has faces (0 iterations: off).
+  SurfaceRefineOptions registration_refine;
   FeatureOptions features;               // `cranio features`; the base of [compare.features], [atlas.features]
   CompareOptions compare;                // with [compare.registration], [compare.features], [compare.indices]
   CompareOutputOptions compare_outputs;  // [compare.outputs]
@@ -169,6 +174,7 @@ struct Settings {
     s.section("mesh_info", mesh_info);
     s.section("demo", demo);
     s.section("registration", registration);
+    s.section("registration.refine", registration_refine);
     s.section("features", features);
     s.section("compare", compare);
     s.section("compare.outputs", compare_outputs);
