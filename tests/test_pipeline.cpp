@@ -50,7 +50,14 @@ TEST(Pipeline, CompareWritesEveryOutputAndMetricsMatchTheResult) {
   EXPECT_DOUBLE_EQ(m["a"]["indices"]["cephalic_index"].get<double>(), r.comparison.a_indices.cephalic_index);
   EXPECT_DOUBLE_EQ(m["DS"]["0.25"]["mean"].get<double>(), r.comparison.changed.ds[0][2]);
   EXPECT_GT(r.comparison.changed.ds[0][2], 0.0);  // the flattening changed the surface
-  EXPECT_EQ(m, nlohmann::json(r));                // the file is to_json of the result
+  // The file is to_json of the result, but for the step timings, which the
+  // summary alone carries (they are complete only after the last output).
+  nlohmann::json summary = r;
+  ASSERT_TRUE(summary.contains("seconds"));
+  EXPECT_GT(summary["seconds"]["total"].get<double>(), summary["seconds"]["compare"].get<double>());
+  summary.erase("seconds");
+  EXPECT_FALSE(m.contains("seconds"));
+  EXPECT_EQ(m, summary);
   // The record resolves to the settings that ran.
   const Settings back = resolve_settings("default", dir / "out" / "config.toml");
   EXPECT_EQ(to_document(back, "x").sections, to_document(run.settings, "x").sections);

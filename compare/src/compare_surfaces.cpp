@@ -3,6 +3,7 @@
 #include <cranio/compare.h>
 #include <cranio/core/error.h>
 #include <cranio/core/mesh_info.h>
+#include <cranio/core/stopwatch.h>
 
 #include <chrono>
 
@@ -29,25 +30,12 @@ RegistrationResult register_b_onto_a(const Mesh& a, const Mesh& b, const CpdOpti
   }
 }
 
-// Seconds since the last call (or construction): one stage's wall time.
-class Lap {
- public:
-  double operator()() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 }  // namespace
 
 Comparison compare_surfaces(const Mesh& a_in, const Mesh& b_in, const CompareOptions& o) {
   check_surface(a_in, "a");
   check_surface(b_in, "b");
-  Lap lap;
+  Stopwatch lap;
   const Mesh a = decimate_mesh(a_in, o.decimation);  // unchanged without a target
   const Mesh b = decimate_mesh(b_in, o.decimation);
   Comparison c;

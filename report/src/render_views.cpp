@@ -24,7 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kMinPixels = 64;
-constexpr const char* kOutputOpen = "<pre id=\"cranio-stills-out\">";
+// Hidden: laid out, the megabytes of base64 on one line took Chromium 6-7 s
+// of a 12 s run (--dump-dom of ten 800 x 800 pictures); hidden, 5.5 s.
+constexpr const char* kOutputOpen = "<pre id=\"cranio-stills-out\" style=\"display:none\">";
 
 void check_request(const std::vector<RenderJob>& jobs, const RenderOptions& o) {
   static const std::vector<std::string> known{"front", "back", "left", "right", "top"};

@@ -39,6 +39,49 @@ void monomials(double x, double y, int degree, double* out) {
     for (int j = 0; j <= d; ++j) out[k++] = xp[static_cast<std::size_t>(d - j)] * yp[static_cast<std::size_t>(j)];
 }
 
+struct JetFit {
+  bool ok = false;
+  Eigen::VectorXd c;  // coefficients in the scaled coordinates (x / r, y / r), z in mm
+};
+
+// Weighted least squares of z over the monomials of (x / r, y / r), by the
+// normal equations (15 x 15 at degree 4: a fifth of the Householder QR's
+// time over 300 neighbours); a nearly singular system (points on a line,
+// too few distinct ones) is solved by the column-pivoting QR instead.
+JetFit fit_jet(const Mesh& m, const MatrixX3d& normals, const std::vector<unsigned>& nb,
+               const std::vector<double>& nb_d2, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+               const Eigen::Vector3d& t1, const Eigen::Vector3d& t2, double h2, double r, const FeatureOptions& o,
+               Eigen::MatrixXd& A, Eigen::VectorXd& b, std::vector<double>& row) {
+  const int nc = static_cast<int>(row.size());
+  A.resize(static_cast<Eigen::Index>(nb.size()), nc);
+  b.resize(static_cast<Eigen::Index>(nb.size()));
+  Eigen::Index rows = 0;
+  for (std::size_t j = 0; j < nb.size(); ++j) {
+    if (normals.row(nb[j]).dot(n) < o.jet_normal_cos) continue;
+    const Eigen::Vector3d q = Eigen::Vector3d(m.V.row(nb[j])) - p;
+    const double w = std::exp(-nb_d2[j] / (4.0 * h2));  // sqrt of the Gaussian weight
+    monomials(q.dot(t1) / r, q.dot(t2) / r, o.jet_degree, row.data());
+    for (int i = 0; i < nc; ++i) A(rows, i) = w * row[static_cast<std::size_t>(i)];
+    b(rows) = w * q.dot(n);
+    ++rows;
+  }
+  JetFit fit;
+  if (rows < nc + 2) return fit;
+  // A^T A and A^T b by Eigen's blocked, vectorised products.
+  const auto Ar = A.topRows(rows);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nc, nc);
+  N.selfadjointView<Eigen::Lower>().rankUpdate(Ar.transpose());
+  const Eigen::VectorXd y = Ar.transpose() * b.head(rows);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(N.selfadjointView<Eigen::Lower>());
+  constexpr double kMinReciprocalCondition = 1e-12;
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > kMinReciprocalCondition)
+    fit.c = ldlt.solve(y);
+  else
+    fit.c = Ar.colPivHouseholderQr().solve(b.head(rows));
+  fit.ok = fit.c.allFinite();
+  return fit;
+}
+
 }  // namespace
 
 void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
@@ -86,28 +129,22 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
           nb_d2.push_back(dd);
         }
       }
-      // Local frame: z = normal, x/y any orthonormal pair.
+      // Local frame: z = normal, x/y any orthonormal pair. x and y are
+      // scaled by the neighbourhood's reach r so that the monomials are
+      // O(1) and the normal equations stay well conditioned.
       const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
       // Gaussian weights over the neighbourhood reduce the bias of distant
       // points; points on a facing sheet (normal opposed) are dropped.
-      const double h2 = *std::max_element(nb_d2.begin(), nb_d2.end()) / 4.0 + 1e-300;
-      A.resize(static_cast<Eigen::Index>(nb.size()), nc);
-      b.resize(static_cast<Eigen::Index>(nb.size()));
-      Eigen::Index rows = 0;
-      for (std::size_t j = 0; j < nb.size(); ++j) {
-        const Eigen::Vector3d q = Eigen::Vector3d(m.V.row(nb[j])) - p;
-        if (out.vertex_normals.row(nb[j]).dot(n) < o.jet_normal_cos) continue;
-        const double w = std::exp(-nb_d2[j] / (4.0 * h2));  // sqrt of the Gaussian weight
-        monomials(q.dot(t1), q.dot(t2), o.jet_degree, row.data());
-        for (int c = 0; c < nc; ++c) A(rows, c) = w * row[static_cast<std::size_t>(c)];
-        b(rows) = w * q.dot(n);
-        ++rows;
-      }
-      if (rows < nc + 2) continue;
-      const Eigen::VectorXd c = A.topRows(rows).colPivHouseholderQr().solve(b.head(rows));
-      // Graph z = h(x, y) at the origin: h_x = c1, h_y = c2, h_xx = 2 c3,
-      // h_xy = c4, h_yy = 2 c5.
-      const double hx = c(1), hy = c(2), hxx = 2 * c(3), hxy = c(4), hyy = 2 * c(5);
+      const double reach2 = *std::max_element(nb_d2.begin(), nb_d2.end());
+      const double h2 = reach2 / 4.0 + 1e-300, r = std::sqrt(reach2) + 1e-300;
+      const JetFit fit = fit_jet(m, out.vertex_normals, nb, nb_d2, p, n, t1, t2, h2, r, o, A, b, row);
+      if (!fit.ok) continue;
+      const Eigen::VectorXd& c = fit.c;
+      // Graph z = h(x, y) at the origin, back from the scaled coordinates:
+      // h_x = c1 / r, h_y = c2 / r, h_xx = 2 c3 / r^2, h_xy = c4 / r^2,
+      // h_yy = 2 c5 / r^2.
+      const double hx = c(1) / r, hy = c(2) / r, hxx = 2 * c(3) / (r * r), hxy = c(4) / (r * r),
+                   hyy = 2 * c(5) / (r * r);
       const double g = 1.0 + hx * hx + hy * hy, sq = std::sqrt(g);
       Eigen::Matrix2d I, II;
       I << 1 + hx * hx, hx * hy, hx * hy, 1 + hy * hy;

@@ -11,6 +11,7 @@
 #include <cranio/core/mesh.h>
 #include <cranio/core/mesh_info.h>
 #include <cranio/core/mesh_units.h>
+#include <cranio/core/stopwatch.h>
 #include <cranio/core/volume.h>
 
 namespace cranio {

@@ -136,6 +136,27 @@ void to_json(nlohmann::json& metrics, const CompareRun& run) {
   if (run.atlas) metrics["atlas"] = atlas_json(*run.atlas, c.b_head, run.record.atlas_store);
   metrics["pictures"] = run.pictures;
   if (run.dicom) metrics["dicom"] = *run.dicom;  // the CLI's summary (metrics.json is written before the objects)
+  if (run.seconds.total > 0) {                   // the CLI's summary too: set once every output is written
+    const CompareRunSeconds& t = run.seconds;
+    const CompareSeconds& in = c.seconds;
+    metrics["seconds"] = {{"read", t.read},
+                          {"compare", t.compare},
+                          {"atlas", t.atlas},
+                          {"maps", t.maps},
+                          {"pictures", t.pictures},
+                          {"report", t.report},
+                          {"pdf", t.pdf},
+                          {"dicom", t.dicom},
+                          {"total", t.total},
+                          {"compare_stages",
+                           {{"decimation", in.decimation},
+                            {"registration", in.registration},
+                            {"refine", in.refine},
+                            {"features", in.features},
+                            {"differences", in.differences},
+                            {"scores", in.scores},
+                            {"indices", in.indices}}}};
+  }
   for (const auto& [side, f] : run.frames) metrics["frame"][side] = input_frame_json(f);
   for (const auto& [side, u] : run.units) metrics["input_units"][side] = units_json(u);
   if (!run.pictures_skipped.empty()) metrics["pictures_skipped"] = run.pictures_skipped;

@@ -101,9 +101,11 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
   std::error_code ec;
   check_results_dicom_request(rq.dicom, std::filesystem::is_directory(rq.a, ec));
   CompareRun out;
+  Stopwatch lap;
   Placer place(rq, run, out);
   const Mesh a = place(rq.a, "a");
   const Mesh b = atlas ? atlas->mesh : place(rq.b, "b");
+  out.seconds.read = lap();
   run.info("comparing " + (atlas ? "the atlas bin " + bin : rq.b) + " with " + rq.a);
   try {
     out.comparison = compare_surfaces(a, b, s.compare);
@@ -124,24 +126,32 @@ CompareRun run_compare(const CompareRequest& rq, const Run& run) {
       place_cephalic_index(ix.width_mm, ix.length_mm, rq.age_months, rq.sex,
                            pipeline_detail::ci_curve(s.compare.indices.reference), s.compare.indices.reference);
   out.standards = standard_measures(ix, rq.age_months, rq.sex);
+  out.seconds.compare = lap();
   pipeline_detail::make_output_folder(rq.out_dir);
   if (atlas) {
     out.atlas = compare_with_atlas(*atlas, bin, out.comparison, s.atlas);
     place_among_bin(rq.atlas_store, a, run, *out.atlas, out.comparison);
   }
   out.findings = comparison_findings(out);
+  out.seconds.atlas = lap();
   pipeline_detail::write_comparison_maps(out, rq.out_dir, s);
+  out.seconds.maps = lap();
   pipeline_detail::draw_comparison_pictures(out, rq.out_dir, s);
+  out.seconds.pictures = lap();
   out.record = pipeline_detail::compare_record(rq, out, s);
   write_text_atomically(rq.out_dir / "metrics.json", nlohmann::json(out).dump(2) + "\n");
   pipeline_detail::write_comparison_report(out, rq, run);
   record_config(run, rq.out_dir);
+  out.seconds.report = lap();
   // Last: every other output is written when Chromium is missing or fails.
   if (rq.pdf || rq.dicom.wanted()) print_pdf(rq.out_dir / "report.html", rq.out_dir / "report.pdf", s.report.chromium);
+  out.seconds.pdf = lap();
   if (rq.dicom.wanted())
     out.dicom = write_results_dicom(
         rq.dicom, place.a_dicom_file.empty() ? PatientStudy{} : read_patient_study(place.a_dicom_file), out.findings,
         rq.out_dir / "report.pdf", atlas ? "Head shape against the atlas" : "Head shape comparison", run);
+  out.seconds.dicom = lap();
+  out.seconds.total = lap.total();
   return out;
 }
 

@@ -138,6 +138,21 @@ struct CompareRecord {
   Settings settings;                        // as resolved: metrics.json's "parameters"
 };
 
+// Wall-clock seconds of each step of run_compare, for the summary (a
+// diagnostic: where a slow comparison spends its time; comparison.seconds
+// splits `compare` further).
+struct CompareRunSeconds {
+  double read = 0.0;      // reading and placing the inputs in LPS (the automatic frame included)
+  double compare = 0.0;   // compare_surfaces
+  double atlas = 0.0;     // the atlas deviation and the bin's members
+  double maps = 0.0;      // the VTP (and with --outputs all the PLYs and CSV)
+  double pictures = 0.0;  // the rendered views and histograms
+  double report = 0.0;    // metrics.json and report.html
+  double pdf = 0.0;       // Chromium's report.pdf
+  double dicom = 0.0;     // the DICOM objects (and their store)
+  double total = 0.0;
+};
+
 struct CompareRun {
   Comparison comparison;
   std::optional<AtlasComparison> atlas;
@@ -155,6 +170,7 @@ struct CompareRun {
   std::string pictures_skipped;       // why, when no picture was drawn
   CompareRecord record;
   std::optional<ResultsDicomRun> dicom;  // with --dicom-out
+  CompareRunSeconds seconds;             // in the summary, not in metrics.json (written before the PDF)
 };
 // metrics.json: the scores, indices, DS, atlas deviation, frames, units,
 // registration and its quality, the inputs' names and the settings.
