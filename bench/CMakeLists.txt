@@ -26,7 +26,11 @@ add_dependencies(bench_atlas cranio)
 cranio_target(bench_atlas)
 
 add_executable(bench_compare bench_compare.cpp)
-target_link_libraries(bench_compare PRIVATE cranio_compare cranio_pipeline cranio_synth benchmark::benchmark)
+target_link_libraries(bench_compare PRIVATE cranio_compare cranio_pipeline cranio_synth nlohmann_json::nlohmann_json
+  benchmark::benchmark)
+target_compile_definitions(bench_compare PRIVATE CRANIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  CRANIO_BINARY="$<TARGET_FILE:cranio>")
+add_dependencies(bench_compare cranio)
 cranio_target(bench_compare)
 
 # cranio mesh decimate against meshlabserver, both as processes on one file.

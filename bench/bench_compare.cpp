@@ -10,6 +10,10 @@
 //   the references' construction timed beside it.
 // Accuracy beside each time: b is a's head flattened and posed at random,
 // so the registration's truth is the inverse of that pose.
+// CompareRealHeads100kProcess: `cranio compare --pdf` as a process on the
+// real MRI skin (bench/real_cases.h) at 100k vertices against the same skin
+// resampled to 110k and turned 10 degrees: report.html, the pictures and
+// report.pdf included (target <= 6 s); its summary's step seconds beside.
 // Run: build/bench/bench_compare
 #include <benchmark/benchmark.h>
 
@@ -22,7 +26,13 @@
 #include <cmath>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
 #include "../tests/registration_cases.h"
+#include "process_seconds.h"
+#include "real_cases.h"
 
 namespace {
 using namespace cranio;
@@ -94,6 +104,34 @@ void AutoFrame12kFaceHeadTurned150(benchmark::State& state) {
   state.counters["starts"] = e.starts;
 }
 
+void CompareRealHeads100kProcess(benchmark::State& state) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "cranio_bench_compare_real";
+  fs::create_directories(dir);
+  write_mesh(bench::mri_skin(100000), dir / "a.ply");
+  write_mesh(test::turned(bench::mri_skin(110000), 10.0, Eigen::Vector3d(0.2, 1.0, 0.3)), dir / "b.ply");
+  const std::string cmd = std::string(CRANIO_BINARY) + " --json '" + (dir / "summary.json").string() + "' compare '" +
+                          (dir / "a.ply").string() + "' '" + (dir / "b.ply").string() + "' --input-frame LPS -o '" +
+                          (dir / "out").string() + "' --pdf > /dev/null";
+  bench::ProcessTimes p;
+  for (auto _ : state) {
+    fs::remove_all(dir / "out");
+    p = bench::process_times(cmd);
+    if (!p.ok || !fs::exists(dir / "out" / "report.pdf")) {
+      state.SkipWithError("cranio compare failed or wrote no report.pdf");
+      return;
+    }
+    state.SetIterationTime(p.wall_s);
+  }
+  bench::report_process_times(state, p);
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const auto& [step, s] : j.at("seconds").items())
+    if (s.is_number()) state.counters["s_" + step] = s.get<double>();
+  state.counters["rotation_deg"] = j.at("registration").at("quality").at("rotation_deg").get<double>();
+}
+
+BENCHMARK(CompareRealHeads100kProcess)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(Compare80kDecimated10k)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(Compare80kFullResolutionSameSampling)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(Compare80kFullResolutionAgainst88k)->Unit(benchmark::kSecond)->Iterations(1);
