@@ -174,6 +174,37 @@ void BM_rigid_real_35k_141k_process(benchmark::State& s) {
 void BM_rigid_real_8k_process(benchmark::State& s) {
   run_real_process(s, 0, 0);
 }
+// Page faults per EM iteration on the real 33k x 131k pair, in process: the
+// minor faults of a second register_cpd (the first warms the allocator)
+// over its iterations, against the pages of the iteration's large buffers
+// (the moved points and the E-step's P1, Pt1, PX for both sets, in
+// doubles). Under 1 % means no iteration maps its buffers anew.
+void BM_rigid_real_faults_per_iteration(benchmark::State& state) {
+  Mesh moving = test::subdivide_midpoint(bench::mri_skin(8800));
+  Mesh fixed = test::subdivide_midpoint(moving);
+  const Similarity pose = bench::held_out_pose(fixed.V);
+  fixed.V = pose.apply(fixed.V);
+  bench::add_noise(fixed.V, 0.1, 7);
+  CpdOptions o;
+  o.linear_points = 0;  // every point: the finest level's buffers at full size
+  RegistrationResult r = register_cpd(moving.V, fixed.V, o);
+  long faults = 0;
+  for (auto _ : state) {
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
+    r = register_cpd(moving.V, fixed.V, o);
+    getrusage(RUSAGE_SELF, &after);
+    faults = after.ru_minflt - before.ru_minflt;
+  }
+  const double M = static_cast<double>(moving.V.rows()), N = static_cast<double>(fixed.V.rows());
+  const double buffer_pages = 8.0 * (3.0 * M + 3.0 * N + M + N + 3.0 * M) / 4096.0;
+  const double per_iteration = static_cast<double>(faults) / std::max(1, r.iterations);
+  state.counters["iterations"] = r.iterations;
+  state.counters["faults"] = static_cast<double>(faults);
+  state.counters["faults_per_iteration"] = per_iteration;
+  state.counters["buffer_pages"] = buffer_pages;
+  state.counters["percent_of_buffer_pages"] = 100.0 * per_iteration / buffer_pages;
+}
 void BM_rigid_8k_process(benchmark::State& s) {
   run_process(s, 8000, 8800);
 }
@@ -379,6 +410,7 @@ int main(int argc, char** argv) {
       {"cpd_rigid_80k_88k_process", BM_rigid_80k_88k_process, 1},
       {"cpd_rigid_real_35k_141k_process", BM_rigid_real_35k_141k_process, 2},
       {"cpd_rigid_real_8k_process", BM_rigid_real_8k_process, 3},
+      {"cpd_rigid_real_faults_per_iteration", BM_rigid_real_faults_per_iteration, 1},
       {"cpd_one_pass_80k", BM_one_pass_80k, 3},
       {"cpd_one_pass_35k_141k", BM_one_pass_35k_141k, 3},
       {"cpd_nonrigid_8k", BM_nonrigid_8k, 3},
