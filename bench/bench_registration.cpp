@@ -95,14 +95,13 @@ void run(benchmark::State& state, const Case& c, CpdOptions o) {
   state.SetLabel(levels);
 }
 
-// `cranio register --mode rigid` as a process on the case's meshes.
-void run_process(benchmark::State& state, int n_moving, int n_fixed) {
-  const HeadPair p = resampled_pair(n_moving, n_fixed);
-  const Mesh& moving = p.moving;
-  const Mesh& fixed = p.fixed;
-  const MatrixX3d true_positions = p.truth.apply(moving.V);
+// `cranio register --mode rigid` as a process from the meshes' PLY files in
+// `name` (a temporary folder) to the written one; the moved vertices against
+// their true positions.
+void time_register_process(benchmark::State& state, const Mesh& moving, const Mesh& fixed,
+                           const MatrixX3d& true_positions, const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("cranio_bench_register_" + std::to_string(n_moving));
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::create_directories(dir);
   write_mesh(moving, dir / "moving.ply");
   write_mesh(fixed, dir / "fixed.ply");
@@ -127,46 +126,39 @@ void run_process(benchmark::State& state, int n_moving, int n_fixed) {
   state.counters["N"] = static_cast<double>(fixed.V.rows());
   state.counters["M"] = static_cast<double>(moving.V.rows());
 }
+
+// The generator's head sampled twice, as a process.
+void run_process(benchmark::State& state, int n_moving, int n_fixed) {
+  const HeadPair p = resampled_pair(n_moving, n_fixed);
+  time_register_process(state, p.moving, p.fixed, p.truth.apply(p.moving.V),
+                        "cranio_bench_register_" + std::to_string(n_moving));
+}
+
 // The held-out real cases: the real MRI skin decimated to 8.8k vertices,
 // subdivided once (about 35k, moving) and twice (about 141k, fixed); the
 // fixed copy posed by 40 degrees, scale 1.1, and 0.1 mm noise. The moving
 // vertices are fixed vertices before the pose, so their true positions are
 // the pose applied to them. `subdivisions` 0/0: the 8.8k scan onto itself.
-void run_real_process(benchmark::State& state, int moving_subdivisions, int fixed_subdivisions) {
-  namespace fs = std::filesystem;
+struct RealPair {
+  Mesh moving, fixed;
+  MatrixX3d true_positions;
+};
+RealPair real_pair(int moving_subdivisions, int fixed_subdivisions) {
   const Mesh base = bench::mri_skin(8800);
-  Mesh moving = base, fixed = base;
-  for (int i = 0; i < moving_subdivisions; ++i) moving = test::subdivide_midpoint(moving);
-  for (int i = 0; i < fixed_subdivisions; ++i) fixed = test::subdivide_midpoint(fixed);
-  const Similarity pose = bench::held_out_pose(fixed.V);
-  fixed.V = pose.apply(fixed.V);
-  bench::add_noise(fixed.V, 0.1, 7);
-  const MatrixX3d true_positions = pose.apply(moving.V);
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("cranio_bench_real_register_" + std::to_string(moving_subdivisions) + std::to_string(fixed_subdivisions));
-  fs::create_directories(dir);
-  write_mesh(moving, dir / "moving.ply");
-  write_mesh(fixed, dir / "fixed.ply");
-  const std::string cmd = std::string(CRANIO_BINARY) + " register '" + (dir / "moving.ply").string() + "' '" +
-                          (dir / "fixed.ply").string() + "' -o '" + (dir / "moved.ply").string() +
-                          "' --mode rigid > /dev/null";
-  bench::ProcessTimes p;
-  for (auto _ : state) {
-    fs::remove(dir / "moved.ply");
-    p = bench::process_times(cmd);
-    if (!p.ok) {
-      state.SkipWithError("cranio register failed");
-      return;
-    }
-    state.SetIterationTime(p.wall_s);
-  }
-  bench::report_process_times(state, p);
-  const Mesh moved = read_mesh(dir / "moved.ply");
-  const Eigen::VectorXd err = (moved.V - true_positions).rowwise().norm();
-  state.counters["rms_true_mm"] = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
-  state.counters["N"] = static_cast<double>(fixed.V.rows());
-  state.counters["M"] = static_cast<double>(moving.V.rows());
+  RealPair p{base, base, {}};
+  for (int i = 0; i < moving_subdivisions; ++i) p.moving = test::subdivide_midpoint(p.moving);
+  for (int i = 0; i < fixed_subdivisions; ++i) p.fixed = test::subdivide_midpoint(p.fixed);
+  const Similarity pose = bench::held_out_pose(p.fixed.V);
+  p.fixed.V = pose.apply(p.fixed.V);
+  bench::add_noise(p.fixed.V, 0.1, 7);
+  p.true_positions = pose.apply(p.moving.V);
+  return p;
+}
+void run_real_process(benchmark::State& state, int moving_subdivisions, int fixed_subdivisions) {
+  const RealPair p = real_pair(moving_subdivisions, fixed_subdivisions);
+  time_register_process(
+      state, p.moving, p.fixed, p.true_positions,
+      "cranio_bench_real_register_" + std::to_string(moving_subdivisions) + std::to_string(fixed_subdivisions));
 }
 void BM_rigid_real_35k_141k_process(benchmark::State& s) {
   run_real_process(s, 1, 2);
@@ -180,11 +172,8 @@ void BM_rigid_real_8k_process(benchmark::State& s) {
 // (the moved points and the E-step's P1, Pt1, PX for both sets, in
 // doubles). Under 1 % means no iteration maps its buffers anew.
 void BM_rigid_real_faults_per_iteration(benchmark::State& state) {
-  Mesh moving = test::subdivide_midpoint(bench::mri_skin(8800));
-  Mesh fixed = test::subdivide_midpoint(moving);
-  const Similarity pose = bench::held_out_pose(fixed.V);
-  fixed.V = pose.apply(fixed.V);
-  bench::add_noise(fixed.V, 0.1, 7);
+  const RealPair p = real_pair(1, 2);
+  const Mesh &moving = p.moving, &fixed = p.fixed;
   CpdOptions o;
   o.linear_points = 0;  // every point: the finest level's buffers at full size
   RegistrationResult r = register_cpd(moving.V, fixed.V, o);

@@ -39,45 +39,65 @@ void monomials(double x, double y, int degree, double* out) {
     for (int j = 0; j <= d; ++j) out[k++] = xp[static_cast<std::size_t>(d - j)] * yp[static_cast<std::size_t>(j)];
 }
 
-struct JetFit {
-  bool ok = false;
-  Eigen::VectorXd c;  // coefficients in the scaled coordinates (x / r, y / r), z in mm
+constexpr int kMaxMonomials = (kMaxDegree + 1) * (kMaxDegree + 2) / 2;
+using Coefficients = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMonomials, 1>;
+
+// Per-thread buffers of the fits, reused from vertex to vertex.
+struct JetScratch {
+  Eigen::MatrixXd A;  // weighted monomials, one row per neighbour kept
+  Eigen::VectorXd b;  // weighted heights
+  std::vector<double> row;
 };
 
-// Weighted least squares of z over the monomials of (x / r, y / r), by the
-// normal equations (15 x 15 at degree 4: a fifth of the Householder QR's
-// time over 300 neighbours); a nearly singular system (points on a line,
-// too few distinct ones) is solved by the column-pivoting QR instead.
-JetFit fit_jet(const Mesh& m, const MatrixX3d& normals, const std::vector<unsigned>& nb,
-               const std::vector<double>& nb_d2, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
-               const Eigen::Vector3d& t1, const Eigen::Vector3d& t2, double h2, double r, const FeatureOptions& o,
-               Eigen::MatrixXd& A, Eigen::VectorXd& b, std::vector<double>& row) {
-  const int nc = static_cast<int>(row.size());
-  A.resize(static_cast<Eigen::Index>(nb.size()), nc);
-  b.resize(static_cast<Eigen::Index>(nb.size()));
+struct JetFit {
+  bool ok = false;
+  Coefficients c;  // coefficients in the scaled coordinates (x / r, y / r), z in mm
+  double r = 0.0;  // the neighbourhood's reach, mm: the scale of x and y
+};
+
+// The jet at the vertex at p with normal n over its neighbours nb (squared
+// distances d2). Local frame: z = normal, x/y any orthonormal pair, scaled
+// by the neighbourhood's reach r so that the monomials are O(1) and the
+// normal equations stay well conditioned. Gaussian weights over the
+// neighbourhood reduce the bias of distant points; points on a facing sheet
+// (normal opposed) are dropped. Weighted least squares by the normal
+// equations (15 x 15 at degree 4: a fifth of the Householder QR's time over
+// 300 neighbours, fixed-size storage: no allocation per vertex); a nearly
+// singular system (points on a line, too few distinct ones) is solved by
+// the column-pivoting QR instead.
+JetFit fit_jet(const Mesh& m, const MatrixX3d& normals, const std::vector<unsigned>& nb, const std::vector<double>& d2,
+               const Eigen::Vector3d& p, const Eigen::Vector3d& n, const FeatureOptions& o, JetScratch& s) {
+  const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+  const double reach2 = *std::max_element(d2.begin(), d2.end());
+  const double h2 = reach2 / 4.0 + 1e-300;
+  JetFit fit;
+  fit.r = std::sqrt(reach2) + 1e-300;
+  const int nc = static_cast<int>(s.row.size());
+  s.A.resize(static_cast<Eigen::Index>(nb.size()), nc);
+  s.b.resize(static_cast<Eigen::Index>(nb.size()));
   Eigen::Index rows = 0;
   for (std::size_t j = 0; j < nb.size(); ++j) {
     if (normals.row(nb[j]).dot(n) < o.jet_normal_cos) continue;
     const Eigen::Vector3d q = Eigen::Vector3d(m.V.row(nb[j])) - p;
-    const double w = std::exp(-nb_d2[j] / (4.0 * h2));  // sqrt of the Gaussian weight
-    monomials(q.dot(t1) / r, q.dot(t2) / r, o.jet_degree, row.data());
-    for (int i = 0; i < nc; ++i) A(rows, i) = w * row[static_cast<std::size_t>(i)];
-    b(rows) = w * q.dot(n);
+    const double w = std::exp(-d2[j] / (4.0 * h2));  // sqrt of the Gaussian weight
+    monomials(q.dot(t1) / fit.r, q.dot(t2) / fit.r, o.jet_degree, s.row.data());
+    for (int i = 0; i < nc; ++i) s.A(rows, i) = w * s.row[static_cast<std::size_t>(i)];
+    s.b(rows) = w * q.dot(n);
     ++rows;
   }
-  JetFit fit;
   if (rows < nc + 2) return fit;
   // A^T A and A^T b by Eigen's blocked, vectorised products.
-  const auto Ar = A.topRows(rows);
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nc, nc);
+  using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxMonomials, kMaxMonomials>;
+  const auto Ar = s.A.topRows(rows);
+  Normal N = Normal::Zero(nc, nc);
   N.selfadjointView<Eigen::Lower>().rankUpdate(Ar.transpose());
-  const Eigen::VectorXd y = Ar.transpose() * b.head(rows);
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(N.selfadjointView<Eigen::Lower>());
+  const Coefficients y = Ar.transpose() * s.b.head(rows);
+  const Eigen::LDLT<Normal> ldlt(N.selfadjointView<Eigen::Lower>());
   constexpr double kMinReciprocalCondition = 1e-12;
   if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > kMinReciprocalCondition)
     fit.c = ldlt.solve(y);
   else
-    fit.c = Ar.colPivHouseholderQr().solve(b.head(rows));
+    fit.c = Ar.colPivHouseholderQr().solve(s.b.head(rows));
   fit.ok = fit.c.allFinite();
   return fit;
 }
@@ -105,41 +125,26 @@ void jet_curvature(const Mesh& m, const FeatureOptions& o, MeshFeatures& out) {
     double hint2 = 0.0;  // squared search radius for the next query (0: not yet known)
     std::vector<unsigned> nb;
     std::vector<double> nb_d2;
-    Eigen::MatrixXd A;
-    Eigen::VectorXd b;
-    std::vector<double> row(static_cast<std::size_t>(nc));
+    JetScratch scratch;
+    scratch.row.resize(static_cast<std::size_t>(nc));
 #pragma omp for schedule(dynamic, 256)
     for (Eigen::Index v = 0; v < nv; ++v) {
       const Eigen::Vector3d p = m.V.row(v), n = out.vertex_normals.row(v);
       if (n.squaredNorm() == 0) continue;  // isolated vertex
       nb.clear();
       nb_d2.clear();
-      if (o.jet_radius_mm > 0) {
+      if (o.jet_radius_mm > 0)
         tree.radius(p.data(), o.jet_radius_mm * o.jet_radius_mm, ball);
-        for (const auto& [i, dd] : ball) {
-          nb.push_back(i);
-          nb_d2.push_back(dd);
-        }
-      } else {
-        // The last vertex's reach, a little wider: neighbouring vertices
-        // mostly follow each other in a mesh.
+      else  // from the last vertex's reach, a little wider: neighbouring vertices mostly follow each other
         hint2 = 1.2 * tree.knn_by_radius(p.data(), k, hint2, ball);
-        for (const auto& [i, dd] : ball) {
-          nb.push_back(i);
-          nb_d2.push_back(dd);
-        }
+      for (const auto& [i, dd] : ball) {
+        nb.push_back(i);
+        nb_d2.push_back(dd);
       }
-      // Local frame: z = normal, x/y any orthonormal pair. x and y are
-      // scaled by the neighbourhood's reach r so that the monomials are
-      // O(1) and the normal equations stay well conditioned.
-      const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-      // Gaussian weights over the neighbourhood reduce the bias of distant
-      // points; points on a facing sheet (normal opposed) are dropped.
-      const double reach2 = *std::max_element(nb_d2.begin(), nb_d2.end());
-      const double h2 = reach2 / 4.0 + 1e-300, r = std::sqrt(reach2) + 1e-300;
-      const JetFit fit = fit_jet(m, out.vertex_normals, nb, nb_d2, p, n, t1, t2, h2, r, o, A, b, row);
+      const JetFit fit = fit_jet(m, out.vertex_normals, nb, nb_d2, p, n, o, scratch);
       if (!fit.ok) continue;
-      const Eigen::VectorXd& c = fit.c;
+      const Coefficients& c = fit.c;
+      const double r = fit.r;
       // Graph z = h(x, y) at the origin, back from the scaled coordinates:
       // h_x = c1 / r, h_y = c2 / r, h_xx = 2 c3 / r^2, h_xy = c4 / r^2,
       // h_yy = 2 c5 / r^2.
