@@ -40,7 +40,7 @@ cranio_test_binary(cranio_io_tests SOURCES test_mesh_io.cpp test_mesh_io_errors.
 cranio_test_binary(cranio_synth_tests SOURCES test_synth.cpp LIBS cranio_synth cranio_surface)
 cranio_test_binary(cranio_segmentation_tests DICOM SOURCES test_segmentation.cpp test_series_selection.cpp
   LIBS cranio_segmentation)
-cranio_test_binary(cranio_surface_tests SOURCES test_surface_ops.cpp test_features.cpp
+cranio_test_binary(cranio_surface_tests SOURCES test_surface_ops.cpp test_features.cpp test_parallel_sort.cpp
   LIBS cranio_surface cranio_test_ct_cases)
 cranio_test_binary(cranio_registration_tests SOURCES test_registration.cpp test_mirror_symmetry.cpp
   LIBS cranio_registration cranio_pipeline)
@@ -60,10 +60,12 @@ cranio_test_binary(cranio_pipeline_tests DICOM SOURCES test_config.cpp test_pipe
 cranio_test_binary(cranio_cli_tests DICOM SOURCES test_cli.cpp test_recorded_config.cpp test_environment_errors.cpp
   test_fuzz_targets.cpp test_workflow.cpp test_follow_up.cpp test_member_ranges.cpp
   LIBS cranio_pipeline SQLite::SQLite3)
-# White-box tests of registration internals (the E-step's radius grid) and
-# of the mask's distance transform.
+# White-box tests of registration internals (the E-step's radius grid), of
+# the mask's distance transform and of the mesh stages' parallel sort.
 target_include_directories(cranio_registration_tests PRIVATE ${PROJECT_SOURCE_DIR}/registration/src)
 target_include_directories(cranio_segmentation_tests PRIVATE ${PROJECT_SOURCE_DIR}/segmentation/src)
+target_include_directories(cranio_surface_tests PRIVATE ${PROJECT_SOURCE_DIR}/surface/src)
+target_link_libraries(cranio_surface_tests PRIVATE OpenMP::OpenMP_CXX)
 # A GTEST_SKIP (a missing tool, with its reason) shows as "Skipped" in
 # ctest's list and summary, never as "Passed".
 # ctest -j runs two OpenMP processes on two cores: libgomp's default spin-wait

@@ -3,7 +3,10 @@
 #include <cranio/io.h>
 #include <cranio/pipeline.h>
 
+#include <malloc.h>
 #include <omp.h>
+
+#include <limits>
 
 #include <set>
 #include <variant>
@@ -55,6 +58,12 @@ void apply_runtime(const RuntimeOptions& runtime) {
   if (runtime.threads > 0) omp_set_num_threads(runtime.threads);
   set_vtk_warnings(!runtime.quiet_libraries);
   set_dcmtk_logging(!runtime.quiet_libraries);
+  if (runtime.keep_freed_memory) {
+    // No block gets its own mapping (those are unmapped on free and fault
+    // anew on the next allocation) and the heap's top is never returned.
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  }
 }
 
 void Run::info(const std::string& line) const {

@@ -27,6 +27,7 @@ LabelImage::Pointer label(std::vector<std::uint8_t>& mask, const std::array<int,
   cc->FullyConnectedOff();
   auto relabel = itk::RelabelComponentImageFilter<LabelImage, LabelImage>::New();
   relabel->SetInput(cc->GetOutput());
+  relabel->InPlaceOn();  // relabels the labeller's buffer: one label volume held, not two
   relabel->Update();
   sizes.assign(relabel->GetSizeOfObjectsInPixels().begin(), relabel->GetSizeOfObjectsInPixels().end());
   LabelImage::Pointer out = relabel->GetOutput();

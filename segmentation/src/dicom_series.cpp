@@ -43,10 +43,15 @@ struct Discovered {
 Discovered discover_files(const std::vector<std::string>& files) {
   ensure_dcmtk_ready();
   Discovered d;
-  for (const std::string& f : files) {
+  // The headers are parsed in parallel (a 300-slice series: a tenth of a
+  // second per core) and gathered in the files' order.
+  std::vector<Probe> kinds(files.size(), Probe::NotDicom);
+  std::vector<SliceHeader> headers(files.size());
+  parallel_for(
+      files.size(), [&](std::size_t i) { kinds[i] = probe_file(files[i], headers[i]); }, 8);
+  for (std::size_t i = 0; i < files.size(); ++i) {
     ++d.summary.files_scanned;
-    SliceHeader h;
-    switch (probe_file(f, h)) {
+    switch (kinds[i]) {
       case Probe::NotDicom:
         ++d.summary.non_dicom_files;
         break;
@@ -54,7 +59,7 @@ Discovered discover_files(const std::vector<std::string>& files) {
         ++d.summary.non_image_objects;
         break;
       case Probe::Image:
-        d.headers[h.series_uid].push_back(std::move(h));
+        d.headers[headers[i].series_uid].push_back(std::move(headers[i]));
         break;
     }
   }

@@ -122,9 +122,13 @@ void close_mask(const Volume& c, const std::vector<double>& radii_mm, std::vecto
   std::array<double, 3> w{};
   for (int d = 0; d < 3; ++d)
     w[static_cast<std::size_t>(d)] = std::pow(c.spacing[d] / radii_mm[static_cast<std::size_t>(d)], 2);
-  const std::vector<float> to_mask = squared_distance_transform(mask, c.size, w, 1.0f);
   std::vector<std::uint8_t> outside(mask.size());
-  for (std::size_t i = 0; i < outside.size(); ++i) outside[i] = to_mask[i] <= 1.0f ? 0 : 1;  // not dilated
+  {
+    // Scoped: the dilation's distances go before the erosion's are made, so
+    // that one volume of floats is held at a time (a fifth of the peak).
+    const std::vector<float> to_mask = squared_distance_transform(mask, c.size, w, 1.0f);
+    for (std::size_t i = 0; i < outside.size(); ++i) outside[i] = to_mask[i] <= 1.0f ? 0 : 1;  // not dilated
+  }
   const std::vector<float> to_outside = squared_distance_transform(outside, c.size, w, 1.0f);
   for (std::size_t i = 0; i < outside.size(); ++i) mask[i] = to_outside[i] > 1.0f ? 1 : 0;
 }

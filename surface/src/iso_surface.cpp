@@ -18,32 +18,53 @@
 namespace cranio {
 namespace {
 
-// Max filter of radius r along one axis (in place, via a copy of each line).
+constexpr std::size_t kColumns = 64;  // adjacent lines of a strided axis handled together
+
+// Max filter of radius r (voxels) along one axis of a binary mask, in place.
+// Along x each line is filtered on its own; along y and z, kColumns lines
+// adjacent in memory are gathered into rows, so that every load is a whole
+// cache line and the OR runs across the row. Parallel over lines.
 void dilate_axis(std::vector<std::uint8_t>& m, const std::array<int, 3>& size, int axis, int r) {
   const std::size_t nx = static_cast<std::size_t>(size[0]), ny = static_cast<std::size_t>(size[1]);
-  const std::size_t stride = axis == 0 ? 1 : axis == 1 ? nx : nx * ny;
-  const int n = size[static_cast<std::size_t>(axis)];
-  const std::size_t lines = m.size() / static_cast<std::size_t>(n);
+  const std::size_t n = static_cast<std::size_t>(size[static_cast<std::size_t>(axis)]);
+  const auto ur = static_cast<std::size_t>(r);
+  if (axis == 0) {
+#pragma omp parallel
+    {
+      std::vector<std::uint8_t> line(n);
+#pragma omp for schedule(static)
+      for (long l = 0; l < static_cast<long>(m.size() / n); ++l) {
+        std::uint8_t* row = m.data() + static_cast<std::size_t>(l) * n;
+        std::copy(row, row + n, line.begin());
+        for (std::size_t q = 0; q < n; ++q) {
+          std::uint8_t v = 0;
+          for (std::size_t p = q > ur ? q - ur : 0; p <= std::min(n - 1, q + ur); ++p) v |= line[p];
+          row[q] = v;
+        }
+      }
+    }
+    return;
+  }
+  // Axis 1: per z plane, nx line starts; axis 2: nx * ny line starts.
+  const std::size_t stride = axis == 1 ? nx : nx * ny;
+  const std::size_t outer = m.size() / (stride * n);
+  const std::size_t chunks = (stride + kColumns - 1) / kColumns;
 #pragma omp parallel
   {
-    std::vector<std::uint8_t> line(static_cast<std::size_t>(n));
+    std::vector<std::uint8_t> in(n * kColumns);
 #pragma omp for schedule(static)
-    for (long l = 0; l < static_cast<long>(lines); ++l) {
-      const auto li = static_cast<std::size_t>(l);
-      const std::size_t start = axis == 0 ? li * nx : axis == 1 ? (li / nx) * nx * ny + (li % nx) : li;
-      for (int q = 0; q < n; ++q) line[static_cast<std::size_t>(q)] = m[start + static_cast<std::size_t>(q) * stride];
-      int last = -1000000;  // last set sample seen
-      std::vector<std::uint8_t> out(static_cast<std::size_t>(n), 0);
-      for (int q = 0; q < n; ++q) {
-        if (line[static_cast<std::size_t>(q)]) last = q;
-        if (q - last <= r) out[static_cast<std::size_t>(q)] = 1;
+    for (long t = 0; t < static_cast<long>(outer * chunks); ++t) {
+      const std::size_t o = static_cast<std::size_t>(t) / chunks,
+                        first = static_cast<std::size_t>(t) % chunks * kColumns;
+      const std::size_t count = std::min(kColumns, stride - first);
+      std::uint8_t* base = m.data() + o * stride * n + first;
+      for (std::size_t q = 0; q < n; ++q) std::copy(base + q * stride, base + q * stride + count, &in[q * kColumns]);
+      for (std::size_t q = 0; q < n; ++q) {
+        std::uint8_t* dst = base + q * stride;
+        std::fill(dst, dst + count, std::uint8_t{0});
+        for (std::size_t p = q > ur ? q - ur : 0; p <= std::min(n - 1, q + ur); ++p)
+          for (std::size_t c = 0; c < count; ++c) dst[c] |= in[p * kColumns + c];
       }
-      last = 1000000;
-      for (int q = n - 1; q >= 0; --q) {
-        if (line[static_cast<std::size_t>(q)]) last = q;
-        if (last - q <= r) out[static_cast<std::size_t>(q)] = 1;
-      }
-      for (int q = 0; q < n; ++q) m[start + static_cast<std::size_t>(q) * stride] = out[static_cast<std::size_t>(q)];
     }
   }
 }
@@ -70,9 +91,15 @@ Mesh iso_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, do
     // the blurred skin step (about 2 sigma each side at CT resolution).
     std::vector<std::uint8_t> gate = mask;
     for (int axis = 0; axis < 3; ++axis) dilate_axis(gate, volume.size, axis, 2);
-    const float floor_value =
-        std::min(*std::min_element(volume.voxels.begin(), volume.voxels.end()), static_cast<float>(iso_value - 1.0));
-    for (std::size_t i = 0; i < n; ++i) dst[i] = gate[i] ? volume.voxels[i] : floor_value;
+    float floor_value = static_cast<float>(iso_value - 1.0);
+#pragma omp parallel for reduction(min : floor_value) schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i)
+      floor_value = std::min(floor_value, volume.voxels[static_cast<std::size_t>(i)]);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      dst[u] = gate[u] ? volume.voxels[u] : floor_value;
+    }
   }
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(volume.size[0], volume.size[1], volume.size[2]);

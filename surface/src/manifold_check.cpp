@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "mesh_topology.h"
+#include "parallel_sort.h"
 
 namespace cranio::surface_detail {
 namespace {
@@ -26,7 +27,7 @@ bool has_duplicate_points(const MatrixX3d& V) {
       if (V(i, k) != V(j, k)) return V(i, k) < V(j, k);
     return false;
   };
-  std::sort(order.begin(), order.end(), less);
+  parallel_sort(order, less);  // only neighbours are compared after: any order of equals will do
   for (std::size_t i = 1; i < order.size(); ++i)
     if (!less(order[i - 1], order[i])) return true;
   return false;

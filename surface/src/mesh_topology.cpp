@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "parallel_sort.h"
+
 namespace cranio::surface_detail {
 
 std::vector<std::pair<long long, int>> sorted_edge_uses(const MatrixX3i& F, const std::vector<char>* usable) {
@@ -15,7 +17,7 @@ std::vector<std::pair<long long, int>> sorted_edge_uses(const MatrixX3i& F, cons
       edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(3 * f) + k);
     }
   }
-  std::sort(edges.begin(), edges.end());
+  parallel_sort(edges);  // total order: the keys hold the unique use index
   return edges;
 }
 

@@ -36,11 +36,17 @@ namespace cranio {
 struct RuntimeOptions {
   int threads = 0;              // OpenMP threads for every parallel stage; 0: all cores
   bool quiet_libraries = true;  // VTK warnings and DCMTK's log off
+  // Freed memory stays with the process for the next stage (glibc's malloc
+  // neither maps large blocks on their own nor trims the heap): the CT
+  // chain's volumes then reuse mapped pages instead of faulting in new ones
+  // (docs/performance.md). The peak RSS is unchanged or a little higher.
+  bool keep_freed_memory = true;
 
   template <class V>
   void visit(V& v) {
     v("threads", threads);
     v("quiet_libraries", quiet_libraries);
+    v("keep_freed_memory", keep_freed_memory);
   }
 };
 
