@@ -5,9 +5,10 @@
 // grid, a scout and a dose report each), then `cranio ingest --workers N`
 // runs on it into a new store. Reported: studies per minute of the ingest
 // process (wall clock, from the command to the written store), its peak
-// RSS (the workers are threads of one process: per worker is at most that
-// peak), and the split of time per study from its --json summary.
-// Targets: at least 10 studies per minute on 2 cores, at most 2 GiB per worker.
+// RSS (the workers are threads of one process), its user and system time
+// and minor page faults, and the split of time per study from its --json
+// summary. Targets: at least 20 studies per minute on 2 cores, a peak RSS of
+// at most 2 GiB.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,6 +28,8 @@ namespace fs = std::filesystem;
 struct ProcessRun {
   double seconds = -1.0;
   double peak_rss_mib = 0.0;
+  double user_s = 0.0, system_s = 0.0;
+  long minor_faults = 0;
 };
 
 // Runs the command as a child; wall time and the child's peak RSS.
@@ -44,6 +47,9 @@ ProcessRun run(const std::string& cmd) {
   if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 5))
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.peak_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  r.user_s = static_cast<double>(usage.ru_utime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_utime.tv_usec);
+  r.system_s = static_cast<double>(usage.ru_stime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_stime.tv_usec);
+  r.minor_faults = usage.ru_minflt;
   return r;
 }
 
@@ -78,9 +84,10 @@ int main(int argc, char** argv) {
   const nlohmann::json s = nlohmann::json::parse(in);
   const int added = s["added"];
   const double per_min = 60.0 * added / ing.seconds;
-  std::printf("ingest (process, %d workers): %d studies added in %.1f s = %.2f studies/min (target >= 10)\n", workers,
+  std::printf("ingest (process, %d workers): %d studies added in %.1f s = %.2f studies/min (target >= 20)\n", workers,
               added, ing.seconds, per_min);
-  std::printf("peak RSS of the process: %.0f MiB (target <= 2048 per worker)\n", ing.peak_rss_mib);
+  std::printf("peak RSS of the process: %.0f MiB (target <= 2048)\n", ing.peak_rss_mib);
+  std::printf("user %.1f s, system %.1f s, %ld minor page faults\n", ing.user_s, ing.system_s, ing.minor_faults);
   std::printf("time per study, s (summed over workers):");
   for (const char* k : {"read", "mask", "surface", "cleanup", "register", "merge"})
     std::printf(" %s %.2f", k, s["stage_seconds"][k].get<double>() / std::max(1, added));
