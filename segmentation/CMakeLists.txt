@@ -11,6 +11,7 @@ add_library(cranio_segmentation
   src/dicomdir_writer.cpp
   src/distance_transform.cpp
   src/head_mask.cpp
+  src/working_grid.cpp
   src/otsu_threshold.cpp
   src/pacs_client.cpp
   src/pacs_commitment.cpp

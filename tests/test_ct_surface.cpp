@@ -73,6 +73,42 @@ TEST(CtSurface, PhantomMatchesAnalyticSkin) {
   EXPECT_EQ(m.frame, Frame::Lps);
 }
 
+// Ingest's working grid: a series of integer HU at 0.4 x 0.4 x 0.8 mm
+// averaged to 0.8 mm. The block means (quarter units) can land on the
+// half-unit iso-value; the surface must still come out clean without the
+// repair, and on the skin.
+TEST(CtSurface, OnTheWorkingGridThePhantomSkinHoldsWithoutRepair) {
+  ScratchDir dir;
+  CtPhantomOptions o;
+  o.columns = 400;
+  o.rows = 400;
+  o.slices = 170;
+  o.spacing_mm = {0.4, 0.4, 0.8};
+  const CtPhantom p = ct_phantom(o);
+  write_dicom_series(p.hu, (dir / "ct").string());
+  VolumeRead read = read_volume((dir / "ct").string());
+  WorkingGrid grid = working_grid(read.volume, {.spacing_mm = 0.8});
+  ASSERT_EQ(grid.factors, (std::array<int, 3>{2, 2, 1}));
+  read.volume = std::move(grid.volume);
+  const HeadMask mask = head_mask(read);
+  const HeadSurface s = extract_head_surface(mask.volume, mask.mask, mask.lower, {});
+  EXPECT_FALSE(s.cleanup.repaired);
+  EXPECT_EQ(s.cleanup.degenerate_faces_removed, 0);
+  EXPECT_EQ(s.cleanup.non_manifold_vertices_split, 0);
+  const Mesh& m = s.mesh;
+  EXPECT_EQ(mesh_info(m).components, 1);
+  EXPECT_EQ(non_manifold_vertices(m), 0);
+  std::vector<double> d(static_cast<std::size_t>(m.V.rows()));
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) d[static_cast<std::size_t>(v)] = p.truth.skin_distance(m.V.row(v));
+  const double mean = std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
+  std::sort(d.begin(), d.end());
+  const double p99 = d[static_cast<std::size_t>(0.99 * static_cast<double>(d.size()))];
+  std::printf("working-grid surface: %lld vertices, mean |d| %.4f mm, p99 %.4f mm\n",
+              static_cast<long long>(m.V.rows()), mean, p99);
+  EXPECT_LE(mean, 0.15);
+  EXPECT_LE(p99, 0.3);
+}
+
 TEST(CtSurface, ObliqueReversedShuffledSeriesGivesTheSameSurface) {
   ScratchDir dir;
   write_dicom_series(issue_phantom(0.0).hu, (dir / "straight").string());

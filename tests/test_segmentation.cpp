@@ -4,6 +4,7 @@
 #include <cranio/core/error.h>
 #include <cranio/segmentation.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -175,6 +176,36 @@ TEST(Otsu, SplitsTwoModes) {
 TEST(DicomRead, MissingPathIsAnInputError) {
   EXPECT_THROW(read_volume("/nonexistent/cranio/ct"), InputError);
   EXPECT_THROW(discover_series("/nonexistent/cranio/ct"), InputError);
+}
+
+// A linear field's block means are its values at the blocks' centres, so
+// the working grid's voxels must sit exactly there (oblique grid included).
+TEST(WorkingGrid, BlockMeansSitAtTheirBlocksCentres) {
+  Volume v;
+  v.size = {9, 8, 5};  // 9 = 2 x 4 + 1: the last column is dropped
+  v.spacing = Eigen::Vector3d(0.4, 0.4, 0.8);
+  v.origin = Eigen::Vector3d(-10.0, 5.0, 30.0);
+  v.direction = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
+  const auto field = [](const Eigen::Vector3d& p) { return 3.0 * p.x() - 2.0 * p.y() + 0.5 * p.z() + 7.0; };
+  v.voxels.resize(v.num_voxels());
+  for (int k = 0; k < v.size[2]; ++k)
+    for (int j = 0; j < v.size[1]; ++j)
+      for (int i = 0; i < v.size[0]; ++i) v.at(i, j, k) = static_cast<float>(field(v.point(Eigen::Vector3d(i, j, k))));
+  const WorkingGrid g = working_grid(v, {.spacing_mm = 0.8});
+  EXPECT_EQ(g.factors, (std::array<int, 3>{2, 2, 1}));
+  EXPECT_EQ(g.volume.size, (std::array<int, 3>{4, 4, 5}));
+  EXPECT_TRUE(g.volume.spacing.isApprox(Eigen::Vector3d(0.8, 0.8, 0.8)));
+  EXPECT_TRUE(g.volume.direction.isApprox(v.direction));
+  for (int k = 0; k < g.volume.size[2]; ++k)
+    for (int j = 0; j < g.volume.size[1]; ++j)
+      for (int i = 0; i < g.volume.size[0]; ++i)
+        EXPECT_NEAR(g.volume.at(i, j, k), field(g.volume.point(Eigen::Vector3d(i, j, k))), 1e-4) << i << j << k;
+  // The series' own grid: nothing copied; a negative step is refused.
+  const WorkingGrid same = working_grid(v, {.spacing_mm = 0.0});
+  EXPECT_EQ(same.factors, (std::array<int, 3>{1, 1, 1}));
+  EXPECT_TRUE(same.volume.voxels.empty());
+  EXPECT_EQ(working_grid(v, {.spacing_mm = 0.3}).factors, (std::array<int, 3>{1, 1, 1}));
+  EXPECT_THROW(working_grid(v, {.spacing_mm = -1.0}), InputError);
 }
 
 }  // namespace

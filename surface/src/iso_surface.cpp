@@ -14,6 +14,7 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <algorithm>
+#include <cmath>
 
 namespace cranio {
 namespace {
@@ -100,6 +101,19 @@ Mesh iso_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, do
       const auto u = static_cast<std::size_t>(i);
       dst[u] = gate[u] ? volume.voxels[u] : floor_value;
     }
+  }
+  if (options.source != IsoSource::Mask) {
+    // A value exactly at the iso-value puts a vertex on the grid point,
+    // shared by every edge through it: zero-area triangles, which send the
+    // mesh to the slow repair. Block means (a working grid's quarter units)
+    // can land on the half-unit iso-value; such values move just above it,
+    // 1e-4 of a unit per unit of |iso|: the vertex then sits about 1e-6
+    // voxels off the grid point.
+    const auto at = static_cast<float>(iso);
+    const float above = at + 1e-4f * std::max(1.0f, std::abs(at));
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < static_cast<long>(n); ++i)
+      if (dst[static_cast<std::size_t>(i)] == at) dst[static_cast<std::size_t>(i)] = above;
   }
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(volume.size[0], volume.size[1], volume.size[2]);

@@ -121,7 +121,9 @@ Extracted extract(const PlannedSeries& s, const std::string& label, const Run& r
     const auto t0 = Clock::now();
     VolumeRead read = read_dicom_series(s.files, label, volume_read_options(run.settings));
     out.seconds.read = read.seconds;
-    out.content_hash = scan_content_hash("", &read);
+    out.content_hash = scan_content_hash("", &read);  // of the series as stored, not of its working grid
+    WorkingGrid grid = working_grid(read.volume, run.settings.ingest_working_grid);
+    if (grid.factors != std::array<int, 3>{1, 1, 1}) read.volume = std::move(grid.volume);
     CtSurface cs = surface_from_volume(std::move(read), run, t0);
     out.seconds.mask = cs.seconds_mask;
     for (const StageReport& r : cs.surface.stages)

@@ -363,6 +363,31 @@ struct HeadMask {
   double seconds_threshold = 0.0, seconds_components = 0.0, seconds_closing = 0.0, seconds_fill = 0.0;
 };
 
+// [ingest.working_grid]: the grid a CT is extracted on when a coarser
+// surface serves (atlas members are decimated to 10k vertices before they
+// are registered). Each axis is averaged over blocks of whole voxels, the
+// most that keep its step at or below spacing_mm; 0: the series' own grid.
+struct WorkingGridOptions {
+  double spacing_mm = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("spacing_mm", spacing_mm);
+  }
+};
+
+struct WorkingGrid {
+  Volume volume;                        // block means, in the input's frame (LPS, mm); empty when
+                                        // every factor is 1 (the input is its own working grid)
+  std::array<int, 3> factors{1, 1, 1};  // voxels averaged along i, j, k
+};
+
+// A block mean is the partial-volume value of the block, so the iso-surface
+// keeps its place to within the new step. Voxels past the last whole block
+// of an axis are dropped (less than one new step at the grid's edge).
+// Throws InputError for a negative spacing.
+WorkingGrid working_grid(const Volume& volume, const WorkingGridOptions& options = {});
+
 // Otsu's threshold of the values (256-bin histogram between min and max).
 double otsu_threshold(const std::vector<float>& values);
 

@@ -170,7 +170,9 @@ struct Settings {
   CtPhantomOptions ct_phantom;    // [synth.ct]
   IngestOptions ingest;
   SeriesSelectionOptions selection;  // [ingest.selection]
-  InputOptions input;                // [input]: surface files' units
+  // [ingest.working_grid]: the grid ingest extracts its surfaces on.
+  WorkingGridOptions ingest_working_grid{.spacing_mm = 0.8};
+  InputOptions input;  // [input]: surface files' units
   PacsOptions pacs;
   ArchivePhantomOptions archive;  // [synth.archive]
 
@@ -200,6 +202,7 @@ struct Settings {
     s.section("synth.ct", ct_phantom);
     s.section("ingest", ingest);
     s.section("ingest.selection", selection);
+    s.section("ingest.working_grid", ingest_working_grid);
     s.section("pacs", pacs);
     s.section("synth.archive", archive);
     s.section("input", input);
