@@ -22,6 +22,8 @@
 #include <sstream>
 #include <string>
 
+#include "process_seconds.h"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -47,8 +49,8 @@ ProcessRun run(const std::string& cmd) {
   if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 5))
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.peak_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  r.user_s = static_cast<double>(usage.ru_utime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_utime.tv_usec);
-  r.system_s = static_cast<double>(usage.ru_stime.tv_sec) + 1e-6 * static_cast<double>(usage.ru_stime.tv_usec);
+  r.user_s = cranio::bench::detail::seconds(usage.ru_utime);
+  r.system_s = cranio::bench::detail::seconds(usage.ru_stime);
   r.minor_faults = usage.ru_minflt;
   return r;
 }

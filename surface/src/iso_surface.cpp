@@ -107,8 +107,9 @@ Mesh iso_surface(const Volume& volume, const std::vector<std::uint8_t>& mask, do
     // shared by every edge through it: zero-area triangles, which send the
     // mesh to the slow repair. Block means (a working grid's quarter units)
     // can land on the half-unit iso-value; such values move just above it,
-    // 1e-4 of a unit per unit of |iso|: the vertex then sits about 1e-6
-    // voxels off the grid point.
+    // 1e-4 of a unit per unit of |iso| (0.04 HU at the skin's iso-value,
+    // against a step of hundreds of HU per voxel across the skin): the
+    // vertex then sits about 1e-4 voxels off the grid point.
     const auto at = static_cast<float>(iso);
     const float above = at + 1e-4f * std::max(1.0f, std::abs(at));
 #pragma omp parallel for schedule(static)
