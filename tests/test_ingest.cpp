@@ -120,6 +120,32 @@ TEST(Ingest, OneAndTwoWorkersGiveIdenticalAtlasRevisions) {
   EXPECT_TRUE(a == b) << "the revision files differ between 1 and 2 workers";
 }
 
+// [ingest.working_grid] reaches the extraction: a 0.8 mm series ingested on
+// a 1.6 mm grid stores a member surface of about a third of the faces
+// (block means of 2 x 2 in-plane voxels; the 2.5 mm slices stay), and at 0
+// the series' own grid is used.
+TEST(Ingest, TheWorkingGridSetsTheGridTheMemberIsExtractedOn) {
+  ScratchDir dir;
+  cranio::Run run = small_run();
+  run.settings.ct_phantom.columns = run.settings.ct_phantom.rows = 200;
+  run.settings.ct_phantom.spacing_mm = {0.8, 0.8, 2.5};
+  one_bin_archive(run.settings.archive, 1, 0);
+  make_archive(dir / "archive", run);
+  const auto member_faces = [&](double spacing_mm, const std::string& store) {
+    run.settings.ingest_working_grid.spacing_mm = spacing_mm;
+    const IngestRun r = run_ingest({{(dir / "archive").string()}, (dir / store).string(), false}, run);
+    EXPECT_EQ(r.added, 1) << spacing_mm;
+    std::vector<fs::path> surfaces;
+    for (const auto& e : fs::directory_iterator(dir / store / "surfaces")) surfaces.push_back(e.path());
+    EXPECT_EQ(surfaces.size(), 1u);
+    return surfaces.empty() ? 0.0 : static_cast<double>(read_mesh(surfaces.front().string()).F.rows());
+  };
+  const double own = member_faces(0.0, "own"), coarse = member_faces(1.6, "coarse");
+  std::printf("member faces: %.0f on the series' grid, %.0f on the 1.6 mm working grid\n", own, coarse);
+  EXPECT_GT(coarse, 0.2 * own);
+  EXPECT_LT(coarse, 0.5 * own);
+}
+
 // Studies whose faces the store cannot cut (here the brow is searched in
 // only the top 5 % of the height) are recorded as failed with the reason,
 // and nothing of them is stored; the run goes on to the next study.
