@@ -7,12 +7,15 @@ add_library(cranio_atlas
   src/ledger.cpp
   src/member.cpp
   src/member_quality.cpp
+  src/pseudonym_key.cpp
   src/second_pass_spread.cpp
+  src/store_access.cpp
   src/store_add.cpp
   src/store_check.cpp
   src/store_common.cpp
   src/store_init.cpp
   src/store_read.cpp
+  src/store_rekey.cpp
   src/member_measures.cpp
   src/store_rebuild.cpp
   src/stored_face.cpp

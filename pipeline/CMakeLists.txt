@@ -16,6 +16,7 @@ add_library(cranio_pipeline
   src/atlas/atlas_add.cpp
   src/atlas/member_measures.cpp
   src/atlas/atlas_commands.cpp
+  src/atlas/atlas_rekey.cpp
   src/atlas/atlas_report.cpp
   src/compare/compare_metrics.cpp
   src/compare/compare_outputs.cpp
@@ -42,6 +43,7 @@ add_library(cranio_pipeline
   src/mesh_tools.cpp
   src/outputs.cpp
   src/ingest/pacs_ingest.cpp
+  src/ingest/retrieval_spool.cpp
   src/ingest/pacs_text.cpp
   src/ingest/phantom_archive.cpp
   src/phantom_run.cpp

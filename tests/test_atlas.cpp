@@ -133,6 +133,16 @@ TEST(Atlas, Sha256KnownAnswers) {
   EXPECT_EQ(sha256_hex(std::string(1000, 'a')).substr(0, 16), "41edece42d63e8d9");
 }
 
+// RFC 4231 test cases 1, 2 and 6 (a key longer than the block is hashed).
+TEST(Atlas, HmacSha256KnownAnswers) {
+  EXPECT_EQ(hmac_sha256_hex(std::string(20, '\x0b'), "Hi There"),
+            "b0344c61d8db38535ca8afceaf0bf12b881dc200c9833da726e9376c2e32cff7");
+  EXPECT_EQ(hmac_sha256_hex("Jefe", "what do ya want for nothing?"),
+            "5bdcc146bf60754e6a042426089575c75a003f089d2739839dec58b964ec3843");
+  EXPECT_EQ(hmac_sha256_hex(std::string(131, '\xaa'), "Test Using Larger Than Block-Size Key - Hash Key First"),
+            "60e431591ee0b67f0d8a26aacbf5b77f8e0bc6213728c5140546040f0ee37f54");
+}
+
 // Small heads written as PLY for the CLI tests.
 std::vector<fs::path> write_heads(const ScratchDir& dir, int n) {
   std::vector<fs::path> out;

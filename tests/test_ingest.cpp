@@ -203,31 +203,9 @@ TEST(Ingest, ARerunSkipsWhatIsDoneAndKeepsFailures) {
   EXPECT_EQ(copy.already_done, 3);
 }
 
-// Spawns the binary, kills it with SIGKILL after `delay` unless it ends
-// first; returns its exit code when it ended by itself, else nullopt.
 std::optional<int> run_and_kill(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string bin = CRANIO_BINARY;
-    argv.push_back(bin.data());
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execv(bin.c_str(), argv.data());
-    _exit(127);
-  }
-  const auto end = std::chrono::steady_clock::now() + delay;
-  int status = 0;
-  while (std::chrono::steady_clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return std::nullopt;
+  return run_cranio_killed_when(
+      args, [] { return false; }, delay);
 }
 
 TEST(Ingest, KilledAtAnyMomentAndRerunItEndsWithTheSameAtlas) {

@@ -134,6 +134,7 @@ TEST(Pacs, ARefusingVanishingOrUnreachablePacsGivesReasonsAndResumes) {
   const RunResult gone = run_cranio(args);
   killer.join();
   ASSERT_EQ(gone.exit_code, 5) << "the PACS went away during the retrievals: " << gone.err << gone.out;
+  EXPECT_FALSE(fs::exists(dir / "vanish" / "spool")) << "a failed retrieval leaves no spool";
   EXPECT_GE(ingest_status((dir / "vanish").string()).failed_by_reason.at("retrieve_failed"), 1);
   pacs.start();
   const RunResult back = run_cranio(args + " --retry-failed");
@@ -152,6 +153,73 @@ TEST(Pacs, ARefusingVanishingOrUnreachablePacsGivesReasonsAndResumes) {
       run_cranio("pacs find --host 127.0.0.1 --port " + std::to_string(pacs.port()) + " --called-ae ORTHANC");
   EXPECT_EQ(unreachable.exit_code, 3);
   EXPECT_EQ(std::count(unreachable.err.begin(), unreachable.err.end(), '\n'), 1) << unreachable.err;
+}
+
+// The folders under a store's spool and their modes.
+std::map<std::string, fs::perms> spool_modes(const fs::path& store) {
+  std::map<std::string, fs::perms> out;
+  std::error_code ec;
+  const fs::path spool = store / "spool";
+  if (!fs::exists(spool, ec)) return out;
+  out["spool"] = fs::status(spool, ec).permissions();
+  for (const fs::directory_entry& e : fs::directory_iterator(spool, ec))
+    if (e.is_directory(ec)) out[e.path().filename().string()] = e.status(ec).permissions();
+  return out;
+}
+
+bool spool_holds_instances(const fs::path& store) {
+  std::error_code ec;
+  if (!fs::exists(store / "spool", ec)) return false;
+  for (fs::recursive_directory_iterator it(store / "spool", ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec) && it->path().filename() != ".lock") return true;
+  return false;
+}
+
+// A retrieval's spool has the store's access (0700) while its run lives,
+// and does not outlive the run: not when it ends well, not when its
+// retrievals fail, and not after a kill -9, whose spool the next run removes.
+TEST(Pacs, TheRetrievalSpoolIsPrivateAndNeverOutlivesItsRun) {
+  if (!OrthancServer::installed()) GTEST_SKIP() << "Orthanc is not installed: bash scripts/bootstrap installs it";
+  ScratchDir dir;
+  cranio::Run run = pacs_run();
+  run_phantom_archive(dir / "archive", run);
+  const int move_port = free_port();
+  OrthancServer pacs(dir / "orthanc", move_port);
+  pacs.start();
+  pacs.load(study_folders(dir / "archive"));
+
+  std::map<std::string, fs::perms> seen;
+  const PacsIngestRun ok = run_pacs_ingest(request(pacs, dir / "ok"), run, [&](const IngestProgress&) {
+    for (const auto& [name, mode] : spool_modes(dir / "ok")) seen[name] = mode;
+  });
+  EXPECT_EQ(ok.ingest.added, 3);
+  ASSERT_EQ(seen.size(), 2u) << "the spool and this run's folder, seen while the studies were merged";
+  for (const auto& [name, mode] : seen) EXPECT_EQ(mode, fs::perms::owner_all) << name;
+  EXPECT_FALSE(fs::exists(dir / "ok" / "spool"));
+
+  PacsIngestRequest refused = request(pacs, dir / "refused");
+  refused.method = RetrieveMethod::Move;
+  refused.move_port = move_port;
+  refused.move_ae = "STRANGER";
+  EXPECT_EQ(run_pacs_ingest(refused, run).ingest.failed, 3);
+  EXPECT_FALSE(fs::exists(dir / "refused" / "spool")) << "failed retrievals leave no spool";
+
+  const std::vector<std::string> args{"--config",    (dir / "archive" / "config.toml").string(),
+                                      "pacs",        "ingest",
+                                      "--host",      "127.0.0.1",
+                                      "--port",      std::to_string(pacs.port()),
+                                      "--called-ae", "ORTHANC",
+                                      "--store",     (dir / "killed").string()};
+  const std::optional<int> killed = run_cranio_killed_when(
+      args, [&] { return spool_holds_instances(dir / "killed"); }, std::chrono::minutes(3));
+  ASSERT_FALSE(killed.has_value()) << "the run ended (exit " << killed.value_or(-1)
+                                   << ") before its spool held a study";
+  EXPECT_TRUE(spool_holds_instances(dir / "killed")) << "a kill -9 leaves its spool";
+  const RunResult next = run_cranio("--config '" + args[1] + "' pacs ingest --host 127.0.0.1 --port " + args[7] +
+                                    " --called-ae ORTHANC --store '" + args[11] + "'");
+  EXPECT_EQ(next.exit_code, 0) << next.err << next.out;
+  EXPECT_FALSE(fs::exists(dir / "killed" / "spool")) << "the next run removes a killed run's spool";
+  EXPECT_EQ(ingest_status((dir / "killed").string()).studies_by_state.at("added"), 3);
 }
 
 }  // namespace

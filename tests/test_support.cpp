@@ -1,6 +1,7 @@
 // The helpers of test_support.h.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "test_support.h"
 
@@ -61,6 +63,32 @@ RunResult run_cranio(const std::string& args, const fs::path& cwd) {
 
 RunResult run_cranio_env(const std::string& env, const std::string& args) {
   return run_with(env + " ", args, {});
+}
+
+std::optional<int> run_cranio_killed_when(const std::vector<std::string>& args, const std::function<bool()>& until,
+                                          std::chrono::milliseconds limit) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string bin = CRANIO_BINARY;
+    argv.push_back(bin.data());
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  const auto end = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end && !until()) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return std::nullopt;
 }
 
 fs::path shared_data() {

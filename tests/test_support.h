@@ -3,8 +3,12 @@
 
 #include <cranio/core.h>
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace cranio::test {
 
@@ -34,6 +38,11 @@ struct RunResult {
 RunResult run_cranio(const std::string& args, const std::filesystem::path& cwd = {});
 // The same with environment assignments ("NAME=value ...") for the process.
 RunResult run_cranio_env(const std::string& env, const std::string& args);
+// Spawns cranio (output discarded) and kills it with SIGKILL as soon as
+// `until` holds, or after `limit`, unless it ends first; returns its exit
+// code when it ended by itself, else nullopt.
+std::optional<int> run_cranio_killed_when(const std::vector<std::string>& args, const std::function<bool()>& until,
+                                          std::chrono::milliseconds limit);
 
 std::filesystem::path shared_data();  // ../shared/data of the checkout
 bool has_shared_data();

@@ -55,6 +55,16 @@ void add_atlas_commands(CLI::App& app, Context& context) {
     context.write_summary(r);
   });
 
+  auto rotate = std::make_shared<bool>(false);
+  auto* rekey = atlas->add_subcommand("rekey", "Put the store's pseudonyms under its key file ([privacy] key_file)");
+  rekey->add_option("store", *store, "Atlas store")->required();
+  rekey->add_flag("--rotate", *rotate, "Hash a keyed store's pseudonyms under one more, new key");
+  rekey->callback([&context, store, rotate] {
+    const AtlasRekeyRun r = run_atlas_rekey(*store, *rotate, context.run());
+    std::printf("%s", atlas_rekey_text(r).c_str());
+    context.write_summary(r);
+  });
+
   add_atlas_inspect_commands(*atlas, context);
 }
 

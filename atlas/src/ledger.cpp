@@ -1,9 +1,8 @@
 // The ingest ledger: one row per series seen by `cranio ingest`, in the
-// store's catalog. Rows are keyed by salted SHA-256 hashes of UIDs, so the
-// catalog holds no UID, and a re-exported series (same SOPInstanceUIDs,
+// store's catalog. Rows are keyed by keyed hashes of UIDs (ledger_key), so
+// the catalog holds no UID, and a re-exported series (same SOPInstanceUIDs,
 // other files) is known again.
 #include <cranio/atlas.h>
-#include <random>
 
 #include "catalog.h"
 
@@ -80,34 +79,6 @@ std::string ledger_state_name(LedgerState state) {
       break;
   }
   return "pending";
-}
-
-std::string ledger_salt(const std::string& folder, bool create) {
-  Catalog c(folder, false, create);
-  {
-    atlas_detail::Stmt q = c.stmt("SELECT value FROM meta WHERE key = 'ledger_salt'");
-    if (q.step()) return q.text(0);
-  }
-  if (!create) return {};
-  atlas_detail::Transaction tx(c);
-  std::string salt;
-  {
-    atlas_detail::Stmt q = c.stmt("SELECT value FROM meta WHERE key = 'ledger_salt'");
-    if (q.step()) salt = q.text(0);  // another process made it meanwhile
-  }
-  if (salt.empty()) {
-    std::random_device rd;
-    std::string seed;
-    for (int i = 0; i < 8; ++i) seed += std::to_string(rd()) + ":";
-    salt = sha256_hex(seed);
-    c.stmt("INSERT INTO meta(key, value) VALUES ('ledger_salt', ?)").bind(1, salt).step();
-  }
-  tx.commit();
-  return salt;
-}
-
-std::string ledger_key(const std::string& salt, const std::string& text) {
-  return sha256_hex(salt + "\n" + text);
 }
 
 void record_ledger(const std::string& folder, const std::vector<LedgerEntry>& entries) {

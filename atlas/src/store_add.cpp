@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "catalog.h"
+#include "store_access.h"
 #include "store_internal.h"
 #include "stored_face.h"
 
@@ -57,6 +58,7 @@ void stage_surface(const std::string& folder, const Mesh& surface, StagedSurface
   std::mt19937_64 rng(std::random_device{}());
   out.tmp.path = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
   write_mesh(surface, out.tmp.path);
+  protect_store_file(out.tmp.path, folder);
   durable_step(out.tmp.path, s);
   out.hash = sha256_hex(read_file_bytes(out.tmp.path));
   out.rel = "surfaces/" + out.hash + ".ply";
@@ -106,21 +108,24 @@ Merged compute_merge(Catalog& c, const std::string& folder, const std::string& b
   m.revision = b.revision + 1;
   std::mt19937_64 rng(std::random_device{}());
   m.staged = fs::path(folder) / "bins" / bin / (".incoming-" + std::to_string(rng()) + ".vtp");
-  fs::create_directories(m.staged.parent_path());
+  make_store_folder(m.staged.parent_path(), folder);
   write_mesh(atlas_to_mesh(m.atlas), m.staged);
+  protect_store_file(m.staged, folder);
   durable_step(m.staged, o.store);
   m.revision_sha = sha256_hex(read_file_bytes(m.staged));
   return m;
 }
 
-// The subjects table holds no key as given: "S-" and 16 hex digits of a
-// hash keyed with the store's secret (the same person gives the same key in
-// this store and an unrelated one elsewhere), or, without a key, of the
+// The subjects table holds no key as given: "S-" and 16 hex digits of an
+// HMAC under the store's key (the same person gives the same key in this
+// store and an unrelated one elsewhere), or, without a subject, of the
 // scan's content hash. --keep-identifiers stores the key as given.
-std::string stored_subject_key(const std::string& folder, const AddRequest& req) {
+std::string stored_subject_key(const AddRequest& req) {
   if (req.subject.empty()) return "S-" + req.content_hash.substr(0, 12);
   if (req.keep_identifiers) return req.subject;
-  return "S-" + ledger_key(ledger_salt(folder, true), "subject\n" + req.subject).substr(0, 16);
+  if (!req.key)
+    throw ComputationError("a subject was given without the store's key", ErrorContext(req.source, "", "--subject"));
+  return subject_key(*req.key, req.subject);
 }
 
 // Inside the write transaction: the staged revision renamed into place and
@@ -217,7 +222,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   refuse_if_present(c, req);  // before anything is written
   StoredFace face;
   const Mesh stored = atlas_detail::surface_to_store(c, surface, o, req.source, face);
-  const std::string subject_key = stored_subject_key(folder, req);
+  const std::string subject_key = stored_subject_key(req);
   StagedSurface staged_surface;
   stage_surface(folder, stored, staged_surface, o.store);
   constexpr int kAttempts = 50;  // each lost race means another merge into the bin landed

@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "catalog.h"
+#include "pseudonym_key.h"
+#include "store_access.h"
 #include "store_internal.h"
 #include "stored_face.h"
 
@@ -21,7 +23,37 @@ namespace cranio {
 namespace fs = std::filesystem;
 using namespace atlas_detail;
 
-CheckReport check_store(const std::string& folder) {
+namespace {
+
+void check_access(const std::string& folder, const PrivacyOptions& privacy, CheckReport& r) {
+  r.open_to_others = open_to_others(folder);
+  if (!r.open_to_others.empty()) {
+    r.consistent = false;
+    r.problems.push_back(
+        std::to_string(r.open_to_others.size()) +
+        " files and folders of the store can be read by every user of the machine (first: " + r.open_to_others.front() +
+        "); fix with chmod -R go-rwx on the store, or g-w,o-rwx for "
+        "a group store");
+  }
+  std::error_code ec;
+  Catalog c(folder, false, false);
+  if (read_key_record(c).layers > 0 && !fs::exists(key_file_path(folder, privacy), ec)) {
+    r.key_file = "missing";
+    return;
+  }
+  try {
+    (void)store_key(folder, privacy);
+    r.key_file = "private";
+  } catch (const Error& e) {
+    r.key_file = e.problem();
+    r.consistent = false;
+    r.problems.push_back("key file: " + e.problem() + (e.hint().empty() ? "" : " (" + e.hint() + ")"));
+  }
+}
+
+}  // namespace
+
+CheckReport check_store(const std::string& folder, const PrivacyOptions& privacy) {
   CheckReport r;
   auto problem = [&](const std::string& p) {
     r.consistent = false;
@@ -91,6 +123,7 @@ CheckReport check_store(const std::string& folder) {
       const std::string rel = fs::relative(it->path(), folder, ec).string();
       if (!referenced.count(rel)) ++r.orphan_files;
     }
+  check_access(folder, privacy, r);
   return r;
 }
 

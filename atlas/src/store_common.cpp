@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "catalog.h"
+#include "store_access.h"
 #include "store_internal.h"
 #include "stored_face.h"
 
@@ -147,8 +148,9 @@ std::pair<std::string, std::string> write_revision(const std::string& folder, co
                                                    const Atlas& atlas, int revision, const StoreOptions& s) {
   const std::string rel = "bins/" + bin + "/rev_" + std::to_string(revision) + ".vtp";
   const fs::path file = fs::path(folder) / rel;
-  fs::create_directories(file.parent_path());
+  make_store_folder(file.parent_path(), folder);
   write_mesh(atlas_to_mesh(atlas), file);
+  protect_store_file(file, folder);
   durable_step(file, s);
   durable_step(file.parent_path(), s);
   return {rel, sha256_hex(read_file_bytes(file))};

@@ -4,6 +4,10 @@
 #include <cranio/core.h>
 #include <cranio/core/durable.h>
 #include <cranio/core/privacy.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -15,6 +19,8 @@
 #include <sstream>
 
 #include "catalog.h"
+#include "pseudonym_key.h"
+#include "store_access.h"
 #include "store_internal.h"
 #include "stored_face.h"
 
@@ -22,20 +28,45 @@ namespace cranio {
 namespace fs = std::filesystem;
 using namespace atlas_detail;
 
-void init_store(const std::string& folder, const AtlasOptions& options, bool keep_face) {
+namespace {
+
+// The key file is made before the catalog: an init killed between the two
+// finds it on its rerun and takes it.
+PseudonymKey init_key(const std::string& folder, const PrivacyOptions& privacy, bool group) {
+  const std::string file = key_file_path(folder, privacy);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) write_key_file(file, {new_random_key()}, group, false);
+  return PseudonymKey{read_key_file(file), {}};
+}
+
+// An empty catalog file with the store's file mode, before SQLite opens it:
+// SQLite gives its journal the database file's mode.
+void create_private_file(const fs::path& file, const fs::path& store) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, store_file_mode(store));
+  if (fd < 0) throw_io_failure("cannot create the catalog", file.string(), errno);
+  ::close(fd);
+  protect_store_file(file, store);
+}
+
+}  // namespace
+
+void init_store(const std::string& folder, const AtlasOptions& options, bool keep_face, const PrivacyOptions& privacy) {
   std::error_code ec;
   if (fs::exists(fs::path(folder) / "catalog.sqlite", ec))
     throw InputError("a store exists here already", ErrorContext(folder), "use it, or choose a new folder");
   if (fs::exists(folder, ec) && !fs::is_empty(folder, ec) && !left_by_an_interrupted_init(folder))
     throw InputError("the folder is not empty", ErrorContext(folder), "give a new or empty folder for the store");
   (void)bin_for(options.age_edges_months.front(), "F", options);  // validates the age edges
-  fs::create_directories(fs::path(folder) / "bins");
-  fs::create_directories(fs::path(folder) / "surfaces");
+  make_store_root(folder, options.store);
+  make_store_folder(fs::path(folder) / "bins", folder);
+  make_store_folder(fs::path(folder) / "surfaces", folder);
+  const PseudonymKey key = init_key(folder, privacy, !options.store.group.empty());
   // The catalog is built under a temporary name and renamed: a store either
   // has a complete catalog or none.
   const fs::path tmp = fs::path(folder) / "catalog.sqlite.partial";
   remove_quietly(tmp);
   remove_quietly(tmp.string() + "-journal");  // a stale journal must not be replayed onto the new file
+  create_private_file(tmp, folder);
   {
     sqlite3* db = nullptr;
     if (sqlite3_open(tmp.string().c_str(), &db) != SQLITE_OK) {
@@ -65,7 +96,9 @@ void init_store(const std::string& folder, const AtlasOptions& options, bool kee
     const bool ok = sqlite3_exec(db, schema.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
     sqlite3_free(err);
     const std::string meta = "INSERT INTO meta VALUES ('format', '" + std::to_string(kFormat) + "'), ('created', '" +
-                             now_utc() + "'), ('software_version', '" + version() + "');";
+                             now_utc() + "'), ('software_version', '" + version() +
+                             "'), ('pseudonym', 'hmac-sha256'), ('key_layers', '" + std::to_string(key.keys.size()) +
+                             "'), ('key_check', '" + key_check_value(key) + "');";
     const bool ok2 = ok && sqlite3_exec(db, meta.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK &&
                      atlas_detail::record_face_policy(db, keep_face, options);
     sqlite3_close(db);

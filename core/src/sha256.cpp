@@ -1,5 +1,5 @@
 // SHA-256 (FIPS 180-4): content hashes identify scans and verify the
-// store's files.
+// store's files; HMAC-SHA256 (RFC 2104) keys the store's pseudonyms.
 #include <cranio/core/hash.h>
 #include <array>
 #include <cstdint>
@@ -24,7 +24,7 @@ std::uint32_t rotr(std::uint32_t x, int n) {
 
 }  // namespace
 
-std::string sha256_hex(const std::string& bytes) {
+std::string sha256_bytes(const std::string& bytes) {
   std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                                     0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   std::string msg = bytes;
@@ -66,13 +66,36 @@ std::string sha256_hex(const std::string& bytes) {
     h[6] += g;
     h[7] += hh;
   }
-  std::string out;
-  char buf[9];
-  for (std::uint32_t x : h) {
-    std::snprintf(buf, sizeof buf, "%08x", x);
-    out += buf;
+  std::string out(32, '\0');
+  for (std::size_t i = 0; i < 32; ++i) out[i] = static_cast<char>((h[i / 4] >> (24 - 8 * (i % 4))) & 0xff);
+  return out;
+}
+
+std::string hex_of(const std::string& bytes) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out(2 * bytes.size(), '0');
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    const auto b = static_cast<unsigned char>(bytes[i]);
+    out[2 * i] = kDigits[b >> 4];
+    out[2 * i + 1] = kDigits[b & 15];
   }
   return out;
+}
+
+std::string sha256_hex(const std::string& bytes) {
+  return hex_of(sha256_bytes(bytes));
+}
+
+// RFC 2104 with SHA-256's 64-byte block; a longer key is hashed first.
+std::string hmac_sha256_hex(const std::string& key, const std::string& message) {
+  std::string k = key.size() > 64 ? sha256_bytes(key) : key;
+  k.resize(64, '\0');
+  std::string inner(64, '\0'), outer(64, '\0');
+  for (std::size_t i = 0; i < 64; ++i) {
+    inner[i] = static_cast<char>(k[i] ^ 0x36);
+    outer[i] = static_cast<char>(k[i] ^ 0x5c);
+  }
+  return hex_of(sha256_bytes(outer + sha256_bytes(inner + message)));
 }
 
 }  // namespace cranio

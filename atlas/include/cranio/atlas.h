@@ -13,6 +13,7 @@
 #include <cranio/registration.h>
 #include <cranio/surface.h>
 
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
@@ -51,11 +52,29 @@ struct StoreOptions {
   // A writer waits this long (s) for another process's write lock, then
   // gives up with exit 6 (the store is busy).
   double busy_timeout_s = 600.0;
+  // A store that new folders and files of are for its owner only (0700,
+  // 0600: ""), or for the members of this group as well (2770, 0660). Set
+  // when the store is made; later writers follow the store folder's mode.
+  std::string group;
 
   template <class V>
   void visit(V& v) {
     v("fsync", fsync);
     v("busy_timeout_s", busy_timeout_s);
+    v("group", group);
+  }
+};
+
+// [privacy]: where a store's pseudonym key is kept (docs/conventions.md,
+// "Pseudonyms").
+struct PrivacyOptions {
+  // The key file. "": STORE.key beside the store's folder, outside it, so
+  // that a copy of the store does not carry its key.
+  std::string key_file;
+
+  template <class V>
+  void visit(V& v) {
+    v("key_file", key_file);
   }
 };
 
@@ -368,7 +387,7 @@ struct BinSummary {
 
 // ---------------------------------------------------------------------------
 // The ingest ledger (`cranio ingest`), in the store's catalog: every study
-// and series seen, keyed by salted hashes (ledger_key), never by UIDs.
+// and series seen, keyed by keyed hashes (ledger_key), never by UIDs.
 
 enum class LedgerState { Pending, Added, Skipped, Failed };
 std::string ledger_state_name(LedgerState state);  // "pending" | "added" | "skipped" | "failed"
@@ -401,12 +420,48 @@ struct LedgerEntry {
   std::string updated;  // UTC ISO 8601, set by the store
 };
 
-// The store's random salt for ledger keys, kept in the catalog; made when
-// missing and `create` is set, else "" when missing.
-std::string ledger_salt(const std::string& folder, bool create);
-// A pseudonymous key: SHA-256 of the salt and `text`, so that a key names
-// the same UIDs within one store and nothing outside it.
-std::string ledger_key(const std::string& salt, const std::string& text);
+// ---------------------------------------------------------------------------
+// Pseudonyms (docs/conventions.md, "Pseudonyms"): subject and ledger keys
+// are HMAC-SHA256 under secret keys kept in a key file outside the store,
+// so that a copy of the store cannot link a key back to an ID.
+
+struct PseudonymKey {
+  std::vector<std::string> keys;  // 32 random bytes each, oldest first: one per rotation
+  // A store keyed by salted SHA-256 before `atlas rekey`: its salt. Its keys
+  // are the keyed hashes of those salted hashes.
+  std::string legacy_salt;
+};
+
+// The key file of a store: [privacy] key_file, or STORE.key beside it.
+std::string key_file_path(const std::string& store, const PrivacyOptions& privacy);
+// The store's key, read from its key file and checked against the store.
+// Throws EnvironmentError (exit 6) when the file is missing, unreadable or
+// readable by every user; InputError when it is another store's key or the
+// store predates keyed pseudonyms (the fix: cranio atlas rekey).
+PseudonymKey store_key(const std::string& store, const PrivacyOptions& privacy);
+// A fixed, public key for plans made without a store (dry runs): such
+// plans are matched against no ledger.
+PseudonymKey plan_only_key();
+// 64 hex digits: a ledger key of `text` (a study's or series' UIDs).
+std::string ledger_key(const PseudonymKey& key, const std::string& text);
+// "S-" and 16 hex digits: a subject key of an ID as given (an MRN).
+std::string subject_key(const PseudonymKey& key, const std::string& subject);
+
+// `atlas rekey`: a store made before keyed pseudonyms gets a key file (or
+// takes the one that exists) and every stored key is replaced by its keyed
+// hash; with rotate, a keyed store gets one more key and every stored key
+// is hashed again under it. One transaction: a kill leaves the old keys or
+// the new ones (the key file is written first; keys it holds beyond the
+// store's count are unused until the store commits to them).
+struct RekeyResult {
+  std::string key_file;
+  bool created_key_file = false;
+  bool migrated = false;  // the store predated keyed pseudonyms
+  int layers = 0;         // keys the store's pseudonyms are hashed under
+  int subjects = 0, scans = 0, ledger_rows = 0;
+};
+RekeyResult rekey_store(const std::string& store, const PrivacyOptions& privacy, bool rotate,
+                        const StoreOptions& options = {});
 
 // Inserts or updates rows, in one transaction. An added row is never
 // changed again (the store holds its surface).
@@ -418,10 +473,11 @@ std::vector<LedgerEntry> read_ledger(const std::string& folder);
 struct AddRequest {
   std::string source;        // the input path, for messages
   std::string content_hash;  // SHA-256 of the input (scan identity)
-  // Stored as "S-" and a keyed hash with the store's secret (ledger_salt),
-  // unless keep_identifiers; empty: derived from the content hash.
+  // Stored as subject_key(key, subject), unless keep_identifiers; empty:
+  // derived from the content hash (no key needed).
   std::string subject;
   bool keep_identifiers = false;
+  std::optional<PseudonymKey> key;  // the store's key: needed for a subject
   double age_months = std::numeric_limits<double>::quiet_NaN();
   std::string sex;
   std::string software_version;
@@ -449,13 +505,26 @@ struct CheckReport {
   bool consistent = true;
   std::vector<std::string> problems;  // one line each
   int orphan_files = 0;               // files no catalog row references (an interrupted update)
+  // Store paths (relative; "." the store's folder) that users other than its
+  // owner and group can read or enter: each one is a problem.
+  std::vector<std::string> open_to_others;
+  // The key file: "private", "missing" (the store cannot link new subjects,
+  // not a problem of the store's), or why it cannot serve (a problem).
+  std::string key_file;
 };
 
 // Creates an empty store. Throws InputError if the folder holds a store or
 // other files already. Without keep_face, every surface is stored and
 // merged without its face (options.face_cut); stores made before faces
-// were cut keep them.
-void init_store(const std::string& folder, const AtlasOptions& options = {}, bool keep_face = false);
+// were cut keep them. The store's folders and files are made with its
+// access ([atlas.store] group), and its key file is made 0600 (0640 for a
+// group store) unless it exists. A path that cannot be made throws
+// EnvironmentError (exit 6).
+void init_store(const std::string& folder, const AtlasOptions& options = {}, bool keep_face = false,
+                const PrivacyOptions& privacy = {});
+// A folder inside the store, and the folders between, with the store's
+// access (0700, or 2770 for a group store): the spool of PACS retrievals.
+void make_store_subfolder(const std::string& store, const std::filesystem::path& relative);
 // Whether the store keeps faces, and the face-cut parameters it was made with.
 bool store_keeps_face(const std::string& folder);
 // The cut a store that cuts faces applies to a surface before it is stored:
@@ -472,7 +541,7 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
 std::vector<BinSummary> list_store(const std::string& folder);
 BinSummary show_bin(const std::string& folder, const std::string& bin);
 Atlas load_atlas(const std::string& folder, const std::string& bin);
-CheckReport check_store(const std::string& folder);
+CheckReport check_store(const std::string& folder, const PrivacyOptions& privacy = {});
 
 // The measures of a bin's members (indices, flatness and asymmetry scores),
 // kept so that a patient's can be placed among them. The pipeline measures

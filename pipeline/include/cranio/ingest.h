@@ -3,7 +3,7 @@
 // and merged into its age/sex bin, with a ledger in the store's catalog.
 //
 // Nothing that identifies a patient or a study leaves this stage: studies
-// and series are named by salted hashes (ledger_key) and by their ordinal
+// and series are named by keyed hashes (ledger_key) and by their ordinal
 // in the plan; UIDs, names, dates of birth, descriptions and paths stay in
 // memory (unreadable files are listed by path only in IngestPlan, for
 // `--show-paths`).
@@ -27,7 +27,7 @@ struct IngestRequest {
 
 // One series of a study in the plan.
 struct PlannedSeries {
-  std::string key;  // ledger key (salted hash of the sorted SOPInstanceUIDs)
+  std::string key;  // ledger key (keyed hash of the sorted SOPInstanceUIDs)
   int series_number = 0;
   std::string modality;
   int slices = 0;
@@ -46,7 +46,7 @@ struct PlannedStudy {
   double age_months = 0.0;
   std::string sex;
   std::string study_date;                       // ordering only
-  std::string order_key;                        // ordering only: unsalted hash of the StudyInstanceUID
+  std::string order_key;                        // ordering only: unkeyed hash of the StudyInstanceUID
   LedgerState previous = LedgerState::Pending;  // the chosen series' ledger state before this run
   bool in_ledger = false;                       // it has a ledger row already
 };
@@ -55,13 +55,13 @@ struct IngestPlan {
   std::vector<PlannedStudy> studies;  // in merge order: study date, then order_key (the same for any store)
   std::vector<UnreadableFile> unreadable;
   int files_scanned = 0, non_dicom_files = 0, dicomdirs = 0;
-  std::string salt;  // the store's ledger salt ("" for a dry run on a store without one)
+  PseudonymKey key;  // the store's key (plan_only_key() for a dry run without a store)
 };
 
 // The ledger keys: the folder and the PACS ingest must make them alike, so
 // that a study retrieved from a PACS is known as the same study on disk.
-std::string study_ledger_key(const std::string& salt, const std::string& study_uid);
-std::string series_ledger_key(const std::string& salt, const std::vector<std::string>& sorted_sop_instance_uids);
+std::string study_ledger_key(const PseudonymKey& key, const std::string& study_uid);
+std::string series_ledger_key(const PseudonymKey& key, const std::vector<std::string>& sorted_sop_instance_uids);
 
 // Indexes the roots and chooses each study's series and bin; reads the
 // store's ledger (if the store exists) but writes nothing.

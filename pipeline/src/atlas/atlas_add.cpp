@@ -30,6 +30,9 @@ AtlasAddRun run_atlas_add(const AtlasAddRequest& rq, const Run& run) {
   frame.code = "LPS";
   require_input_path(rq.input, "input");
   require_input_path(rq.store, "store");
+  // The key is read only to link a subject: without it a store is still
+  // added to (docs/conventions.md, "Pseudonyms").
+  if (!rq.subject.empty() && !rq.keep_identifiers) req.key = store_key(rq.store, run.settings.privacy);
   if (!is_ct_input(rq.input)) {
     PlacedSurface placed = read_in_lps(rq.input, rq.frame, run, nullptr, "member");
     surface = std::move(placed.mesh);

@@ -23,7 +23,7 @@ nlohmann::json convergence_json(const BinSummary& b) {
 }  // namespace
 
 AtlasInitRun run_atlas_init(const std::string& store, bool keep_face, const Run& run) {
-  init_store(store, run.settings.atlas, keep_face);
+  init_store(store, run.settings.atlas, keep_face, run.settings.privacy);
   return {store, keep_face};
 }
 void to_json(nlohmann::json& j, const AtlasInitRun& r) {
@@ -83,15 +83,21 @@ std::string atlas_list_text(const AtlasListRun& r) {
   return out;
 }
 
-AtlasCheckRun run_atlas_check(const std::string& store, const Run&) {
-  return {store, check_store(store)};
+AtlasCheckRun run_atlas_check(const std::string& store, const Run& run) {
+  return {store, check_store(store, run.settings.privacy)};
 }
 void to_json(nlohmann::json& j, const AtlasCheckRun& r) {
-  j = {{"consistent", r.report.consistent}, {"problems", r.report.problems}, {"orphan_files", r.report.orphan_files}};
+  j = {{"consistent", r.report.consistent},
+       {"problems", r.report.problems},
+       {"orphan_files", r.report.orphan_files},
+       {"open_to_others", r.report.open_to_others.size()},
+       {"key_file", r.report.key_file}};
 }
 std::string atlas_check_text(const AtlasCheckRun& r) {
   std::string out;
   for (const std::string& p : r.report.problems) out += "problem: " + p + "\n";
+  if (r.report.key_file == "missing")
+    out += "note: the store's key file is missing: subjects and studies cannot be linked until it is restored\n";
   if (r.report.consistent)
     out += strf("store %s is consistent (%d orphan files from interrupted updates, ignored)\n", r.store.c_str(),
                 r.report.orphan_files);
@@ -102,7 +108,8 @@ void require_consistent(const AtlasCheckRun& r) {
   const std::size_t n = r.report.problems.size();
   throw InputError("the store is inconsistent: " + (n > 0 ? r.report.problems.front() : std::string("no details")) +
                        (n > 1 ? " (and " + std::to_string(n - 1) + " more)" : ""),
-                   ErrorContext(r.store), "restore from a backup, or rebuild the bins named");
+                   ErrorContext(r.store),
+                   "each problem line says its fix; a damaged file: restore from a backup, or rebuild the bins named");
 }
 
 AtlasShowRun run_atlas_show(const std::string& store, const std::string& bin, const Run& run) {

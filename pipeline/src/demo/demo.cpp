@@ -172,7 +172,7 @@ void ct_atlas(const fs::path& dir, const Run& run, DemoRun& out) {
   const fs::path store = dir / "atlas_store";
   std::error_code ec;
   fs::remove_all(store, ec);
-  init_store(store.string(), s.atlas);
+  init_store(store.string(), s.atlas, false, s.privacy);
   Mesh patient;
   Demographics patient_demographics;
   for (int i = 0; i <= s.demo.ct_phantoms; ++i) {

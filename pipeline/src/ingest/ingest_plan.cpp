@@ -18,9 +18,9 @@ bool store_exists(const std::string& store) {
   return !store.empty() && fs::exists(fs::path(store) / "catalog.sqlite", ec);
 }
 
-PlannedSeries plan_series(const ArchiveSeries& s, const SeriesVerdict& v, const std::string& salt) {
+PlannedSeries plan_series(const ArchiveSeries& s, const SeriesVerdict& v, const PseudonymKey& key) {
   PlannedSeries p;
-  p.key = series_ledger_key(salt, s.sop_instance_uids);
+  p.key = series_ledger_key(key, s.sop_instance_uids);
   p.series_number = s.series_number;
   p.modality = s.series.modality;
   p.slices = s.series.slices;
@@ -62,13 +62,13 @@ void place_in_bin(PlannedStudy& p, const ArchiveSeries& chosen, const AtlasOptio
   }
 }
 
-PlannedStudy plan_study(const ArchiveStudy& study, const std::string& salt, const Settings& s) {
+PlannedStudy plan_study(const ArchiveStudy& study, const PseudonymKey& key, const Settings& s) {
   PlannedStudy p;
-  p.key = study_ledger_key(salt, study.study_uid);
+  p.key = study_ledger_key(key, study.study_uid);
   p.order_key = sha256_hex(study.study_uid);
   const StudySelection sel = select_head_ct(study, s.selection);
   for (std::size_t i = 0; i < study.series.size(); ++i)
-    p.series.push_back(plan_series(study.series[i], sel.verdicts[i], salt));
+    p.series.push_back(plan_series(study.series[i], sel.verdicts[i], key));
   p.chosen = sel.chosen;
   if (!study.series.empty()) p.study_date = study.series.front().study_date;
   if (p.chosen < 0) {
@@ -82,24 +82,23 @@ PlannedStudy plan_study(const ArchiveStudy& study, const std::string& salt, cons
 
 }  // namespace
 
-std::string study_ledger_key(const std::string& salt, const std::string& study_uid) {
-  return ledger_key(salt, "study\n" + study_uid);
+std::string study_ledger_key(const PseudonymKey& key, const std::string& study_uid) {
+  return ledger_key(key, "study\n" + study_uid);
 }
 
-std::string series_ledger_key(const std::string& salt, const std::vector<std::string>& uids) {
+std::string series_ledger_key(const PseudonymKey& key, const std::vector<std::string>& uids) {
   std::string text = "series\n";
   for (std::size_t i = 0; i < uids.size(); ++i) text += (i == 0 ? "" : "\n") + uids[i];
-  return ledger_key(salt, text);
+  return ledger_key(key, text);
 }
 
 IngestPlan plan_ingest(const IngestRequest& rq, const Run& run) {
   if (rq.roots.empty()) throw InputError("no archive folder given", {}, "give folders or DICOMDIR files to ingest");
   IngestPlan plan;
   const bool exists = store_exists(rq.store);
-  // A dry run on a store without a salt keys the plan with a throwaway one:
-  // such a store has no ledger rows to match.
-  plan.salt = exists ? ledger_salt(rq.store, !rq.dry_run) : std::string();
-  const std::string salt = plan.salt.empty() ? "dry-run" : plan.salt;
+  // A dry run without a store keys the plan with a fixed key: there are no
+  // ledger rows to match.
+  plan.key = exists ? store_key(rq.store, run.settings.privacy) : plan_only_key();
   run.info("indexing the archive");
   ArchiveIndex index = index_archive(rq.roots);
   plan.unreadable = std::move(index.unreadable);
@@ -110,7 +109,7 @@ IngestPlan plan_ingest(const IngestRequest& rq, const Run& run) {
   if (exists)
     for (LedgerEntry& e : read_ledger(rq.store)) ledger[e.series_key] = std::move(e);
   for (const ArchiveStudy& study : index.studies) {
-    PlannedStudy p = plan_study(study, salt, run.settings);
+    PlannedStudy p = plan_study(study, plan.key, run.settings);
     if (p.chosen >= 0) {
       const auto it = ledger.find(p.series[static_cast<std::size_t>(p.chosen)].key);
       if (it != ledger.end()) {
@@ -124,8 +123,8 @@ IngestPlan plan_ingest(const IngestRequest& rq, const Run& run) {
     }
     plan.studies.push_back(std::move(p));
   }
-  // Merge order: study date, then an unsalted hash of the study UID. It is
-  // independent of paths and of the store's salt, so every store built from
+  // Merge order: study date, then an unkeyed hash of the study UID. It is
+  // independent of paths and of the store's key, so every store built from
   // the same archive, and a dry run's plan, merge in the same order.
   std::stable_sort(plan.studies.begin(), plan.studies.end(), [](const PlannedStudy& a, const PlannedStudy& b) {
     return a.study_date != b.study_date ? a.study_date < b.study_date : a.order_key < b.order_key;

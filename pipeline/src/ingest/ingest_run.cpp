@@ -131,7 +131,7 @@ IngestRun run_ingest(const IngestRequest& rq, const Run& run, const IngestProgre
   IngestRun out;
   std::error_code ec;
   if (!rq.dry_run && !fs::exists(fs::path(rq.store) / "catalog.sqlite", ec)) {
-    init_store(rq.store, run.settings.atlas);
+    init_store(rq.store, run.settings.atlas, false, run.settings.privacy);
     out.created_store = true;
   }
   out.plan = plan_ingest(rq, run);

@@ -1,7 +1,7 @@
 // The workflow's steps: a dry run's plan as JSON, and one study of it
 // extracted or merged by a process of its own. Each step plans its study
 // again from the study's files, so it chooses the same series and computes
-// the ledger keys with the store's own salt; the extraction and the merge
+// the ledger keys with the store's own key; the extraction and the merge
 // are ingest's own (ingest_study.cpp).
 #include <cranio/core.h>
 #include <cranio/ingest.h>
@@ -74,7 +74,7 @@ StudyFiles study_files(const IngestStepRequest& rq) {
 }
 
 // The study planned again from its files (one study: its files are all one
-// study's); with a store, keyed by its salt and looked up in its ledger.
+// study's); with a store, keyed by its key and looked up in its ledger.
 IngestPlan replan(const IngestStepRequest& rq, const StudyFiles& sf, const std::string& store, const Run& run) {
   Run quiet = run;
   quiet.output = {};

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <optional>
 
+#include "retrieval_spool.h"
+
 namespace cranio {
 namespace {
 
@@ -24,7 +26,7 @@ struct Candidate {
 struct Context {
   const PacsIngestRequest& rq;
   const Run& run;
-  std::string salt;
+  PseudonymKey key;
   PacsIngestRun& out;
 };
 
@@ -70,10 +72,13 @@ std::optional<std::size_t> preselect(const Context& cx, const PacsStudy& st, con
   return index_of[static_cast<std::size_t>(sel.chosen)];
 }
 
-LedgerEntry study_row(const Context& cx, const std::string& study_key, const std::string& series_key, bool chosen,
-                      LedgerState state, const std::string& code, const std::string& reason) {
+// A study without a chosen series is keyed by its UID, not by its study
+// key, so that a rotation's rehash of both keys still matches.
+LedgerEntry study_row(const Context& cx, const PacsStudy& st, const std::string& study_key,
+                      const std::string& series_key, bool chosen, LedgerState state, const std::string& code,
+                      const std::string& reason) {
   LedgerEntry e;
-  e.series_key = series_key.empty() ? ledger_key(cx.salt, "pacs-study\n" + study_key) : series_key;
+  e.series_key = series_key.empty() ? ledger_key(cx.key, "pacs-study\n" + st.study_uid) : series_key;
   e.study_key = study_key;
   e.chosen = chosen;
   e.state = state;
@@ -92,12 +97,12 @@ bool fetch_study(const Context& cx, const PacsStudy& st, const std::string& key,
       if (s.modality != "CT" || s.instances == 1) continue;  // not a volume: a scout, a report
       Candidate c{&s, pacs_find_instances(cx.rq.pacs.node, st.study_uid, s.series_uid, cx.run.settings.pacs), {}};
       if (c.instances.size() < 2) continue;
-      c.key = series_ledger_key(cx.salt, c.instances);
+      c.key = series_ledger_key(cx.key, c.instances);
       cands.push_back(std::move(c));
     }
     const std::optional<std::size_t> pick = cands.empty() ? std::nullopt : preselect(cx, st, cands, dir);
     if (!pick) {
-      record_ledger(cx.rq.store, {study_row(cx, key, "", false, LedgerState::Skipped, "no_eligible_series",
+      record_ledger(cx.rq.store, {study_row(cx, st, key, "", false, LedgerState::Skipped, "no_eligible_series",
                                             "no eligible CT series (judged from one instance per series)")});
       ++cx.out.ingest.skipped;
       ++cx.out.ingest.skipped_by_reason["no_eligible_series"];
@@ -111,7 +116,7 @@ bool fetch_study(const Context& cx, const PacsStudy& st, const std::string& key,
     return true;
   } catch (const InputError& e) {
     record_ledger(cx.rq.store,
-                  {study_row(cx, key, chosen_key, true, LedgerState::Failed, "retrieve_failed", e.problem())});
+                  {study_row(cx, st, key, chosen_key, true, LedgerState::Failed, "retrieve_failed", e.problem())});
     ++cx.out.ingest.failed;
     ++cx.out.ingest.failed_by_reason["retrieve_failed"];
     return false;
@@ -152,15 +157,15 @@ PacsIngestRun run_pacs_ingest(const PacsIngestRequest& rq, const Run& run, const
   PacsIngestRun out;
   std::error_code ec;
   if (!fs::exists(fs::path(rq.store) / "catalog.sqlite", ec)) {
-    init_store(rq.store, run.settings.atlas);
+    init_store(rq.store, run.settings.atlas, false, run.settings.privacy);
     out.ingest.created_store = true;
   }
-  const Context cx{rq, run, ledger_salt(rq.store, true), out};
+  const Context cx{rq, run, store_key(rq.store, run.settings.privacy), out};
   run.info("querying the PACS");
   std::vector<std::pair<std::string, const PacsStudy*>> order;
   const std::vector<PacsStudy> studies = pacs_find(rq.pacs.node, rq.pacs.query, run.settings.pacs);
-  for (const PacsStudy& s : studies) order.push_back({study_ledger_key(cx.salt, s.study_uid), &s});
-  // The folder ingest's order (plan_ingest): study date, then the unsalted
+  for (const PacsStudy& s : studies) order.push_back({study_ledger_key(cx.key, s.study_uid), &s});
+  // The folder ingest's order (plan_ingest): study date, then the unkeyed
   // hash of the study UID, so that batches merge as the whole folder would.
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
     return a.second->study_date != b.second->study_date
@@ -168,7 +173,7 @@ PacsIngestRun run_pacs_ingest(const PacsIngestRequest& rq, const Run& run, const
                : sha256_hex(a.second->study_uid) < sha256_hex(b.second->study_uid);
   });
   const std::map<std::string, LedgerEntry> finished = finished_studies(rq.store);
-  const fs::path spool = fs::path(rq.store) / "spool";
+  const RetrievalSpool spool(rq.store);
   std::vector<fs::path> batch;
   for (const auto& [key, study] : order) {
     const auto it = finished.find(key);
@@ -181,15 +186,16 @@ PacsIngestRun run_pacs_ingest(const PacsIngestRequest& rq, const Run& run, const
       if (e.state == LedgerState::Failed) ++out.ingest.failed_by_reason[e.reason_code], ++out.ingest.failed;
       continue;
     }
-    const fs::path dir = spool / key.substr(0, 16);
-    fs::remove_all(dir, ec);  // a retrieval a killed run left half done
+    const fs::path dir = spool.study_folder(key);
     run.info("retrieving study " + key.substr(0, 8));
-    if (fetch_study(cx, *study, key, dir)) batch.push_back(dir);
+    if (fetch_study(cx, *study, key, dir))
+      batch.push_back(dir);
+    else
+      fs::remove_all(dir, ec);  // a failed retrieval's instances
     if (static_cast<int>(batch.size()) >= std::max(1, run.settings.ingest.pacs_batch_studies))
       ingest_batch(cx, batch, progress);
   }
   ingest_batch(cx, batch, progress);
-  fs::remove(spool, ec);  // empty now
   out.ingest.studies = static_cast<int>(studies.size());
   out.ingest.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   out.ingest.peak_rss_mib = peak_rss_mib();

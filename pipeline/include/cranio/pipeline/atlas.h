@@ -61,6 +61,18 @@ void to_json(nlohmann::json& j, const AtlasCheckRun& r);
 std::string atlas_check_text(const AtlasCheckRun& r);
 void require_consistent(const AtlasCheckRun& r);
 
+// `cranio atlas rekey STORE [--rotate]`: a store made before keyed
+// pseudonyms re-keyed under its key file (made if missing), or, with
+// rotate, a keyed store's pseudonyms hashed under one more key
+// (docs/conventions.md, "Pseudonyms").
+struct AtlasRekeyRun {
+  std::string store;
+  RekeyResult result;
+};
+AtlasRekeyRun run_atlas_rekey(const std::string& store, bool rotate, const Run& run);
+void to_json(nlohmann::json& j, const AtlasRekeyRun& r);
+std::string atlas_rekey_text(const AtlasRekeyRun& r);
+
 // `cranio atlas show STORE --bin B`: the bin's convergence (thesis Table 4.1).
 struct AtlasShowRun {
   BinSummary bin;

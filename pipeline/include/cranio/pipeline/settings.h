@@ -174,6 +174,7 @@ struct Settings {
   WorkingGridOptions ingest_working_grid{.spacing_mm = 0.8};
   InputOptions input;  // [input]: surface files' units
   PacsOptions pacs;
+  PrivacyOptions privacy;         // [privacy]: the store's pseudonym key file
   ArchivePhantomOptions archive;  // [synth.archive]
 
   template <class S>
@@ -204,6 +205,7 @@ struct Settings {
     s.section("ingest.selection", selection);
     s.section("ingest.working_grid", ingest_working_grid);
     s.section("pacs", pacs);
+    s.section("privacy", privacy);
     s.section("synth.archive", archive);
     s.section("input", input);
   }
