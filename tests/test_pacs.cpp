@@ -11,11 +11,14 @@
 #include <cranio/ingest.h>
 #include <cranio/pipeline.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "archive_support.h"
@@ -288,6 +291,78 @@ std::map<std::string, double> sr_numbers(const fs::path& file) {
   std::map<std::string, double> out;
   sr_numbers(*ff.getDataset(), out);
   return out;
+}
+
+// Whether a socket listens on the TCP port (/proc/net/tcp, tcp6: state 0A).
+bool listening_on(int port) {
+  char hex[8];
+  std::snprintf(hex, sizeof hex, ":%04X", port);
+  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream fields(line);
+      std::string slot, local, remote, state;
+      fields >> slot >> local >> remote >> state;
+      if (state == "0A" && local.size() > 5 && local.substr(local.size() - 5) == hex) return true;
+    }
+  }
+  return false;
+}
+
+// Another DICOM node pushes a foreign series to cranio's C-MOVE port while
+// a real Orthanc C-MOVE runs: once under the PACS's own AE title (its
+// instances are refused, 0124), once under another (the association is
+// refused). The atlas is the folder ingest's, and the summary counts both.
+TEST(Pacs, TheMoveReceiverTakesOnlyTheSeriesItAskedFor) {
+  if (!OrthancServer::installed()) GTEST_SKIP() << "Orthanc is not installed: bash scripts/bootstrap installs it";
+  ScratchDir dir;
+  cranio::Run run = pacs_run();
+  run_phantom_archive(dir / "archive", run);
+  const IngestRun folder = run_ingest({{(dir / "archive").string()}, (dir / "folder").string(), false}, run);
+  ASSERT_EQ(folder.added, 3);
+  small_ct(dir / "foreign", 77);
+  std::string foreign;  // three of its instances are enough to be refused
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "foreign"))
+    if (e.is_regular_file() && std::count(foreign.begin(), foreign.end(), '\'') < 6)
+      foreign += " '" + e.path().string() + "'";
+  const int move_port = free_port();
+  OrthancServer pacs(dir / "orthanc", move_port);
+  pacs.start();
+  pacs.load(study_folders(dir / "archive"));
+
+  std::atomic<bool> done{false};
+  std::thread pusher([&] {
+    for (int i = 0; !done.load(); ++i) {
+      // Only at a listening port: a client's connect to a free port on
+      // loopback may pick that very port as its own and hold it.
+      if (!listening_on(move_port)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      const std::string ae = i % 2 == 0 ? "ORTHANC" : "STRANGER";
+      command_output("storescu -nh -aet " + ae + " -aec CRANIO 127.0.0.1 " + std::to_string(move_port) + foreign);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  // The ingest in a process of its own: the pushes' storescu processes,
+  // children of this one, must not inherit the receiver's listening socket.
+  const RunResult moved =
+      run_cranio("--json '" + (dir / "move.json").string() + "' --config '" +
+                 (dir / "archive" / "config.toml").string() + "' pacs ingest --host 127.0.0.1 --port " +
+                 std::to_string(pacs.port()) + " --called-ae ORTHANC --retrieve move --move-port " +
+                 std::to_string(move_port) + " --store '" + (dir / "move").string() + "'");
+  done = true;
+  pusher.join();
+  ASSERT_EQ(moved.exit_code, 0) << moved.err << moved.out;
+  const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "move.json"));
+  EXPECT_EQ(summary.at("added").get<int>(), 3) << summary.dump();
+  EXPECT_GT(summary.at("refused_instances").get<int>(), 0) << "the foreign series under the PACS's AE title";
+  EXPECT_GT(summary.at("refused_associations").get<int>(), 0) << "the foreign node under its own AE title";
+  EXPECT_NE(moved.out.find("refused " + std::to_string(summary.at("refused_instances").get<int>()) + " instances"),
+            std::string::npos)
+      << moved.out;
+  EXPECT_TRUE(store_revisions(dir / "move") == store_revisions(dir / "folder"));
 }
 
 TEST(Pacs, TheResultsJoinTheCtsStudyAndComeBackUnchanged) {

@@ -74,11 +74,12 @@ void make_store_root(const fs::path& store, const StoreOptions& s) {
 
 void make_store_folder(const fs::path& dir, const fs::path& store) {
   std::error_code ec;
-  if (fs::is_directory(dir, ec)) return;
-  if (dir.has_parent_path() && dir.parent_path() != store) make_store_folder(dir.parent_path(), store);
   const mode_t mode = folder_mode(group_store(store));
-  if (::mkdir(dir.c_str(), mode) != 0 && errno != EEXIST)
-    throw_io_failure("cannot create a folder in the store", dir.string(), errno);
+  if (!fs::is_directory(dir, ec)) {
+    if (dir.has_parent_path() && dir.parent_path() != store) make_store_folder(dir.parent_path(), store);
+    if (::mkdir(dir.c_str(), mode) != 0 && errno != EEXIST)
+      throw_io_failure("cannot create a folder in the store", dir.string(), errno);
+  }
   if (::chmod(dir.c_str(), mode) != 0) throw_io_failure("cannot set the folder's access", dir.string(), errno);
 }
 

@@ -19,7 +19,7 @@ namespace cranio::atlas_detail {
 void make_store_root(const std::filesystem::path& store, const StoreOptions& s);
 
 // A folder inside the store, and any missing folders between, with the
-// store's folder mode. Existing folders are left as they are.
+// store's folder mode (an existing folder is given it too).
 void make_store_folder(const std::filesystem::path& dir, const std::filesystem::path& store);
 
 // The store's mode for files (0600, or 0660 for a group store).

@@ -110,13 +110,25 @@ using segmentation_detail::find;
 using segmentation_detail::where;
 using segmentation_detail::with_retries;
 
-// DcmSCU that writes received instances as I0000001, I0000002, ... in one folder.
+// DcmSCU that writes received instances as I0000001, I0000002, ... in one
+// folder; a C-GET's instances that were not asked for are refused.
 class SpoolScu : public DcmSCU {
  public:
-  explicit SpoolScu(std::string folder = {}) : folder_(std::move(folder)) {}
-  int written = 0;
+  explicit SpoolScu(RetrieveRequest rq = {}) : rq_(std::move(rq)), folder_(rq_.folder) {}
+  int written = 0, refused = 0;
 
  protected:
+  OFCondition handleSTORERequest(const T_ASC_PresentationContextID id, DcmDataset* ds, OFBool& go_on,
+                                 Uint16& status) override {
+    if (ds != nullptr && !segmentation_detail::requested_instance(rq_, *ds)) {
+      delete ds;  // owned here, as the base class would
+      ++refused;
+      go_on = OFTrue;
+      status = STATUS_STORE_Refused_NotAuthorized;
+      return EC_Normal;
+    }
+    return DcmSCU::handleSTORERequest(id, ds, go_on, status);
+  }
   OFString createStorageFilename(DcmDataset*) override {
     char name[16];
     std::snprintf(name, sizeof name, "I%07d", ++written);
@@ -124,6 +136,7 @@ class SpoolScu : public DcmSCU {
   }
 
  private:
+  RetrieveRequest rq_;
   std::string folder_;
 };
 
@@ -227,7 +240,7 @@ void check_responses(OFList<RetrieveResponse*>& responses, const OFCondition& c,
 }
 
 RetrieveResult get_once(const PacsNode& n, const RetrieveRequest& rq, const PacsOptions& o) {
-  SpoolScu scu(rq.folder);
+  SpoolScu scu(rq);
   std::vector<std::pair<const char*, T_ASC_SC_ROLE>> contexts{
       {UID_GETStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}};
   for (const char* uid : segmentation_detail::retrieved_storage_classes()) contexts.push_back({uid, ASC_SC_ROLE_SCP});
@@ -241,13 +254,14 @@ RetrieveResult get_once(const PacsNode& n, const RetrieveRequest& rq, const Pacs
   scu.releaseAssociation();
   RetrieveResult out;
   out.files = scu.written;
+  out.refused_instances = scu.refused;
   check_responses(responses, c, out.files, n, out);
   return out;
 }
 
 RetrieveResult move_once(const PacsNode& n, const RetrieveRequest& rq, const PacsOptions& o) {
   const std::string ae = rq.move_ae.empty() ? o.calling_ae : rq.move_ae;
-  segmentation_detail::StorageListener listener(rq.folder, ae, rq.move_port, o);
+  segmentation_detail::StorageListener listener(rq, ae, n.called_ae, o);
   DcmSCU scu;
   connect(scu, n, o, {{UID_MOVEStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}});
   DcmDataset keys = retrieve_keys(rq);
@@ -257,6 +271,8 @@ RetrieveResult move_once(const PacsNode& n, const RetrieveRequest& rq, const Pac
   scu.releaseAssociation();
   RetrieveResult out;
   out.files = listener.finish();
+  out.refused_instances = listener.refused_instances();
+  out.refused_associations = listener.refused_associations();
   check_responses(responses, c, out.files, n, out);
   return out;
 }

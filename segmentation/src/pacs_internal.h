@@ -15,6 +15,7 @@
 
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcitem.h>
 #include <dcmtk/dcmnet/scu.h>
 #include <dcmtk/ofstd/oflist.h>
 #include <dcmtk/ofstd/ofstring.h>
@@ -59,19 +60,28 @@ auto with_retries(const PacsOptions& o, const PacsNode& n, const std::string& wh
 // One C-FIND (Study Root), with retries; the matches, owned by the caller.
 std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptions& o, DcmDataset& keys);
 
+// Whether an instance that arrived is one the retrieval asked for: its
+// study, its series, and its SOP instance among rq's (when listed).
+bool requested_instance(const RetrieveRequest& rq, DcmItem& dataset);
+
 class SpoolScp;
 
-// cranio's storage SCP for one C-MOVE: listens on `port` as `ae` from
-// construction, writes what arrives into `folder` (names without UIDs),
-// and stops in finish(), which returns the number of files stored. Throws
-// InputError when the port cannot be opened.
+// cranio's storage SCP for one C-MOVE: listens on rq.move_port as `ae` from
+// construction, takes associations only from the AE title `peer_ae` (and
+// options.accept_from), writes the instances rq asked for into rq.folder
+// (names without UIDs), refuses every other one, and stops in finish(),
+// which returns the number of files stored. Throws InputError when the
+// port cannot be opened.
 class StorageListener {
  public:
-  StorageListener(const std::string& folder, const std::string& ae, int port, const PacsOptions& options);
+  StorageListener(const RetrieveRequest& rq, const std::string& ae, const std::string& peer_ae,
+                  const PacsOptions& options);
   ~StorageListener();
   StorageListener(const StorageListener&) = delete;
   StorageListener& operator=(const StorageListener&) = delete;
   int finish();
+  [[nodiscard]] int refused_instances() const;
+  [[nodiscard]] int refused_associations() const;
 
  private:
   std::unique_ptr<SpoolScp> scp_;

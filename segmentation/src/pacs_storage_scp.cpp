@@ -2,9 +2,11 @@
 // non-blocking mode so that it can be stopped once the move is done.
 #include <cranio/core/error.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
+#include "dicom_header.h"
 #include "pacs_internal.h"
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
@@ -13,19 +15,57 @@
 
 namespace cranio::segmentation_detail {
 
+bool requested_instance(const RetrieveRequest& rq, DcmItem& ds) {
+  if (get_string(ds, DCM_StudyInstanceUID) != rq.study_uid || get_string(ds, DCM_SeriesInstanceUID) != rq.series_uid)
+    return false;
+  const std::string sop = get_string(ds, DCM_SOPInstanceUID);
+  if (!rq.sop_instance_uid.empty()) return sop == rq.sop_instance_uid;
+  return rq.sop_instance_uids.empty() ||
+         std::binary_search(rq.sop_instance_uids.begin(), rq.sop_instance_uids.end(), sop);
+}
+
+// Another DICOM node may push to the port while a retrieval listens: only
+// the PACS's associations are taken, and only the instances asked for.
 class SpoolScp : public DcmStorageSCP {
  public:
+  SpoolScp(RetrieveRequest rq, std::string peer_ae, std::string peer_host)
+      : rq_(std::move(rq)), peer_ae_(std::move(peer_ae)), peer_host_(std::move(peer_host)) {}
   std::atomic<bool> stop{false};
   mutable std::atomic<int> stored{0};
+  std::atomic<int> refused_instances{0}, refused_associations{0};
 
  protected:
   OFBool stopAfterConnectionTimeout() override { return stop.load(); }
   OFBool stopAfterCurrentAssociation() override { return stop.load(); }
   void notifyInstanceStored(const OFString&, const OFString&, const OFString&, DcmDataset*) const override { ++stored; }
+  OFBool checkCallingAETitleAccepted(const OFString& calling) override {
+    const bool ok = std::string(calling.c_str()) == peer_ae_;
+    if (!ok) ++refused_associations;
+    return ok;
+  }
+  OFBool checkCallingHostAccepted(const OFString& host) override {
+    const bool ok = peer_host_.empty() || std::string(host.c_str()) == peer_host_;
+    if (!ok) ++refused_associations;
+    return ok;
+  }
+  Uint16 checkAndProcessSTORERequest(const T_DIMSE_C_StoreRQ& rq, DcmFileFormat& file) override {
+    if (file.getDataset() == nullptr || !requested_instance(rq_, *file.getDataset())) {
+      ++refused_instances;
+      return STATUS_STORE_Refused_NotAuthorized;
+    }
+    return DcmStorageSCP::checkAndProcessSTORERequest(rq, file);
+  }
+
+ private:
+  RetrieveRequest rq_;
+  std::string peer_ae_, peer_host_;
 };
 
-StorageListener::StorageListener(const std::string& folder, const std::string& ae, int port, const PacsOptions& o)
-    : scp_(std::make_unique<SpoolScp>()) {
+StorageListener::StorageListener(const RetrieveRequest& rq, const std::string& ae, const std::string& peer_ae,
+                                 const PacsOptions& o)
+    : scp_(std::make_unique<SpoolScp>(rq, peer_ae, o.accept_from)) {
+  const std::string& folder = rq.folder;
+  const int port = rq.move_port;
   SpoolScp& scp = *scp_;
   scp.setPort(static_cast<Uint16>(port));
   scp.setAETitle(ae.c_str());
@@ -69,6 +109,14 @@ int StorageListener::finish() {
     finished_ = true;
   }
   return scp_->stored.load();
+}
+
+int StorageListener::refused_instances() const {
+  return scp_->refused_instances.load();
+}
+
+int StorageListener::refused_associations() const {
+  return scp_->refused_associations.load();
 }
 
 StorageListener::~StorageListener() {

@@ -190,6 +190,9 @@ struct PacsIngestRun {
   int retrieved_series = 0;  // series retrieved whole (the chosen ones)
   int sampled_series = 0;    // series judged from one retrieved instance
   double retrieve_seconds = 0.0;
+  // Refused by the retrievals: instances not asked for (another study,
+  // series or instance), and C-MOVE associations from another AE or peer.
+  int refused_instances = 0, refused_associations = 0;
 };
 
 // Finds the studies; for each one not finished in the ledger, judges its

@@ -41,6 +41,11 @@ RetrieveRequest retrieval(const Context& cx, const PacsStudy& st, const PacsSeri
   return r;
 }
 
+void count_refusals(const Context& cx, const RetrieveResult& r) {
+  cx.out.refused_instances += r.refused_instances;
+  cx.out.refused_associations += r.refused_associations;
+}
+
 // The series the folder ingest would take, judged from one retrieved
 // instance each: the slice count from the PACS, spacing and coverage from
 // SliceThickness. The full rules run again on the retrieved series.
@@ -51,7 +56,7 @@ std::optional<std::size_t> preselect(const Context& cx, const PacsStudy& st, con
   for (std::size_t i = 0; i < cands.size(); ++i) {
     RetrieveRequest r = retrieval(cx, st, *cands[i].series, dir / ("sample" + std::to_string(i)));
     r.sop_instance_uid = cands[i].instances[cands[i].instances.size() / 2];
-    pacs_retrieve(cx.rq.pacs.node, r, cx.run.settings.pacs);
+    count_refusals(cx, pacs_retrieve(cx.rq.pacs.node, r, cx.run.settings.pacs));
     ++cx.out.sampled_series;
     const ArchiveIndex ix = index_archive({r.folder});
     if (ix.studies.empty() || ix.studies.front().series.empty()) continue;
@@ -110,7 +115,9 @@ bool fetch_study(const Context& cx, const PacsStudy& st, const std::string& key,
     }
     chosen_key = cands[*pick].key;
     const auto t0 = Clock::now();
-    pacs_retrieve(cx.rq.pacs.node, retrieval(cx, st, *cands[*pick].series, dir / "series"), cx.run.settings.pacs);
+    RetrieveRequest whole = retrieval(cx, st, *cands[*pick].series, dir / "series");
+    whole.sop_instance_uids = cands[*pick].instances;  // only these are taken
+    count_refusals(cx, pacs_retrieve(cx.rq.pacs.node, whole, cx.run.settings.pacs));
     cx.out.retrieve_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     ++cx.out.retrieved_series;
     return true;

@@ -91,6 +91,9 @@ std::string pacs_ingest_text(const PacsIngestRun& r) {
   std::ostringstream o;
   o << "retrieved " << r.retrieved_series << " series (" << std::lround(r.retrieve_seconds) << " s), judged "
     << r.sampled_series << " from one instance each\n";
+  if (r.refused_instances + r.refused_associations > 0)
+    o << "refused " << r.refused_instances << " instances not asked for and " << r.refused_associations
+      << " associations from other nodes\n";
   o << ingest_summary_text(r.ingest, false);
   return o.str();
 }
@@ -100,6 +103,8 @@ nlohmann::json pacs_ingest_json(const PacsIngestRun& r) {
   j["retrieved_series"] = r.retrieved_series;
   j["sampled_series"] = r.sampled_series;
   j["retrieve_seconds"] = r.retrieve_seconds;
+  j["refused_instances"] = r.refused_instances;
+  j["refused_associations"] = r.refused_associations;
   return j;
 }
 

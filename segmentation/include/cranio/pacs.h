@@ -22,6 +22,10 @@ struct PacsOptions {
   int retries = 3;                    // further attempts after a failed association or transfer
   double retry_backoff_s = 1.0;       // first wait; doubled after each failure
   int max_pdu = 65536;                // bytes
+  // C-MOVE's storage SCP takes associations only from the PACS it sent the
+  // C-MOVE to (calling AE = the PACS's AE title), and, when set, only from
+  // this peer address (an IP, as the SCP sees it; "": any).
+  std::string accept_from;
 
   template <class V>
   void visit(V& v) {
@@ -30,6 +34,7 @@ struct PacsOptions {
     v("retries", retries);
     v("retry_backoff_s", retry_backoff_s);
     v("max_pdu", max_pdu);
+    v("accept_from", accept_from);
   }
 };
 
@@ -74,7 +79,11 @@ enum class RetrieveMethod { Get, Move };
 struct RetrieveRequest {
   std::string study_uid, series_uid;
   std::string sop_instance_uid;  // non-empty: that instance only
-  std::string folder;            // created; files get names without UIDs
+  // The series' SOP Instance UIDs, sorted: only these are stored (empty:
+  // any instance of the study and series). Every other instance that
+  // arrives is refused with status 0124 (not authorised) and counted.
+  std::vector<std::string> sop_instance_uids;
+  std::string folder;  // created; files get names without UIDs
   RetrieveMethod method = RetrieveMethod::Get;
   int move_port = 0;    // C-MOVE: the port cranio's storage SCP listens on
   std::string move_ae;  // C-MOVE destination AE title; empty: options.calling_ae
@@ -85,6 +94,8 @@ struct RetrieveResult {
   int completed = 0;  // sub-operations the PACS reports completed
   int failed = 0;     // and failed
   int attempts = 0;
+  int refused_instances = 0;     // of another study, series or instance than asked for
+  int refused_associations = 0;  // C-MOVE: from another AE title or peer than the PACS
 };
 
 // The study the results of a comparison join, found by C-FIND at study
