@@ -58,6 +58,26 @@ PacsIngestRequest request(const OrthancServer& pacs, const fs::path& store) {
   return rq;
 }
 
+// The folders under a store's spool and their modes.
+std::map<std::string, fs::perms> spool_modes(const fs::path& store) {
+  std::map<std::string, fs::perms> out;
+  std::error_code ec;
+  const fs::path spool = store / "spool";
+  if (!fs::exists(spool, ec)) return out;
+  out["spool"] = fs::status(spool, ec).permissions();
+  for (const fs::directory_entry& e : fs::directory_iterator(spool, ec))
+    if (e.is_directory(ec)) out[e.path().filename().string()] = e.status(ec).permissions();
+  return out;
+}
+
+bool spool_holds_instances(const fs::path& store) {
+  std::error_code ec;
+  if (!fs::exists(store / "spool", ec)) return false;
+  for (fs::recursive_directory_iterator it(store / "spool", ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec) && it->path().filename() != ".lock") return true;
+  return false;
+}
+
 TEST(Pacs, FindGetAndMoveIngestTheChosenSeriesIntoTheSameAtlasAsTheFolder) {
   if (!OrthancServer::installed()) GTEST_SKIP() << "Orthanc is not installed: bash scripts/bootstrap installs it";
   ScratchDir dir;
@@ -83,7 +103,13 @@ TEST(Pacs, FindGetAndMoveIngestTheChosenSeriesIntoTheSameAtlasAsTheFolder) {
   find.query.age_to_months = 2.0;
   EXPECT_TRUE(run_pacs_find(find, run).studies.empty()) << "the age filter";
 
-  const PacsIngestRun got = run_pacs_ingest(request(pacs, dir / "get"), run);
+  // The spool has the store's access while the studies are merged.
+  std::map<std::string, fs::perms> seen;
+  const PacsIngestRun got = run_pacs_ingest(request(pacs, dir / "get"), run, [&](const IngestProgress&) {
+    for (const auto& [name, mode] : spool_modes(dir / "get")) seen[name] = mode;
+  });
+  ASSERT_EQ(seen.size(), 2u) << "the spool and this run's folder";
+  for (const auto& [name, mode] : seen) EXPECT_EQ(mode, fs::perms::owner_all) << name;
   EXPECT_EQ(got.ingest.added, 3);
   EXPECT_EQ(got.ingest.skipped, 1);
   EXPECT_EQ(got.retrieved_series, 3) << "only the chosen series are retrieved whole";
@@ -121,6 +147,7 @@ TEST(Pacs, ARefusingVanishingOrUnreachablePacsGivesReasonsAndResumes) {
   refused.move_ae = "STRANGER";
   const PacsIngestRun r = run_pacs_ingest(refused, run);
   EXPECT_EQ(r.ingest.failed, 3);
+  EXPECT_FALSE(fs::exists(dir / "refused" / "spool")) << "failed retrievals leave no spool";
   EXPECT_EQ(r.ingest.failed_by_reason.at("retrieve_failed"), 3);
   const IngestStatus st = ingest_status((dir / "refused").string());
   EXPECT_EQ(st.failed_by_reason.at("retrieve_failed"), 3);
@@ -158,30 +185,10 @@ TEST(Pacs, ARefusingVanishingOrUnreachablePacsGivesReasonsAndResumes) {
   EXPECT_EQ(std::count(unreachable.err.begin(), unreachable.err.end(), '\n'), 1) << unreachable.err;
 }
 
-// The folders under a store's spool and their modes.
-std::map<std::string, fs::perms> spool_modes(const fs::path& store) {
-  std::map<std::string, fs::perms> out;
-  std::error_code ec;
-  const fs::path spool = store / "spool";
-  if (!fs::exists(spool, ec)) return out;
-  out["spool"] = fs::status(spool, ec).permissions();
-  for (const fs::directory_entry& e : fs::directory_iterator(spool, ec))
-    if (e.is_directory(ec)) out[e.path().filename().string()] = e.status(ec).permissions();
-  return out;
-}
-
-bool spool_holds_instances(const fs::path& store) {
-  std::error_code ec;
-  if (!fs::exists(store / "spool", ec)) return false;
-  for (fs::recursive_directory_iterator it(store / "spool", ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_regular_file(ec) && it->path().filename() != ".lock") return true;
-  return false;
-}
-
-// A retrieval's spool has the store's access (0700) while its run lives,
-// and does not outlive the run: not when it ends well, not when its
-// retrievals fail, and not after a kill -9, whose spool the next run removes.
-TEST(Pacs, TheRetrievalSpoolIsPrivateAndNeverOutlivesItsRun) {
+// A kill -9 leaves a run's spool; the next run removes it. (Its access
+// while a run lives, and that it is gone after a run that ended well or
+// whose retrievals failed: the two tests above.)
+TEST(Pacs, AKilledRunsSpoolIsRemovedByTheNextRun) {
   if (!OrthancServer::installed()) GTEST_SKIP() << "Orthanc is not installed: bash scripts/bootstrap installs it";
   ScratchDir dir;
   cranio::Run run = pacs_run();
@@ -190,22 +197,6 @@ TEST(Pacs, TheRetrievalSpoolIsPrivateAndNeverOutlivesItsRun) {
   OrthancServer pacs(dir / "orthanc", move_port);
   pacs.start();
   pacs.load(study_folders(dir / "archive"));
-
-  std::map<std::string, fs::perms> seen;
-  const PacsIngestRun ok = run_pacs_ingest(request(pacs, dir / "ok"), run, [&](const IngestProgress&) {
-    for (const auto& [name, mode] : spool_modes(dir / "ok")) seen[name] = mode;
-  });
-  EXPECT_EQ(ok.ingest.added, 3);
-  ASSERT_EQ(seen.size(), 2u) << "the spool and this run's folder, seen while the studies were merged";
-  for (const auto& [name, mode] : seen) EXPECT_EQ(mode, fs::perms::owner_all) << name;
-  EXPECT_FALSE(fs::exists(dir / "ok" / "spool"));
-
-  PacsIngestRequest refused = request(pacs, dir / "refused");
-  refused.method = RetrieveMethod::Move;
-  refused.move_port = move_port;
-  refused.move_ae = "STRANGER";
-  EXPECT_EQ(run_pacs_ingest(refused, run).ingest.failed, 3);
-  EXPECT_FALSE(fs::exists(dir / "refused" / "spool")) << "failed retrievals leave no spool";
 
   const std::vector<std::string> args{"--config",    (dir / "archive" / "config.toml").string(),
                                       "pacs",        "ingest",
