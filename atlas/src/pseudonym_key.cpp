@@ -197,9 +197,13 @@ bool is_subject_pseudonym(const std::string& stored) {
 
 std::string key_file_path(const std::string& store, const PrivacyOptions& privacy) {
   if (!privacy.key_file.empty()) return privacy.key_file;
-  std::string s = store;
-  while (s.size() > 1 && s.back() == '/') s.pop_back();
-  return s + ".key";
+  // Beside the store's folder, named after it: "." and "a/" work too.
+  std::error_code ec;
+  fs::path folder = fs::absolute(store, ec).lexically_normal();
+  if (folder.filename().empty()) folder = folder.parent_path();
+  if (folder == folder.root_path()) return (folder / "cranio-store.key").string();
+  const fs::path key = folder.parent_path() / (folder.filename().string() + ".key");
+  return fs::path(store).is_absolute() ? key.string() : fs::relative(key, fs::current_path(ec), ec).string();
 }
 
 PseudonymKey store_key(const std::string& store, const PrivacyOptions& privacy) {

@@ -24,13 +24,14 @@ nlohmann::json convergence_json(const BinSummary& b) {
 
 AtlasInitRun run_atlas_init(const std::string& store, bool keep_face, const Run& run) {
   init_store(store, run.settings.atlas, keep_face, run.settings.privacy);
-  return {store, keep_face};
+  return {store, keep_face, key_file_path(store, run.settings.privacy)};
 }
 void to_json(nlohmann::json& j, const AtlasInitRun& r) {
   j = {{"store", store_name(r.store)}, {"keep_face", r.keep_face}};
 }
 std::string atlas_init_text(const AtlasInitRun& r) {
-  return "created atlas store " + r.store + " (" + (r.keep_face ? "faces kept" : "faces cut below the brow") + ")\n";
+  return "created atlas store " + r.store + " (" + (r.keep_face ? "faces kept" : "faces cut below the brow") +
+         ")\npseudonym key: " + r.key_file + " (keep it private, and back it up apart from the store)\n";
 }
 
 void to_json(nlohmann::json& j, const AtlasAddRun& run) {

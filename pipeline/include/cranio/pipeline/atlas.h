@@ -16,6 +16,7 @@ namespace cranio {
 struct AtlasInitRun {
   std::string store;
   bool keep_face = false;
+  std::string key_file;  // the store's pseudonym key (printed, not in --json)
 };
 AtlasInitRun run_atlas_init(const std::string& store, bool keep_face, const Run& run);
 void to_json(nlohmann::json& j, const AtlasInitRun& r);
