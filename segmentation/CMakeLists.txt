@@ -16,6 +16,7 @@ add_library(cranio_segmentation
   src/pacs_client.cpp
   src/pacs_commitment.cpp
   src/pacs_store.cpp
+  src/pacs_tls.cpp
   src/patient_study.cpp
   src/pacs_storage_scp.cpp
   src/read_volume.cpp
@@ -25,7 +26,7 @@ add_library(cranio_segmentation
 add_library(cranio::segmentation ALIAS cranio_segmentation)
 target_include_directories(cranio_segmentation PUBLIC include PRIVATE src)
 target_link_libraries(cranio_segmentation PUBLIC cranio_core
-  PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmnet DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
+  PRIVATE OpenMP::OpenMP_CXX DCMTK::dcmdata DCMTK::dcmnet DCMTK::dcmtls DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::oflog DCMTK::ofstd ${ITK_LIBRARIES})
 cranio_target(cranio_segmentation)
 target_include_directories(cranio_segmentation SYSTEM PRIVATE ${CRANIO_ITK_INCLUDE_DIRS})
 # Clang (the asan preset): ITK's detection shim (cmake/clang_itk_compat.h);

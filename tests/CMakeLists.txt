@@ -54,7 +54,7 @@ cranio_test_binary(cranio_compare_tests DICOM SOURCES test_compare.cpp test_comp
 cranio_test_binary(cranio_report_tests SOURCES test_report.cpp test_html_report.cpp
   LIBS cranio_report cranio_io cranio_synth VTK::IOImage VTK::CommonDataModel)
 cranio_test_binary(cranio_pipeline_tests DICOM SOURCES test_config.cpp test_pipeline.cpp test_privacy.cpp
-  test_settings_reach.cpp test_ingest.cpp test_pacs.cpp orthanc_server.cpp test_reliability.cpp test_real_files.cpp
+  test_settings_reach.cpp test_ingest.cpp test_pacs.cpp test_pacs_tls.cpp test_pki.cpp orthanc_server.cpp test_reliability.cpp test_real_files.cpp
   test_ct_surface.cpp test_mesh_tools.cpp test_findings.cpp test_dicom_results.cpp
   LIBS cranio_pipeline cranio_test_ct_cases SQLite::SQLite3 DCMTK::dcmsr DCMTK::dcmdata)
 cranio_test_binary(cranio_cli_tests DICOM SOURCES test_cli.cpp test_recorded_config.cpp test_environment_errors.cpp
@@ -82,7 +82,7 @@ set(CRANIO_TEST_TIMEOUT 600 CACHE STRING "seconds each test may take")
 set(CRANIO_VALIDATION_TESTS
   "AutoFrame.*:AtlasSpread.*:FlatnessProfiles.*:*TenPoses:CtFace.*:FrameMetrics.*:SliceSpacing.AReal*:Atlas.RecoversAKnownMean*")
 set(CRANIO_INTEGRATION_TESTS
-  "Cli*:RecordedConfig.*:SettingsReach.*:Pacs.*:Workflow.*:Ingest.*:Privacy.*:StoreDurability.*:AtlasStore.*:Reliability.*:EnvironmentErrors.*:FailFast.*:FuzzTargets.*:MeshCommands.*:Units.*:StoreFace.Keep*:*Chromium*:HtmlReport.FileNames*:Textures.*:GrowthReference.Compare*:LandmarkFrame.*Take*:CompareQuality.CompareRefuses*:AtlasQuality.AtlasAdd*:OpenSurfaces.*:CtSurface.*:CtSurfaceBadInput.*:SliceSpacing.*")
+  "Cli*:RecordedConfig.*:SettingsReach.*:Pacs.*:PacsTls.*:Workflow.*:Ingest.*:Privacy.*:StoreDurability.*:AtlasStore.*:Reliability.*:EnvironmentErrors.*:FailFast.*:FuzzTargets.*:MeshCommands.*:Units.*:StoreFace.Keep*:*Chromium*:HtmlReport.FileNames*:Textures.*:GrowthReference.Compare*:LandmarkFrame.*Take*:CompareQuality.CompareRefuses*:AtlasQuality.AtlasAdd*:OpenSurfaces.*:CtSurface.*:CtSurfaceBadInput.*:SliceSpacing.*")
 foreach(layer unit integration validation)
   if(layer STREQUAL "validation")
     set(filter "${CRANIO_VALIDATION_TESTS}")

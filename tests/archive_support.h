@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cranio/ingest.h>
+#include <cranio/pipeline.h>
 
 #include <filesystem>
 #include <map>
@@ -32,6 +33,19 @@ inline void one_bin_archive(ArchivePhantomOptions& a, int studies, int no_eligib
   a.sexes = "F";
   a.broken_studies_every = 0;
   a.no_eligible_every = no_eligible_every;
+}
+
+// A small CT phantom series of its own study (seed: noise and UIDs).
+inline std::filesystem::path small_ct(const std::filesystem::path& folder, int seed) {
+  cranio::Run run;
+  run.settings = resolve_settings("default", std::nullopt);
+  CtPhantomOptions& ct = run.settings.ct_phantom;
+  ct.columns = ct.rows = 128;
+  ct.slices = 80;
+  ct.spacing_mm = {1.4, 1.4, 2.0};
+  ct.seed = seed;
+  run_phantom_ct({folder}, run);
+  return folder;
 }
 
 // Every bin's current revision file (bytes), by bin name.

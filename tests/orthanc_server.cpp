@@ -51,7 +51,8 @@ bool OrthancServer::installed() {
   return fs::exists(kOrthanc);
 }
 
-OrthancServer::OrthancServer(const fs::path& dir, int move_port) : dir_(dir), move_port_(move_port) {
+OrthancServer::OrthancServer(const fs::path& dir, int move_port, std::optional<OrthancTls> tls)
+    : dir_(dir), move_port_(move_port), tls_(std::move(tls)) {
   port_ = free_port();
   fs::create_directories(dir_ / "db");
   std::ofstream cfg(dir_ / "orthanc.json");
@@ -65,8 +66,15 @@ OrthancServer::OrthancServer(const fs::path& dir, int move_port) : dir_(dir), mo
       << "  \"HttpPort\": " << free_port() << ",\n"
       << "  \"RemoteAccessAllowed\": false,\n"
       << "  \"DicomCheckCalledAet\": true,\n"
-      << "  \"DicomModalities\": { \"cranio\": [ \"CRANIO\", \"127.0.0.1\", " << move_port_ << " ] },\n"
-      << "  \"Plugins\": []\n"
+      << "  \"DicomModalities\": { \"cranio\": { \"AET\": \"CRANIO\", \"Host\": \"127.0.0.1\", \"Port\": " << move_port_
+      << ", \"UseDicomTls\": " << (tls_ ? "true" : "false") << " } },\n";
+  if (tls_)
+    cfg << "  \"DicomTlsEnabled\": true,\n"
+        << "  \"DicomTlsCertificate\": \"" << tls_->certificate.string() << "\",\n"
+        << "  \"DicomTlsPrivateKey\": \"" << tls_->private_key.string() << "\",\n"
+        << "  \"DicomTlsTrustedCertificates\": \"" << tls_->trusted_ca.string() << "\",\n"
+        << "  \"DicomTlsRemoteCertificateRequired\": true,\n";
+  cfg << "  \"Plugins\": []\n"
       << "}\n";
 }
 
@@ -106,6 +114,12 @@ void OrthancServer::load(const std::vector<fs::path>& folders) const {
       if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
         _exit(126);
       const std::string port = std::to_string(port_), folder = f.string();
+      if (tls_) {
+        const std::string key = tls_->loader_key.string(), cert = tls_->loader_certificate.string(),
+                          ca = tls_->trusted_ca.string();
+        execlp("storescu", "storescu", "-aet", "LOADER", "-aec", "ORTHANC", "+sd", "+r", "-nh", "+tls", key.c_str(),
+               cert.c_str(), "+cf", ca.c_str(), "127.0.0.1", port.c_str(), folder.c_str(), static_cast<char*>(nullptr));
+      }
       execlp("storescu", "storescu", "-aet", "LOADER", "-aec", "ORTHANC", "+sd", "+r", "-nh", "127.0.0.1", port.c_str(),
              folder.c_str(), static_cast<char*>(nullptr));
       _exit(127);

@@ -222,19 +222,6 @@ TEST(Pacs, AKilledRunsSpoolIsRemovedByTheNextRun) {
 namespace cranio::test {
 namespace {
 
-// A small CT phantom series of its own study (seed: noise and UIDs).
-fs::path small_ct(const fs::path& folder, int seed) {
-  cranio::Run run;
-  run.settings = resolve_settings("default", std::nullopt);
-  CtPhantomOptions& ct = run.settings.ct_phantom;
-  ct.columns = ct.rows = 128;
-  ct.slices = 80;
-  ct.spacing_mm = {1.4, 1.4, 2.0};
-  ct.seed = seed;
-  run_phantom_ct({folder}, run);
-  return folder;
-}
-
 // stdout and stderr of a shell command.
 std::string command_output(const std::string& command) {
   std::string out;

@@ -50,7 +50,7 @@ ErrorContext where(const PacsNode& n) {
   return ErrorContext(n.called_ae + "@" + n.host + ":" + std::to_string(n.port), "", "", "pacs");
 }
 
-void connect(DcmSCU& scu, const PacsNode& n, const PacsOptions& o,
+void connect(Scu& scu, TlsLayer& tls, const PacsNode& n, const PacsOptions& o,
              const std::vector<std::pair<const char*, T_ASC_SC_ROLE>>& contexts) {
   scu.setAETitle(o.calling_ae.c_str());
   scu.setPeerHostName(n.host.c_str());
@@ -63,10 +63,18 @@ void connect(DcmSCU& scu, const PacsNode& n, const PacsOptions& o,
   scu.setConnectionTimeout(o.timeout_s);
   for (const auto& [uid, role] : contexts) scu.addPresentationContext(uid, offered_transfer_syntaxes(), role);
   OFCondition c = scu.initNetwork();
+  if (c.good() && o.tls) {
+    tls.set_up(o, false);
+    c = scu.useSecureConnection(tls.get());
+  }
   if (c.good()) c = scu.negotiateAssociation();
+  if (c.bad() && o.tls)
+    throw InputError(std::string("no DICOM TLS association with the PACS (") + c.text() + ")", where(n),
+                     tls_failure_hint(c.text()));
   if (c.bad())
     throw InputError(std::string("no association with the PACS (") + c.text() + ")", where(n),
-                     "check --host, --port and --called-ae, and that the PACS knows cranio's AE title");
+                     "check --host, --port and --called-ae, that the PACS knows cranio's AE title, and whether "
+                     "it requires DICOM TLS ([pacs] tls)");
 }
 
 T_ASC_PresentationContextID context_for(DcmSCU& scu, const char* uid, const PacsNode& n) {
@@ -80,8 +88,9 @@ T_ASC_PresentationContextID context_for(DcmSCU& scu, const char* uid, const Pacs
 // One C-FIND; returns the matches (each dataset owned by the caller).
 std::vector<std::unique_ptr<DcmDataset>> find(const PacsNode& n, const PacsOptions& o, DcmDataset& keys) {
   return with_retries(o, n, "C-FIND", [&](int) {
-    DcmSCU scu;
-    connect(scu, n, o, {{UID_FINDStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}});
+    TlsLayer tls;
+    Scu scu;
+    connect(scu, tls, n, o, {{UID_FINDStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}});
     OFList<QRResponse*> responses;
     const OFCondition c =
         scu.sendFINDRequest(context_for(scu, UID_FINDStudyRootQueryRetrieveInformationModel, n), &keys, &responses);
@@ -112,7 +121,7 @@ using segmentation_detail::with_retries;
 
 // DcmSCU that writes received instances as I0000001, I0000002, ... in one
 // folder; a C-GET's instances that were not asked for are refused.
-class SpoolScu : public DcmSCU {
+class SpoolScu : public segmentation_detail::Scu {
  public:
   explicit SpoolScu(RetrieveRequest rq = {}) : rq_(std::move(rq)), folder_(rq_.folder) {}
   int written = 0, refused = 0;
@@ -240,11 +249,12 @@ void check_responses(OFList<RetrieveResponse*>& responses, const OFCondition& c,
 }
 
 RetrieveResult get_once(const PacsNode& n, const RetrieveRequest& rq, const PacsOptions& o) {
+  segmentation_detail::TlsLayer tls;
   SpoolScu scu(rq);
   std::vector<std::pair<const char*, T_ASC_SC_ROLE>> contexts{
       {UID_GETStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}};
   for (const char* uid : segmentation_detail::retrieved_storage_classes()) contexts.push_back({uid, ASC_SC_ROLE_SCP});
-  connect(scu, n, o, contexts);
+  connect(scu, tls, n, o, contexts);
   scu.setStorageMode(DCMSCU_STORAGE_DISK);
   scu.setStorageDir(rq.folder.c_str());
   DcmDataset keys = retrieve_keys(rq);
@@ -262,8 +272,9 @@ RetrieveResult get_once(const PacsNode& n, const RetrieveRequest& rq, const Pacs
 RetrieveResult move_once(const PacsNode& n, const RetrieveRequest& rq, const PacsOptions& o) {
   const std::string ae = rq.move_ae.empty() ? o.calling_ae : rq.move_ae;
   segmentation_detail::StorageListener listener(rq, ae, n.called_ae, o);
-  DcmSCU scu;
-  connect(scu, n, o, {{UID_MOVEStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}});
+  segmentation_detail::TlsLayer tls;
+  segmentation_detail::Scu scu;
+  connect(scu, tls, n, o, {{UID_MOVEStudyRootQueryRetrieveInformationModel, ASC_SC_ROLE_DEFAULT}});
   DcmDataset keys = retrieve_keys(rq);
   OFList<RetrieveResponse*> responses;
   const OFCondition c = scu.sendMOVERequest(context_for(scu, UID_MOVEStudyRootQueryRetrieveInformationModel, n),

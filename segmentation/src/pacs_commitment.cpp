@@ -93,7 +93,10 @@ DcmDataset action_dataset(const std::string& transaction,
 void request_commitment(const PacsNode& n, const std::vector<std::pair<std::string, std::string>>& refs, int port,
                         double wait_s, const PacsOptions& o, PacsStoreResult& out) {
   const std::string transaction = new_dicom_uid();
+  TlsLayer listener_tls;  // before scp: it outlives the listener
+  listener_tls.set_up(o, true);
   CommitmentScp scp(transaction);
+  if (listener_tls) scp.getConfig().setTransportLayer(listener_tls.get());
   scp.setPort(static_cast<Uint16>(port));
   scp.setAETitle(o.calling_ae.c_str());
   scp.setConnectionBlockingMode(DUL_NOBLOCK);
@@ -119,8 +122,9 @@ void request_commitment(const PacsNode& n, const std::vector<std::pair<std::stri
                      "choose a free --commit-port, one the PACS has as cranio's address");
   }
   try {
-    DcmSCU scu;
-    connect(scu, n, o, {{UID_StorageCommitmentPushModelSOPClass, ASC_SC_ROLE_DEFAULT}});
+    TlsLayer tls;
+    Scu scu;
+    connect(scu, tls, n, o, {{UID_StorageCommitmentPushModelSOPClass, ASC_SC_ROLE_DEFAULT}});
     const T_ASC_PresentationContextID id = scu.findPresentationContextID(UID_StorageCommitmentPushModelSOPClass, "");
     if (id == 0) {
       scu.releaseAssociation();

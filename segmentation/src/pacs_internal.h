@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "pacs_tls.h"
 // DCMTK: osconfig.h first.
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcitem.h>
@@ -31,22 +32,32 @@ const std::vector<const char*>& retrieved_storage_classes();
 // The node as messages name it: "AE@host:port", role "pacs".
 ErrorContext where(const PacsNode& n);
 
-// Opens an association offering `contexts`; throws InputError when the PACS
-// cannot be reached or refuses it.
-void connect(DcmSCU& scu, const PacsNode& n, const PacsOptions& o,
+// DcmSCU with its TLS hook (protected in DcmSCU) open to connect().
+class Scu : public DcmSCU {
+ public:
+  using DcmSCU::useSecureConnection;
+};
+
+// Opens an association offering `contexts`, over TLS when [pacs] tls is on
+// (`tls` is set up here and must outlive `scu`); throws InputError when the
+// PACS cannot be reached, fails the TLS handshake or refuses it.
+void connect(Scu& scu, TlsLayer& tls, const PacsNode& n, const PacsOptions& o,
              const std::vector<std::pair<const char*, T_ASC_SC_ROLE>>& contexts);
 
 // The accepted presentation context of a SOP class; throws InputError when
 // the PACS refused it.
 T_ASC_PresentationContextID context_for(DcmSCU& scu, const char* uid, const PacsNode& n);
 
-// Runs `f` and, while it throws InputError, again after a growing wait.
+// Runs `f` and, while it throws InputError, again after a growing wait. A
+// ConfigError (a TLS file that is missing, say) is not retried.
 template <class F>
 auto with_retries(const PacsOptions& o, const PacsNode& n, const std::string& what, F f) {
   double wait = o.retry_backoff_s;
   for (int attempt = 1;; ++attempt) {
     try {
       return f(attempt);
+    } catch (const ConfigError&) {
+      throw;
     } catch (const InputError& e) {
       if (attempt > o.retries)
         throw InputError(what + " failed after " + std::to_string(attempt) + " attempts: " + e.problem(), where(n),
@@ -84,6 +95,7 @@ class StorageListener {
   [[nodiscard]] int refused_associations() const;
 
  private:
+  TlsLayer tls_;  // before scp_: it outlives the listener
   std::unique_ptr<SpoolScp> scp_;
   std::thread thread_;
   std::atomic<bool> listening_failed_{false};

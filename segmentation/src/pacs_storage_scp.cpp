@@ -67,6 +67,8 @@ StorageListener::StorageListener(const RetrieveRequest& rq, const std::string& a
   const std::string& folder = rq.folder;
   const int port = rq.move_port;
   SpoolScp& scp = *scp_;
+  tls_.set_up(o, true);
+  if (tls_) scp.getConfig().setTransportLayer(tls_.get());
   scp.setPort(static_cast<Uint16>(port));
   scp.setAETitle(ae.c_str());
   scp.setOutputDirectory(folder.c_str());

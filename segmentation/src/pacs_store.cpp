@@ -53,8 +53,9 @@ void store_once(const PacsNode& n, const std::vector<const Instance*>& todo, con
   for (const Instance* i : todo) classes.insert(i->sop_class);
   std::vector<std::pair<const char*, T_ASC_SC_ROLE>> contexts;
   for (const std::string& c : classes) contexts.push_back({c.c_str(), ASC_SC_ROLE_DEFAULT});
-  DcmSCU scu;
-  segmentation_detail::connect(scu, n, o, contexts);
+  segmentation_detail::TlsLayer tls;
+  segmentation_detail::Scu scu;
+  segmentation_detail::connect(scu, tls, n, o, contexts);
   for (const Instance* i : todo) {
     Uint16 status = 0;
     const OFCondition c = scu.sendSTORERequest(segmentation_detail::context_for(scu, i->sop_class.c_str(), n),

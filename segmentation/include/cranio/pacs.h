@@ -26,6 +26,18 @@ struct PacsOptions {
   // C-MOVE to (calling AE = the PACS's AE title), and, when set, only from
   // this peer address (an IP, as the SCP sees it; "": any).
   std::string accept_from;
+  // DICOM TLS (PS3.15) on every association and listener: C-FIND, C-GET,
+  // C-MOVE and its storage SCP, C-STORE and Storage Commitment. PEM files;
+  // the key unencrypted, readable by cranio's user only.
+  bool tls = false;
+  std::string tls_certificate;  // cranio's certificate, presented to the PACS
+  std::string tls_private_key;  // its private key
+  std::string tls_ca_file;      // the CA certificates the PACS's certificate must chain to
+  bool tls_verify_peer = true;  // off: any peer certificate (testing only)
+  // DICOM TLS security profile: "bcp195-nd" (TLS 1.2 and later, no fallback),
+  // "bcp195" (may fall back to TLS 1.0 and the AES and Basic suites, for old
+  // PACS) or "bcp195-extended" (TLS 1.2 only, also ECDSA suites).
+  std::string tls_profile = "bcp195-nd";
 
   template <class V>
   void visit(V& v) {
@@ -35,6 +47,12 @@ struct PacsOptions {
     v("retry_backoff_s", retry_backoff_s);
     v("max_pdu", max_pdu);
     v("accept_from", accept_from);
+    v("tls", tls);
+    v("tls_certificate", tls_certificate);
+    v("tls_private_key", tls_private_key);
+    v("tls_ca_file", tls_ca_file);
+    v("tls_verify_peer", tls_verify_peer);
+    v("tls_profile", tls_profile);
   }
 };
 
