@@ -14,6 +14,7 @@ add_library(cranio_atlas
   src/store_check.cpp
   src/store_common.cpp
   src/store_init.cpp
+  src/store_leftovers.cpp
   src/store_read.cpp
   src/store_rekey.cpp
   src/member_measures.cpp

@@ -118,3 +118,11 @@ set_tests_properties(Source.TheStagesKeepTheirLayers PROPERTIES LABELS unit)
 # history lines (scripts/check_docs).
 add_test(NAME Source.TheDocsDescribeTheProductNotItsHistory COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs)
 set_tests_properties(Source.TheDocsDescribeTheProductNotItsHistory PROPERTIES LABELS unit)
+# The soak (bench/soak.py, docs/reliability.md "Soak") for 2 minutes: an
+# ingest killed with -9 and resumed, comparisons and atlas reports against
+# the same store at once; then the store, the readers and the spool checked.
+add_test(NAME Soak.TwoMinutesOfIngestKilledAndResumedBesideReaders
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/bench/soak.py --cranio $<TARGET_FILE:cranio>
+    --work ${CMAKE_CURRENT_BINARY_DIR}/soak --minutes 2)
+set_tests_properties(Soak.TwoMinutesOfIngestKilledAndResumedBesideReaders PROPERTIES LABELS integration TIMEOUT 900
+  ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -62,7 +62,9 @@ int crash_at_every_step(const ScratchDir& dir, const fs::path& base, const fs::p
     const RunResult again = run_cranio(add);
     EXPECT_EQ(again.exit_code, now == before ? 0 : 3) << "step " << step << ": " << again.err;
     EXPECT_EQ(members_of(store), before + 1) << "step " << step;
-    EXPECT_TRUE(check_store(store.string()).consistent) << "step " << step;
+    const CheckReport after = check_store(store.string());
+    EXPECT_TRUE(after.consistent) << "step " << step;
+    EXPECT_EQ(after.orphan_files, 0) << "step " << step << ": the next add removes what the ended one left";
   }
   ADD_FAILURE() << "the add never finished";
   return 0;

@@ -28,6 +28,7 @@
 #include "catalog.h"
 #include "store_access.h"
 #include "store_internal.h"
+#include "store_leftovers.h"
 #include "stored_face.h"
 
 namespace cranio {
@@ -55,8 +56,7 @@ struct StagedSurface {
 };
 
 void stage_surface(const std::string& folder, const Mesh& surface, StagedSurface& out, const StoreOptions& s) {
-  std::mt19937_64 rng(std::random_device{}());
-  out.tmp.path = fs::path(folder) / "surfaces" / (".incoming-" + std::to_string(rng()) + ".ply");
+  out.tmp.path = fs::path(folder) / "surfaces" / staging_name(".ply");
   write_mesh(surface, out.tmp.path);
   protect_store_file(out.tmp.path, folder);
   durable_step(out.tmp.path, s);
@@ -106,8 +106,7 @@ Merged compute_merge(Catalog& c, const std::string& folder, const std::string& b
     measure_spread(m.atlas, members, m.poses, o);
   }
   m.revision = b.revision + 1;
-  std::mt19937_64 rng(std::random_device{}());
-  m.staged = fs::path(folder) / "bins" / bin / (".incoming-" + std::to_string(rng()) + ".vtp");
+  m.staged = fs::path(folder) / "bins" / bin / staging_name(".vtp");
   make_store_folder(m.staged.parent_path(), folder);
   write_mesh(atlas_to_mesh(m.atlas), m.staged);
   protect_store_file(m.staged, folder);
@@ -219,7 +218,8 @@ AddResult add_to_store(const std::string& folder, const Mesh& surface, const Add
   const BinKey key = bin_for(completed_tenth_months(req.age_months), req.sex, o);
   const std::string bin = key.name();
   const std::string params = parameters_text(o);
-  refuse_if_present(c, req);  // before anything is written
+  remove_add_leftovers(c, folder);  // of adds killed earlier, also when this one is refused
+  refuse_if_present(c, req);        // before anything is written
   StoredFace face;
   const Mesh stored = atlas_detail::surface_to_store(c, surface, o, req.source, face);
   const std::string subject_key = stored_subject_key(req);

@@ -76,7 +76,10 @@ Atlas load_bin_atlas(const std::string& folder, const std::string& bin, const Bi
     throw InputError("the atlas mesh of bin " + bin + " does not match the catalog", ErrorContext(file.string()),
                      "cranio atlas rebuild --bin " + bin + " restores it from the members");
   const AtlasSpread statistic = b.statistic == "second_pass" ? AtlasSpread::SecondPass : AtlasSpread::Streaming;
-  return atlas_from_mesh(read_mesh(file), b.members, statistic);
+  Atlas a = atlas_from_mesh(read_mesh(file), b.members, statistic);
+  a.revision = b.revision;
+  a.revision_sha256 = b.mesh_sha256;
+  return a;
 }
 
 // The member surfaces of a bin, in merge order.

@@ -237,6 +237,12 @@ struct Atlas {
   // Registration RMS (mm) of the earlier merged members, for the quality
   // gate (AtlasQualityOptions); the store fills it.
   std::vector<double> member_rms;
+  // The store's revision this atlas was loaded from, and the SHA-256 of its
+  // file (mean and spread in one file, checked against the catalog): a
+  // reader's proof that it saw one whole revision. 0 and "": not loaded
+  // from a store.
+  int revision = 0;
+  std::string revision_sha256;
   [[nodiscard]] Eigen::VectorXd std_mm() const;
 };
 
@@ -537,6 +543,12 @@ FaceCut store_face_cut(const Mesh& surface, const AtlasOptions& options = {});
 // scan already in the store (nothing changes), a wrong store, a bad bin.
 AddResult add_to_store(const std::string& folder, const Mesh& surface, const AddRequest& request,
                        const AtlasOptions& options = {});
+
+// Removes what adds killed with -9 left behind: their staged files (of
+// processes of this host that no longer run) and revisions their commit
+// replaced. Every add does this first; ingest runs at their start too.
+// Returns the number of files removed.
+int tidy_store(const std::string& folder);
 
 std::vector<BinSummary> list_store(const std::string& folder);
 BinSummary show_bin(const std::string& folder, const std::string& bin);

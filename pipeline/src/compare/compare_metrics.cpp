@@ -49,6 +49,8 @@ nlohmann::json atlas_json(const AtlasComparison& a, const Mesh& b_head, const st
   nlohmann::json j = {
       {"bin", a.bin},
       {"members", a.members},
+      {"revision", a.revision},
+      {"revision_sha256", a.revision_sha256},
       {"statistic", spread_name(a.moved.statistic)},
       {"covered_fraction", nv > 0 ? static_cast<double>(sd.count) / nv : 0.0},
       {"signed_distance_mm",

@@ -73,6 +73,8 @@ AtlasComparison compare_with_atlas(const Atlas& atlas, const std::string& bin, c
   AtlasComparison out;
   out.bin = bin;
   out.members = atlas.members;
+  out.revision = atlas.revision;
+  out.revision_sha256 = atlas.revision_sha256;
   // The atlas mean moved onto the scan (b_head keeps the atlas's vertex
   // order); deviations are signed distances along its normals.
   out.moved = place_atlas(atlas, c.a_head, options, &c.b_head.V);

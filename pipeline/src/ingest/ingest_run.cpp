@@ -134,6 +134,7 @@ IngestRun run_ingest(const IngestRequest& rq, const Run& run, const IngestProgre
     init_store(rq.store, run.settings.atlas, false, run.settings.privacy);
     out.created_store = true;
   }
+  if (!rq.dry_run) tidy_store(rq.store);  // what a killed run's last add left
   out.plan = plan_ingest(rq, run);
   const bool retry = run.settings.ingest.retry_failed;
   std::vector<const PlannedStudy*> todo;

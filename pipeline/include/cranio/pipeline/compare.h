@@ -119,7 +119,9 @@ void to_json(nlohmann::json& j, const Finding& f);
 struct AtlasComparison {
   std::string bin;
   int members = 0;
-  Atlas moved;  // the atlas mean moved onto the scan (its vertex order kept)
+  int revision = 0;             // the bin's revision compared with (Atlas::revision)
+  std::string revision_sha256;  // and its file's hash
+  Atlas moved;                  // the atlas mean moved onto the scan (its vertex order kept)
   AtlasDeviation deviation;
   BinMemberMeasures member_measures;
   std::map<std::string, BinPlacement> ranges;  // by head_measure_values' names
