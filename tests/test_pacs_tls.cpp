@@ -91,7 +91,11 @@ TEST(PacsTls, FindGetMoveAndStoreRunOverTlsWithATestCa) {
   ASSERT_EQ(loaded.size(), 80u);
   EXPECT_EQ(std::set<std::string>(uids.begin(), uids.end()), loaded);
 
-  RetrieveRequest rq{study, series, "", uids, (dir / "get").string()};
+  RetrieveRequest rq;
+  rq.study_uid = study;
+  rq.series_uid = series;
+  rq.sop_instance_uids = uids;
+  rq.folder = (dir / "get").string();
   const RetrieveResult got = pacs_retrieve(node, rq, o);
   EXPECT_EQ(got.files, 80);
   EXPECT_EQ(instance_uids(dir / "get"), loaded) << "C-GET over TLS";
