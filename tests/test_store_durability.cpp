@@ -6,7 +6,10 @@
 // write lock past [atlas.store] busy_timeout_s exits 6.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <fstream>
 #include <sstream>
 
 #include <cranio/atlas.h>
@@ -120,6 +123,34 @@ TEST(StoreDurability, ReadersSeeOneWholeRevisionWhileAddsLand) {
   EXPECT_EQ(failures, 0) << first_failure;
   EXPECT_GT(loads, 10);
   EXPECT_EQ(load_atlas(store.string(), "F_3-6m").members, 5);
+}
+
+// What a kill -9 leaves mid-write: a staged file and write_mesh's temporary
+// of one, named by a process that has ended; a live process's staged file
+// stays. (The names follow atlas/src/store_leftovers.cpp.)
+TEST(StoreDurability, TidyRemovesWhatEndedWritersStagedAndKeepsALiveOnesFiles) {
+  ScratchDir dir;
+  const fs::path store = dir / "store";
+  ASSERT_EQ(run_cranio("atlas init " + q(store)).exit_code, 0);
+  ASSERT_EQ(run_cranio("atlas add " + q(store) + " " + q(small_head(dir, 1)) + " --age-months 4 --sex F").exit_code, 0);
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);  // its pid names no process now
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  std::string h(host);
+  for (char& ch : h)
+    if (ch == '-' || ch == '/') ch = '_';
+  const std::string dead = ".incoming-" + h + "-" + std::to_string(child) + "-7";
+  const std::string live = ".incoming-" + h + "-" + std::to_string(getpid()) + "-7";
+  const fs::path bin = store / "bins" / "F_3-6m";
+  for (const fs::path& f : {bin / (dead + ".vtp"), bin / ("." + dead + ".vtp.tmp.1.1"),
+                            store / "surfaces" / (dead + ".ply"), bin / (live + ".vtp")})
+    std::ofstream(f) << "partial";
+  EXPECT_EQ(check_store(store.string()).orphan_files, 4);
+  EXPECT_EQ(tidy_store(store.string()), 3);
+  EXPECT_TRUE(fs::exists(bin / (live + ".vtp"))) << "a running writer's staged file is kept";
+  EXPECT_EQ(check_store(store.string()).orphan_files, 1);
 }
 
 TEST(StoreDurability, AWriterWaitingPastTheBusyTimeoutExits6) {

@@ -28,9 +28,12 @@ std::string host_name() {
   return out;
 }
 
-// Whether a staged file's name says it was staged by a process of this
-// host that no longer runs.
-bool staged_by_a_dead_process(const std::string& name, const std::string& host) {
+// Whether a staged file's name (or that of the temporary file it was being
+// written through) says it was staged by a process of this host that no
+// longer runs.
+bool staged_by_a_dead_process(std::string name, const std::string& host) {
+  // write_mesh's own temporary of a staged file: ".<staged name>.tmp.<pid>.<n>".
+  if (name.rfind("..", 0) == 0) name.erase(0, 1);
   const std::string head = kPrefix + host + "-";
   if (name.rfind(head, 0) != 0) return false;
   char* end = nullptr;

@@ -13,7 +13,8 @@ namespace cranio::atlas_detail {
 // whether the process that staged it still runs.
 std::string staging_name(const std::string& ext);
 
-// Removes the staged files of processes of this host that no longer run,
+// Removes the staged files of processes of this host that no longer run
+// (also the half-written temporaries write_mesh makes of them),
 // and revision files older than their bin's current revision (an add
 // killed between its commit and the removal of the revision it replaced).
 // Staged files of other hosts (a store on a shared file system) are left
