@@ -96,6 +96,12 @@ std::vector<std::string> open_to_others(const fs::path& store) {
   std::vector<std::string> out;
   std::error_code ec;
   const auto check = [&](const fs::path& p) {
+    // An add's staged files (and write_mesh's temporaries of them) get the
+    // store's mode once written; a kill -9 mid-write leaves them as the
+    // umask made them. They are orphans, counted as such, inside the
+    // store's private folder, and the next add removes them.
+    const std::string name = p.filename().string();
+    if (name.rfind(".incoming-", 0) == 0 || name.rfind("..incoming-", 0) == 0) return;
     struct stat st {};
     if (::lstat(p.c_str(), &st) == 0 && (st.st_mode & S_IRWXO) != 0 && !S_ISLNK(st.st_mode))
       out.push_back(p == store ? std::string(".") : fs::relative(p, store, ec).string());
