@@ -73,43 +73,36 @@ class Soak:
         self.run("surface", series, "-o", self.work / "patient.ply")
         return study["bin"]
 
-    def compare_loop(self, bin_name):
-        landed = False  # until the bin's first member lands, failing is expected
+    # Runs `command(out)` until stopped, at a user's pace. Until the store
+    # has what the reader needs (the first success), failing is expected;
+    # after it, every failure is one. `landed(out)` takes a success's output.
+    def reader_loop(self, name, command, landed):
+        succeeded = False
         i = 0
         while not self.stop.is_set():
             i += 1
-            out = self.work / "readers" / f"compare_{i}"
-            r = self.run("compare", self.work / "patient.ply", "--atlas", self.store, "--bin", bin_name, "-o", out,
-                         check=False)
-            if r.returncode == 0:
-                landed = True
-                atlas = json.loads((out / "metrics.json").read_text())["atlas"]
-                with self.lock:
-                    self.readers.append((atlas["bin"], atlas["revision"], atlas["members"], atlas["revision_sha256"]))
-                    self.counts["comparisons"] += 1
-            elif landed:
-                self.fail(f"compare {i}: exit {r.returncode}: {r.stderr.strip()}")
-            else:
-                time.sleep(0.5)
+            out = self.work / "readers" / f"{name}_{i}"
+            r = self.run(*command(out), check=False)
+            if r.returncode == 0 and landed(out):
+                succeeded = True
+            elif succeeded:
+                self.fail(f"{name} {i}: exit {r.returncode}: {r.stderr.strip()}")
             shutil.rmtree(out, ignore_errors=True)
+            time.sleep(1.0)  # not a loop that starves the writers
 
-    def report_loop(self):
-        landed = False  # until the store has a bin, failing is expected
-        i = 0
-        while not self.stop.is_set():
-            i += 1
-            out = self.work / "readers" / f"report_{i}"
-            r = self.run("atlas", "report", self.store, "-o", out, check=False)
-            if r.returncode == 0 and any(out.glob("atlas_*.html")):
-                landed = True
-                with self.lock:
-                    self.counts["reports"] += 1
-            elif landed:
-                self.fail(f"report {i}: exit {r.returncode}: {r.stderr.strip()}")
-            else:
-                time.sleep(0.5)
-            shutil.rmtree(out, ignore_errors=True)
-            time.sleep(1.0)  # a user's pace, not a loop that starves the writers
+    def compared(self, out):
+        atlas = json.loads((out / "metrics.json").read_text())["atlas"]
+        with self.lock:
+            self.readers.append((atlas["bin"], atlas["revision"], atlas["members"], atlas["revision_sha256"]))
+            self.counts["comparisons"] += 1
+        return True
+
+    def reported(self, out):
+        if not any(out.glob("atlas_*.html")):
+            return False  # no bin with members yet
+        with self.lock:
+            self.counts["reports"] += 1
+        return True
 
     # One archive: ingested, killed at a random moment, resumed to its end.
     def ingest_round(self, n):
@@ -196,7 +189,10 @@ def main():
     bin_name = soak.make_patient()
     t0 = time.monotonic()
     deadline = t0 + 60.0 * args.minutes
-    readers = [threading.Thread(target=soak.compare_loop, args=(bin_name,)), threading.Thread(target=soak.report_loop)]
+    compare = lambda out: ("compare", soak.work / "patient.ply", "--atlas", soak.store, "--bin", bin_name, "-o", out)
+    report = lambda out: ("atlas", "report", soak.store, "-o", out)
+    readers = [threading.Thread(target=soak.reader_loop, args=("compare", compare, soak.compared)),
+               threading.Thread(target=soak.reader_loop, args=("report", report, soak.reported))]
     for t in readers:
         t.start()
     try:
